@@ -1,0 +1,17 @@
+# @package _global_
+# POMCP at several budgets vs a random policy vs listen-twice-then-open, on the continuing Tiger.
+defaults:
+  - /planner@baselines.random: random
+  - /planner@baselines.listen_twice: tiger_listen_twice
+  - override /domain: tiger
+  - override /planner: pomcp
+
+experiment:
+  name: tiger
+  plot: {x: budget, logx: true, xlabel: "simulations per decision", ylabel: "mean discounted return (10 steps)"}
+
+planner:
+  budget: [10, 100, 1000, 5000]
+  settings:
+    max_depth: 10
+    exploration: 50.0   # about half the reward range (+10 .. -100), pomdp_py's Tiger setting

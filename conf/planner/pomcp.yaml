@@ -1,0 +1,16 @@
+# POMCP: the MCTS engine with root sampling from the exact belief and random rollouts.
+defaults:
+  - planner_schema
+  - _self_
+
+name: pomcp
+kind: mcts
+budget: 1000            # int: simulations per decision; float: seconds; list: a sweep
+settings:
+  max_depth: 20
+  exploration: 1.0
+  selection: ucb1
+  reuse_tree: true
+  final: q
+evaluator:
+  _target_: hybridsa.planners.evaluators.RandomRollout

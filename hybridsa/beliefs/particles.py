@@ -1,0 +1,385 @@
+"""Particle beliefs over a continuous hidden θ: BAMCP-G weights and the BAMCP-PF filter.
+
+* :class:`WeightedParticles` (BAMCP-G, seed Ch.5 eq. 2): M samples θ_m drawn once from the
+  prior; only the weights move, ``w_m ∝ T_{θ_m}(s, a, s') w_m``.
+* :class:`ParticleFilter` (BAMCP-PF, seed Ch.5 and the Ch.6 cont-MOMDP): the same weighting,
+  then systematic resampling, Gaussian jitter N(0, σ²) and projection back into the domain.  An
+  optional ``transition_sampler`` lets θ drift (Ch.6: tiredness moves after each human action).
+
+Both are bound to a vectorised ``likelihood(s, a, s2, o, thetas (M, N)) -> (M,)`` of
+probabilities.  Randomness is explicit and immutable: each belief carries a
+``np.random.SeedSequence`` entropy, and update number ``t`` uses the stream
+``SeedSequence(entropy, spawn_key=(0, t))``, so the same seed gives the same posterior and updating
+one belief twice with the same data gives identical results.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from scipy.special import logsumexp
+
+from hybridsa.types import ImpossibleObservation, ModelError
+
+Likelihood = Callable[[Any, int, Any, Any, np.ndarray], np.ndarray]
+PriorSampler = Callable[[np.random.Generator, int], np.ndarray]
+TransitionSampler = Callable[[np.ndarray, Any, int, np.random.Generator], np.ndarray]
+
+DEFAULT_QUANTILES = (0.1, 0.5, 0.9)
+_DEPRIVATION = ("raise", "reinvigorate")
+
+
+def _entropy_of(seed) -> int | None:
+    if seed is None:
+        return None
+    if isinstance(seed, np.random.Generator):
+        return int(seed.integers(0, 2**63 - 1))  # consumes the generator, as make_rngs does
+    if isinstance(seed, np.random.SeedSequence):
+        return int(seed.generate_state(2, np.uint64)[0])
+    return int(seed)
+
+
+def _stream(entropy: int, *key: int) -> np.random.Generator:
+    return np.random.default_rng(np.random.SeedSequence(entropy, spawn_key=key))
+
+
+def project_simplex(x: np.ndarray) -> np.ndarray:
+    """Euclidean projection of each row onto the probability simplex (Duchi et al. 2008).
+
+    Args:
+        x: shape (M, N).
+
+    Returns:
+        shape (M, N), rows non-negative and summing to 1; the closest such point in L2.
+    """
+    m, n = x.shape
+    u = -np.sort(-x, axis=1)
+    css = np.cumsum(u, axis=1) - 1.0
+    ks = np.arange(1, n + 1)
+    rho = np.count_nonzero(u - css / ks > 0, axis=1)  # >= 1 always: u_1 - (u_1 - 1) = 1 > 0
+    tau = css[np.arange(m), rho - 1] / rho
+    return np.maximum(x - tau[:, None], 0.0)
+
+
+def weighted_quantiles(x: np.ndarray, w: np.ndarray, qs: Sequence[float]) -> np.ndarray:
+    """Per-dimension inverse-CDF quantiles: the smallest x_i with F(x_i) >= q.
+
+    Args:
+        x: shape (M, N) values; w: shape (M,) normalised weights; qs: Q levels in [0, 1].
+
+    Returns:
+        shape (Q, N).
+    """
+    order = np.argsort(x, axis=0, kind="stable")
+    xs = np.take_along_axis(x, order, axis=0)
+    cw = np.cumsum(w[order], axis=0)
+    out = np.empty((len(qs), x.shape[1]))
+    for j in range(x.shape[1]):
+        # The tolerance keeps q = 0.5 on an exact 0.5 cumulative weight despite rounding.
+        idx = np.searchsorted(cw[:, j], np.asarray(qs) - 1e-12, side="left")
+        out[:, j] = xs[np.minimum(idx, len(w) - 1), j]
+    return out
+
+
+class _ParticleBelief:
+    """Shared state and statistics of the particle beliefs (not public)."""
+
+    __slots__ = (
+        "_cum",
+        "_entropy",
+        "_logw",
+        "_t",
+        "_thetas",
+        "_w",
+        "likelihood",
+        "log_evidence",
+        "on_deprivation",
+        "prior_sampler",
+        "reinvigorations",
+    )
+
+    def __init__(self, likelihood: Likelihood, particles: np.ndarray | None = None, *,
+                 prior_sampler: PriorSampler | None = None, num_particles: int | None = None,
+                 seed: int | np.random.Generator | np.random.SeedSequence | None = None,
+                 on_deprivation: str = "raise"):
+        if on_deprivation not in _DEPRIVATION:
+            raise ValueError(f"on_deprivation must be one of {_DEPRIVATION}, got {on_deprivation!r}")
+        if on_deprivation == "reinvigorate" and prior_sampler is None:
+            raise ValueError("on_deprivation='reinvigorate' needs a prior_sampler to redraw from")
+        self._entropy = _entropy_of(seed)
+        if on_deprivation == "reinvigorate":
+            self._need_seed("reinvigoration (it redraws from the prior)")
+        if particles is None:
+            if prior_sampler is None or num_particles is None:
+                raise ValueError("give particles (M, N), or prior_sampler with num_particles")
+            self._need_seed("drawing the initial particles")
+            particles = prior_sampler(_stream(self._entropy, 1), int(num_particles))
+        thetas = np.array(particles, dtype=float)
+        if thetas.ndim == 1:
+            thetas = thetas[:, None]
+        if thetas.ndim != 2 or thetas.shape[0] == 0 or not np.all(np.isfinite(thetas)):
+            raise ValueError(f"particles must be a finite (M, N) array, got shape {thetas.shape}")
+        thetas.setflags(write=False)
+        self._thetas, self.likelihood, self.prior_sampler = thetas, likelihood, prior_sampler
+        self.on_deprivation = on_deprivation
+        m = thetas.shape[0]
+        self._set_logw(np.full(m, -math.log(m)))
+        self.log_evidence, self.reinvigorations, self._t = 0.0, 0, 0
+
+    def _need_seed(self, why: str) -> None:
+        if self._entropy is None:
+            raise ValueError(f"{type(self).__name__} needs a seed for {why}")
+
+    def _set_logw(self, logw: np.ndarray) -> None:
+        w = np.exp(logw)
+        w /= w.sum()
+        logw.setflags(write=False)
+        w.setflags(write=False)
+        self._logw, self._w, self._cum = logw, w, None
+
+    def _child(self, thetas: np.ndarray, logw: np.ndarray, d_evidence: float, reinvig: int):
+        new = object.__new__(type(self))
+        for name in self._all_slots():
+            setattr(new, name, getattr(self, name))
+        if thetas is not self._thetas:
+            thetas.setflags(write=False)
+        new._thetas = thetas
+        new._set_logw(logw)
+        new.log_evidence = self.log_evidence + d_evidence
+        new.reinvigorations = self.reinvigorations + reinvig
+        new._t = self._t + 1
+        return new
+
+    def _all_slots(self):
+        for cls in type(self).__mro__:
+            yield from getattr(cls, "__slots__", ())
+
+    def _likelihood(self, s, a, s2, o, thetas: np.ndarray) -> np.ndarray:
+        lik = np.asarray(self.likelihood(s, a, s2, o, thetas), dtype=float)
+        if lik.shape != (thetas.shape[0],):
+            raise ModelError(f"likelihood for s={s!r}, a={a!r}, s2={s2!r} returned shape "
+                             f"{lik.shape}, expected ({thetas.shape[0]},)")
+        if np.any(lik < 0) or not np.all(np.isfinite(lik)):
+            bad = lik[(lik < 0) | ~np.isfinite(lik)][0]
+            raise ModelError(f"likelihood for s={s!r}, a={a!r}, s2={s2!r} gave {bad!r}; "
+                             "probabilities must be finite and >= 0")
+        return lik
+
+    def _weigh(self, s, a, s2, o, thetas, rng):
+        """Reweight ``thetas``; returns (thetas, normalised logw, d log_evidence, reinvigorated)."""
+        with np.errstate(divide="ignore"):
+            logw = self._logw + np.log(self._likelihood(s, a, s2, o, thetas))
+        z = logsumexp(logw)
+        if z > -np.inf:
+            return thetas, logw - z, float(z), 0
+        obs = (s2, o) if o is not None else s2
+        if self.on_deprivation == "raise":
+            raise ImpossibleObservation(self, s, a, obs, "every particle has zero likelihood "
+                                        "(particle deprivation; on_deprivation='raise')")
+        m = thetas.shape[0]
+        fresh = np.array(self.prior_sampler(rng, m), dtype=float).reshape(m, -1)
+        lik = self._likelihood(s, a, s2, o, fresh)
+        if lik.sum() > 0:
+            # The fresh draws' mean likelihood is a Monte-Carlo prior-predictive estimate.
+            with np.errstate(divide="ignore"):
+                logw = np.log(lik / lik.sum())
+            return fresh, logw, math.log(lik.mean()), 1
+        # Nothing supports the outcome: keep uniform weights and charge a crude 1/M bound.
+        return fresh, np.full(m, -math.log(m)), -math.log(m), 1
+
+    # -- statistics -------------------------------------------------------------------------
+
+    @property
+    def particles(self) -> np.ndarray:
+        """The samples θ_m, shape (M, N), read-only."""
+        return self._thetas
+
+    @property
+    def weights(self) -> np.ndarray:
+        """The normalised weights, shape (M,), read-only."""
+        return self._w
+
+    @property
+    def log_weights(self) -> np.ndarray:
+        """The normalised log-weights, shape (M,) (``-inf`` for a dead particle)."""
+        return self._logw
+
+    @property
+    def ess(self) -> float:
+        """Effective sample size 1 / Σ w_m², in [1, M]."""
+        return float(1.0 / np.sum(self._w ** 2))
+
+    @property
+    def num_particles(self) -> int:
+        return self._thetas.shape[0]
+
+    def mean(self) -> np.ndarray:
+        """Weighted mean of θ, shape (N,)."""
+        return self._w @ self._thetas
+
+    def var(self) -> np.ndarray:
+        """Weighted (population) variance per dimension, shape (N,)."""
+        return self._w @ (self._thetas - self.mean()) ** 2
+
+    def cov(self) -> np.ndarray:
+        """Weighted (population) covariance, shape (N, N)."""
+        d = self._thetas - self.mean()
+        return (d * self._w[:, None]).T @ d
+
+    def sample(self, rng: np.random.Generator, n: int | None = None) -> np.ndarray:
+        """Draw θ by weight: shape (N,) if ``n is None`` else (n, N) (copies, writable)."""
+        if self._cum is None:
+            # Cached because BAMCP root sampling calls sample() once per simulation.
+            cum = np.cumsum(self._w)
+            cum[-1] = 1.0
+            self._cum = cum
+        idx = np.searchsorted(self._cum, rng.random(1 if n is None else n), side="right")
+        out = self._thetas[idx]
+        return out[0] if n is None else out
+
+    def features(self, spec: Sequence[float] | dict | None = None) -> np.ndarray:
+        """Weighted mean, std and quantiles per dimension, flattened.
+
+        Args:
+            spec: the quantile levels (a sequence, or a mapping with key ``"quantiles"``);
+                default ``(0.1, 0.5, 0.9)``.
+
+        Returns:
+            shape ((2 + Q) * N,) float32: ``[mean (N), std (N), q_1 (N), ..., q_Q (N)]``.
+        """
+        qs = DEFAULT_QUANTILES if spec is None else (spec["quantiles"] if hasattr(spec, "keys")
+                                                     else spec)
+        std = np.sqrt(np.maximum(self.var(), 0.0))
+        quant = weighted_quantiles(self._thetas, self._w, qs)
+        return np.concatenate([self.mean(), std, quant.ravel()]).astype(np.float32)
+
+    def __repr__(self) -> str:
+        m, n = self._thetas.shape
+        return (f"{type(self).__name__}(M={m}, N={n}, ess={self.ess:.1f}, "
+                f"mean={np.array2string(self.mean(), precision=3)})")
+
+
+class WeightedParticles(_ParticleBelief):
+    """BAMCP-G belief: fixed samples θ_m, weights updated by Bayes' rule (seed Ch.5 eq. 2).
+
+    Args:
+        likelihood: ``likelihood(s, a, s2, o, thetas (M, N)) -> (M,)`` probabilities.
+        particles: the samples, shape (M, N) (or (M,) for N = 1); or None to draw them.
+        prior_sampler: ``prior_sampler(rng, M) -> (M, N)``; needed to draw the particles or to
+            reinvigorate.
+        num_particles: M, when drawing from ``prior_sampler``.
+        seed: int, Generator or SeedSequence; needed to draw particles or to reinvigorate.
+        on_deprivation: what to do when every weight becomes 0.  Default ``'raise'``: raise
+            ImpossibleObservation (the seed's BAMCP-G has no recovery).  ``'reinvigorate'``:
+            redraw M particles from the prior, weighted by the current likelihood (uniform if
+            that is 0 everywhere), and count it in ``reinvigorations``.
+
+    ``update`` returns a new belief sharing the same read-only sample array (unless it
+    reinvigorated).
+    """
+
+    __slots__ = ()
+
+    def update(self, s, a: int, s2, o=None) -> WeightedParticles:
+        """Condition on ``(s, a, s2, o)``: ``w_m ∝ likelihood_m · w_m``."""
+        rng = _stream(self._entropy, 0, self._t) if self._entropy is not None else None
+        thetas, logw, dz, re = self._weigh(s, a, s2, o, self._thetas, rng)
+        return self._child(thetas, logw, dz, re)
+
+
+class ParticleFilter(_ParticleBelief):
+    """BAMCP-PF belief: weight, resample (systematic), jitter and project (seed Ch.5, Ch.6).
+
+    Args:
+        likelihood, particles, prior_sampler, num_particles: as for :class:`WeightedParticles`.
+        seed: int, Generator or SeedSequence (required: resampling and jitter are random).
+        resample_threshold: resample when ESS < threshold · M; None (default) resamples after
+            every update, as the seed does.
+        jitter_var: σ² of the Gaussian jitter added after resampling (seed: 0.01); 0 disables.
+        domain: ``'box'`` clips to [0, 1]^N; ``'simplex'`` applies the Euclidean projection onto
+            the simplex (:func:`project_simplex`), not clip+renormalise, so a jittered point
+            moves to the nearest valid θ; None leaves θ unconstrained.
+        transition_sampler: ``f(thetas (M, N), s, a, rng) -> (M, N)`` for a drifting θ, or None.
+        drift: ``'before'`` (default) moves θ before weighting, so the likelihood sees θ_{t+1};
+            ``'after'`` weights with θ_t and drifts afterwards (the order of Ch.6 Algorithm 1).
+        on_deprivation: ``'raise'`` (default) or ``'reinvigorate'`` as for WeightedParticles.
+    """
+
+    __slots__ = ("domain", "drift", "jitter_var", "resample_threshold", "transition_sampler")
+
+    def __init__(self, likelihood: Likelihood, particles: np.ndarray | None = None, *,
+                 prior_sampler: PriorSampler | None = None, num_particles: int | None = None,
+                 seed: int | np.random.Generator | np.random.SeedSequence | None = None,
+                 resample_threshold: float | None = None, jitter_var: float = 0.01,
+                 domain: str | None = "box", transition_sampler: TransitionSampler | None = None,
+                 drift: str = "before", on_deprivation: str = "raise"):
+        if seed is None:
+            raise ValueError("ParticleFilter needs a seed: its update resamples and jitters")
+        if domain not in ("box", "simplex", None):
+            raise ValueError(f"domain must be 'box', 'simplex' or None, got {domain!r}")
+        if drift not in ("before", "after"):
+            raise ValueError(f"drift must be 'before' or 'after', got {drift!r}")
+        if jitter_var < 0:
+            raise ValueError(f"jitter_var must be >= 0, got {jitter_var}")
+        if resample_threshold is not None and not 0 < resample_threshold <= 1:
+            raise ValueError(f"resample_threshold must be in (0, 1] or None, got {resample_threshold}")
+        super().__init__(likelihood, particles, prior_sampler=prior_sampler,
+                         num_particles=num_particles, seed=seed, on_deprivation=on_deprivation)
+        self.resample_threshold, self.jitter_var, self.domain = resample_threshold, jitter_var, domain
+        self.transition_sampler, self.drift = transition_sampler, drift
+
+    def _drift(self, thetas, s, a, rng):
+        # A copy, so that freezing it below never freezes an array the caller still owns.
+        out = np.array(self.transition_sampler(thetas, s, a, rng), dtype=float)
+        if out.shape != thetas.shape:
+            raise ModelError(f"transition_sampler for s={s!r}, a={a!r} returned shape "
+                             f"{out.shape}, expected {thetas.shape}")
+        return out
+
+    def project(self, thetas: np.ndarray) -> np.ndarray:
+        """Map (M, N) points into the domain (clip on the box, L2 projection on the simplex)."""
+        if self.domain == "box":
+            return np.clip(thetas, 0.0, 1.0)
+        if self.domain == "simplex":
+            return project_simplex(thetas)
+        return thetas
+
+    def update(self, s, a: int, s2, o=None) -> ParticleFilter:
+        """Drift (optional), weight, then resample + jitter + project when ESS is low."""
+        rng = _stream(self._entropy, 0, self._t)
+        thetas = self._thetas
+        if self.transition_sampler is not None and self.drift == "before":
+            thetas = self._drift(thetas, s, a, rng)
+        thetas, logw, dz, re = self._weigh(s, a, s2, o, thetas, rng)
+        m = thetas.shape[0]
+        w = np.exp(logw)
+        ess = 1.0 / np.sum((w / w.sum()) ** 2)
+        if self.resample_threshold is None or ess < self.resample_threshold * m:
+            thetas = thetas[systematic_resample(w, rng)]
+            if self.jitter_var > 0:
+                thetas = self.project(thetas + rng.normal(0.0, math.sqrt(self.jitter_var),
+                                                          thetas.shape))
+            logw = np.full(m, -math.log(m))
+        if self.transition_sampler is not None and self.drift == "after":
+            thetas = self._drift(thetas, s, a, rng)  # the sampler keeps θ in its own domain
+        return self._child(thetas, logw, dz, re)
+
+
+def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Low-variance (systematic) resampling: one uniform offset, M evenly spaced pointers.
+
+    Args:
+        weights: shape (M,), non-negative, not all zero.
+        rng: the random stream.
+
+    Returns:
+        shape (M,) int indices; particle m appears floor(M w_m) or ceil(M w_m) times.
+    """
+    m = len(weights)
+    cum = np.cumsum(weights / np.sum(weights))
+    cum[-1] = 1.0
+    pointers = (rng.random() + np.arange(m)) / m
+    return np.searchsorted(cum, pointers, side="right")

@@ -1,0 +1,67 @@
+"""Figures drawn from summary.json alone, so ``eval/figures.py RUN_DIR`` can redraw any run."""
+
+from __future__ import annotations
+
+import json
+from collections import defaultdict
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+
+def plot_summary(summary: dict, path: str | Path) -> Path:
+    """Draw mean return with 95% intervals against the swept key of ``summary["plot"]["x"]``.
+
+    Rows whose setting has the x key become lines (one per planner and per value of the other
+    swept keys); rows without it (fixed policies, exact optimum) become horizontal bands.
+
+    Returns:
+        the PNG path written.
+    """
+    spec = {"x": "budget", "logx": True, "ylabel": "mean return", "title": summary["experiment"]}
+    spec.update(summary.get("plot", {}))
+    xk = spec["x"]
+    lines: dict[str, list] = defaultdict(list)
+    flats = []
+    for row in summary["rows"]:
+        setting = dict(row["setting"])
+        if xk in setting:
+            x = setting.pop(xk)
+            rest = ", ".join(f"{k}={v}" for k, v in sorted(setting.items()))
+            lines[row["planner"] + (f" ({rest})" if rest else "")].append((x, row))
+        else:
+            flats.append(row)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for label, pts in sorted(lines.items()):
+        pts.sort(key=lambda p: p[0])
+        xs = [p[0] for p in pts]
+        ys = [p[1]["mean"] for p in pts]
+        err = [[p[1]["mean"] - p[1]["ci95_low"] for p in pts], [p[1]["ci95_high"] - p[1]["mean"] for p in pts]]
+        ax.errorbar(xs, ys, yerr=err, marker="o", capsize=3, label=label)
+    for i, row in enumerate(flats):
+        color = f"C{(len(lines) + i) % 10}"
+        ax.axhline(row["mean"], color=color, linestyle="--", label=row["planner"])
+        if row["n"] > 1:
+            ax.axhspan(row["ci95_low"], row["ci95_high"], color=color, alpha=0.15)
+    if spec.get("logx") and lines:
+        ax.set_xscale("log")
+    ax.set_xlabel(spec.get("xlabel", xk))
+    ax.set_ylabel(spec["ylabel"])
+    ax.set_title(spec["title"])
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def redraw(run_dir: str | Path) -> Path:
+    """Redraw ``<run_dir>/<experiment>.png`` from ``<run_dir>/summary.json``."""
+    run_dir = Path(run_dir)
+    summary = json.loads((run_dir / "summary.json").read_text())
+    return plot_summary(summary, run_dir / f"{summary['experiment']}.png")

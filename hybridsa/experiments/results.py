@@ -1,0 +1,140 @@
+"""The results files of an eval run: ``episodes.csv`` (append-only, resumable) and ``summary.json``.
+
+Rows are appended one episode at a time and flushed to disk, so a killed run loses at most
+the episode in flight; a torn last line (the process died mid-write) is detected and dropped
+on resume.  ``summary.json`` is written atomically (temporary file + rename).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from collections import defaultdict
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+COLUMNS = ["experiment", "domain", "planner", "belief", "setting", "seed", "return", "steps", "failed",
+           "mean_decision_seconds", "simulations"]
+
+
+def setting_json(setting: dict) -> str:
+    """Canonical JSON of the swept values (sorted keys), used as part of the resume key."""
+    return json.dumps(setting, sort_keys=True, separators=(",", ":"))
+
+
+def episode_key(planner: str, setting: dict | str, seed: int) -> tuple[str, str, int]:
+    return planner, setting if isinstance(setting, str) else setting_json(setting), int(seed)
+
+
+class EpisodesFile:
+    """Append-only ``episodes.csv`` with resume.
+
+    Args:
+        path: the CSV path; created with a header if missing.
+    """
+
+    def __init__(self, path: str | os.PathLike):
+        self.path = Path(path)
+        self.rows: list[dict] = []
+        if self.path.exists():
+            self._load()
+        else:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            with open(self.path, "w", newline="") as f:
+                csv.writer(f).writerow(COLUMNS)
+        self.done = {episode_key(r["planner"], r["setting"], r["seed"]) for r in self.rows}
+
+    def _load(self) -> None:
+        text = self.path.read_text()
+        if not text.startswith(",".join(COLUMNS)):
+            raise ValueError(f"{self.path} is not an episodes.csv of this version (header differs)")
+        complete = text if text.endswith("\n") else text[: text.rfind("\n") + 1]
+        if complete != text:  # a torn last row from a killed run: drop it on disk too
+            self._rewrite(complete)
+        for row in csv.DictReader(io.StringIO(complete)):
+            if None in row.values() or len(row) != len(COLUMNS):
+                raise ValueError(f"{self.path} has a malformed row: {row}")
+            self.rows.append(_typed(row))
+
+    def _rewrite(self, text: str) -> None:
+        atomic_write_text(self.path, text)
+
+    def append(self, row: dict) -> None:
+        """Append one finished episode and flush it to disk."""
+        missing = set(COLUMNS) - set(row)
+        if missing:
+            raise ValueError(f"episode row lacks columns {sorted(missing)}")
+        buf = io.StringIO()
+        csv.writer(buf).writerow([row[c] for c in COLUMNS])
+        with open(self.path, "a", newline="") as f:
+            f.write(buf.getvalue())
+            f.flush()
+            os.fsync(f.fileno())
+        typed = _typed({c: str(row[c]) for c in COLUMNS})
+        self.rows.append(typed)
+        self.done.add(episode_key(typed["planner"], typed["setting"], typed["seed"]))
+
+
+def _typed(row: dict) -> dict:
+    out = dict(row)
+    out["seed"] = int(row["seed"])
+    out["steps"] = int(row["steps"])
+    out["return"] = float(row["return"])
+    out["failed"] = row["failed"] in ("True", "true", "1")
+    out["mean_decision_seconds"] = float(row["mean_decision_seconds"])
+    out["simulations"] = float(row["simulations"])
+    return out
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> None:
+    """Write ``text`` to ``path`` so that readers see the old or the new file, never a torn one."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def summarise(rows: Iterable[dict], experiment: str) -> dict:
+    """Group episodes by (planner, setting) into the summary.json structure of DESIGN.md."""
+    groups: dict[tuple[str, str], list[dict]] = defaultdict(list)
+    for r in rows:
+        groups[(r["planner"], r["setting"])].append(r)
+    out = []
+    for (planner, setting), rs in sorted(groups.items()):
+        ret = np.array([r["return"] for r in rs], dtype=float)
+        n = len(ret)
+        mean = float(ret.mean())
+        sem = float(ret.std(ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
+        half = float(stats.t.ppf(0.975, n - 1) * sem) if n > 1 else float("nan")
+        out.append({
+            "planner": planner,
+            "setting": json.loads(setting),
+            "n": n,
+            "mean": mean,
+            "sem": sem,
+            "ci95_low": mean - half,
+            "ci95_high": mean + half,
+            "failure_rate": float(np.mean([r["failed"] for r in rs])),
+            "mean_decision_seconds": float(np.mean([r["mean_decision_seconds"] for r in rs])),
+            "simulations_per_decision": float(np.mean([r["simulations"] for r in rs])),
+        })
+    return {"experiment": experiment, "rows": out}
+
+
+def write_summary(path: str | os.PathLike, summary: dict) -> None:
+    atomic_write_text(path, json.dumps(summary, indent=2, allow_nan=True) + "\n")

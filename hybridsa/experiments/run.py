@@ -1,0 +1,107 @@
+"""The experiment loop behind ``eval/evaluate.py``: settings x planners x episodes -> results files."""
+
+from __future__ import annotations
+
+import itertools
+import os
+from pathlib import Path
+
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
+
+from hybridsa.experiments.episodes import run_episode
+from hybridsa.experiments.figures import plot_summary
+from hybridsa.experiments.results import EpisodesFile, episode_key, setting_json, summarise, write_summary
+from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.policies import PolicyPlanner
+from hybridsa.types import Budget, Problem
+
+
+def build_planner(pcfg: DictConfig, problem: Problem, seed: int):
+    """Instantiate one planner config for ``problem`` with its own seed."""
+    if pcfg.kind == "policy":
+        if pcfg.policy is None:
+            raise ValueError(f"planner {pcfg.name!r} has kind 'policy' but no policy target")
+        return PolicyPlanner(problem.model, instantiate(pcfg.policy, model=problem.model), seed=seed)
+    if pcfg.kind != "mcts":
+        raise ValueError(f"planner {pcfg.name!r}: kind must be 'mcts' or 'policy', got {pcfg.kind!r}")
+    settings = MCTSSettings(**{**OmegaConf.to_container(pcfg.settings), "seed": seed})
+    evaluator = instantiate(pcfg.evaluator) if pcfg.evaluator is not None else None
+    prior = instantiate(pcfg.prior) if pcfg.prior is not None else None
+    return MCTS(problem.model, settings, evaluator=evaluator, prior=prior)
+
+
+def planner_belief(pcfg: DictConfig, problem: Problem):
+    return problem.prior if pcfg.belief is None else instantiate(pcfg.belief, problem=problem)
+
+
+def _budgets(pcfg: DictConfig, main_budgets: list) -> list:
+    if pcfg.kind == "policy":
+        return [None]
+    if pcfg.budget is None:
+        return main_budgets
+    b = OmegaConf.to_container(pcfg.budget) if OmegaConf.is_list(pcfg.budget) else [pcfg.budget]
+    return list(b)
+
+
+def grid(cfg: DictConfig) -> list[dict]:
+    """The swept settings: a list of ``{config.path: value}`` dicts (one empty dict if no sweep)."""
+    sweep = OmegaConf.to_container(cfg.experiment.sweep)
+    keys = list(sweep)
+    return [dict(zip(keys, vals)) for vals in itertools.product(*(sweep[k] for k in keys))]
+
+
+def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
+    """Run every (setting, planner, budget, episode) not already in ``episodes.csv``.
+
+    Returns:
+        the summary dict (also written to ``summary.json``); the figure goes beside it.
+    """
+    out = Path(output_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    episodes = EpisodesFile(out / "episodes.csv")
+    exp = cfg.experiment.name
+    jobs = []
+    for point in grid(cfg):
+        pcfg_root = cfg.copy()
+        for path, value in point.items():
+            OmegaConf.update(pcfg_root, path, value, merge=False)
+        named = {path.rsplit(".", 1)[-1]: value for path, value in point.items()}
+        main_budgets = _budgets(pcfg_root.planner, [None])
+        if main_budgets == [None]:
+            raise ValueError("the main planner needs a budget (planner.budget=...)")
+        planners = [pcfg_root.planner] + list(pcfg_root.baselines.values())
+        for pcfg in planners:
+            for budget in _budgets(pcfg, main_budgets):
+                setting = dict(named, **({"budget": budget} if budget is not None else {}))
+                for i in range(cfg.eval.episodes):
+                    seed = cfg.eval.seed * 1_000_000 + i
+                    if episode_key(pcfg.name, setting, seed) not in episodes.done:
+                        jobs.append((pcfg_root, pcfg, budget, setting, seed))
+    problems: dict[int, Problem] = {}
+    bar = tqdm(jobs, desc=exp, disable=not cfg.eval.progress or bool(os.environ.get("CI")), unit="ep")
+    for pcfg_root, pcfg, budget, setting, seed in bar:
+        key = id(pcfg_root)
+        if key not in problems:
+            problems[key] = instantiate(pcfg_root.domain.factory)
+        problem = problems[key]
+        planner = build_planner(pcfg, problem, seed=seed * 7919 + 1)
+        problem_for = problem if pcfg.belief is None else _with_prior(problem, planner_belief(pcfg, problem))
+        res = run_episode(problem_for, planner, None if budget is None else Budget.of(budget), seed)
+        episodes.append({
+            "experiment": exp, "domain": cfg.domain.name, "planner": pcfg.name,
+            "belief": type(problem_for.prior).__name__, "setting": setting_json(setting), "seed": seed,
+            "return": repr(res.ret), "steps": res.steps, "failed": res.failed,
+            "mean_decision_seconds": repr(res.mean_decision_seconds), "simulations": repr(res.simulations),
+        })
+    summary = summarise(episodes.rows, exp)
+    summary["plot"] = OmegaConf.to_container(cfg.experiment.plot)
+    write_summary(out / "summary.json", summary)
+    plot_summary(summary, out / f"{exp}.png")
+    return summary
+
+
+def _with_prior(problem: Problem, prior) -> Problem:
+    from dataclasses import replace
+    return replace(problem, prior=prior)

@@ -1,0 +1,98 @@
+import json
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.errors import ConfigCompositionException
+
+from hybridsa.experiments.config import register_configs
+from hybridsa.experiments.results import EpisodesFile
+from hybridsa.experiments.run import build_planner, run
+
+CONF = str(Path(__file__).resolve().parents[2] / "conf")
+register_configs()
+
+
+def compose_eval(overrides=()):
+    with initialize_config_dir(version_base="1.3", config_dir=CONF):
+        return compose("eval", overrides=list(overrides))
+
+
+QUICK = ["eval.episodes=3", "planner.budget=[20,50]", "eval.progress=false"]
+
+
+def test_every_planner_and_domain_config_instantiates():
+    from hydra.utils import instantiate
+    for planner in sorted(p.stem for p in Path(CONF, "planner").glob("*.yaml")):
+        cfg = compose_eval([f"planner={planner}"])
+        problem = instantiate(cfg.domain.factory)
+        p = build_planner(cfg.planner, problem, seed=0)
+        assert hasattr(p, "plan")
+    for exp in sorted(p.stem for p in Path(CONF, "experiment").glob("*.yaml")):
+        cfg = compose_eval([f"experiment={exp}"])
+        assert cfg.experiment.name
+
+
+def test_smoke_run_writes_results_and_resumes(tmp_path):
+    cfg = compose_eval(QUICK)
+    summary = run(cfg, tmp_path)
+    rows = {(r["planner"], json.dumps(r["setting"], sort_keys=True)): r for r in summary["rows"]}
+    assert set(rows) == {("pomcp", '{"budget": 20}'), ("pomcp", '{"budget": 50}'),
+                         ("random", "{}"), ("listen_twice", "{}")}
+    for r in summary["rows"]:
+        assert r["n"] == 3 and r["ci95_low"] <= r["mean"] <= r["ci95_high"]
+    on_disk = json.loads((tmp_path / "summary.json").read_text())
+    assert on_disk["rows"] == json.loads(json.dumps(summary["rows"]))
+    assert (tmp_path / "tiger.png").stat().st_size > 1000
+    text = (tmp_path / "episodes.csv").read_text()
+    assert text.count("\n") == 1 + 4 * 3
+    # Resume: nothing new runs, the file is unchanged.
+    run(cfg, tmp_path)
+    assert (tmp_path / "episodes.csv").read_text() == text
+
+
+def test_interrupted_run_resumes_to_identical_rows(tmp_path):
+    cfg = compose_eval(QUICK)
+    full = tmp_path / "full"
+    run(cfg, full)
+    part = tmp_path / "part"
+    part.mkdir()
+    lines = (full / "episodes.csv").read_text().splitlines(keepends=True)
+    # Keep 5 whole rows plus half of the sixth, as a killed run would leave them.
+    (part / "episodes.csv").write_text("".join(lines[:6]) + lines[6][: len(lines[6]) // 2])
+    run(cfg, part)
+
+    def key_rows(p):
+        rows = EpisodesFile(p / "episodes.csv").rows
+        return sorted((r["planner"], r["setting"], r["seed"], r["return"], r["steps"]) for r in rows)
+
+    assert key_rows(part) == key_rows(full)
+
+
+def test_same_seed_same_results(tmp_path):
+    cfg = compose_eval(QUICK)
+    a = run(cfg, tmp_path / "a")
+    b = run(cfg, tmp_path / "b")
+    assert [r["mean"] for r in a["rows"]] == [r["mean"] for r in b["rows"]]
+
+
+def test_bad_overrides_fail_with_the_key_named():
+    with pytest.raises(ConfigCompositionException) as err:
+        compose_eval(["planner.settings.max_depth=abc"])
+    assert "max_depth" in str(err.value.__cause__ or err.value)
+    with pytest.raises(ConfigCompositionException, match="no_such_key"):
+        compose_eval(["planner.settings.no_such_key=1"])
+    with pytest.raises(ConfigCompositionException, match="nope"):
+        compose_eval(["planner=nope"])
+
+
+def test_foreign_csv_is_refused(tmp_path):
+    (tmp_path / "episodes.csv").write_text("a,b\n1,2\n")
+    with pytest.raises(ValueError, match="header differs"):
+        EpisodesFile(tmp_path / "episodes.csv")
+
+
+def test_main_planner_without_budget_is_refused(tmp_path):
+    cfg = compose_eval(["planner.budget=null", "eval.episodes=1"])
+    with pytest.raises(ValueError, match="needs a budget"):
+        run(cfg, tmp_path)
