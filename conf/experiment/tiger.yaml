@@ -3,11 +3,13 @@
 defaults:
   - /planner@baselines.random: random
   - /planner@baselines.listen_twice: tiger_listen_twice
+  - /planner@baselines.exact: exact
   - override /domain: tiger
   - override /planner: pomcp
 
 experiment:
   name: tiger
+  reference: exact
   plot: {x: budget, logx: true, xlabel: "simulations per decision", ylabel: "mean discounted return (10 steps)"}
 
 planner:

@@ -1,15 +1,25 @@
 """Beliefs over the hidden part ``x``: every class here satisfies :class:`hybridsa.types.Belief`."""
 
+from hybridsa.beliefs.bernstein import BernsteinPoly, FactoredPoly
+from hybridsa.beliefs.bernstein_ops import certify_range, validate_transition_polys
 from hybridsa.beliefs.dirichlet import BAMOMDPBelief, BAMOMDPSample, DirichletCounts, TransitionSample
 from hybridsa.beliefs.particles import ParticleFilter, WeightedParticles, project_simplex, systematic_resample
+from hybridsa.beliefs.polynomial import PolynomialBelief, ReductionReport, SamplerSettings
 
 __all__ = [
     "BAMOMDPBelief",
     "BAMOMDPSample",
+    "BernsteinPoly",
     "DirichletCounts",
+    "FactoredPoly",
     "ParticleFilter",
+    "PolynomialBelief",
+    "ReductionReport",
+    "SamplerSettings",
     "TransitionSample",
     "WeightedParticles",
+    "certify_range",
     "project_simplex",
     "systematic_resample",
+    "validate_transition_polys",
 ]

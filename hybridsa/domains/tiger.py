@@ -105,4 +105,4 @@ def make_tiger_problem(variant: str = "reset", accuracy: float = 0.85, discount:
     model = make_tiger(variant, accuracy, discount)
     return Problem(name=f"tiger-{variant}", model=model, prior=tiger_prior(model), initial_state=0,
                    sample_hidden=lambda rng: int(rng.integers(2)), max_steps=max_steps,
-                   timeout_is_failure=False)
+                   timeout_is_failure=False, finite_horizon=True)

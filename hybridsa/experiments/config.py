@@ -32,7 +32,8 @@ class PlannerConfig:
 
     Attributes:
         name: label in results files.
-        kind: "mcts" (the engine) or "policy" (a fixed policy with ``act(s, belief, rng)``).
+        kind: "mcts" (the engine), "policy" (a fixed policy with ``act(s, belief, rng)``) or
+            "exact" (the Bayes-optimal finite-horizon policy of planners/exact.py).
         budget: simulations (int), seconds (float), or a list of them (a sweep); None: follow the
             main planner's budgets (equal-budget comparisons).
         settings: the engine's settings (kind "mcts").
@@ -41,6 +42,7 @@ class PlannerConfig:
         policy: ``{_target_: ...}`` for kind "policy"; built with ``model=<the planning model>``.
         belief: ``{_target_: ...}`` called with ``problem=`` to make this planner's belief
             (e.g. particles instead of the exact prior); None: the problem's prior.
+        max_entries: kind "exact": refuse past this many belief-tree entries.
     """
 
     name: str = MISSING
@@ -51,6 +53,7 @@ class PlannerConfig:
     prior: Any = None
     policy: Any = None
     belief: Any = None
+    max_entries: int = 2_000_000
 
 
 @dataclass
@@ -59,12 +62,15 @@ class ExperimentConfig:
         name: the experiment's label (results, figure file name).
         sweep: ``{config.path: [values]}`` swept in a grid; the last path component names the
             value in the ``setting`` column.
-        plot: figure options (x, logx, xlabel, ylabel, title).
+        plot: figure options (x, y: "return" or "regret", logx, xlabel, ylabel, title).
+        reference: "exact" adds the exact Bayes-optimal root value V* of each setting to the
+            summary and a regret (V* - mean return, with its 95% interval) to every row.
     """
 
     name: str = MISSING
     sweep: dict = field(default_factory=dict)
     plot: dict = field(default_factory=dict)
+    reference: str | None = None
 
 
 @dataclass

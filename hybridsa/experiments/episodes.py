@@ -47,7 +47,8 @@ def run_episode(problem: Problem, planner, budget: Budget | float | None, seed: 
     ret, disc, steps, done, secs, sims, lost = 0.0, 1.0, 0, False, 0.0, 0, False
     while steps < problem.max_steps and not done:
         t0 = time.perf_counter()
-        res = planner.plan(s, belief, budget)
+        left = problem.max_steps - steps if problem.finite_horizon else None
+        res = planner.plan(s, belief, budget, max_depth=left)
         secs += time.perf_counter() - t0
         sims += res.simulations
         s2, x, r, done, o = env.step(s, x, res.action, world_rng)

@@ -21,9 +21,11 @@ def plot_summary(summary: dict, path: str | Path) -> Path:
     Returns:
         the PNG path written.
     """
-    spec = {"x": "budget", "logx": True, "ylabel": "mean return", "title": summary["experiment"]}
+    spec = {"x": "budget", "y": "return", "logx": True, "title": summary["experiment"]}
     spec.update(summary.get("plot", {}))
-    xk = spec["x"]
+    xk, regret = spec["x"], spec["y"] == "regret"
+    spec.setdefault("ylabel", "regret (V* - mean return)" if regret else "mean return")
+    mean, lo, hi = ("regret", "regret_ci95_low", "regret_ci95_high") if regret else ("mean", "ci95_low", "ci95_high")
     lines: dict[str, list] = defaultdict(list)
     flats = []
     for row in summary["rows"]:
@@ -38,14 +40,21 @@ def plot_summary(summary: dict, path: str | Path) -> Path:
     for label, pts in sorted(lines.items()):
         pts.sort(key=lambda p: p[0])
         xs = [p[0] for p in pts]
-        ys = [p[1]["mean"] for p in pts]
-        err = [[p[1]["mean"] - p[1]["ci95_low"] for p in pts], [p[1]["ci95_high"] - p[1]["mean"] for p in pts]]
+        ys = [p[1][mean] for p in pts]
+        err = [[p[1][mean] - p[1][lo] for p in pts], [p[1][hi] - p[1][mean] for p in pts]]
         ax.errorbar(xs, ys, yerr=err, marker="o", capsize=3, label=label)
     for i, row in enumerate(flats):
+        if mean not in row:
+            continue
         color = f"C{(len(lines) + i) % 10}"
-        ax.axhline(row["mean"], color=color, linestyle="--", label=row["planner"])
+        ax.axhline(row[mean], color=color, linestyle="--", label=row["planner"])
         if row["n"] > 1:
-            ax.axhspan(row["ci95_low"], row["ci95_high"], color=color, alpha=0.15)
+            ax.axhspan(row[lo], row[hi], color=color, alpha=0.15)
+    refs = summary.get("reference", [])
+    if regret and refs:
+        ax.axhline(0.0, color="k", linewidth=1.5, label="exact optimum (regret 0)")
+    elif len(refs) == 1:
+        ax.axhline(refs[0]["value"], color="k", linewidth=1.5, label="exact optimum V*")
     if spec.get("logx") and lines:
         ax.set_xscale("log")
     ax.set_xlabel(spec.get("xlabel", xk))

@@ -13,6 +13,7 @@ from tqdm import tqdm
 from hybridsa.experiments.episodes import run_episode
 from hybridsa.experiments.figures import plot_summary
 from hybridsa.experiments.results import EpisodesFile, episode_key, setting_json, summarise, write_summary
+from hybridsa.planners.exact import ExactPlanner, ExactSolver
 from hybridsa.planners.mcts import MCTS, MCTSSettings
 from hybridsa.planners.policies import PolicyPlanner
 from hybridsa.types import Budget, Problem
@@ -24,8 +25,10 @@ def build_planner(pcfg: DictConfig, problem: Problem, seed: int):
         if pcfg.policy is None:
             raise ValueError(f"planner {pcfg.name!r} has kind 'policy' but no policy target")
         return PolicyPlanner(problem.model, instantiate(pcfg.policy, model=problem.model), seed=seed)
+    if pcfg.kind == "exact":
+        return ExactPlanner(problem.model, horizon=problem.max_steps, max_entries=pcfg.max_entries)
     if pcfg.kind != "mcts":
-        raise ValueError(f"planner {pcfg.name!r}: kind must be 'mcts' or 'policy', got {pcfg.kind!r}")
+        raise ValueError(f"planner {pcfg.name!r}: kind must be 'mcts', 'policy' or 'exact', got {pcfg.kind!r}")
     settings = MCTSSettings(**{**OmegaConf.to_container(pcfg.settings), "seed": seed})
     evaluator = instantiate(pcfg.evaluator) if pcfg.evaluator is not None else None
     prior = instantiate(pcfg.prior) if pcfg.prior is not None else None
@@ -37,7 +40,7 @@ def planner_belief(pcfg: DictConfig, problem: Problem):
 
 
 def _budgets(pcfg: DictConfig, main_budgets: list) -> list:
-    if pcfg.kind == "policy":
+    if pcfg.kind in ("policy", "exact"):
         return [None]
     if pcfg.budget is None:
         return main_budgets
@@ -62,12 +65,18 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     episodes = EpisodesFile(out / "episodes.csv")
     exp = cfg.experiment.name
-    jobs = []
+    jobs, references = [], []
     for point in grid(cfg):
         pcfg_root = cfg.copy()
         for path, value in point.items():
             OmegaConf.update(pcfg_root, path, value, merge=False)
         named = {path.rsplit(".", 1)[-1]: value for path, value in point.items()}
+        if cfg.experiment.reference == "exact":
+            problem = instantiate(pcfg_root.domain.factory)
+            solver = ExactSolver(problem.model, problem.initial_state, problem.prior, problem.max_steps)
+            references.append({"setting": named, "value": solver.value, "entries": solver.num_entries})
+        elif cfg.experiment.reference is not None:
+            raise ValueError(f"experiment.reference must be null or 'exact', got {cfg.experiment.reference!r}")
         main_budgets = _budgets(pcfg_root.planner, [None])
         if main_budgets == [None]:
             raise ValueError("the main planner needs a budget (planner.budget=...)")
@@ -97,9 +106,32 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
         })
     summary = summarise(episodes.rows, exp)
     summary["plot"] = OmegaConf.to_container(cfg.experiment.plot)
+    if references:
+        add_regret(summary, references)
     write_summary(out / "summary.json", summary)
     plot_summary(summary, out / f"{exp}.png")
     return summary
+
+
+def add_regret(summary: dict, references: list[dict]) -> None:
+    """Attach V* and regret = V* - mean return (interval mirrored) to each row of its setting."""
+    summary["reference"] = references
+    for row in summary["rows"]:
+        own = {k: v for k, v in row["setting"].items() if k != "budget"}
+        ref = next((r["value"] for r in references if r["setting"] == own), None)
+        if ref is not None:
+            row["reference_value"] = ref
+            row["regret"] = ref - row["mean"]
+            row["regret_ci95_low"] = ref - row["ci95_high"]
+            row["regret_ci95_high"] = ref - row["ci95_low"]
+
+
+def smallest_zero_regret_budget(summary: dict, planner: str):
+    """The smallest budget of ``planner`` whose regret interval contains 0 (None if none does)."""
+    budgets = sorted(r["setting"]["budget"] for r in summary["rows"]
+                     if r["planner"] == planner and "regret" in r and "budget" in r["setting"]
+                     and r["regret_ci95_low"] <= 0.0 <= r["regret_ci95_high"])
+    return budgets[0] if budgets else None
 
 
 def _with_prior(problem: Problem, prior) -> Problem:

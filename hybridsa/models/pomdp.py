@@ -131,12 +131,12 @@ class TabularPOMDP:
             self._lik_cache[key] = L
         return L
 
-    def outcomes(self, s: int, a: int, b: np.ndarray):
-        """All ``(s2, o)`` with positive probability under belief ``b`` over x, with that probability.
+    def predictive(self, s: int, a: int, belief) -> list[tuple]:
+        """All ``(s2, o, prob)`` with positive probability under ``belief`` (a CategoricalBelief).
 
-        Returns:
-            list of ``(s2, o, prob)``.
+        This and :meth:`expected_reward` make the model *explicit* for the exact solver.
         """
+        b = belief.probs
         joint = np.einsum("x,xsy->sy", b, self.T[s, :, a, :, :])  # (S', X')
         out = []
         for s2 in np.flatnonzero(joint.sum(axis=1) > 0):
@@ -146,3 +146,22 @@ class TabularPOMDP:
                 po = joint[s2] @ self.O[a, s2]  # (Z,)
                 out.extend((int(s2), int(z), float(po[z])) for z in np.flatnonzero(po > 0))
         return out
+
+    def expected_reward(self, s: int, a: int, belief) -> float:
+        """``sum_x b(x) R[s, x, a]``."""
+        return float(belief.probs @ self.R[s, :, a])
+
+    def is_terminal(self, s: int) -> bool:
+        return bool(self.terminal[s])
+
+    def known_hidden_mdp(self):
+        """The fully observable MDP over joint ``(s, x)`` states (index ``s * X + x``): the oracle
+        that knows the hidden state (and, for POMDPs, ignores observations)."""
+        from hybridsa.models.mdp import TabularMDP
+
+        S, X, A = self.num_states, self.num_hidden, self.num_actions
+        T = self.T.reshape(S * X, A, S * X)  # axes (s, x), a, (s2, x2) are already adjacent
+        R = self.R.reshape(S * X, A)
+        term = np.repeat(self.terminal, X)
+        legal = np.repeat(self.legal, X, axis=0)
+        return TabularMDP(T, R, discount=self.discount, terminal=term, legal=legal)

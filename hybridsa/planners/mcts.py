@@ -153,7 +153,8 @@ class MCTS:
 
         Args:
             budget: simulations (int), seconds (float) or a Budget; default from the settings.
-            max_depth: override of settings.max_depth for this decision (e.g. steps left).
+            max_depth: decisions left, when the problem has a finite horizon: the search depth
+                becomes ``min(settings.max_depth, max_depth)``.
 
         Returns:
             PlanResult with q_values and visits of shape (num_actions,).
@@ -164,7 +165,8 @@ class MCTS:
             self.reset()
             self._root = self._new_node(s)
         self._belief[self._root] = belief
-        sims = self._simulate(s, belief, budget, t0, max_depth or self.settings.max_depth)
+        depth = self.settings.max_depth if max_depth is None else min(max_depth, self.settings.max_depth)
+        sims = self._simulate(s, belief, budget, t0, depth)
         return self._result(sims, time.perf_counter() - t0)
 
     def advance(self, a: int, o: Hashable) -> None:

@@ -28,7 +28,7 @@ class PolicyPlanner:
         self.model, self.policy, self.seed = model, policy, seed
         self.np_rng, _ = make_rngs(seed)
 
-    def plan(self, s, belief, budget=None) -> PlanResult:
+    def plan(self, s, belief, budget=None, max_depth=None) -> PlanResult:
         t0 = time.perf_counter()
         a = int(self.policy.act(s, belief, self.np_rng))
         if a not in self.model.actions(s):
@@ -40,7 +40,11 @@ class PolicyPlanner:
         pass
 
     def reset(self) -> None:
-        pass
+        # Policies that track their own state across an episode (the Ch.4 MDP baselines count
+        # the human's tasks or sample a profile) clear it here.
+        reset = getattr(self.policy, "reset", None)
+        if reset is not None:
+            reset()
 
 
 class RandomPolicy:

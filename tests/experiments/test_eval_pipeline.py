@@ -38,14 +38,16 @@ def test_smoke_run_writes_results_and_resumes(tmp_path):
     summary = run(cfg, tmp_path)
     rows = {(r["planner"], json.dumps(r["setting"], sort_keys=True)): r for r in summary["rows"]}
     assert set(rows) == {("pomcp", '{"budget": 20}'), ("pomcp", '{"budget": 50}'),
-                         ("random", "{}"), ("listen_twice", "{}")}
+                         ("random", "{}"), ("listen_twice", "{}"), ("exact", "{}")}
     for r in summary["rows"]:
         assert r["n"] == 3 and r["ci95_low"] <= r["mean"] <= r["ci95_high"]
     on_disk = json.loads((tmp_path / "summary.json").read_text())
     assert on_disk["rows"] == json.loads(json.dumps(summary["rows"]))
     assert (tmp_path / "tiger.png").stat().st_size > 1000
     text = (tmp_path / "episodes.csv").read_text()
-    assert text.count("\n") == 1 + 4 * 3
+    assert text.count("\n") == 1 + 5 * 3
+    ref = on_disk["reference"][0]["value"]  # the exact V* of 10-step Tiger, and regret per row
+    assert all(r["regret"] == pytest.approx(ref - r["mean"]) for r in on_disk["rows"])
     # Resume: nothing new runs, the file is unchanged.
     run(cfg, tmp_path)
     assert (tmp_path / "episodes.csv").read_text() == text
