@@ -181,7 +181,7 @@ class PlanResult:
 class Planner(Protocol):
     """Chooses actions; never updates the real belief itself."""
 
-    def plan(self, s: Hashable, belief: Belief, budget: Budget | int | float | None = None,
+    def plan(self, s: Hashable, belief: Belief, budget: Budget | float | None = None,
              max_depth: int | None = None) -> PlanResult:
         """Choose an action; ``max_depth`` is the number of decisions left when that is known."""
 

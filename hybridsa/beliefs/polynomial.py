@@ -200,6 +200,14 @@ class PolynomialBelief:
                 deg[v] = d
         return tuple(deg)
 
+    def key(self, decimals: int = 10) -> tuple:
+        """A canonical hashable key: the groups with their rounded normalised Bernstein coefficients.
+
+        Equal posteriors reached by different histories (e.g. the same outcome counts in another
+        order) get equal keys, which the exact solver uses to share one entry.
+        """
+        return tuple((g, p.coeffs.shape, np.round(p.coeffs, decimals).tobytes()) for g, p in self._factors)
+
     def to_monomial(self, tol: float = 0.0) -> dict:
         """The normalised density in the seed's monomial form (ill-conditioned at high degree)."""
         return self.density.to_monomials(tol)

@@ -33,7 +33,8 @@ class PlannerConfig:
     Attributes:
         name: label in results files.
         kind: "mcts" (the engine), "policy" (a fixed policy with ``act(s, belief, rng)``) or
-            "exact" (the Bayes-optimal finite-horizon policy of planners/exact.py).
+            "exact" (the Bayes-optimal finite-horizon policy of planners/exact.py) or "custom"
+            (``factory`` builds any Planner: bidding, a guided search loading a checkpoint, ...).
         budget: simulations (int), seconds (float), or a list of them (a sweep); None: follow the
             main planner's budgets (equal-budget comparisons).
         settings: the engine's settings (kind "mcts").
@@ -43,6 +44,8 @@ class PlannerConfig:
         belief: ``{_target_: ...}`` called with ``problem=`` to make this planner's belief
             (e.g. particles instead of the exact prior); None: the problem's prior.
         max_entries: kind "exact": refuse past this many belief-tree entries.
+        factory: kind "custom": ``{_target_: ...}`` called with ``problem=``, ``seed=`` and
+            ``settings=`` (the MCTSSettings above, seeded) that returns a Planner.
     """
 
     name: str = MISSING
@@ -54,6 +57,7 @@ class PlannerConfig:
     policy: Any = None
     belief: Any = None
     max_entries: int = 2_000_000
+    factory: Any = None
 
 
 @dataclass

@@ -28,8 +28,13 @@ def build_planner(pcfg: DictConfig, problem: Problem, seed: int):
     if pcfg.kind == "exact":
         return ExactPlanner(problem.model, horizon=problem.max_steps, max_entries=pcfg.max_entries)
     if pcfg.kind != "mcts":
-        raise ValueError(f"planner {pcfg.name!r}: kind must be 'mcts', 'policy' or 'exact', got {pcfg.kind!r}")
+        raise ValueError(f"planner {pcfg.name!r}: kind must be 'mcts', 'policy', 'exact' or 'custom', "
+                         f"got {pcfg.kind!r}")
     settings = MCTSSettings(**{**OmegaConf.to_container(pcfg.settings), "seed": seed})
+    if pcfg.kind == "custom":
+        if pcfg.factory is None:
+            raise ValueError(f"planner {pcfg.name!r} has kind 'custom' but no factory target")
+        return instantiate(pcfg.factory, problem=problem, seed=seed, settings=settings)
     evaluator = instantiate(pcfg.evaluator) if pcfg.evaluator is not None else None
     prior = instantiate(pcfg.prior) if pcfg.prior is not None else None
     return MCTS(problem.model, settings, evaluator=evaluator, prior=prior)

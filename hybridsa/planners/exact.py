@@ -21,8 +21,9 @@ size and the horizon that would fit — then runs backward induction over the la
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field
-from typing import Any, Callable, Hashable
+from typing import Any
 
 import numpy as np
 
