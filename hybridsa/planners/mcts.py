@@ -230,7 +230,10 @@ class MCTS:
         path_r: list[float] = []
         while sims < nsims:
             if not samples:
-                samples = list(belief.sample(np_rng, chunk))
+                samples = belief.sample(np_rng, chunk)
+                # Rows of an (n, N) array become lists of floats: scalar indexing of a list is
+                # ~5x cheaper than of an ndarray row inside model.step.
+                samples = samples.tolist() if isinstance(samples, np.ndarray) else list(samples)
                 samples.reverse()
             x = samples.pop()
             s, node, depth, leaf = s0, root, 0, 0.0
