@@ -225,9 +225,7 @@ class MCTS:
         root, chunk = self._root, st.root_chunk
         samples: list = []
         sims = 0
-        path_nodes: list[int] = []
-        path_idx: list[int] = []
-        path_r: list[float] = []
+        path: list[tuple] = []  # (node, its counts list, its values list, child index, reward)
         while sims < nsims:
             if not samples:
                 samples = belief.sample(np_rng, chunk)
@@ -237,7 +235,7 @@ class MCTS:
                 samples.reverse()
             x = samples.pop()
             s, node, depth, leaf = s0, root, 0, 0.0
-            del path_nodes[:], path_idx[:], path_r[:]
+            del path[:]
             while True:
                 n = n_l[node]
                 if puct:
@@ -258,9 +256,7 @@ class MCTS:
                         if v > best:
                             i, best = j, v
                 s2, x2, r, done, o = step(s, x, acts_l[node][i], rng)
-                path_nodes.append(node)
-                path_idx.append(i)
-                path_r.append(r)
+                path.append((node, n, q_l[node], i, r))
                 depth += 1
                 if done or depth >= max_depth:
                     break
@@ -281,13 +277,10 @@ class MCTS:
                     break
                 node, s, x = child, s2, x2
             g = leaf
-            for k in range(len(path_r) - 1, -1, -1):
-                g = path_r[k] + gamma * g
-                nd, i = path_nodes[k], path_idx[k]
+            for nd, nn, qq, i, r in reversed(path):
+                g = r + gamma * g
                 visits[nd] += 1
-                nn = n_l[nd]
                 nn[i] += 1
-                qq = q_l[nd]
                 qq[i] += (g - qq[i]) / nn[i]
             sims += 1
             if deadline is not None and not sims & 15 and time.perf_counter() >= deadline:
