@@ -41,7 +41,7 @@ class PlannerConfig:
         evaluator: ``{_target_: ...}`` leaf evaluator (default: random rollout).
         prior: ``{_target_: ...}`` PUCT prior (default: uniform when selection is "puct").
         policy: ``{_target_: ...}`` for kind "policy"; built with ``model=<the planning model>``.
-        belief: ``{_target_: ...}`` called with ``problem=`` to make this planner's belief
+        belief: ``{_target_: ...}`` called with ``problem=`` and ``seed=`` to make this planner's belief
             (e.g. particles instead of the exact prior); None: the problem's prior.
         max_entries: kind "exact": refuse past this many belief-tree entries.
         factory: kind "custom": ``{_target_: ...}`` called with ``problem=``, ``seed=`` and
@@ -82,12 +82,15 @@ class EvalSettings:
     """Attributes:
         episodes: episodes per (planner, setting).
         seed: base seed; episode i uses seed ``seed * 1_000_000 + i`` for every planner.
-        progress: show a tqdm bar.
+        progress: show a tqdm bar (off when the CI environment variable is set).
+        workers: episodes run in this many worker processes (1: in-process); results do not
+            depend on it, only the row order of episodes.csv does.
     """
 
     episodes: int = 20
     seed: int = 0
     progress: bool = True
+    workers: int = 1
 
 
 @dataclass

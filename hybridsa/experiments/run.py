@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import itertools
+import multiprocessing
 import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from hydra.utils import instantiate
@@ -40,8 +42,9 @@ def build_planner(pcfg: DictConfig, problem: Problem, seed: int):
     return MCTS(problem.model, settings, evaluator=evaluator, prior=prior)
 
 
-def planner_belief(pcfg: DictConfig, problem: Problem):
-    return problem.prior if pcfg.belief is None else instantiate(pcfg.belief, problem=problem)
+def planner_belief(pcfg: DictConfig, problem: Problem, seed: int = 0):
+    """The planner's own belief: ``pcfg.belief`` called with ``problem=`` and ``seed=``."""
+    return problem.prior if pcfg.belief is None else instantiate(pcfg.belief, problem=problem, seed=seed)
 
 
 def _budgets(pcfg: DictConfig, main_budgets: list) -> list:
@@ -92,23 +95,15 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
                 for i in range(cfg.eval.episodes):
                     seed = cfg.eval.seed * 1_000_000 + i
                     if episode_key(pcfg.name, setting, seed) not in episodes.done:
-                        jobs.append((pcfg_root, pcfg, budget, setting, seed))
-    problems: dict[int, Problem] = {}
-    bar = tqdm(jobs, desc=exp, disable=not cfg.eval.progress or bool(os.environ.get("CI")), unit="ep")
-    for pcfg_root, pcfg, budget, setting, seed in bar:
-        key = id(pcfg_root)
-        if key not in problems:
-            problems[key] = instantiate(pcfg_root.domain.factory)
-        problem = problems[key]
-        planner = build_planner(pcfg, problem, seed=seed * 7919 + 1)
-        problem_for = problem if pcfg.belief is None else _with_prior(problem, planner_belief(pcfg, problem))
-        res = run_episode(problem_for, planner, None if budget is None else Budget.of(budget), seed)
-        episodes.append({
-            "experiment": exp, "domain": cfg.domain.name, "planner": pcfg.name,
-            "belief": type(problem_for.prior).__name__, "setting": setting_json(setting), "seed": seed,
-            "return": repr(res.ret), "steps": res.steps, "failed": res.failed,
-            "mean_decision_seconds": repr(res.mean_decision_seconds), "simulations": repr(res.simulations),
-        })
+                        jobs.append((exp, pcfg_root, pcfg, budget, setting, seed))
+    bar = tqdm(total=len(jobs), desc=exp, disable=not cfg.eval.progress or bool(os.environ.get("CI")), unit="ep")
+    rows = (_episode_row(*job) for job in jobs) if cfg.eval.workers <= 1 else _parallel_rows(jobs, cfg.eval.workers)
+    try:
+        for row in rows:
+            episodes.append(row)
+            bar.update()
+    finally:
+        bar.close()
     summary = summarise(episodes.rows, exp)
     summary["plot"] = OmegaConf.to_container(cfg.experiment.plot)
     if references:
@@ -116,6 +111,51 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     write_summary(out / "summary.json", summary)
     plot_summary(summary, out / f"{exp}.png")
     return summary
+
+
+_PROBLEMS: dict[str, Problem] = {}  # per process: domain config (YAML) -> built Problem
+
+
+def _episode_row(exp: str, root: DictConfig, pcfg: DictConfig, budget, setting: dict, seed: int) -> dict:
+    """Run one episode and return its episodes.csv row (deterministic in ``seed`` alone)."""
+    key = OmegaConf.to_yaml(root.domain)
+    problem = _PROBLEMS.get(key)
+    if problem is None:
+        problem = _PROBLEMS[key] = instantiate(root.domain.factory)
+    planner = build_planner(pcfg, problem, seed=seed * 7919 + 1)
+    if pcfg.belief is not None:
+        problem = _with_prior(problem, planner_belief(pcfg, problem, seed=seed * 7919 + 2))
+    res = run_episode(problem, planner, None if budget is None else Budget.of(budget), seed)
+    return {
+        "experiment": exp, "domain": root.domain.name, "planner": pcfg.name,
+        "belief": type(problem.prior).__name__, "setting": setting_json(setting), "seed": seed,
+        "return": repr(res.ret), "steps": res.steps, "failed": res.failed,
+        "mean_decision_seconds": repr(res.mean_decision_seconds), "simulations": repr(res.simulations),
+    }
+
+
+def _init_worker() -> None:
+    # One thread per worker: the workers are the parallelism (torch is imported by guided planners).
+    os.environ["OMP_NUM_THREADS"] = "1"
+    try:
+        import torch
+        torch.set_num_threads(1)
+    except ImportError:  # pragma: no cover - torch is a dependency, but eval does not need it
+        pass
+
+
+def _parallel_rows(jobs: list, workers: int):
+    """Yield rows as episodes finish in ``workers`` processes (spawned: safe with threads/torch)."""
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker) as pool:
+        futures = [pool.submit(_episode_row, *job) for job in jobs]
+        try:
+            for fut in as_completed(futures):
+                yield fut.result()
+        except BaseException:
+            for fut in futures:
+                fut.cancel()
+            raise
 
 
 def add_regret(summary: dict, references: list[dict]) -> None:

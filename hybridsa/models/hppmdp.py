@@ -198,11 +198,10 @@ class HPPMDP:
         return r
 
 
-def particle_belief(problem, kind: str, num_particles: int, **kwargs):
+def particle_belief(problem, kind: str, num_particles: int, seed: int = 0, **kwargs):
     """Hydra factory for ``PlannerConfig.belief``: particles over θ for ``problem.model``.
 
-    The particle draw is seeded from ``seed`` in kwargs (default 0) so every episode's planner
-    starts from the same particle set, as BAMCP-G fixes its samples at the start.
+    The eval runner passes a per-episode ``seed``, so each episode's particle set is an
+    independent, reproducible draw from the prior (BAMCP-G then keeps it fixed for the episode).
     """
-    seed = kwargs.pop("seed", 0)
     return problem.model.particle_belief(kind, num_particles, seed=seed, **kwargs)

@@ -98,3 +98,17 @@ def test_main_planner_without_budget_is_refused(tmp_path):
     cfg = compose_eval(["planner.budget=null", "eval.episodes=1"])
     with pytest.raises(ValueError, match="needs a budget"):
         run(cfg, tmp_path)
+
+
+def test_parallel_workers_give_the_same_rows(tmp_path):
+    serial = run(compose_eval(QUICK), tmp_path / "serial")
+    parallel = run(compose_eval(QUICK + ["eval.workers=2"]), tmp_path / "parallel")
+    def stats(summary):  # everything but wall time
+        return [{k: v for k, v in r.items() if k != "mean_decision_seconds"} for r in summary["rows"]]
+
+    assert stats(serial) == stats(parallel)
+
+    def key_rows(p):
+        return sorted((r["planner"], r["setting"], r["seed"], r["return"]) for r in EpisodesFile(p).rows)
+
+    assert key_rows(tmp_path / "serial" / "episodes.csv") == key_rows(tmp_path / "parallel" / "episodes.csv")
