@@ -116,6 +116,7 @@ def summarise(rows: Iterable[dict], experiment: str) -> dict:
         groups[(r["planner"], r["setting"])].append(r)
     out = []
     for (planner, setting), rs in sorted(groups.items()):
+        rs.sort(key=lambda r: r["seed"])  # the same numbers whatever order episodes finished in
         ret = np.array([r["return"] for r in rs], dtype=float)
         n = len(ret)
         mean = float(ret.mean())

@@ -29,7 +29,7 @@ def build_planner(pcfg: DictConfig, problem: Problem, seed: int):
         return PolicyPlanner(problem.model, instantiate(pcfg.policy, model=problem.model), seed=seed)
     if pcfg.kind == "exact":
         return ExactPlanner(problem.model, horizon=problem.max_steps, max_entries=pcfg.max_entries)
-    if pcfg.kind != "mcts":
+    if pcfg.kind not in ("mcts", "custom"):
         raise ValueError(f"planner {pcfg.name!r}: kind must be 'mcts', 'policy', 'exact' or 'custom', "
                          f"got {pcfg.kind!r}")
     settings = MCTSSettings(**{**OmegaConf.to_container(pcfg.settings), "seed": seed})

@@ -21,16 +21,20 @@ def compose_eval(overrides=()):
 QUICK = ["eval.episodes=3", "planner.budget=[20,50]", "eval.progress=false"]
 
 
-def test_every_planner_and_domain_config_instantiates():
+def test_every_domain_and_experiment_config_instantiates():
+    """Every domain builds a Problem; every experiment builds all its planners on its domain."""
     from hydra.utils import instantiate
-    for planner in sorted(p.stem for p in Path(CONF, "planner").glob("*.yaml")):
-        cfg = compose_eval([f"planner={planner}"])
-        problem = instantiate(cfg.domain.factory)
-        p = build_planner(cfg.planner, problem, seed=0)
-        assert hasattr(p, "plan")
+    for domain in sorted(p.stem for p in Path(CONF, "domain").glob("*.yaml")):
+        problem = instantiate(compose_eval([f"domain={domain}"]).domain.factory)
+        assert problem.max_steps >= 1, domain
     for exp in sorted(p.stem for p in Path(CONF, "experiment").glob("*.yaml")):
         cfg = compose_eval([f"experiment={exp}"])
         assert cfg.experiment.name
+        problem = instantiate(cfg.domain.factory)
+        for pcfg in [cfg.planner, *cfg.baselines.values()]:
+            if "checkpoint" in (pcfg.factory or {}):
+                continue  # guided planners need a trained checkpoint (tests/learn covers them)
+            assert hasattr(build_planner(pcfg, problem, seed=0), "plan"), (exp, pcfg.name)
 
 
 def test_smoke_run_writes_results_and_resumes(tmp_path):

@@ -20,7 +20,7 @@ def test_sweep_runs_and_merges(tmp_path, launcher):
     sweep = tmp_path / "sweep"
     cmd = [sys.executable, str(REPO / "eval/evaluate.py"), "-m", *launcher, "planner.budget=10,50",
            "eval.episodes=2", "eval.progress=false", f"hydra.sweep.dir={sweep}"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=240, cwd=tmp_path)
+    proc = subprocess.run(cmd, check=False, capture_output=True, text=True, timeout=240, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert len(list(sweep.glob("*/episodes.csv"))) == 2
     summary = merge_runs(sweep)
