@@ -22,7 +22,6 @@ import math
 from collections.abc import Hashable, Mapping
 
 import numpy as np
-from scipy.linalg import cho_factor, solve_triangular
 from scipy.optimize import nnls
 from scipy.special import gammaln
 
@@ -134,12 +133,24 @@ def project_ols(poly: BernsteinPoly, degree) -> BernsteinPoly:
     return _from_vec(v, "simplex", poly.dim, (m + 1,) * (poly.dim - 1))
 
 
+def _gram_root(g: np.ndarray, rcond: float = 1e-14) -> tuple[np.ndarray, np.ndarray]:
+    """``(R, R^{-T})`` with ``R^T R = G`` from ``G = V diag(l) V^T``; tiny eigenvalues are dropped."""
+    lam, vec = np.linalg.eigh(g)
+    keep = lam > rcond * lam.max()
+    root = np.sqrt(np.where(keep, lam, 0.0))
+    inv = np.where(keep, 1.0 / np.where(keep, root, 1.0), 0.0)
+    return root[:, None] * vec.T, inv[:, None] * vec.T
+
+
 def project_positive(poly: BernsteinPoly, degree) -> BernsteinPoly:
     """The L2-closest polynomial of ``degree`` with non-negative Bernstein coefficients.
 
-    Solves ``min ||p - q||_{L2}`` over ``q = sum c_b B_b, c >= 0`` as NNLS in the Cholesky factor
-    ``R`` of the Gram matrix (``||p - q||^2 = ||R c - R^{-T} H c_p||^2 + const``), then rescales to
-    the integral of ``p``.  Box Gram matrices are Kronecker products of 1-D ones.
+    Solves ``min ||p - q||_{L2}`` over ``q = sum c_b B_b, c >= 0`` as NNLS in a square root ``R``
+    of the Gram matrix (``||p - q||^2 = ||R c - R^{-T} H c_p||^2 + const``), then rescales to
+    the integral of ``p``.  Box Gram matrices are Kronecker products of 1-D ones.  The root comes
+    from an eigendecomposition rather than Cholesky: Bernstein Gram matrices lose positive
+    definiteness in float64 near degree 20 (condition ~4^n), and directions with eigenvalues
+    below 1e-14 of the largest carry no L2 weight, so they are dropped (a pseudo-inverse).
     """
     target = poly._norm_degree(degree)
     cur = tuple(s - 1 for s in poly.coeffs.shape)
@@ -152,19 +163,17 @@ def project_positive(poly: BernsteinPoly, degree) -> BernsteinPoly:
             i, k = np.arange(t + 1)[:, None], np.arange(s)[None, :]
             h = np.exp(_lc(t, i) + _lc(s - 1, k) - _lc(t + s - 1, i + k)) / (t + s)
             g = np.exp(_lc(t, i) + _lc(t, i.T) - _lc(2 * t, i + i.T)) / (2 * t + 1)
-            hc = np.moveaxis(np.tensordot(h, hc, axes=([1], [ax])), 0, ax)
-            rs.append(cho_factor(g, lower=False)[0])
-            rs[-1] = np.triu(rs[-1])
+            root, inv_t = _gram_root(g)
+            hc = np.moveaxis(np.tensordot(inv_t @ h, hc, axes=([1], [ax])), 0, ax)
+            rs.append(root)
         r = functools.reduce(np.kron, rs)
         shape = tuple(t + 1 for t in tgt)
     else:
         m, n = target[0], poly.degree
-        g = _simplex_gram(m, m, poly.dim)
-        hc = _simplex_gram(m, n, poly.dim) @ _to_vec(poly)
-        r = np.triu(cho_factor(g, lower=False)[0])
+        r, inv_t = _gram_root(_simplex_gram(m, m, poly.dim))
+        hc = inv_t @ (_simplex_gram(m, n, poly.dim) @ _to_vec(poly))
         shape = (m + 1,) * (poly.dim - 1)
-    b = solve_triangular(r, np.ravel(hc), trans="T")
-    x, _ = nnls(r, b, maxiter=50 * r.shape[1])
+    x, _ = nnls(r, np.ravel(hc), maxiter=50 * r.shape[1])
     q = _from_vec(x, poly.domain, poly.dim, shape)
     if poly.domain == "box":
         q = q.elevate(tuple(max(t, d) for t, d in zip(target, q.degree)))
