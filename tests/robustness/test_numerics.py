@@ -35,8 +35,8 @@ def test_polynomial_belief_over_ten_thousand_updates():
 
 
 def test_particle_deprivation_raises_or_reinvigorates():
-    lik = lambda s, a, s2, o, th: (th[:, 0] > 0.99).astype(float)  # noqa: E731 - nobody is that close
-    prior = lambda rng, m: rng.random((m, 1))  # noqa: E731
+    lik = lambda s, a, s2, o, th: (th[:, 0] > 0.99).astype(float)
+    prior = lambda rng, m: rng.random((m, 1))
     wp = WeightedParticles(lik, prior_sampler=prior, num_particles=50, seed=1)
     with pytest.raises(ImpossibleObservation):
         wp.update(0, 0, 1)
