@@ -3,8 +3,8 @@ defaults:
   - eval_schema
   - domain: tiger
   - planner: pomcp
-  - experiment: tiger
   - _self_
+  - experiment: tiger   # after _self_, so an experiment may set its own eval.episodes (quick protocol)
 
 eval:
   episodes: 50

@@ -230,3 +230,17 @@ class Problem:
             self.env = self.model
         if self.max_steps < 1:
             raise ValueError(f"Problem.max_steps must be >= 1, got {self.max_steps}")
+
+
+def truncate_problem(problem: Problem, horizon: int) -> Problem:
+    """The finite-horizon version of ``problem``: exactly ``horizon`` decisions, no failure.
+
+    Used for the exact-solver instances (a truncated UAV mission, ...) and as a Hydra factory:
+    ``factory: {_target_: hybridsa.types.truncate_problem, horizon: 12, problem: {_target_: ...}}``.
+    """
+    from dataclasses import replace
+
+    if horizon < 1:
+        raise ValueError(f"horizon must be >= 1, got {horizon}")
+    return replace(problem, max_steps=int(horizon), finite_horizon=True, timeout_is_failure=False,
+                   name=f"{problem.name}-h{horizon}")

@@ -20,4 +20,4 @@ planner:
   budget: [10, 100, 1000, 10000]
   settings:
     max_depth: 8
-    exploration: 50.0
+    exploration: 400.0  # c=50 (pomdp_py's example) leaves a regret of ~20 even at 10^4 sims

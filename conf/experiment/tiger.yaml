@@ -16,4 +16,4 @@ planner:
   budget: [10, 100, 1000, 5000]
   settings:
     max_depth: 10
-    exploration: 50.0   # about half the reward range (+10 .. -100), pomdp_py's Tiger setting
+    exploration: 400.0  # c=50 (pomdp_py's example) under-explores: regret ~20 at 10^4 sims on 8-step Tiger

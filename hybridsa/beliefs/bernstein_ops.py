@@ -195,7 +195,9 @@ def quadrature(domain: str, dim: int, degree_hint: int, max_points: int = 200_00
         ``(theta (M, dim), weights (M,))``; the simplex nodes carry all ``dim`` components.
     """
     nax = dim if domain == "box" else dim - 1
-    per = int(max(16, min(2 * degree_hint + 16, max_points ** (1.0 / nax))))
+    # At least 16 nodes per axis, unless that would break max_points (16^5 > 200k already).
+    per = int(min(max(16, 2 * degree_hint + 16), max_points ** (1.0 / nax) + 1e-9))
+    per = max(per, 2)
     x, w = np.polynomial.legendre.leggauss(per)
     x, w = 0.5 * (x + 1.0), 0.5 * w
     grids = np.meshgrid(*([x] * nax), indexing="ij")

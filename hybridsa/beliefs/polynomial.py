@@ -257,7 +257,9 @@ class PolynomialBelief:
         new = self._replace(factors, self.log_evidence + log_z)
         if reduce and self.degree_cap is not None and new._exceeds(self.degree_cap):
             target = self.reduce_to if self.reduce_to is not None else self.degree_cap
-            new, report = new.reduce_degree(target, self.reduce_method)
+            # diagnostics=False: the report's KL quadrature and squared densities cost ~1000x the
+            # update on dense N-D groups (benchmarks/belief_scaling.py), and only a DEBUG line reads them.
+            new, report = new.reduce_degree(target, self.reduce_method, diagnostics=False)
             log.debug("PolynomialBelief: degree cap %s exceeded, reduced (%s): %s", self.degree_cap,
                       self.reduce_method, report)
         return new
@@ -445,7 +447,8 @@ class PolynomialBelief:
         return out.copy()
 
     # ------------------------------------------------------------------ degree reduction
-    def reduce_degree(self, degree, method: str = "ols") -> tuple[PolynomialBelief, ReductionReport]:
+    def reduce_degree(self, degree, method: str = "ols",
+                      diagnostics: bool = True) -> tuple[PolynomialBelief, ReductionReport]:
         """Project the density onto a lower degree.
 
         Args:
@@ -454,6 +457,10 @@ class PolynomialBelief:
                 on the simplex, integral-preserving, may turn coefficients negative; or
                 ``'positive'`` -- the L2-closest non-negative-coefficient polynomial (NNLS),
                 renormalised, so the result stays a Beta/Dirichlet mixture.
+            diagnostics: compute the report's ``l2_error``, ``rel_l2_error``, ``kl_error``,
+                ``negative_mass`` and ``mean_shift`` (quadrature, squared densities and moments:
+                far costlier than the projection on dense N-D groups); ``False`` leaves them NaN,
+                as automatic reductions under ``degree_cap`` do.
 
         Returns:
             ``(reduced belief, ReductionReport)``; log_evidence is unchanged.
@@ -468,21 +475,28 @@ class PolynomialBelief:
             cur = p.degree if self.domain == "box" else (p.degree,)
             if all(c <= t for c, t in zip(cur, tgt if self.domain == "box" else (tgt,))):
                 new_f.append((g, p))
-                n2 = (p * p).integral()
-                pp, qq, pq = pp * n2, qq * n2, pq * n2
+                if diagnostics:
+                    n2 = (p * p).integral()
+                    pp, qq, pq = pp * n2, qq * n2, pq * n2
                 continue
             if self.domain == "box":
                 tgt = tuple(min(c, t) for c, t in zip(cur, tgt))
             q = proj(p, tgt)
             q = q / q.integral()
-            k, ng = kl_divergence(p, q)
-            kl, neg = kl + k, max(neg, ng)
-            pp, qq, pq = pp * (p * p).integral(), qq * (q * q).integral(), pq * (p * q).integral()
+            if diagnostics:
+                k, ng = kl_divergence(p, q)
+                kl, neg = kl + k, max(neg, ng)
+                pp, qq, pq = pp * (p * p).integral(), qq * (q * q).integral(), pq * (p * q).integral()
             new_f.append((g, q))
         new = self._replace(new_f, self.log_evidence)
-        l2 = math.sqrt(max(pp + qq - 2 * pq, 0.0))
-        report = ReductionReport(method, self.degree, new.degree, l2, l2 / math.sqrt(pp), kl, neg,
-                                 new.mean() - self.mean(), min(p.min_coeff() for _, p in new_f))
+        if diagnostics:
+            l2 = math.sqrt(max(pp + qq - 2 * pq, 0.0))
+            rel = l2 / math.sqrt(pp)
+        else:
+            l2 = rel = kl = neg = math.nan
+        shift = new.mean() - self.mean() if diagnostics else np.full(self.dim, math.nan)
+        report = ReductionReport(method, self.degree, new.degree, l2, rel, kl, neg, shift,
+                                 min(p.min_coeff() for _, p in new_f))
         new.last_reduction = report
         return new, report
 

@@ -29,7 +29,7 @@ def report(cfg: DictConfig, summary: dict, out: str) -> None:
         print(f"exact optimum V* = {ref['value']:.4f} at {ref['setting'] or 'the default setting'} "
               f"({ref['entries']} belief-tree entries)")
     if summary.get("reference"):
-        b = smallest_zero_regret_budget(summary, cfg.planner.name)
+        b = smallest_zero_regret_budget(summary, cfg.planner.name, cfg.domain.name)
         print(f"smallest_zero_regret_budget[{cfg.domain.name}]={b}")
 
 

@@ -28,8 +28,11 @@ def plot_summary(summary: dict, path: str | Path) -> Path:
     mean, lo, hi = ("regret", "regret_ci95_low", "regret_ci95_high") if regret else ("mean", "ci95_low", "ci95_high")
     lines: dict[str, list] = defaultdict(list)
     flats = []
+    several = len({r.get("domain") for r in summary["rows"]}) > 1
     for row in summary["rows"]:
         setting = dict(row["setting"])
+        if several:
+            setting["domain"] = row["domain"]
         if xk in setting:
             x = setting.pop(xk)
             rest = ", ".join(f"{k}={v}" for k, v in sorted(setting.items()))
@@ -47,13 +50,14 @@ def plot_summary(summary: dict, path: str | Path) -> Path:
         if mean not in row:
             continue
         color = f"C{(len(lines) + i) % 10}"
-        ax.axhline(row[mean], color=color, linestyle="--", label=row["planner"])
+        label = row["planner"] + (f" ({row['domain']})" if several else "")
+        ax.axhline(row[mean], color=color, linestyle="--", label=label)
         if row["n"] > 1:
             ax.axhspan(row[lo], row[hi], color=color, alpha=0.15)
     refs = summary.get("reference", [])
     if regret and refs:
         ax.axhline(0.0, color="k", linewidth=1.5, label="exact optimum (regret 0)")
-    elif len(refs) == 1:
+    elif len(refs) == 1 and not several:
         ax.axhline(refs[0]["value"], color="k", linewidth=1.5, label="exact optimum V*")
     if spec.get("logx") and lines:
         ax.set_xscale("log")

@@ -12,7 +12,7 @@ import json
 from pathlib import Path
 
 from hybridsa.experiments.figures import plot_summary
-from hybridsa.experiments.results import COLUMNS, EpisodesFile, episode_key, summarise, write_summary
+from hybridsa.experiments.results import COLUMNS, EpisodesFile, add_regret, episode_key, summarise, write_summary
 
 _RESULT_COLUMNS = ("return", "steps", "failed")
 
@@ -36,7 +36,7 @@ def merge_runs(sweep_dir: str | Path, out_dir: str | Path | None = None) -> dict
     experiments, plot, references = set(), {}, []
     for run_dir in runs:
         for row in EpisodesFile(run_dir / "episodes.csv").rows:
-            key = episode_key(row["planner"], row["setting"], row["seed"])
+            key = (row["domain"], *episode_key(row["planner"], row["setting"], row["seed"]))
             old = merged.get(key)
             if old is not None and any(old[c] != row[c] for c in _RESULT_COLUMNS):
                 raise ValueError(f"episode {key} differs between runs (e.g. {run_dir}): not one experiment")
@@ -64,9 +64,7 @@ def merge_runs(sweep_dir: str | Path, out_dir: str | Path | None = None) -> dict
     summary["plot"] = plot
     summary["merged_from"] = [str(r) for r in runs]
     if references:
-        from hybridsa.experiments.run import add_regret
-
-        add_regret(summary, references)
+        add_regret(summary, references, episodes.rows)
     write_summary(out / "summary.json", summary)
     plot_summary(summary, out / f"{exp}.png")
     return summary

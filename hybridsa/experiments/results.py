@@ -110,12 +110,15 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
 
 
 def summarise(rows: Iterable[dict], experiment: str) -> dict:
-    """Group episodes by (planner, setting) into the summary.json structure of DESIGN.md."""
-    groups: dict[tuple[str, str], list[dict]] = defaultdict(list)
+    """Group episodes by (domain, planner, setting) into the summary.json structure of DESIGN.md.
+
+    Rows carry ``domain`` besides DESIGN.md's keys, so that a sweep over domains merges cleanly.
+    """
+    groups: dict[tuple[str, str, str], list[dict]] = defaultdict(list)
     for r in rows:
-        groups[(r["planner"], r["setting"])].append(r)
+        groups[(r["domain"], r["planner"], r["setting"])].append(r)
     out = []
-    for (planner, setting), rs in sorted(groups.items()):
+    for (domain, planner, setting), rs in sorted(groups.items()):
         rs.sort(key=lambda r: r["seed"])  # the same numbers whatever order episodes finished in
         ret = np.array([r["return"] for r in rs], dtype=float)
         n = len(ret)
@@ -123,6 +126,7 @@ def summarise(rows: Iterable[dict], experiment: str) -> dict:
         sem = float(ret.std(ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
         half = float(stats.t.ppf(0.975, n - 1) * sem) if n > 1 else float("nan")
         out.append({
+            "domain": domain,
             "planner": planner,
             "setting": json.loads(setting),
             "n": n,
@@ -135,6 +139,55 @@ def summarise(rows: Iterable[dict], experiment: str) -> dict:
             "simulations_per_decision": float(np.mean([r["simulations"] for r in rs])),
         })
     return {"experiment": experiment, "rows": out}
+
+
+def _t_interval(x: np.ndarray) -> tuple[float, float, float]:
+    m = float(x.mean())
+    if len(x) < 2:
+        return m, float("nan"), float("nan")
+    half = float(stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
+    return m, m - half, m + half
+
+
+def add_regret(summary: dict, references: list[dict], rows: Iterable[dict] | None = None,
+               exact_planner: str = "exact") -> None:
+    """Attach the exact optimum and regrets to every summary row of its (domain, setting).
+
+    * ``regret`` = V* - mean return, its interval mirrored from the return's;
+    * ``paired_regret`` (when the exact planner ran on the same seeds): the mean of
+      ``return_exact(seed) - return(seed)`` with its own t-interval.  Both estimate the same
+      quantity; the paired one cancels the worlds' luck that the two runs share.
+
+    Args:
+        summary: from :func:`summarise`; modified in place.
+        references: ``[{"domain", "setting", "value", "entries"}]`` (V* per setting).
+        rows: the episode rows (for the paired regret).
+    """
+    summary["reference"] = references
+    rows = list(rows or [])
+
+    def own(setting: dict) -> dict:
+        return {k: v for k, v in setting.items() if k != "budget"}
+
+    exact = {(r["domain"], setting_json(own(json.loads(r["setting"]))), r["seed"]): r["return"]
+             for r in rows if r["planner"] == exact_planner}
+    for row in summary["rows"]:
+        base = own(row["setting"])
+        ref = next((r["value"] for r in references
+                    if r["setting"] == base and r.get("domain", row["domain"]) == row["domain"]), None)
+        if ref is None:
+            continue
+        row["reference_value"] = ref
+        row["regret"] = ref - row["mean"]
+        row["regret_ci95_low"] = ref - row["ci95_high"]
+        row["regret_ci95_high"] = ref - row["ci95_low"]
+        mine = setting_json(row["setting"])
+        diffs = [exact[k] - r["return"] for r in rows
+                 if r["planner"] == row["planner"] and r["domain"] == row["domain"] and r["setting"] == mine
+                 and (k := (r["domain"], setting_json(base), r["seed"])) in exact]
+        if diffs and row["planner"] != exact_planner:
+            m, lo, hi = _t_interval(np.array(diffs))
+            row.update(paired_regret=m, paired_regret_ci95_low=lo, paired_regret_ci95_high=hi, paired_n=len(diffs))
 
 
 def write_summary(path: str | os.PathLike, summary: dict) -> None:

@@ -14,7 +14,8 @@ from tqdm import tqdm
 
 from hybridsa.experiments.episodes import run_episode
 from hybridsa.experiments.figures import plot_summary
-from hybridsa.experiments.results import EpisodesFile, episode_key, setting_json, summarise, write_summary
+from hybridsa.experiments.results import (EpisodesFile, add_regret, episode_key, setting_json, summarise,
+                                          write_summary)
 from hybridsa.planners.exact import ExactPlanner, ExactSolver
 from hybridsa.planners.mcts import MCTS, MCTSSettings
 from hybridsa.planners.policies import PolicyPlanner
@@ -82,7 +83,8 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
         if cfg.experiment.reference == "exact":
             problem = instantiate(pcfg_root.domain.factory)
             solver = ExactSolver(problem.model, problem.initial_state, problem.prior, problem.max_steps)
-            references.append({"setting": named, "value": solver.value, "entries": solver.num_entries})
+            references.append({"domain": pcfg_root.domain.name, "setting": named, "value": solver.value,
+                               "entries": solver.num_entries})
         elif cfg.experiment.reference is not None:
             raise ValueError(f"experiment.reference must be null or 'exact', got {cfg.experiment.reference!r}")
         main_budgets = _budgets(pcfg_root.planner, [None])
@@ -107,7 +109,7 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     summary = summarise(episodes.rows, exp)
     summary["plot"] = OmegaConf.to_container(cfg.experiment.plot)
     if references:
-        add_regret(summary, references)
+        add_regret(summary, references, episodes.rows)
     write_summary(out / "summary.json", summary)
     plot_summary(summary, out / f"{exp}.png")
     return summary
@@ -158,24 +160,16 @@ def _parallel_rows(jobs: list, workers: int):
             raise
 
 
-def add_regret(summary: dict, references: list[dict]) -> None:
-    """Attach V* and regret = V* - mean return (interval mirrored) to each row of its setting."""
-    summary["reference"] = references
-    for row in summary["rows"]:
-        own = {k: v for k, v in row["setting"].items() if k != "budget"}
-        ref = next((r["value"] for r in references if r["setting"] == own), None)
-        if ref is not None:
-            row["reference_value"] = ref
-            row["regret"] = ref - row["mean"]
-            row["regret_ci95_low"] = ref - row["ci95_high"]
-            row["regret_ci95_high"] = ref - row["ci95_low"]
+def smallest_zero_regret_budget(summary: dict, planner: str, domain: str | None = None):
+    """The smallest budget of ``planner`` whose regret interval contains 0 (None if none does).
 
-
-def smallest_zero_regret_budget(summary: dict, planner: str):
-    """The smallest budget of ``planner`` whose regret interval contains 0 (None if none does)."""
+    The paired interval (against the exact planner on the same seeds) is used where it exists.
+    """
     budgets = sorted(r["setting"]["budget"] for r in summary["rows"]
                      if r["planner"] == planner and "regret" in r and "budget" in r["setting"]
-                     and r["regret_ci95_low"] <= 0.0 <= r["regret_ci95_high"])
+                     and (domain is None or r["domain"] == domain)
+                     and r.get("paired_regret_ci95_low", r["regret_ci95_low"]) <= 0.0
+                     <= r.get("paired_regret_ci95_high", r["regret_ci95_high"]))
     return budgets[0] if budgets else None
 
 

@@ -36,6 +36,16 @@ def _dense(p: Poly) -> BernsteinPoly:
     return p.to_dense() if isinstance(p, FactoredPoly) else p
 
 
+def _constant(c: float, domain: str, dim: int) -> Poly:
+    """A θ-free probability.  On the box it is a factor on θ_0 alone, not a dense polynomial
+    over all N variables: a dense one would merge every group of a factored belief on the first
+    such outcome (e.g. a robot's known success rate), making the posterior tensor exponential in N.
+    The evidence is unchanged (the factor still multiplies the density by ``c``)."""
+    if domain == "box" and dim > 1:
+        return FactoredPoly({(0,): BernsteinPoly.constant(c, "box", 1)}, dim)
+    return BernsteinPoly.constant(c, domain, dim)
+
+
 def _monomial_terms(p: Poly) -> tuple[tuple[float, tuple[tuple[int, int], ...]], ...]:
     """``((coef, ((var, power), ...)), ...)``: the polynomial as a sum of monomials, zeros dropped."""
     terms = []
@@ -91,7 +101,7 @@ class HPPMDP:
             for s2, p in outs.items():
                 if not 0 <= s2 < self.num_states:
                     raise ModelError(f"row (s={s}, a={a}): successor {s2} is outside 0..{num_states - 1}")
-                row[int(s2)] = BernsteinPoly.constant(float(p), domain, dim) if np.isscalar(p) else p
+                row[int(s2)] = _constant(float(p), domain, dim) if np.isscalar(p) else p
             rows[(int(s), int(a))] = row
         validate_transition_polys(rows)
         self.rows = rows
@@ -141,6 +151,34 @@ class HPPMDP:
         """``{s2: T(s, a, s2)(θ)}`` for one θ."""
         outs, terms = self._fast[(s, a)]
         return {o[0]: _eval_terms(t, theta) for o, t in zip(outs, terms)}
+
+    def mdp_at(self, theta):
+        """The tabular MDP of one known θ (for clairvoyant value iteration and tests).
+
+        Args:
+            theta: shape (N,), a point of the domain.
+
+        Returns:
+            a :class:`~hybridsa.models.mdp.TabularMDP` with ``T[s, a, s2] = T(s, a, s2)(θ)``
+            (rounding clipped to [0, 1] and rows renormalised), the same rewards (outcome
+            rewards folded in as expectations), terminals and legal actions.
+        """
+        from hybridsa.models.mdp import TabularMDP
+
+        S, A = self.num_states, self.num_actions
+        T, R = np.zeros((S, A, S)), self.R.copy()
+        legal = np.zeros((S, A), dtype=bool)
+        th = [float(v) for v in theta]
+        for (s, a) in self.rows:
+            legal[s, a] = True
+            for s2, p in self.outcome_probs(s, a, th).items():
+                T[s, a, s2] += max(p, 0.0)
+            T[s, a] /= T[s, a].sum()
+            for s2 in self.rows[(s, a)]:
+                R[s, a] += self.outcome_rewards.get((s, a, s2), 0.0) * T[s, a, s2]
+        for s in np.flatnonzero(self.terminal):
+            T[s, :, s] = 1.0
+        return TabularMDP(T, R, self.discount, terminal=self.terminal, legal=legal | self.terminal[:, None])
 
     # ----- beliefs -----
     def likelihood(self, s: int, a: int, s2: int, o=None) -> Poly:

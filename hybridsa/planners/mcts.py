@@ -114,7 +114,8 @@ class MCTS:
     def num_nodes(self) -> int:
         return len(self._visits)
 
-    def _new_node(self, s, parent=None, a=None, o=None, depth: int = 0) -> int:
+    def _new_node(self, s, parent=None, a=None, o=None, depth: int = 0, belief=None) -> int:
+        """Append a node; ``belief`` is given for the root (children derive theirs lazily)."""
         acts = tuple(self.model.actions(s))
         k = len(acts)
         self._visits.append(0)
@@ -124,7 +125,7 @@ class MCTS:
         self._kids.append([None] * k)
         self._state.append(s)
         self._origin.append((parent, a, s, o))
-        self._belief.append(None)
+        self._belief.append(belief)
         node = len(self._visits) - 1
         if self.prior is not None:
             b = self._node_belief(node) if getattr(self.prior, "needs_belief", False) else None
@@ -163,7 +164,7 @@ class MCTS:
         t0 = time.perf_counter()
         if self._root is None or not self.settings.reuse_tree or self._state[self._root] != s:
             self.reset()
-            self._root = self._new_node(s)
+            self._root = self._new_node(s, belief=belief)
         self._belief[self._root] = belief
         depth = self.settings.max_depth if max_depth is None else min(max_depth, self.settings.max_depth)
         sims = self._simulate(s, belief, budget, t0, depth)

@@ -11,6 +11,8 @@ from the actions they chose, keep it in the policy object and clear it on ``rese
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 from hybridsa.models.mdp import TabularMDP
@@ -29,6 +31,30 @@ def _single_profile_models(model: CompiledSOSAS, human: int) -> dict[int, np.nda
                              f"{op.name!r} has {op.num_profiles}")
         out[a] = op.profile_models[0]
     return out
+
+
+# The runner builds a fresh policy object per episode; solving the MDP once per planning model
+# (not once per episode) keeps a 2000-episode sweep point from spending minutes in VI.
+_SOLVED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _cached(model, key, solve):
+    table = _SOLVED.setdefault(model, {})
+    if key not in table:
+        table[key] = solve()
+    return table[key]
+
+
+def greedy(Q: np.ndarray, prefer: int, tol: float = 1e-9) -> np.ndarray:
+    """Greedy actions of Q (..., A), ties within ``tol`` going to ``prefer``.
+
+    In the UAV every task has the same cost structure, so "use the alert human now or later" are
+    exact ties of the Bellman equation; float noise would otherwise pick at random.  Breaking them
+    towards the human gives the seed's stated behaviour (human while alert, then autonomy).
+    """
+    best = Q.max(axis=-1)
+    pol = Q.argmax(axis=-1)
+    return np.where(Q[..., prefer] >= best - tol * np.maximum(1.0, np.abs(best)), prefer, pol)
 
 
 def _terminal_rows(T: np.ndarray, terminal: np.ndarray) -> np.ndarray:
@@ -121,8 +147,10 @@ class DeterministicHumanPolicy:
         info = model.info
         self.human = info.get("human", 0)
         self.n = max(1, int(round(info["n_f"] if n_f is None else n_f)))
-        mdp = deterministic_human_mdp(model, self.n, self.human, info.get("alert", 0), info.get("tired", 1))
-        self.policy = value_iteration(mdp).policy.reshape(model.num_states, self.n + 1)
+        alert, tired = info.get("alert", 0), info.get("tired", 1)
+        self.policy = _cached(model, ("deterministic", self.n), lambda: greedy(value_iteration(
+            deterministic_human_mdp(model, self.n, self.human, alert, tired)).Q, self.human).reshape(
+            model.num_states, self.n + 1))
         self.reset()
 
     def reset(self) -> None:
@@ -147,7 +175,8 @@ class StochasticHumanPolicy:
     def __init__(self, model: CompiledSOSAS):
         self.model = model
         self.X = model.num_hidden
-        self.policy = value_iteration(observable_profile_mdp(model)).policy.reshape(model.num_states, self.X)
+        self.policy = _cached(model, ("stochastic",), lambda: greedy(value_iteration(observable_profile_mdp(
+            model)).Q, model.info.get("human", 0)).reshape(model.num_states, self.X))
         # P(x' | s, x, a) with s' marginalised out: the profile dynamics alone.
         self.profile_dyn = model.T.sum(axis=3)  # (S, X, A, X')
         self.start = int(np.argmax(model.sosas.prior))
@@ -182,8 +211,8 @@ class MixedHumanMDPPolicy:
         low, high = info.get("low", 0), info.get("high", 1)
         w = np.zeros(model.sosas.operators[info.get("human", 0)].num_profiles)
         w[low], w[high] = 1.0 - p, p
-        mdp = mixed_human_mdp(model, w, info.get("visit_counts"), info.get("human", 0))
-        self.policy = value_iteration(mdp).policy
+        self.policy = _cached(model, ("mixed", tuple(w)), lambda: greedy(value_iteration(mixed_human_mdp(
+            model, w, info.get("visit_counts"), info.get("human", 0))).Q, info.get("human", 0)))
 
     def reset(self) -> None:
         pass

@@ -76,3 +76,13 @@ def test_factored_rows_validate():
     rest = BernsteinPoly.constant(1.0, "box", 2) - f.to_dense()
     m = HPPMDP(2, 1, {(0, 0): {0: f, 1: rest}}, rewards=np.zeros((2, 1)), dim=2, groups=[[0], [1]])
     assert m.outcome_probs(0, 0, [0.5, 0.5])[0] == pytest.approx(0.85 * 0.7)
+
+
+def test_mdp_at_known_theta():
+    m = one_task_model()
+    mdp = m.mdp_at([0.5, 0.0])
+    np.testing.assert_allclose(mdp.T[0, 0, [1, 2]], [0.55, 0.45])
+    np.testing.assert_allclose(mdp.T[0, 1, [1, 2]], [0.5, 0.5])
+    # outcome rewards folded in as expectations: 0.55 * 10 - 0.45 * 1
+    assert mdp.R[0, 0] == pytest.approx(5.05)
+    assert mdp.terminal.tolist() == [False, True, True]

@@ -143,3 +143,19 @@ def test_bad_settings_rejected():
         MCTSSettings(max_depth=0)
     with pytest.raises(ValueError, match="Budget needs"):
         Budget()
+
+
+def test_prior_that_needs_the_belief_gets_the_root_belief():
+    seen = []
+
+    class BeliefPrior:
+        needs_belief = True
+
+        def probabilities(self, s, actions, belief, depth):
+            seen.append(belief)
+            return [1.0 / len(actions)] * len(actions)
+
+    tiger = make_tiger()
+    b = tiger_prior(tiger)
+    MCTS(tiger, max_depth=3, selection="puct", prior=BeliefPrior()).plan(0, b, 50)
+    assert seen[0] is b and all(x is not None for x in seen)

@@ -1,0 +1,61 @@
+"""Pool a Ch.7 navigation run over its random maps: average reward per robot, 95% intervals, figure.
+
+    python benchmarks/ch7_pooled.py RUN_DIR        # RUN_DIR of ch7_nav_fixed or ch7_nav_general
+
+The eval loop keeps one row per (planner, map); the seed reports the mean over maps and episodes
+of the reward per robot, so this divides each episode's return by its number of robots and pools.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+
+def pooled(run_dir: str | Path, default_robots: int = 4) -> dict:
+    """``{(planner, k): (mean, ci_low, ci_high, n)}`` of the per-robot return over maps and episodes."""
+    groups = defaultdict(list)
+    with open(Path(run_dir) / "episodes.csv") as f:
+        for row in csv.DictReader(f):
+            setting = json.loads(row["setting"])
+            k = int(setting.get("num_robots", default_robots))
+            groups[(row["planner"], k)].append(float(row["return"]) / k)
+    out = {}
+    for key, xs in sorted(groups.items()):
+        xs = np.asarray(xs)
+        half = stats.t.ppf(0.975, len(xs) - 1) * xs.std(ddof=1) / np.sqrt(len(xs)) if len(xs) > 1 else np.nan
+        out[key] = (float(xs.mean()), float(xs.mean() - half), float(xs.mean() + half), len(xs))
+    return out
+
+
+def main(run_dir: str) -> None:
+    res = pooled(run_dir)
+    for (planner, k), (m, lo, hi, n) in res.items():
+        print(f"{planner:>15s} k={k}: per-robot reward {m:8.2f}  95% CI [{lo:.2f}, {hi:.2f}]  n={n}")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for planner in sorted({p for p, _ in res}):
+        ks = sorted(k for p, k in res if p == planner)
+        ms = [res[(planner, k)][0] for k in ks]
+        err = [[res[(planner, k)][0] - res[(planner, k)][1] for k in ks],
+               [res[(planner, k)][2] - res[(planner, k)][0] for k in ks]]
+        ax.errorbar(ks, ms, yerr=err, marker="o", capsize=3, label=planner)
+    ax.set_xlabel("robots k")
+    ax.set_ylabel("average reward per robot")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(Path(run_dir) / "per_robot.png", dpi=120)
+    print(f"figure: {Path(run_dir) / 'per_robot.png'}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

@@ -1,0 +1,130 @@
+"""Throughput of the MCTS engine on every configured domain and belief type, in one process.
+
+For each ``conf/domain/*.yaml`` (or ``--domains``) and each belief the domain supports (its exact
+prior; for HP²-MDP domains also BAMCP-G / BAMCP-PF particles), it reports:
+
+* simulations per second of a fresh search from the start state (median of ``--reps``);
+* peak traced memory per tree node (tracemalloc, so it counts Python objects: the tree lists,
+  node beliefs, rollout buffers);
+* time per real belief update along a random trajectory;
+* the overshoot of a seconds budget (how far past the deadline the search returned).
+
+Ratios against Tiger in the same process are printed so that runs on different machines
+compare.  The pomdp_py peer ratio comes from ``benchmarks/peer_pomdp_py.py --episodes 0``.
+
+    python benchmarks/throughput.py                       # all domains
+    python benchmarks/throughput.py --domains tiger uav   # some
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import statistics
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+from hydra import compose, initialize_config_dir
+from hydra.utils import instantiate
+
+from hybridsa.experiments.config import register_configs
+from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.types import Budget, ImpossibleObservation
+
+CONF = str(Path(__file__).resolve().parents[1] / "conf")
+
+
+def load_problem(domain: str):
+    with initialize_config_dir(version_base="1.3", config_dir=CONF):
+        cfg = compose("eval", overrides=[f"domain={domain}", "experiment=tiger", f"domain={domain}"])
+    return instantiate(cfg.domain.factory)
+
+
+def beliefs_of(problem) -> dict:
+    out = {type(problem.prior).__name__: problem.prior}
+    model = problem.model
+    if hasattr(model, "particle_belief"):
+        out["WeightedParticles(M=100)"] = model.particle_belief("weighted", 100, seed=0)
+        out["ParticleFilter(M=100)"] = model.particle_belief("filter", 100, seed=0)
+    return out
+
+
+def search_speed(problem, belief, sims: int, reps: int, depth: int) -> tuple[float, float, int]:
+    speeds, per_node = [], []
+    for rep in range(reps):
+        planner = MCTS(problem.model, MCTSSettings(max_depth=depth, exploration=1.0, seed=rep))
+        tracemalloc.start()
+        res = planner.plan(problem.initial_state, belief, sims)
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        # tracemalloc slows Python down: time a second, untraced search for the speed.
+        planner = MCTS(problem.model, MCTSSettings(max_depth=depth, exploration=1.0, seed=rep))
+        res = planner.plan(problem.initial_state, belief, sims)
+        speeds.append(res.simulations / res.seconds)
+        per_node.append(peak / max(planner.num_nodes, 1))
+    return statistics.median(speeds), statistics.median(per_node), planner.num_nodes
+
+
+def update_cost(problem, belief, steps: int, seed: int = 0) -> float:
+    """Mean seconds per real belief update along a random-action trajectory of the true world."""
+    rng, np_rng = random.Random(seed), np.random.default_rng(seed)
+    s, x, b = problem.initial_state, problem.sample_hidden(np_rng), belief
+    total, n = 0.0, 0
+    for _ in range(steps):
+        acts = problem.model.actions(s)
+        a = acts[rng.randrange(len(acts))]
+        s2, x, _, done, o = problem.env.step(s, x, a, rng)
+        t = time.perf_counter()
+        try:
+            b = b.update(s, a, s2, o)
+        except ImpossibleObservation:  # the world differs from the planner's model: restart
+            done = True
+        total += time.perf_counter() - t
+        n += 1
+        if done:
+            s, x, b = problem.initial_state, problem.sample_hidden(np_rng), belief
+        else:
+            s = s2
+    return total / max(n, 1)
+
+
+def overshoot(problem, belief, seconds: float, depth: int) -> float:
+    planner = MCTS(problem.model, MCTSSettings(max_depth=depth, exploration=1.0))
+    res = planner.plan(problem.initial_state, belief, Budget(seconds=seconds))
+    return res.seconds - seconds
+
+
+def main(argv=None) -> list[dict]:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--domains", nargs="*", default=None)
+    ap.add_argument("--sims", type=int, default=3000)
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--depth", type=int, default=20)
+    ap.add_argument("--updates", type=int, default=200)
+    args = ap.parse_args(argv)
+    register_configs()
+    domains = args.domains or sorted(p.stem for p in Path(CONF, "domain").glob("*.yaml"))
+    rows = []
+    for domain in domains:
+        print(f"... {domain}", flush=True)
+        problem = load_problem(domain)
+        for name, belief in beliefs_of(problem).items():
+            sps, mem, nodes = search_speed(problem, belief, args.sims, args.reps, args.depth)
+            upd = update_cost(problem, belief, args.updates)
+            over = overshoot(problem, belief, 0.05, args.depth)
+            rows.append({"domain": domain, "belief": name, "sims_per_s": sps, "bytes_per_node": mem,
+                         "nodes": nodes, "update_us": upd * 1e6, "overshoot_ms": over * 1e3})
+    base = next((r["sims_per_s"] for r in rows if r["domain"] == "tiger"), None)
+    print(f"{'domain':<14} {'belief':<26} {'sims/s':>9} {'vs tiger':>8} {'B/node':>8} {'update µs':>10} "
+          f"{'overshoot ms':>12}")
+    for r in rows:
+        rel = f"{r['sims_per_s'] / base:8.2f}" if base else "     n/a"
+        print(f"{r['domain']:<14} {r['belief']:<26} {r['sims_per_s']:9.0f} {rel} {r['bytes_per_node']:8.0f} "
+              f"{r['update_us']:10.1f} {r['overshoot_ms']:12.2f}")
+    return rows
+
+
+if __name__ == "__main__":
+    main()

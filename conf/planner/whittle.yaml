@@ -1,0 +1,10 @@
+# Dahiya et al.'s allocation (seed Ch.7 §6.2.2): offline Whittle indices from each robot's MDP with
+# the human's success probabilities taken as known (the prior mean); highest positive index gets the human.
+defaults:
+  - planner_schema
+  - _self_
+
+name: dahiya_whittle
+kind: policy
+policy:
+  _target_: hybridsa.planners.whittle.WhittlePolicy

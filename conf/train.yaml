@@ -1,0 +1,20 @@
+# Training runs: python train/train.py [domain=NAME] [trainer.iterations=N] [trainer.resume=true]
+# The run directory is fixed per domain so that trainer.resume=true finds it again.
+defaults:
+  - train_schema
+  - domain: tiger
+  - net: mlp
+  - trainer: default
+  - _self_
+
+features:
+  max_togo: 16        # steps-to-go one-hot cap
+  poly_degree: null   # Bernstein degree of polynomial-belief features (null: the belief's default)
+  quantiles: [0.1, 0.5, 0.9]
+
+hydra:
+  run:
+    dir: outputs/train/${domain.name}
+  sweep:
+    dir: multirun/train/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}

@@ -1,0 +1,37 @@
+# generate -> train -> evaluate; a few minutes on a 2-core CPU for Tiger.
+defaults:
+  - trainer_schema
+  - _self_
+
+iterations: 6
+seed: 0
+resume: false
+workers: 0                # self-play worker processes (spawn, 1 torch thread each); 0: in-process
+targets: auto             # exact | selfplay | auto (exact where the belief tree fits, plus self-play)
+exact_max_entries: 200000
+heldout_fraction: 0.2
+selfplay_episodes: 8
+selfplay_budget: 100
+value_target: root
+relabel_exact: true
+buffer_capacity: 20000
+batch_size: 128
+updates_per_iteration: 300
+lr: 0.003
+weight_decay: 0.0001
+policy_weight: 1.0
+eval_episodes: 20
+eval_budget: 30
+keep_checkpoints: 2
+histograms: true
+progress: true
+search:
+  simulations: null
+  max_depth: 10
+  exploration: 20.0
+  selection: puct
+  reuse_tree: true
+  final: visits
+rollout_steps: 0
+prior_mix: 0.1
+threads: 1

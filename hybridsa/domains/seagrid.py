@@ -1,0 +1,170 @@
+"""SeaGrid (seed Ch.5, Example 1 and Table 1): a glider crossing currents of unknown effect.
+
+A 17×13 grid of sea and land; cell ``(x, y)`` (x east, y north) has state id ``17 y + x``.  The
+eastward and northward current speeds ``u(x, y)``, ``v(x, y)`` (m/s, |·| ≤ 1) are known; how
+strongly they move the glider is not: θ = (θ_h, θ_v), independent, uniform on [0, 1].  Actions:
+0 north, 1 east, 2 south, 3 west, 4 drift.  Every step costs 1; the goal ends the episode; the
+seed halted runs after 75 steps and counted them as failures.
+
+Outcomes (seed Example 1).  The horizontal and vertical effects are independent: with
+probability ``|u| θ_h`` the current adds one cell ``sign(u)`` to the glider's east-west move, and
+with probability ``|v| θ_v`` one cell ``sign(v)`` to its north-south move.  So an action has up
+to four outcomes, each a product of a θ_h factor and a θ_v factor.  A move onto land or off the
+grid leaves the glider where it is; outcomes reaching the same cell are summed.
+
+Worked example (the seed's): a current pushing 0.3 m/s against a westward move and 0.6 m/s
+north, action west:
+
+* stationary: ``0.3 θ_h (1 - 0.6 θ_v)``      * west: ``(1 - 0.3 θ_h)(1 - 0.6 θ_v)``
+* north: ``0.3 θ_h · 0.6 θ_v``                * north-west: ``(1 - 0.3 θ_h) · 0.6 θ_v``
+
+They sum to 1 for every θ.  The seed quotes this current as "-0.3 m/s"; its four polynomials
+need the horizontal push to cancel the westward move, i.e. an eastward current, which is
+``u = +0.3`` in our east-positive convention (tests/domains/test_seagrid.py checks the four
+polynomials).  A current along the move carries the glider two cells (the displacement is not
+clipped), so currents can help as well as hinder.
+
+The belief is factored into the groups {θ_h} and {θ_v}: a product outcome is a
+:class:`FactoredPoly` and keeps the posterior a product of two 1-D Bernstein densities; a
+summed outcome (a blocked move) is factored too when its coefficient matrix has rank one, and
+otherwise is a dense polynomial that merges the groups.  The seed capped the degree at 12.
+
+The currents are a documented stand-in for the seed's Copernicus forecasts
+(:mod:`hybridsa.domains.seagrid_currents`, a steady double gyre scaled to 0.8 m/s).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hybridsa.beliefs.bernstein import BernsteinPoly, FactoredPoly
+from hybridsa.domains import seagrid_currents
+from hybridsa.models.hppmdp import HPPMDP
+from hybridsa.types import ModelError, Problem
+
+NORTH, EAST, SOUTH, WEST, DRIFT = 0, 1, 2, 3, 4
+ACTION_NAMES = ("north", "east", "south", "west", "drift")
+MOVES = ((0, 1), (1, 0), (0, -1), (-1, 0), (0, 0))
+START, GOAL = (8, 0), (8, 12)
+_RANK_TOL = 1e-12
+
+
+def _axis_factor(speed: float, pushed: bool) -> BernsteinPoly:
+    """``|speed| θ`` (pushed) or ``1 - |speed| θ`` as a degree-1 Bernstein poly in one variable."""
+    c = abs(speed)
+    return BernsteinPoly([0.0, c] if pushed else [1.0, 1.0 - c], "box", 1)
+
+
+def _as_factored(p: BernsteinPoly) -> BernsteinPoly | FactoredPoly:
+    """A 2-D box poly whose coefficient matrix has rank one, as a product θ_h-factor × θ_v-factor."""
+    u, sig, vt = np.linalg.svd(p.coeffs)
+    if sig.size > 1 and sig[1] > _RANK_TOL * max(sig[0], 1.0):
+        return p
+    a, b = u[:, 0] * sig[0], vt[0]
+    if a.sum() < 0:  # the pair is defined up to a common sign; keep both factors non-negative
+        a, b = -a, -b
+    return FactoredPoly({(0,): BernsteinPoly(a, "box", 1), (1,): BernsteinPoly(b, "box", 1)}, 2)
+
+
+class SeaGrid:
+    """The grid geometry and currents, and the builder of the HP²-MDP.
+
+    Args:
+        u, v: (ny, nx) eastward / northward current speeds in m/s, |·| ≤ 1.
+        land: (ny, nx) boolean land mask.
+        start, goal: sea cells (x, y).
+    """
+
+    def __init__(self, u, v, land, start=START, goal=GOAL):
+        self.u, self.v = np.asarray(u, dtype=float), np.asarray(v, dtype=float)
+        self.land = np.asarray(land, dtype=bool)
+        if not (self.u.shape == self.v.shape == self.land.shape) or self.u.ndim != 2:
+            raise ModelError(f"u, v and land must share one (ny, nx) shape, got {self.u.shape}, "
+                             f"{self.v.shape}, {self.land.shape}")
+        self.ny, self.nx = self.u.shape
+        for name, arr in (("u", self.u), ("v", self.v)):
+            bad = np.argwhere(np.abs(arr) > 1.0)
+            if len(bad):
+                y, x = bad[0]
+                raise ModelError(f"current {name}[y={y}, x={x}] = {arr[y, x]} m/s: |speed| must be <= 1 "
+                                 "(it is a push probability)")
+        self.start, self.goal = tuple(start), tuple(goal)
+        for name, (x, y) in (("start", self.start), ("goal", self.goal)):
+            if not (0 <= x < self.nx and 0 <= y < self.ny) or self.land[y, x]:
+                raise ModelError(f"{name} {(x, y)} must be a sea cell inside the {self.nx}x{self.ny} grid")
+
+    def cell_id(self, x: int, y: int) -> int:
+        return y * self.nx + x
+
+    def cell_of(self, s: int) -> tuple[int, int]:
+        return s % self.nx, s // self.nx
+
+    def is_sea(self, x: int, y: int) -> bool:
+        return 0 <= x < self.nx and 0 <= y < self.ny and not self.land[y, x]
+
+    def outcomes(self, x: int, y: int, a: int) -> list[tuple[tuple[int, int], bool, bool]]:
+        """``[(target cell, pushed horizontally, pushed vertically)]`` of action ``a`` at (x, y).
+
+        Axes with zero current have no push outcome; a blocked target becomes (x, y).
+        """
+        ax, ay = MOVES[a]
+        u, v = self.u[y, x], self.v[y, x]
+        out = []
+        for ph in ((False, True) if u != 0.0 else (False,)):
+            for pv in ((False, True) if v != 0.0 else (False,)):
+                tx = x + ax + (int(np.sign(u)) if ph else 0)
+                ty = y + ay + (int(np.sign(v)) if pv else 0)
+                out.append(((tx, ty) if self.is_sea(tx, ty) else (x, y), ph, pv))
+        return out
+
+    def outcome_polys(self, x: int, y: int, a: int) -> dict[int, BernsteinPoly | FactoredPoly]:
+        """``{s2: T((x, y), a, s2)(θ)}``: FactoredPoly where the outcome is a product."""
+        u, v = self.u[y, x], self.v[y, x]
+        acc: dict[int, list] = {}
+        for cell, ph, pv in self.outcomes(x, y, a):
+            acc.setdefault(self.cell_id(*cell), []).append((ph, pv))
+        row = {}
+        for s2, parts in acc.items():
+            if len(parts) == 1:
+                ph, pv = parts[0]
+                row[s2] = FactoredPoly({(0,): _axis_factor(u, ph), (1,): _axis_factor(v, pv)}, 2)
+            else:
+                dense = BernsteinPoly.constant(0.0, "box", 2)
+                for ph, pv in parts:
+                    dense = dense + BernsteinPoly(np.outer(_axis_factor(u, ph).coeffs,
+                                                           _axis_factor(v, pv).coeffs), "box", 2)
+                row[s2] = _as_factored(dense)
+        return row
+
+    def model(self, degree_cap: int | None = 12, reduce_method: str = "positive") -> HPPMDP:
+        """The HP²-MDP (S = nx·ny, A = 5, θ on [0, 1]², factored groups {θ_h}, {θ_v})."""
+        rows, rewards = {}, {}
+        for y in range(self.ny):
+            for x in range(self.nx):
+                if self.land[y, x] or (x, y) == self.goal:
+                    continue  # land is never occupied; the goal is absorbing
+                s = self.cell_id(x, y)
+                for a in range(len(MOVES)):
+                    rows[(s, a)] = self.outcome_polys(x, y, a)
+                    rewards[(s, a)] = -1.0
+        m = HPPMDP(self.nx * self.ny, len(MOVES), rows, rewards, domain="box", dim=2, discount=1.0,
+                   groups=[[0], [1]], degree_cap=degree_cap, reduce_method=reduce_method)
+        m.info = {"start": self.start, "goal": self.goal, "nx": self.nx, "ny": self.ny}
+        return m
+
+
+def make_seagrid_problem(max_steps: int = 75, degree_cap: int | None = 12, reduce_method: str = "positive",
+                         start=START, goal=GOAL, currents: str | None = None) -> Problem:
+    """SeaGrid as an episode: θ ~ U[0, 1]² per run, factored uniform prior, 75-step limit.
+
+    Args:
+        degree_cap: the exact belief's per-parameter degree cap (seed: 12); None: no reduction.
+        reduce_method: ``'positive'`` (default, keeps exact mixture sampling) or ``'ols'`` (seed).
+        currents: path of a current-field JSON (default: the committed double gyre).
+    """
+    u, v, land = seagrid_currents.load(currents or seagrid_currents.DATA)
+    grid = SeaGrid(u, v, land, start, goal)
+    model = grid.model(degree_cap, reduce_method)
+    return Problem(name="seagrid", model=model, prior=model.exact_belief(), initial_state=grid.cell_id(*grid.start),
+                   sample_hidden=lambda rng: rng.random(2).tolist(), max_steps=max_steps,
+                   timeout_is_failure=True, finite_horizon=False, info=dict(model.info))

@@ -1,0 +1,96 @@
+"""Structured config schemas of ``train/train.py`` (registered in Hydra's ConfigStore).
+
+conf/train.yaml composes ``domain/`` (shared with eval), ``net/`` and ``trainer/``; a misspelt key
+or a wrong type fails at composition naming the key (e.g. ``trainer.iterations=abc``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING
+
+from hybridsa.experiments.config import DomainConfig
+from hybridsa.learn.features import FeatureSpec
+from hybridsa.learn.nets import NetConfig
+from hybridsa.planners.mcts import MCTSSettings
+
+
+def _search_default() -> MCTSSettings:
+    return MCTSSettings(simulations=None, max_depth=10, exploration=20.0, selection="puct", final="visits")
+
+
+@dataclass
+class TrainerConfig:
+    """Iterations of generate -> train -> evaluate (conf/trainer/*.yaml).
+
+    Attributes:
+        iterations: total iterations (a resumed run continues up to this number).
+        seed: seeds the net's initialisation, minibatches, held-out split and every episode.
+        resume: continue from the newest valid checkpoint in the run directory.
+        workers: self-play/eval worker processes (0: in the main process).
+        targets: "exact" (exact solver tables, must fit), "selfplay" (search targets only) or
+            "auto" (exact where the tree fits ``exact_max_entries``, plus self-play).
+        exact_max_entries: size guard of the exact solver.
+        heldout_fraction: share of the exact entries kept out of training (value-error metric).
+        selfplay_episodes: self-play episodes per iteration (0: none).
+        selfplay_budget: simulations per self-play decision.
+        value_target: search value target: "root", "return" or "mix" (see learn/data.py).
+        relabel_exact: when the exact solver exists, label self-play beliefs with V* and the
+            greedy Q* distribution instead of search statistics (self-play then picks the beliefs).
+        buffer_capacity, batch_size: replay buffer.
+        updates_per_iteration, lr, weight_decay, policy_weight: AdamW training.
+        eval_episodes, eval_budget: guided-search evaluation per iteration (0 episodes: none).
+        keep_checkpoints: iteration checkpoints kept (>= 2 leaves a fallback).
+        histograms: write weight/prediction histograms to TensorBoard.
+        progress: tqdm bars.
+        search: engine settings of guided self-play/eval search (puct uses the policy head).
+        rollout_steps, prior_mix: guided-search options (learn/guided.py).
+        threads: torch threads of the training process.
+    """
+
+    iterations: int = 6
+    seed: int = 0
+    resume: bool = False
+    workers: int = 0
+    targets: str = "auto"
+    exact_max_entries: int = 200_000
+    heldout_fraction: float = 0.2
+    selfplay_episodes: int = 8
+    selfplay_budget: int = 100
+    value_target: str = "root"
+    relabel_exact: bool = True
+    buffer_capacity: int = 20_000
+    batch_size: int = 128
+    updates_per_iteration: int = 300
+    lr: float = 3e-3
+    weight_decay: float = 1e-4
+    policy_weight: float = 1.0
+    eval_episodes: int = 20
+    eval_budget: int = 30
+    keep_checkpoints: int = 2
+    histograms: bool = True
+    progress: bool = True
+    search: MCTSSettings = field(default_factory=_search_default)
+    rollout_steps: int = 0
+    prior_mix: float = 0.1
+    threads: int = 1
+
+
+@dataclass
+class TrainConfig:
+    domain: DomainConfig = MISSING
+    net: NetConfig = field(default_factory=NetConfig)
+    features: FeatureSpec = field(default_factory=FeatureSpec)
+    trainer: TrainerConfig = field(default_factory=TrainerConfig)
+
+
+def register_train_configs() -> None:
+    """Register the schemas named in conf/train.yaml, conf/net/*.yaml and conf/trainer/*.yaml."""
+    from hybridsa.experiments.config import register_configs
+    register_configs()  # the shared domain_schema
+    cs = ConfigStore.instance()
+    cs.store(name="train_schema", node=TrainConfig)
+    cs.store(group="net", name="net_schema", node=NetConfig)
+    cs.store(group="trainer", name="trainer_schema", node=TrainerConfig)

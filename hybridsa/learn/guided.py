@@ -1,0 +1,256 @@
+"""Guided search: the network enters the one MCTS engine as a PUCT prior and a leaf evaluator.
+
+* :class:`NetPrior` (``needs_belief = True``): PUCT probabilities from the policy head at the
+  node's belief, optionally mixed with uniform.
+* :class:`NetValue` (``needs_belief = True``): the value head at the node's belief replaces the
+  random rollout; optionally a short rollout driven by the policy head comes first.
+* :class:`Guide`: the one forward pass both share.  The engine asks the prior and then the
+  evaluator about the same new node, so the second call is a hit on the last-call slot; equal
+  feature vectors (the same belief reached by other histories, common with exact beliefs) hit a
+  memo keyed by the vector's bytes.  Single calls run in numpy (:class:`~hybridsa.learn.nets.NumpyNet`).
+
+Steps to go: the engine passes the evaluator ``depth_left`` and the prior the node's depth; with
+``root_togo`` (set by :class:`GuidedMCTS` at each ``plan``) both become ``root_togo - depth``.
+
+Checkpoints are loaded lazily, at the first ``reset``/``plan``, so configs instantiate without one;
+a missing or incompatible checkpoint then fails naming the checkpoint's domain and feature size
+and the problem's.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from hybridsa.learn.checkpoint import CheckpointError, load_checkpoint
+from hybridsa.learn.features import FeatureEncoder, FeatureSpec
+from hybridsa.learn.nets import BeliefNet, NetConfig, NumpyNet, masked_softmax
+from hybridsa.planners.evaluators import LeafEvaluator
+from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.types import ImpossibleObservation, PlanResult
+
+_LOADED: dict = {}
+
+
+def _read(checkpoint: str | os.PathLike) -> dict:
+    """Load (and memoise by path, size and mtime: the eval loop builds a planner per episode)."""
+    p = Path(checkpoint).expanduser().resolve()
+    if not p.is_file():
+        raise CheckpointError(f"checkpoint {str(checkpoint)!r} does not exist (train one with "
+                              f"python train/train.py domain=<domain>, or pass planner.factory.checkpoint=...)")
+    st = p.stat()
+    key = (str(p), st.st_size, st.st_mtime_ns)
+    if key not in _LOADED:
+        _LOADED.clear()
+        _LOADED[key] = load_checkpoint(p)
+    return _LOADED[key]
+
+
+def net_from_payload(payload: dict) -> BeliefNet:
+    meta = payload["meta"]
+    import torch
+    with torch.random.fork_rng():  # the init is overwritten: keep the caller's torch stream untouched
+        net = BeliefNet(meta["feature_size"], meta["num_actions"], NetConfig(**meta["net"]))
+    net.load_state_dict(payload["net"])
+    net.eval()
+    return net
+
+
+class Guide:
+    """Network outputs for ``(s, belief, togo)``, memoised.
+
+    Args:
+        net: a :class:`NumpyNet`.
+        encoder: the :class:`FeatureEncoder` the net was trained with.
+        cache_size: entries of the feature-bytes memo (it stops growing when full).
+    """
+
+    def __init__(self, net: NumpyNet, encoder: FeatureEncoder, cache_size: int = 200_000, meta: dict | None = None):
+        self.net, self.encoder, self.cache_size = net, encoder, cache_size
+        self.meta = meta or {}
+        self.root_togo = 1
+        self.calls = self.forwards = 0
+        self._memo: dict = {}
+        self._last = (None, None, None, None)
+
+    def outputs(self, s, belief, togo: int) -> tuple[float, np.ndarray]:
+        """``(value, logits (A,))`` at ``(s, belief)`` with ``togo`` steps to go."""
+        self.calls += 1
+        lb, ls, lt, out = self._last
+        if lb is belief and ls == s and lt == togo:
+            return out
+        f = self.encoder(s, belief, togo)
+        key = f.tobytes()
+        out = self._memo.get(key)
+        if out is None:
+            self.forwards += 1
+            out = self.net(f)
+            if len(self._memo) < self.cache_size:
+                self._memo[key] = out
+        self._last = (belief, s, togo, out)
+        return out
+
+    def policy(self, s, belief, togo: int, actions) -> np.ndarray:
+        """Policy-head probabilities over ``actions`` (legal ones), shape (len(actions),)."""
+        return masked_softmax(self.outputs(s, belief, togo)[1], actions)
+
+
+def load_guide(checkpoint: str | os.PathLike, problem=None, model=None, prior=None, cache_size: int = 200_000) -> Guide:
+    """Build a :class:`Guide` from a checkpoint for ``problem`` (or ``model`` + ``prior``).
+
+    Raises:
+        CheckpointError: missing/corrupt file, or trained for another domain, feature size or
+            action count (both sides are named).
+    """
+    payload = _read(checkpoint)
+    meta = payload["meta"]
+    model = problem.model if problem is not None else model
+    prior = problem.prior if problem is not None else prior
+    s0 = problem.initial_state if problem is not None else meta.get("initial_state", 0)
+    try:
+        enc = FeatureEncoder(model, prior, FeatureSpec(**meta["features"]), s0)
+        size = enc.size
+    except (ValueError, TypeError) as err:
+        enc, size = None, f"unencodable ({err})"
+    name = problem.name if problem is not None else meta["domain"]
+    mine = (f"domain {meta['domain']!r} (feature size {meta['feature_size']}, {meta['num_actions']} actions, "
+            f"{meta['belief_type']})")
+    theirs = (f"domain {name!r} (feature size {size}, {model.num_actions} actions, {type(prior).__name__})")
+    if enc is None or name != meta["domain"] or size != meta["feature_size"] or model.num_actions != meta["num_actions"]:
+        raise CheckpointError(f"checkpoint {str(checkpoint)!r} is incompatible: it was trained on {mine}, "
+                              f"but this problem is {theirs}")
+    return Guide(NumpyNet(net_from_payload(payload)), enc, cache_size, meta)
+
+
+class NetPrior:
+    """PUCT prior from the policy head: ``(1 - mix) * softmax(logits) + mix * uniform``."""
+
+    needs_belief = True
+
+    def __init__(self, guide: Guide | None = None, mix: float = 0.0):
+        if not 0.0 <= mix <= 1.0:
+            raise ValueError(f"prior mix must lie in [0, 1], got {mix}")
+        self.guide, self.mix = guide, mix
+
+    def probabilities(self, s, actions, belief, depth: int) -> list[float]:
+        p = self.guide.policy(s, belief, self.guide.root_togo - depth, actions)
+        if self.mix:
+            p = (1.0 - self.mix) * p + self.mix / len(actions)
+        return p.tolist()
+
+
+class NetValue(LeafEvaluator):
+    """Leaf value from the value head, after ``rollout_steps`` policy-head steps (0: none).
+
+    Args:
+        guide: the shared :class:`Guide` (set later by :class:`GuidedMCTS` when loaded lazily).
+        rollout_steps: steps of a rollout driven by the policy head (greedy) before the value head.
+    """
+
+    needs_belief = True
+
+    def __init__(self, guide: Guide | None = None, rollout_steps: int = 0):
+        if rollout_steps < 0:
+            raise ValueError(f"rollout_steps must be >= 0, got {rollout_steps}")
+        self.guide, self.rollout_steps = guide, rollout_steps
+
+    def evaluate(self, s, x, depth_left, rng, belief=None):
+        if depth_left <= 0:
+            return 0.0
+        if belief is None:
+            raise ValueError("NetValue needs the node's belief (the engine passes it when needs_belief is True)")
+        if not self.rollout_steps:
+            return self.guide.outputs(s, belief, depth_left)[0]
+        model, gamma, guide = self.model, self.discount, self.guide
+        ret, disc = 0.0, 1.0
+        for k in range(min(self.rollout_steps, depth_left)):
+            acts = model.actions(s)
+            a = acts[int(np.argmax(guide.policy(s, belief, depth_left - k, acts)))]
+            s2, x, r, done, o = model.step(s, x, a, rng)
+            ret += disc * r
+            disc *= gamma
+            if done:
+                return ret
+            try:
+                belief = belief.update(s, a, s2, o)
+            except ImpossibleObservation:
+                pass  # an approximate belief can miss a sampled outcome; keep it
+            s = s2
+        left = depth_left - min(self.rollout_steps, depth_left)
+        return ret + (disc * guide.outputs(s, belief, left)[0] if left > 0 else 0.0)
+
+
+class GuidedMCTS(MCTS):
+    """The engine with a network prior and leaf value, loading its checkpoint at first use.
+
+    Only ``plan``/``reset`` are extended; the search loop is the engine's.
+
+    Args:
+        problem: the Problem (its name and prior are checked against the checkpoint).
+        settings: MCTSSettings; the prior is used when ``selection == "puct"``.
+        checkpoint: path of a checkpoint written by train/train.py.
+        rollout_steps, prior_mix: see :class:`NetValue`, :class:`NetPrior`.
+        guide: an already loaded :class:`Guide` (then ``checkpoint`` is ignored).
+    """
+
+    def __init__(self, problem, settings: MCTSSettings, checkpoint=None, rollout_steps: int = 0,
+                 prior_mix: float = 0.0, guide: Guide | None = None):
+        self.problem, self.checkpoint, self.guide = problem, checkpoint, guide
+        self._ready = False
+        prior = NetPrior(guide, prior_mix) if settings.selection == "puct" else None
+        super().__init__(problem.model, settings, evaluator=NetValue(guide, rollout_steps), prior=prior)
+        self._ready = True
+
+    def _ensure(self) -> None:
+        if self.guide is None:
+            if self.checkpoint is None:
+                raise CheckpointError("guided MCTS needs a checkpoint (planner.factory.checkpoint=PATH)")
+            self.guide = load_guide(self.checkpoint, self.problem)
+        self.evaluator.guide = self.guide
+        if self.prior is not None:
+            self.prior.guide = self.guide
+
+    def reset(self) -> None:
+        super().reset()
+        if getattr(self, "_ready", False):
+            self._ensure()
+
+    def plan(self, s, belief, budget=None, max_depth: int | None = None) -> PlanResult:
+        self._ensure()
+        st = self.settings
+        self.guide.root_togo = st.max_depth if max_depth is None else min(max_depth, st.max_depth)
+        res = super().plan(s, belief, budget, max_depth)
+        res.info.update(net_calls=self.guide.calls, net_forwards=self.guide.forwards)
+        return res
+
+
+def make_guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str, rollout_steps: int = 0,
+                     prior_mix: float = 0.0) -> GuidedMCTS:
+    """Factory for ``kind: custom`` planner configs (conf/planner/pomcp_guided.yaml)."""
+    return GuidedMCTS(problem, settings, checkpoint, rollout_steps, prior_mix)
+
+
+class NetGreedyPolicy:
+    """The policy head alone, greedy (``kind: policy``; the eval loop builds it with ``model=``).
+
+    Steps to go are counted from the start of the episode (``reset``): ``meta["togo_start"]``
+    (the trained problem's horizon, or the search depth for continuing problems) minus the steps taken.
+    """
+
+    def __init__(self, model, checkpoint: str, guide: Guide | None = None):
+        self.model, self.checkpoint, self.guide, self.t = model, checkpoint, guide, 0
+
+    def reset(self) -> None:
+        self.t = 0
+
+    def act(self, s, belief, rng=None) -> int:
+        if self.guide is None:
+            self.guide = load_guide(self.checkpoint, model=self.model, prior=belief)
+        togo = max(int(self.guide.meta.get("togo_start", 1)) - self.t, 1)
+        if not self.guide.meta.get("finite_horizon", True):
+            togo = int(self.guide.meta.get("togo_start", 1))
+        self.t += 1
+        acts = self.model.actions(s)
+        return int(acts[int(np.argmax(self.guide.policy(s, belief, togo, acts)))])

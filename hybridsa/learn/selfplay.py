@@ -1,0 +1,130 @@
+"""Self-play episodes that produce search targets, in worker processes.
+
+One job = some episodes of one problem with one network (or none: pure MCTS at iteration 0).
+Everything a job needs travels as plain data (the domain's factory config, the engine settings,
+the network weights), so a job is a pure function of its arguments and its seeds: the rows do not
+depend on how many workers ran them.  Locally jobs run in a spawn-context process pool with one
+torch thread per process; on a cluster whole training runs fan out through Hydra's launchers
+(``python train/train.py -m hydra/launcher=submitit_slurm ...``), not through a scheduler here.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing as mp
+import time
+
+import numpy as np
+
+from hybridsa.learn.data import legal_mask
+from hybridsa.types import Budget, ImpossibleObservation, make_rngs
+
+
+def episode_seed(seed: int, iteration: int, index: int, stream: int = 0) -> int:
+    """A seed for episode ``index`` of ``iteration`` that no other (iteration, index, stream) shares."""
+    return int(np.random.SeedSequence([seed, iteration, index, stream]).generate_state(1)[0])
+
+
+def _init_worker() -> None:
+    import torch
+    torch.set_num_threads(1)
+
+
+def build_problem(domain_factory: dict):
+    from hydra.utils import instantiate
+    return instantiate(domain_factory)
+
+
+def build_search(problem, settings: dict, payload: dict | None, rollout_steps: int = 0, prior_mix: float = 0.0):
+    """Pure MCTS (UCB1, random rollouts) when ``payload`` is None, else guided MCTS with its net."""
+    from hybridsa.learn.features import FeatureEncoder, FeatureSpec
+    from hybridsa.learn.guided import Guide, GuidedMCTS, net_from_payload
+    from hybridsa.learn.nets import NumpyNet
+    from hybridsa.planners.mcts import MCTS, MCTSSettings
+
+    st = MCTSSettings(**settings)
+    if payload is None:
+        from dataclasses import replace
+        return MCTS(problem.model, replace(st, selection="ucb1")), None
+    meta = payload["meta"]
+    enc = FeatureEncoder(problem.model, problem.prior, FeatureSpec(**meta["features"]), problem.initial_state)
+    guide = Guide(NumpyNet(net_from_payload(payload)), enc, meta=meta)
+    return GuidedMCTS(problem, st, rollout_steps=rollout_steps, prior_mix=prior_mix, guide=guide), enc
+
+
+def play_episodes(job: dict) -> dict:
+    """Run the episodes of one job.
+
+    Args:
+        job: ``domain_factory`` (dict config), ``settings`` (MCTSSettings fields), ``payload``
+            (``{"meta", "net"}`` or None), ``feature_spec`` (dict), ``seeds`` [(world seed, planner
+            seed)], ``budget`` (simulations), optional ``rollout_steps``, ``prior_mix``.
+
+    Returns:
+        ``{"rows": [per decision: features, root_value, return_to_go, visits, mask, key], "returns":
+        [per episode], "simulations": int, "seconds": float}``; ``key`` is ``(togo, s, belief.key())``
+        when the belief has a key (for exact relabelling), else None.
+    """
+    from hybridsa.learn.features import FeatureEncoder, FeatureSpec
+
+    problem = build_problem(job["domain_factory"])
+    enc = FeatureEncoder(problem.model, problem.prior, FeatureSpec(**job["feature_spec"]), problem.initial_state)
+    rows, returns, sims, secs = [], [], 0, 0.0
+    budget = Budget.of(job["budget"])
+    for world_seed, planner_seed in job["seeds"]:
+        planner, _ = build_search(problem, {**job["settings"], "seed": planner_seed}, job["payload"],
+                                  job.get("rollout_steps", 0), job.get("prior_mix", 0.0))
+        world_np, world_rng = make_rngs(np.random.default_rng([world_seed, 0]))
+        s, x, belief = problem.initial_state, problem.sample_hidden(world_np), problem.prior
+        env, gamma, done, steps = problem.env, problem.env.discount, False, 0
+        planner.reset()
+        ep, rewards = [], []
+        while steps < problem.max_steps and not done:
+            togo = problem.max_steps - steps if problem.finite_horizon else planner.settings.max_depth
+            t0 = time.perf_counter()
+            res = planner.plan(s, belief, budget, max_depth=togo if problem.finite_horizon else None)
+            secs += time.perf_counter() - t0
+            sims += res.simulations
+            key = (togo, s, belief.key()) if hasattr(belief, "key") else None
+            ep.append({"features": enc(s, belief, togo), "root_value": res.value, "visits": res.visits,
+                       "mask": legal_mask(problem.model, s), "key": key})
+            s2, x, r, done, o = env.step(s, x, res.action, world_rng)
+            rewards.append(r)
+            steps += 1
+            if not done:
+                try:
+                    belief = belief.update(s, res.action, s2, o)
+                except ImpossibleObservation:
+                    if problem.env is problem.model:
+                        raise
+            planner.advance(res.action, o)
+            s = s2
+        g = 0.0
+        for k in range(len(ep) - 1, -1, -1):
+            g = rewards[k] + gamma * g
+            ep[k]["return_to_go"] = g
+        returns.append(ep[0]["return_to_go"] if ep else 0.0)
+        rows.extend(ep)
+    return {"rows": rows, "returns": returns, "simulations": sims, "seconds": secs}
+
+
+def run_jobs(jobs: list[dict], workers: int) -> list[dict]:
+    """Run jobs in order, in ``workers`` spawn processes (0: in this process); results in job order."""
+    if workers <= 0 or len(jobs) <= 1:
+        return [play_episodes(j) for j in jobs]
+    ctx = mp.get_context("spawn")
+    with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx,
+                                initializer=_init_worker) as pool:
+        return list(pool.map(play_episodes, jobs))
+
+
+def split_seeds(seeds: list, parts: int) -> list[list]:
+    """Split into at most ``parts`` contiguous non-empty chunks (order kept)."""
+    parts = max(1, min(parts, len(seeds)))
+    k, r = divmod(len(seeds), parts)
+    out, i = [], 0
+    for p in range(parts):
+        n = k + (p < r)
+        out.append(seeds[i:i + n])
+        i += n
+    return [c for c in out if c]

@@ -1,0 +1,293 @@
+"""The training loop of ``train/train.py``: iterations of generate -> train -> evaluate.
+
+* **generate**: at the start, the exact solver's belief-tree table where it fits (a held-out
+  share kept apart); each iteration, self-play episodes (pure MCTS before any training, guided
+  search after) whose root statistics — or, where the exact solver exists, exact labels of the
+  beliefs they visit — go into the replay buffer.
+* **train**: AdamW minibatches from the buffer; loss = MSE of the normalised value + weight x
+  cross-entropy of the policy head against the target distribution.
+* **evaluate**: value error against exact V* on the held-out beliefs, guided-search return on
+  fixed evaluation worlds (common random numbers across iterations), simulations/s.
+
+Each iteration ends with an atomic, checksummed checkpoint (``checkpoints/iter_NNNN.pt`` plus
+``checkpoint.pt`` for eval) holding the net, optimizer, buffer, held-out set, iteration and the
+numpy/random/torch RNG states, so ``trainer.resume=true`` after a kill continues to the same
+result as an uninterrupted run.  TensorBoard events go to ``<run dir>/tb``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import random
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+from torch.utils.tensorboard import SummaryWriter
+from tqdm import tqdm
+
+from hybridsa.learn.checkpoint import (CheckpointError, iteration_path, latest_valid, prune,
+                                       save_checkpoint)
+from hybridsa.learn.data import exact_targets, greedy_distribution, make_buffer, search_targets, split_heldout
+from hybridsa.learn.features import FeatureEncoder, FeatureSpec
+from hybridsa.learn.nets import BeliefNet, NetConfig
+from hybridsa.learn.selfplay import episode_seed, run_jobs, split_seeds
+from hybridsa.planners.exact import ExactTooLarge
+
+log = logging.getLogger(__name__)
+EVAL_STREAM = 1_000_003  # the iteration slot of evaluation seeds: the same worlds every iteration
+
+
+def _rng_state(np_rng: np.random.Generator) -> dict:
+    return {"numpy": np_rng.bit_generator.state, "random": random.getstate(), "torch": torch.get_rng_state()}
+
+
+def _set_rng_state(np_rng: np.random.Generator, state: dict) -> None:
+    np_rng.bit_generator.state = state["numpy"]
+    random.setstate(state["random"])
+    torch.set_rng_state(state["torch"])
+
+
+class Trainer:
+    """Holds the state of one training run (see module docstring).
+
+    Args:
+        cfg: a composed conf/train.yaml (TrainConfig).
+        output_dir: the run directory (checkpoints/, tb/, checkpoint.pt).
+    """
+
+    def __init__(self, cfg: DictConfig, output_dir: str | os.PathLike):
+        self.cfg, self.tc = cfg, cfg.trainer
+        self.out = Path(output_dir)
+        self.ckdir = self.out / "checkpoints"
+        torch.set_num_threads(max(1, int(self.tc.threads)))
+        self.problem = instantiate(cfg.domain.factory)
+        self.spec = FeatureSpec(**OmegaConf.to_container(cfg.features))
+        p = self.problem
+        self.encoder = FeatureEncoder(p.model, p.prior, self.spec, p.initial_state)
+        search = OmegaConf.to_container(self.tc.search)
+        self.search = {k: v for k, v in search.items() if k != "seed"}
+        self.meta = {
+            "format": 1, "domain": p.name, "domain_config": cfg.domain.name,
+            "feature_size": self.encoder.size, "num_actions": p.model.num_actions,
+            "belief_type": self.encoder.belief_type, "features": OmegaConf.to_container(cfg.features),
+            "net": OmegaConf.to_container(cfg.net), "initial_state": p.initial_state,
+            "finite_horizon": p.finite_horizon,
+            "togo_start": p.max_steps if p.finite_horizon else self.search["max_depth"],
+        }
+        self.solver = None
+        self.heldout = None
+        self._fresh()
+        if self.tc.resume:
+            self._resume()
+
+    # ----- state -----
+    def _fresh(self) -> None:
+        tc = self.tc
+        self.np_rng = np.random.default_rng(tc.seed)
+        random.seed(tc.seed)
+        torch.manual_seed(tc.seed)
+        self.net = BeliefNet(self.encoder.size, self.problem.model.num_actions, NetConfig(**self.meta["net"]))
+        self.opt = torch.optim.AdamW(self.net.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
+        self.buffer = make_buffer(tc.buffer_capacity, tc.batch_size)
+        self.iteration, self.normalised, self.trained = 0, False, False
+        self._exact_tables()
+
+    def _exact_tables(self) -> None:
+        """Exact targets into the buffer (held-out split kept apart); sets self.solver."""
+        tc = self.tc
+        if tc.targets not in ("exact", "selfplay", "auto"):
+            raise ValueError(f"trainer.targets must be 'exact', 'selfplay' or 'auto', got {tc.targets!r}")
+        if tc.targets == "selfplay":
+            return
+        try:
+            td, self.solver = exact_targets(self.problem, self.encoder, max_entries=tc.exact_max_entries)
+        except ExactTooLarge as err:
+            if tc.targets == "exact":
+                raise
+            log.warning("no exact targets for %s: %s", self.problem.name, err)
+            return
+        train, self.heldout = split_heldout(td, tc.heldout_fraction, self.np_rng)
+        self.buffer.extend(train)
+        log.info("exact targets: %d entries (%d held out), V*=%.4f", td.batch_size[0],
+                 self.heldout.batch_size[0], self.solver.value)
+
+    def payload(self) -> dict:
+        return {"meta": self.meta, "net": self.net.state_dict(), "optimizer": self.opt.state_dict(),
+                "buffer": self.buffer.state_dict(), "heldout": None if self.heldout is None else self.heldout.to_dict(),
+                "iteration": self.iteration, "normalised": self.normalised, "trained": self.trained,
+                "rng": _rng_state(self.np_rng), "config": OmegaConf.to_container(self.cfg)}
+
+    def _resume(self) -> None:
+        found = latest_valid(self.ckdir)
+        if found is None:
+            log.warning("trainer.resume=true but no valid checkpoint in %s: starting fresh", self.ckdir)
+            return
+        path, pl = found
+        if pl["meta"]["domain"] != self.meta["domain"] or pl["meta"]["feature_size"] != self.meta["feature_size"]:
+            raise CheckpointError(f"cannot resume from {str(path)!r}: trained on domain {pl['meta']['domain']!r} "
+                                  f"(feature size {pl['meta']['feature_size']}), this run is {self.meta['domain']!r} "
+                                  f"(feature size {self.meta['feature_size']})")
+        self.net.load_state_dict(pl["net"])
+        self.opt.load_state_dict(pl["optimizer"])
+        self.buffer = make_buffer(self.tc.buffer_capacity, self.tc.batch_size)
+        self.buffer.load_state_dict(pl["buffer"])
+        if pl["heldout"] is not None:
+            from tensordict import TensorDict
+            h = pl["heldout"]
+            self.heldout = TensorDict(h, batch_size=[len(h["value"])])
+        self.iteration, self.normalised, self.trained = pl["iteration"], pl["normalised"], pl["trained"]
+        _set_rng_state(self.np_rng, pl["rng"])
+        log.info("resumed from %s at iteration %d", path, self.iteration)
+
+    def _net_payload(self) -> dict | None:
+        return {"meta": self.meta, "net": {k: v.clone() for k, v in self.net.state_dict().items()}} \
+            if self.trained else None
+
+    # ----- the three phases -----
+    def generate(self, it: int) -> dict:
+        tc = self.tc
+        if tc.selfplay_episodes <= 0:
+            return {}
+        seeds = [(episode_seed(tc.seed, it, k, 0), episode_seed(tc.seed, it, k, 1)) for k in range(tc.selfplay_episodes)]
+        res = self._episodes(seeds, tc.selfplay_budget)
+        rows = [r for part in res for r in part["rows"]]
+        td = search_targets(rows, tc.value_target)
+        if td is not None and self.solver is not None and tc.relabel_exact:
+            self._relabel(td, rows)
+        if td is not None:
+            self.buffer.extend(td)
+        rets = [x for part in res for x in part["returns"]]
+        return {"selfplay/return_mean": float(np.mean(rets)), "selfplay/decisions": len(rows)}
+
+    def _relabel(self, td, rows) -> None:
+        H, solver = self.problem.max_steps, self.solver
+        for i, r in enumerate(rows):
+            if r["key"] is None:
+                continue
+            togo, s, bkey = r["key"]
+            j = solver.layers[H - togo].get((s, bkey)) if 0 <= H - togo < len(solver.layers) else None
+            if j is None:
+                continue
+            node = solver.nodes[H - togo][j]
+            if node.q is None or not node.edges:
+                continue
+            td["value"][i] = node.value
+            td["policy"][i] = torch.as_tensor(greedy_distribution(node.q, r["mask"]), dtype=torch.float32)
+
+    def _episodes(self, seeds, budget) -> list[dict]:
+        tc = self.tc
+        job = {"domain_factory": OmegaConf.to_container(self.cfg.domain.factory), "settings": self.search,
+               "payload": self._net_payload(), "feature_spec": self.meta["features"], "budget": int(budget),
+               "rollout_steps": tc.rollout_steps, "prior_mix": tc.prior_mix}
+        return run_jobs([{**job, "seeds": part} for part in split_seeds(seeds, max(tc.workers, 1))], tc.workers)
+
+    def train_step_block(self) -> dict:
+        tc = self.tc
+        if len(self.buffer) == 0:
+            return {}
+        if not self.normalised:
+            self.net.set_value_normalisation(self.buffer[: len(self.buffer)]["value"])
+            self.normalised = True
+        self.net.train()
+        tot = {"loss/value": 0.0, "loss/policy": 0.0, "loss/total": 0.0}
+        bar = tqdm(range(tc.updates_per_iteration), desc="train", leave=False, disable=not tc.progress)
+        for _ in bar:
+            b = self.buffer.sample()
+            v, logits = self.net(b["features"], b["mask"])
+            vt = (b["value"] - self.net.value_loc) / self.net.value_scale
+            lv = torch.mean((v - vt) ** 2)
+            lp = -(b["policy"] * torch.log_softmax(logits, -1)).sum(-1).mean()
+            loss = lv + tc.policy_weight * lp
+            self.opt.zero_grad()
+            loss.backward()
+            self.opt.step()
+            tot["loss/value"] += lv.item()
+            tot["loss/policy"] += lp.item()
+            tot["loss/total"] += loss.item()
+        self.net.eval()
+        self.trained = True
+        n = max(tc.updates_per_iteration, 1)
+        return {k: v / n for k, v in tot.items()}
+
+    def heldout_error(self) -> dict:
+        if self.heldout is None or self.heldout.batch_size[0] == 0:
+            return {}
+        with torch.no_grad():
+            pred = self.net.value(self.heldout["features"])
+            _, logits = self.net(self.heldout["features"], self.heldout["mask"])
+        err = pred - self.heldout["value"]
+        agree = (self.heldout["policy"].gather(1, logits.argmax(1, keepdim=True)) > 0).float().mean()
+        self._heldout_pred = pred
+        return {"value_error/heldout_rmse": float(torch.sqrt((err ** 2).mean())),
+                "value_error/heldout_mae": float(err.abs().mean()),
+                "policy/heldout_greedy_optimal": float(agree)}
+
+    def evaluate(self) -> dict:
+        tc = self.tc
+        if tc.eval_episodes <= 0 or not self.trained:
+            return {}
+        seeds = [(episode_seed(tc.seed, EVAL_STREAM, k, 0), episode_seed(tc.seed, EVAL_STREAM, k, 1))
+                 for k in range(tc.eval_episodes)]
+        res = self._episodes(seeds, tc.eval_budget)
+        rets = np.array([x for part in res for x in part["returns"]])
+        sims, secs = sum(p["simulations"] for p in res), sum(p["seconds"] for p in res)
+        out = {"eval/return_mean": float(rets.mean()),
+               "eval/return_sem": float(rets.std(ddof=1) / math.sqrt(len(rets))) if len(rets) > 1 else 0.0,
+               "search/simulations_per_s": sims / secs if secs > 0 else float("nan")}
+        if self.solver is not None:
+            out["eval/exact_value"] = self.solver.value
+        return out
+
+    # ----- the loop -----
+    def run(self) -> dict:
+        tc = self.tc
+        writer = SummaryWriter(str(self.out / "tb"), purge_step=self.iteration if self.iteration else None)
+        metrics: dict = {}
+        try:
+            bar = tqdm(range(self.iteration, tc.iterations), desc="iterations", disable=not tc.progress,
+                       initial=self.iteration, total=tc.iterations)
+            for it in bar:
+                t0 = time.perf_counter()
+                metrics = {}
+                metrics.update(self.generate(it))
+                metrics.update(self.train_step_block())
+                metrics.update(self.heldout_error())
+                metrics.update(self.evaluate())
+                metrics["buffer/size"] = len(self.buffer)
+                metrics["time/iteration_s"] = time.perf_counter() - t0
+                for k, v in metrics.items():
+                    writer.add_scalar(k, v, it)
+                if tc.histograms:
+                    for name, p in self.net.named_parameters():
+                        writer.add_histogram(f"weights/{name}", p.detach(), it)
+                    if getattr(self, "_heldout_pred", None) is not None:
+                        writer.add_histogram("heldout/predicted_value", self._heldout_pred, it)
+                writer.flush()
+                self.iteration = it + 1
+                self.checkpoint()
+                bar.set_postfix({k.split("/")[-1]: round(v, 3) for k, v in metrics.items()
+                                 if k in ("loss/total", "value_error/heldout_rmse", "eval/return_mean")})
+        finally:
+            writer.close()
+        return metrics
+
+    def checkpoint(self) -> Path:
+        pl = self.payload()
+        save_checkpoint(iteration_path(self.ckdir, self.iteration), pl)
+        prune(self.ckdir, self.tc.keep_checkpoints)
+        return save_checkpoint(self.out / "checkpoint.pt", pl)
+
+
+def train(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
+    """Run (or resume) a training run into ``output_dir``; returns the last iteration's metrics."""
+    logging.getLogger("torchrl").setLevel(logging.WARNING)
+    tr = Trainer(cfg, output_dir)
+    metrics = tr.run()
+    metrics["iteration"] = tr.iteration
+    return metrics

@@ -1,0 +1,75 @@
+"""A θ-free leaf heuristic for stochastic-shortest-path HP²-MDPs: minus the steps to the goal.
+
+Random rollouts on the seed's Ch.5 grids (Grid5, SeaGrid) almost never reach the goal within a
+search horizon, so every leaf would read ``-depth_left`` and the tree would learn nothing from
+them.  BAMCP (Guez et al. 2012) used a learned rollout policy instead; here every BAMCP variant
+gets the same cheap, belief-independent heuristic, so the comparison between beliefs stays fair:
+
+    V(s) = -cost * min(dist(s), depth_left)
+
+where ``dist(s)`` is the breadth-first number of steps from ``s`` to a terminal state in the
+*support graph* of the model (an edge s -> s2 whenever some action gives s2 positive probability
+for some θ).  It is optimistic (a lower bound on the cost), exact for a deterministic world, and
+truncated at the steps the simulation has left, like a rollout's return would be.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+from hybridsa.planners.evaluators import LeafEvaluator
+
+
+def support_distances(model) -> np.ndarray:
+    """Steps from every state to the nearest terminal state over possible transitions.
+
+    Args:
+        model: an :class:`~hybridsa.models.hppmdp.HPPMDP` (needs ``rows`` and ``terminal``).
+
+    Returns:
+        shape (S,) float array; ``inf`` where no terminal state is reachable.
+    """
+    preds: list[set[int]] = [set() for _ in range(model.num_states)]
+    for (s, _a), row in model.rows.items():
+        for s2, p in row.items():
+            # A polynomial that is identically zero is no edge; any other can be positive somewhere.
+            coeffs = (p.to_dense() if hasattr(p, "to_dense") else p).coeffs
+            if np.any(coeffs != 0):
+                preds[s2].add(s)
+    dist = np.full(model.num_states, np.inf)
+    queue = deque(int(s) for s in np.flatnonzero(model.terminal))
+    for s in queue:
+        dist[s] = 0.0
+    while queue:
+        s2 = queue.popleft()
+        for s in preds[s2]:
+            if dist[s] == np.inf:
+                dist[s] = dist[s2] + 1.0
+                queue.append(s)
+    return dist
+
+
+class GoalDistance(LeafEvaluator):
+    """Leaf value ``-cost * min(dist(s), depth_left)`` (see the module docstring).
+
+    Args:
+        cost: the cost of one step (the model's reward is ``-cost``).
+    """
+
+    def __init__(self, cost: float = 1.0):
+        self.cost = float(cost)
+
+    def bind(self, model, discount, np_rng):
+        super().bind(model, discount, np_rng)
+        # A model without a transition table (e.g. a generative-only POMDP) can still be bound,
+        # so that configs instantiate against any domain; evaluating on it is refused below.
+        self._dist = support_distances(model).tolist() if hasattr(model, "rows") else None
+
+    def evaluate(self, s, x, depth_left, rng):
+        if self._dist is None:
+            raise TypeError(f"GoalDistance needs an HP²-MDP-like model with `rows` and `terminal`, "
+                            f"got {type(self.model).__name__}")
+        d = self._dist[s]
+        return -self.cost * min(d, depth_left)

@@ -1,0 +1,47 @@
+import random
+
+import numpy as np
+import pytest
+
+from hybridsa.domains.navigation import ATTEMPT, FAIL, HELP, TYPE_I, graph_robot, make_navigation_problem
+
+
+def test_fixed_path_structure():
+    p = make_navigation_problem("fixed", 4, map_seed=3)
+    m = p.model
+    assert m.K == 4 and m.num_actions == 5 and p.initial_state == (0, 0, 0, 0)
+    for r in m.robots:
+        assert r.num_states == 9 + 8 and r.model.is_terminal(8)
+        assert r.stuck_states == frozenset(range(9, 17))
+
+
+def test_type_one_and_two_recovery_by_hand():
+    # one edge 0 -> 1 with robot success 0.6; fail state 2
+    for kind, back in ((TYPE_I, 1), (2, 0)):
+        r = graph_robot(2, 1, {(0, 0): (1, kind, 0.6)})
+        m = r.model
+        assert m.outcome_probs(0, 0, [0.5, 0.5]) == pytest.approx({1: 0.6, 2: 0.4})
+        assert m.R[0, 0] == ATTEMPT and m.R[0, 1] == ATTEMPT + HELP
+        assert m.outcome_rewards[(0, 0, 2)] == FAIL
+        assert m.outcome_probs(2, 0, [0.5, 0.5]) == {2: 1.0}  # the robot alone cannot leave
+        rescue = m.outcome_probs(2, 1, [1.0, 1.0])
+        assert set(rescue) == {back, 2}
+        assert rescue[back] == pytest.approx(0.95 if kind == TYPE_I else 0.9)
+
+
+def test_grid_moves_and_random_maps_differ():
+    p = make_navigation_problem("grid", 3, map_seed=0)
+    q = make_navigation_problem("grid", 3, map_seed=1)
+    assert p.initial_state != q.initial_state
+    r = p.model.robots[0]
+    corner_moves = r.auto_actions(0)
+    assert corner_moves == (1, 2)  # from (0, 0): east and south only
+    s2, _, rew, _done, _ = p.model.step(p.initial_state, [0.5, 0.5], p.model.actions(p.initial_state)[0],
+                                       random.Random(0))
+    assert len(s2) == 3 and rew <= 3 * ATTEMPT + 1e-9
+
+
+def test_hidden_theta_is_uniform():
+    p = make_navigation_problem("fixed", 2, map_seed=0)
+    xs = np.array([p.sample_hidden(np.random.default_rng(i)) for i in range(2000)])
+    assert xs.shape == (2000, 2) and np.allclose(xs.mean(0), 0.5, atol=0.03)

@@ -1,0 +1,188 @@
+"""Checkpoints (atomic, checksummed, fallback), resume determinism, the train smoke run through
+hydra.compose, TensorBoard scalars, and guided search behind the Planner contract."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+from hybridsa.domains.tiger import make_tiger_problem
+from hybridsa.learn.checkpoint import CheckpointError, latest_valid, load_checkpoint, save_checkpoint
+from hybridsa.learn.config import register_train_configs
+from hybridsa.learn.guided import NetGreedyPolicy, load_guide, make_guided_mcts
+from hybridsa.learn.trainer import train
+from hybridsa.planners.mcts import MCTSSettings
+from tests.contracts import check_planner
+
+CONF = str(Path(__file__).resolve().parents[2] / "conf")
+register_train_configs()
+TINY = ["domain=tiger_h8", "trainer.updates_per_iteration=100", "trainer.selfplay_episodes=2",
+        "trainer.selfplay_budget=20", "trainer.eval_episodes=2", "trainer.eval_budget=10",
+        "trainer.progress=false", "trainer.batch_size=32", "trainer.buffer_capacity=2000"]
+
+
+def compose_train(overrides=()):
+    with initialize_config_dir(version_base="1.3", config_dir=CONF):
+        return compose("train", overrides=TINY + list(overrides))
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    """A 3-iteration tiny run on 8-step Tiger (shared by the tests below)."""
+    out = tmp_path_factory.mktemp("run")
+    metrics = train(compose_train(["trainer.iterations=3"]), out)
+    return out, metrics
+
+
+def test_checkpoint_checksum_refuses_truncated_and_corrupt(tmp_path):
+    p = save_checkpoint(tmp_path / "c.pt", {"x": torch.arange(5), "meta": {"a": 1}})
+    assert load_checkpoint(p)["meta"] == {"a": 1}
+    raw = p.read_bytes()
+    (tmp_path / "t.pt").write_bytes(raw[:-7])
+    with pytest.raises(CheckpointError, match="t.pt.*corrupt or truncated"):
+        load_checkpoint(tmp_path / "t.pt")
+    bad = bytearray(raw)
+    bad[-3] ^= 0xFF
+    (tmp_path / "b.pt").write_bytes(bytes(bad))
+    with pytest.raises(CheckpointError, match="sha256"):
+        load_checkpoint(tmp_path / "b.pt")
+    (tmp_path / "h.pt").write_bytes(raw[:10])
+    with pytest.raises(CheckpointError, match="header"):
+        load_checkpoint(tmp_path / "h.pt")
+    with pytest.raises(CheckpointError, match="does not exist"):
+        load_checkpoint(tmp_path / "missing.pt")
+    assert not list(tmp_path.glob(".*tmp*"))  # the temporary file was renamed away
+
+
+def test_train_smoke_writes_checkpoint_tensorboard_and_learns(trained):
+    out, m = trained
+    assert m["iteration"] == 3
+    ck = load_checkpoint(out / "checkpoint.pt")
+    assert ck["iteration"] == 3 and ck["meta"]["domain"] == "tiger-reset"
+    assert sorted(p.name for p in (out / "checkpoints").iterdir()) == ["iter_0002.pt", "iter_0003.pt"]
+    acc = EventAccumulator(str(out / "tb"), size_guidance={"scalars": 0, "histograms": 0})
+    acc.Reload()
+    tags = set(acc.Tags()["scalars"])
+    for tag in ("loss/value", "loss/policy", "value_error/heldout_rmse", "eval/return_mean",
+                "search/simulations_per_s", "buffer/size"):
+        assert tag in tags, tag
+        assert [e.step for e in acc.Scalars(tag)] == [0, 1, 2]
+    assert acc.Tags()["histograms"]
+    sizes = [e.value for e in acc.Scalars("buffer/size")]
+    assert sizes[0] < sizes[1] < sizes[2]  # self-play adds rows every iteration
+    # V* of 8-step Tiger spans about -10..17: a trained net is far closer than that on held-out beliefs.
+    rmse = [e.value for e in acc.Scalars("value_error/heldout_rmse")]
+    assert rmse[-1] < 3.0 and rmse[-1] < rmse[0]
+
+
+def test_resume_after_stop_equals_uninterrupted(trained, tmp_path):
+    out, _ = trained
+    train(compose_train(["trainer.iterations=2"]), tmp_path)
+    # A kill while writing the next checkpoint leaves a damaged newest file: resume skips it.
+    (tmp_path / "checkpoints" / "iter_0003.pt").write_bytes(b"HYBRIDSA-CKPT-1\n" + b"0" * 70)
+    with pytest.warns(UserWarning, match="iter_0003.pt.*falling back"):
+        assert latest_valid(tmp_path / "checkpoints")[1]["iteration"] == 2
+    with pytest.warns(UserWarning, match="falling back"):
+        train(compose_train(["trainer.iterations=3", "trainer.resume=true"]), tmp_path)
+    a, b = load_checkpoint(out / "checkpoint.pt"), load_checkpoint(tmp_path / "checkpoint.pt")
+    assert a["iteration"] == b["iteration"] == 3
+    for k in a["net"]:
+        assert torch.equal(a["net"][k], b["net"][k]), k
+    from hybridsa.learn.data import make_buffer
+    ra, rb = make_buffer(2000, 32), make_buffer(2000, 32)
+    ra.load_state_dict(a["buffer"])
+    rb.load_state_dict(b["buffer"])
+    assert len(ra) == len(rb) > 0
+    for key in ("features", "value", "policy", "mask"):  # the filled rows (the tail is uninitialised memory)
+        assert torch.equal(ra[: len(ra)][key], rb[: len(rb)][key]), key
+    assert a["rng"]["numpy"] == b["rng"]["numpy"] and torch.equal(a["rng"]["torch"], b["rng"]["torch"])
+    acc = EventAccumulator(str(tmp_path / "tb"), size_guidance={"scalars": 0})
+    acc.Reload()
+    assert [e.step for e in acc.Scalars("loss/total")] == [0, 1, 2]
+
+
+def test_bad_trainer_override_is_named():
+    from hydra.errors import ConfigCompositionException
+    with pytest.raises(ConfigCompositionException, match="iterations"):
+        compose_train(["trainer.iterations=abc"])
+
+
+def test_guided_search_passes_planner_contract(trained):
+    out, _ = trained
+    p = make_tiger_problem(max_steps=8)
+    planner = make_guided_mcts(p, seed=0, settings=MCTSSettings(max_depth=8, exploration=20.0, selection="puct"),
+                               checkpoint=str(out / "checkpoint.pt"))
+    res = check_planner(planner, 0, p.prior, p.model, simulations=100)
+    assert res.info["net_forwards"] <= res.info["net_calls"]
+    # At the uniform prior with 8 steps to go, listening is optimal (opening risks -100).
+    planner.reset()
+    assert planner.plan(0, p.prior, 100, max_depth=8).action == 0
+    from hybridsa.planners.exact import ExactSolver
+    exact = ExactSolver(p.model, 0, p.prior, 8)
+    pol = NetGreedyPolicy(p.model, str(out / "checkpoint.pt"))
+    pol.reset()
+    b, acts = p.prior, []
+    for t in range(3):  # growls on the left: listen, listen, then open the right door
+        acts.append(pol.act(0, b))
+        assert acts[-1] == int(np.argmax(exact.q_values(0, b, 8 - t)))
+        b = b.update(0, 0, 0, 0)
+    assert acts == [0, 0, 2]
+
+
+def test_missing_and_incompatible_checkpoints_name_both(trained, tmp_path):
+    out, _ = trained
+    p = make_tiger_problem(max_steps=8)
+    planner = make_guided_mcts(p, 0, MCTSSettings(selection="puct"), str(tmp_path / "nope.pt"))  # lazy
+    with pytest.raises(CheckpointError, match="nope.pt.*does not exist"):
+        planner.reset()
+    from dataclasses import replace
+    other = replace(p, name="uav")
+    with pytest.raises(CheckpointError, match="trained on domain 'tiger-reset' \\(feature size 21.*"
+                                              "this problem is domain 'uav' \\(feature size 21"):
+        load_guide(out / "checkpoint.pt", other)
+    from hybridsa.domains.tiger import make_tiger
+    episodic = make_tiger("episodic")
+    with pytest.raises(CheckpointError, match="feature size 21.*feature size 22"):
+        load_guide(out / "checkpoint.pt", replace(p, model=episodic))
+
+
+def test_eval_configs_build_guided_planners(trained):
+    from hybridsa.experiments.config import register_configs
+    from hybridsa.experiments.run import build_planner
+    register_configs()
+    out, _ = trained
+    with initialize_config_dir(version_base="1.3", config_dir=CONF):
+        cfg = compose("eval", overrides=["experiment=guided_vs_pure", "domain=tiger_h8",
+                                         f"planner.factory.checkpoint={out}/checkpoint.pt",
+                                         f"baselines.net_greedy.policy.checkpoint={out}/checkpoint.pt"])
+    from hydra.utils import instantiate
+    problem = instantiate(cfg.domain.factory)
+    for pcfg in [cfg.planner, cfg.baselines.net_greedy]:
+        pl = build_planner(pcfg, problem, seed=1)
+        pl.reset()
+        assert pl.plan(0, problem.prior, 20, max_depth=8).action in (0, 1, 2)
+
+
+@pytest.mark.slow  # two spawn workers each import torch: ~40 s on the shared 2-core machine
+def test_selfplay_rows_do_not_depend_on_worker_count(trained):
+    from hybridsa.learn.selfplay import run_jobs, split_seeds
+    out, _ = trained
+    ck = load_checkpoint(out / "checkpoint.pt")
+    job = {"domain_factory": {"_target_": "hybridsa.domains.tiger.make_tiger_problem", "max_steps": 4},
+           "settings": {"max_depth": 4, "exploration": 20.0, "selection": "puct"}, "budget": 15,
+           "payload": None, "feature_spec": ck["meta"]["features"]}
+    seeds = [(11, 12), (13, 14), (15, 16)]
+    one = run_jobs([{**job, "seeds": seeds}], 0)[0]
+    two = run_jobs([{**job, "seeds": part} for part in split_seeds(seeds, 2)], 2)
+    assert one["returns"] == two[0]["returns"] + two[1]["returns"]
+    rows = two[0]["rows"] + two[1]["rows"]
+    assert len(rows) == len(one["rows"])
+    for r1, r2 in zip(one["rows"], rows):
+        np.testing.assert_array_equal(r1["features"], r2["features"])
+        np.testing.assert_array_equal(r1["visits"], r2["visits"])
