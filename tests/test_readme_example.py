@@ -1,0 +1,23 @@
+"""The README's worked example of a new domain must run as written."""
+
+import re
+from pathlib import Path
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def test_adding_a_domain_example_runs(capsys):
+    text = README.read_text()
+    section = text[text.index("## Adding a domain"):]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    namespace: dict = {}
+    exec(compile(code, "README.md:adding-a-domain", "exec"), namespace)
+    out = capsys.readouterr().out
+    assert "POMCP asks the" in out
+    # Hand check: with 4 tries and p_expert = 1/2, asking the human first is worth it
+    # (P(success) 0.6 vs 0.5), and the exact value is finite and above -4 (the worst case).
+    exact = namespace["exact"]
+    assert -4.0 < exact.value < -1.0
+    assert namespace["plan"].action == 1
+    problem = namespace["make_helper_problem"]()
+    assert problem.max_steps == 4 and problem.finite_horizon
