@@ -26,7 +26,7 @@ import numpy as np
 from hybridsa.beliefs.dirichlet import BAMOMDPBelief
 from hybridsa.beliefs.particles import ParticleFilter
 from hybridsa.domains.uav import AUTO, HUMAN, P_GOOD, photo_model, uav_reward, uav_space
-from hybridsa.models.ba_momdp import SEED_LEVELS, BAMOMDP
+from hybridsa.models.ba_momdp import BAMOMDP, SEED_LEVELS
 from hybridsa.models.cont_momdp import ContMOMDP
 from hybridsa.planners.mcts import MCTS, MCTSSettings
 from hybridsa.types import ModelError, Problem

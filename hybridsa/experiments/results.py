@@ -182,7 +182,7 @@ def add_regret(summary: dict, references: list[dict], rows: Iterable[dict] | Non
         row["regret_ci95_low"] = ref - row["ci95_high"]
         row["regret_ci95_high"] = ref - row["ci95_low"]
         mine = setting_json(row["setting"])
-        diffs = [exact[k] - r["return"] for r in rows
+        diffs = [exact[k] - r["return"] for r in sorted(rows, key=lambda r: r["seed"])  # order-free sums
                  if r["planner"] == row["planner"] and r["domain"] == row["domain"] and r["setting"] == mine
                  and (k := (r["domain"], setting_json(base), r["seed"])) in exact]
         if diffs and row["planner"] != exact_planner:

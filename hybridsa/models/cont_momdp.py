@@ -223,7 +223,7 @@ class ContMOMDP:
         if self._k2:
             # K = 2: the zero-sum noise is (−d, d) with d ~ N(0, σ²); clipping keeps the sum at 1.
             t = x[1] + mu[1] + (rng.gauss(0.0, self.sigma) if self.sigma > 0 else 0.0)
-            t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+            t = 0.0 if t < 0.0 else (min(t, 1.0))
             return [1.0 - t, t]
         K, c = self.K, self._scale
         z = [rng.gauss(0.0, 1.0) for _ in range(K)] if c > 0 else [0.0] * K

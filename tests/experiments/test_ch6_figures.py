@@ -1,0 +1,31 @@
+"""Ch.6 Fig. 3 panels and the findings check: paired differences by hand, verdict rules."""
+
+import json
+
+import pytest
+
+from hybridsa.experiments.ch6_figures import draw_panels, findings, judge, paired_differences
+
+
+def _row(planner, nt, seed, ret):
+    return {"planner": planner, "setting": json.dumps({"budget": 10, "n_t": nt}), "seed": seed, "return": ret}
+
+
+def test_paired_differences_and_verdicts(tmp_path):
+    rows = [_row("ba_momdp", 2, s, r) for s, r in enumerate([-300.0, -360.0, -420.0])]
+    rows += [_row("cont_momdp_nt", 2, s, r) for s, r in enumerate([-240.0, -300.0, -420.0])]
+    rows.append(_row("cont_momdp_nt", 2, 7, -60.0))  # unpaired: ignored
+    m, lo, hi, n = paired_differences(rows, "cont_momdp_nt", "ba_momdp")[2.0]
+    # differences 60, 60, 0: mean 40, sd 34.64, t_{0.975, 2} = 4.303 -> half-width 86.06
+    assert (m, n) == (40.0, 3)
+    assert hi - m == pytest.approx(4.302653 * 34.641016 / 3 ** 0.5, rel=1e-5) and m - lo == pytest.approx(hi - m)
+    assert judge(">", lo, hi, m) == "same sign, not significant"
+    assert judge(">", 1.0, 5.0, 3.0) == "reproduced" and judge(">", -5.0, -1.0, -3.0) == "not reproduced"
+    assert judge("~", lo, hi, m) == "reproduced" and judge("~", 1.0, 5.0, 3.0) == "not reproduced"
+    first = findings(rows)[0]
+    assert first["points"][0]["n_t"] == 2 and first["verdict"] == "not reproduced"
+    summary = {"rows": [{"planner": p, "setting": {"budget": 10, "n_t": 2}, "mean": -300.0, "ci95_low": -320.0,
+                         "ci95_high": -280.0} for p in ("ba_momdp", "cont_momdp_nt", "cont_momdp_n2")]}
+    paths = draw_panels(summary, tmp_path)
+    assert [p.name for p in paths] == [f"ch6_uav_fig3{t}.png" for t in "abc"]
+    assert all(p.stat().st_size > 1000 for p in paths)
