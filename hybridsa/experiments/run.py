@@ -14,8 +14,7 @@ from tqdm import tqdm
 
 from hybridsa.experiments.episodes import run_episode
 from hybridsa.experiments.figures import plot_summary
-from hybridsa.experiments.results import (EpisodesFile, add_regret, episode_key, setting_json, summarise,
-                                          write_summary)
+from hybridsa.experiments.results import EpisodesFile, add_regret, episode_key, setting_json, summarise, write_summary
 from hybridsa.planners.exact import ExactPlanner, ExactSolver
 from hybridsa.planners.mcts import MCTS, MCTSSettings
 from hybridsa.planners.policies import PolicyPlanner
