@@ -18,7 +18,9 @@ The model serves four clients:
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from collections.abc import Mapping
+from itertools import accumulate
 from typing import Any
 
 import numpy as np
@@ -122,12 +124,19 @@ class HPPMDP:
             acts[s].append(a)
         self.terminal = np.array([not a for a in acts])
         self._actions = [tuple(a) if a else (0,) for a in acts]
-        # Hot-path tables: per (s, a), the outcomes with their step results and monomial terms.
+        # Hot-path tables: per (s, a), the outcomes' step results, and either their cumulative
+        # probabilities (a row that does not depend on θ, e.g. a robot's own action: one bisect) or
+        # None, with the monomial terms evaluated at the simulation's θ outcome by outcome (caching
+        # them per θ measured slower on Grid5, whose rows are all θ-dependent and rarely repeat).
         self._fast: dict[tuple[int, int], tuple] = {}
+        self._terms: dict[tuple[int, int], list] = {}
         for (s, a), row in rows.items():
             outs = [(s2, float(R[s, a] + self.outcome_rewards.get((s, a, s2), 0.0)), bool(self.terminal[s2]))
                     for s2 in row]
-            self._fast[(s, a)] = (outs, [_monomial_terms(p) for p in row.values()])
+            terms = [_monomial_terms(p) for p in row.values()]
+            constant = all(all(not f for _, f in t) for t in terms)
+            cum = list(accumulate(sum(c for c, _ in t) for t in terms)) if constant else None
+            self._fast[(s, a)], self._terms[(s, a)] = (outs, cum), terms
 
     # ----- generative model (engine hot path) -----
     def actions(self, s: int) -> tuple[int, ...]:
@@ -138,9 +147,12 @@ class HPPMDP:
 
     def step(self, s: int, theta, a: int, rng: FastRNG):
         """Sample ``s2 ~ T(s, a, ·)(θ)``; θ is carried unchanged (static parameters)."""
-        outs, terms = self._fast[(s, a)]
+        outs, cum = self._fast[(s, a)]
+        if cum is not None:  # a row that does not depend on θ: one bisect
+            s2, r, done = outs[min(bisect_right(cum, rng.random()), len(outs) - 1)]
+            return s2, theta, r, done, s2
         u, acc = rng.random(), 0.0
-        for out, t in zip(outs, terms):
+        for out, t in zip(outs, self._terms[(s, a)]):
             acc += _eval_terms(t, theta)
             if u < acc:
                 break
@@ -149,8 +161,8 @@ class HPPMDP:
 
     def outcome_probs(self, s: int, a: int, theta) -> dict[int, float]:
         """``{s2: T(s, a, s2)(θ)}`` for one θ."""
-        outs, terms = self._fast[(s, a)]
-        return {o[0]: _eval_terms(t, theta) for o, t in zip(outs, terms)}
+        outs = self._fast[(s, a)][0]
+        return {o[0]: _eval_terms(t, theta) for o, t in zip(outs, self._terms[(s, a)])}
 
     def mdp_at(self, theta):
         """The tabular MDP of one known θ (for clairvoyant value iteration and tests).

@@ -262,6 +262,7 @@ class JointSAModel:
             c *= r.num_auto
         self.num_choices = c
         self.num_actions = (self.K + 1) * c
+        self._local_cache: dict[int, tuple[int, ...]] = {}
         self._acts_cache: dict = {}
         # Hot path: plain-list terminal flags and step functions (numpy scalar indexing is slow).
         self._term = [r.model.terminal.tolist() for r in self.robots]
@@ -316,14 +317,16 @@ class JointSAModel:
 
     def step(self, s: tuple, theta, a: int, rng: FastRNG):
         """Eq. 5: every unfinished robot steps; robot ``a|_h`` with the human's row at θ."""
-        h, ch = self.decode(a)
+        la = self._local_cache.get(a)
+        if la is None:  # decoding costs a quarter of a joint step: do it once per joint action
+            la = self._local_cache[a] = self.local_actions(a)[1]
         out, total, done = [], 0.0, True
         for i, si in enumerate(s):
             term = self._term[i]
             if term[si]:
                 out.append(si)
                 continue
-            s2i, _, rw, d, _ = self._steps[i](si, theta, ch[i] + self._num_auto[i] if i == h else ch[i], rng)
+            s2i, _, rw, d, _ = self._steps[i](si, theta, la[i], rng)
             out.append(s2i)
             total += rw
             done = done and d
