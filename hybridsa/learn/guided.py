@@ -81,13 +81,21 @@ class Guide:
         lb, ls, lt, out = self._last
         if lb is belief and ls == s and lt == togo:
             return out
-        f = self.encoder(s, belief, togo)
-        key = f.tobytes()
-        out = self._memo.get(key)
+        # Beliefs with a canonical key are memoised before their features are computed (the
+        # features of a polynomial belief project it to a fixed degree: the costly part).
+        key_fn = getattr(belief, "key", None)
+        key = (s, togo, key_fn()) if key_fn is not None else None
+        out = self._memo.get(key) if key is not None else None
         if out is None:
-            self.forwards += 1
-            out = self.net(f)
-            if len(self._memo) < self.cache_size:
+            f = self.encoder(s, belief, togo)
+            fkey = f.tobytes()
+            out = self._memo.get(fkey)
+            if out is None:
+                self.forwards += 1
+                out = self.net(f)
+                if len(self._memo) < self.cache_size:
+                    self._memo[fkey] = out
+            if key is not None and len(self._memo) < self.cache_size:
                 self._memo[key] = out
         self._last = (belief, s, togo, out)
         return out

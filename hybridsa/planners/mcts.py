@@ -109,6 +109,9 @@ class MCTS:
         self._origin: list = []  # (parent, a, s2, o) for lazy node beliefs
         self._belief: list = []
         self._root: int | None = None
+        # Node beliefs by (parent belief key, transition): nodes reached by different histories
+        # with equal beliefs (counts in another order) share one update and one belief object.
+        self._updates: dict = {}
 
     @property
     def num_nodes(self) -> int:
@@ -140,10 +143,16 @@ class MCTS:
         if b is None:
             parent, a, s2, o = self._origin[node]
             pb = self._node_belief(parent)
-            try:
-                b = pb.update(self._state[parent], a, s2, o)
-            except ImpossibleObservation:
-                b = pb  # an approximate belief can miss a sampled outcome; keep the parent's
+            key_fn = getattr(pb, "key", None)
+            memo = (key_fn(), self._state[parent], a, s2, o) if key_fn is not None else None
+            b = self._updates.get(memo) if memo is not None else None
+            if b is None:
+                try:
+                    b = pb.update(self._state[parent], a, s2, o)
+                except ImpossibleObservation:
+                    b = pb  # an approximate belief can miss a sampled outcome; keep the parent's
+                if memo is not None:
+                    self._updates[memo] = b
             self._belief[node] = b
         return b
 
