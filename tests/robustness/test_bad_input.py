@@ -26,9 +26,9 @@ register_train_configs()
     ("train", "trainer.no_such_key=1", "no_such_key"),
 ])
 def test_bad_config_is_refused_by_name(config, override, named):
-    with initialize_config_dir(version_base="1.3", config_dir=CONF):
-        with pytest.raises(ConfigCompositionException) as err:
-            compose(config, overrides=[override])
+    with initialize_config_dir(version_base="1.3", config_dir=CONF), \
+            pytest.raises(ConfigCompositionException) as err:
+        compose(config, overrides=[override])
     text = str(err.value) + str(err.value.__cause__)
     assert named in text
 
