@@ -54,7 +54,7 @@ def test_sosas_profile_models(data):
 def test_cont_momdp_drifts(data, shift):
     K, A, S = 2, 1, 3
     H = data.draw(stochastic((K, A, S, S)))
-    ok = dict(human=H, sigma=0.1, reward=np.zeros((S, S)), initial_state=0, theta0=[1.0, 0.0])
+    ok = {"human": H, "sigma": 0.1, "reward": np.zeros((S, S)), "initial_state": 0, "theta0": [1.0, 0.0]}
     ContMOMDP(drift_mean=[0.2, -0.2], **ok)
     if abs(shift) > 1e-6:
         with pytest.raises(ModelError, match="zero-sum subspace"):
