@@ -13,6 +13,7 @@ every belief sees the same observations:
   Where that tensor would exceed ``--dense-limit`` coefficients at the last t, the belief runs
   with ``degree_cap=12`` and OLS reduction (the positive NNLS reduction solves a dense
   ``13^N x 13^N`` Kronecker system: infeasible from N = 4), and its error is what the cap costs.
+  Capped runs cost ~1 s per update at N = 6, so they use ``--poly-dense-seeds`` seeds (default 1).
 
 References (the posterior mean, per seed and t):
 
@@ -43,7 +44,8 @@ t = 50>``, where particle time is that of the faster particle belief at its M*; 
 reaches the target the largest M run is used and the value is a lower bound (the JSON says so).
 
     python benchmarks/belief_scaling.py --quick      # N = 1..4, t = 10, 50, 5 seeds (~2 min)
-    python benchmarks/belief_scaling.py              # N = 1..6, t = 10, 50, 200, 20 seeds
+    python benchmarks/belief_scaling.py              # N = 1..6, t = 10, 50, 200, 20 seeds (~35 min)
+    python benchmarks/belief_scaling.py --report benchmarks/results/belief_scaling.json   # re-print, redraw
 """
 
 from __future__ import annotations
@@ -355,7 +357,7 @@ def table(rows: list[dict]) -> str:
             if q is None:
                 cells.append(f"{k[:2]}: {'-':>8s} {'':>7s} {'':>8s} {'':>8s} {'':>8s}")
                 continue
-            mstar = f"{q['M']}" if q["reached"] else f">{q['M']}"
+            mstar = f"{q['M']}" if q["reached"] else f"{'b' if q.get('budget') else ''}>{q['M']}"
             cells.append(f"{k[:2]}: {mstar:>8s} {_fmt(q['err'], '.4f'):>7s} {_fmt(1e3 * q['update_s'] / r['t'], '.3g'):>8s} "
                          f"{_fmt(q['update_s'], '.3g'):>8s} {_fmt(1e3 * q['sample_s'], '.3g'):>8s}")
         lines.append(" | ".join(cells))
@@ -448,8 +450,9 @@ def parse(argv=None) -> argparse.Namespace:
     ap.add_argument("--pf-jitter", type=float, default=1e-4, help="ParticleFilter jitter variance")
     ap.add_argument("--pf-threshold", type=float, default=0.5, help="ParticleFilter resampling ESS fraction")
     ap.add_argument("--search-budget", type=float, help="seconds per particle M search before its next M starts (default 120)")
-    ap.add_argument("--out", default="benchmarks/results/belief_scaling.json")
+    ap.add_argument("--out", help="results JSON (default benchmarks/results/belief_scaling[_quick].json)")
     ap.add_argument("--png", help="figure path (default: --out with .png)")
+    ap.add_argument("--report", metavar="JSON", help="only re-print the table and redraw the figure of a results file")
     args = ap.parse_args(argv)
     q = args.quick
     defaults = {"n": [1, 2, 3, 4] if q else [1, 2, 3, 4, 5, 6], "t": [10, 50] if q else [10, 50, 200],
@@ -461,12 +464,20 @@ def parse(argv=None) -> argparse.Namespace:
     args.t = sorted(set(args.t))
     steps = round(math.log10(args.m_max / 100) * args.m_per_decade)
     args.grid = [int(round(100 * 10 ** (i / args.m_per_decade))) for i in range(steps + 1)]
+    args.out = args.out or f"benchmarks/results/belief_scaling{'_quick' if q else ''}.json"
     args.png = args.png or os.path.splitext(args.out)[0] + ".png"
     return args
 
 
 def main(argv=None) -> dict:
     args = parse(argv)
+    if args.report:
+        with open(args.report) as f:
+            payload = json.load(f)
+        plot(payload["rows"], payload["config"]["t"], os.path.splitext(args.report)[0] + ".png")
+        print(table(payload["rows"]))
+        print(f"speedup_at_N3={payload['speedup_at_N3']:.4g}")
+        return payload
     cps, t_max, rows, curves = args.t, args.t[-1], [], []
     wall = time.perf_counter()
     print(f"# belief_scaling: N={args.n} t={cps} seeds={args.seeds} M grid={args.grid}", flush=True)
@@ -501,7 +512,7 @@ def main(argv=None) -> dict:
     print()
     print(table(rows))
     print(f"\n(poly size: Bernstein coefficients, 'c' = degree cap {CAP} with OLS; 'n/m': sampling not measured; "
-          f"M* '>M': target not reached up to M; particle target = max(polynomial error, 0.01); "
+          f"M* '>M': target not reached up to M ('b>M': search time budget hit first); particle target = max(polynomial error, 0.01); "
           f"wall {payload['wall_s']:.0f}s; {note})")
     print(f"wrote {args.out} and {args.png}")
     print(f"speedup_at_N3={ratio:.4g}")

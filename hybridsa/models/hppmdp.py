@@ -136,6 +136,8 @@ class HPPMDP:
             terms = [_monomial_terms(p) for p in row.values()]
             constant = all(all(not f for _, f in t) for t in terms)
             cum = list(accumulate(sum(c for c, _ in t) for t in terms)) if constant else None
+            if cum is not None:
+                cum[-1] = 1.0  # u < 1 always lands on an outcome; absorbs round-off (rows sum to 1)
             self._fast[(s, a)], self._terms[(s, a)] = (outs, cum), terms
 
     # ----- generative model (engine hot path) -----
@@ -149,7 +151,7 @@ class HPPMDP:
         """Sample ``s2 ~ T(s, a, ·)(θ)``; θ is carried unchanged (static parameters)."""
         outs, cum = self._fast[(s, a)]
         if cum is not None:  # a row that does not depend on θ: one bisect
-            s2, r, done = outs[min(bisect_right(cum, rng.random()), len(outs) - 1)]
+            s2, r, done = outs[bisect_right(cum, rng.random())]
             return s2, theta, r, done, s2
         u, acc = rng.random(), 0.0
         for out, t in zip(outs, self._terms[(s, a)]):
