@@ -162,13 +162,13 @@ def _parallel_rows(jobs: list, workers: int):
 def smallest_zero_regret_budget(summary: dict, planner: str, domain: str | None = None):
     """The smallest budget of ``planner`` whose regret interval contains 0 (None if none does).
 
-    The paired interval (against the exact planner on the same seeds) is used where it exists.
+    The interval is that of V* - mean return: V* is exact, so only the planner's own episode
+    variance enters (the paired regret also carries the exact planner's, and is reported beside).
     """
     budgets = sorted(r["setting"]["budget"] for r in summary["rows"]
                      if r["planner"] == planner and "regret" in r and "budget" in r["setting"]
                      and (domain is None or r["domain"] == domain)
-                     and r.get("paired_regret_ci95_low", r["regret_ci95_low"]) <= 0.0
-                     <= r.get("paired_regret_ci95_high", r["regret_ci95_high"]))
+                     and r["regret_ci95_low"] <= 0.0 <= r["regret_ci95_high"])
     return budgets[0] if budgets else None
 
 
