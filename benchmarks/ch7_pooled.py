@@ -34,10 +34,38 @@ def pooled(run_dir: str | Path, default_robots: int = 4) -> dict:
     return out
 
 
+def paired(run_dir: str | Path, a: str = "bidding", b: str = "dahiya_whittle", default_robots: int = 4) -> dict:
+    """``{k: (mean, ci_low, ci_high, n)}`` of the per-robot difference ``a - b`` on the same (map, seed).
+
+    Episodes with the same map and seed meet the same hidden θ (common random numbers), so the
+    paired difference removes the map-to-map and θ-to-θ spread that dominates the unpaired intervals.
+    """
+    rows = defaultdict(dict)
+    with open(Path(run_dir) / "episodes.csv") as f:
+        for row in csv.DictReader(f):
+            setting = json.loads(row["setting"])
+            setting.pop("budget", None)
+            k = int(setting.get("num_robots", default_robots))
+            key = (k, json.dumps(setting, sort_keys=True), row["seed"])
+            rows[key][row["planner"]] = float(row["return"]) / k
+    diffs = defaultdict(list)
+    for (k, _, _), by in rows.items():
+        if a in by and b in by:
+            diffs[k].append(by[a] - by[b])
+    out = {}
+    for k, xs in sorted(diffs.items()):
+        xs = np.asarray(xs)
+        half = stats.t.ppf(0.975, len(xs) - 1) * xs.std(ddof=1) / np.sqrt(len(xs)) if len(xs) > 1 else np.nan
+        out[k] = (float(xs.mean()), float(xs.mean() - half), float(xs.mean() + half), len(xs))
+    return out
+
+
 def main(run_dir: str) -> None:
     res = pooled(run_dir)
     for (planner, k), (m, lo, hi, n) in res.items():
         print(f"{planner:>15s} k={k}: per-robot reward {m:8.2f}  95% CI [{lo:.2f}, {hi:.2f}]  n={n}")
+    for k, (m, lo, hi, n) in paired(run_dir).items():
+        print(f"  paired bidding - dahiya_whittle k={k}: {m:+8.2f}  95% CI [{lo:.2f}, {hi:.2f}]  n={n}")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

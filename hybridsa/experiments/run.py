@@ -14,7 +14,15 @@ from tqdm import tqdm
 
 from hybridsa.experiments.episodes import run_episode
 from hybridsa.experiments.figures import plot_summary
-from hybridsa.experiments.results import EpisodesFile, add_regret, episode_key, setting_json, summarise, write_summary
+from hybridsa.experiments.results import (
+    EpisodesFile,
+    add_regret,
+    atomic_write_text,
+    episode_key,
+    setting_json,
+    summarise,
+    write_summary,
+)
 from hybridsa.planners.exact import ExactPlanner, ExactSolver
 from hybridsa.planners.mcts import MCTS, MCTSSettings
 from hybridsa.planners.policies import PolicyPlanner
@@ -71,6 +79,7 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     """
     out = Path(output_dir)
     out.mkdir(parents=True, exist_ok=True)
+    check_fingerprint(cfg, out)
     episodes = EpisodesFile(out / "episodes.csv")
     exp = cfg.experiment.name
     jobs, references = [], []
@@ -112,6 +121,42 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     write_summary(out / "summary.json", summary)
     plot_summary(summary, out / f"{exp}.png")
     return summary
+
+
+def config_fingerprint(cfg: DictConfig) -> str:
+    """The config with the keys that cannot change finished episodes removed, as sorted YAML.
+
+    Episode counts, workers, progress bars and budget lists only add or skip (planner, setting,
+    seed) rows, so a run may resume with other values; anything else (planner settings, domain
+    parameters, seeds) would mix results of two experiments under the same keys.
+    """
+    c = OmegaConf.to_container(cfg, resolve=False)
+    c.pop("hydra", None)
+    for k in ("episodes", "workers", "progress"):
+        c.get("eval", {}).pop(k, None)
+    for p in [c.get("planner", {}), *c.get("baselines", {}).values()]:
+        p.pop("budget", None)
+    c.get("experiment", {}).pop("sweep", None)
+    c.get("experiment", {}).pop("plot", None)
+    return OmegaConf.to_yaml(OmegaConf.create(c), sort_keys=True)
+
+
+def check_fingerprint(cfg: DictConfig, out: Path) -> None:
+    """Refuse to resume into a run directory that was written by a different experiment config."""
+    path = out / "config_fingerprint.yaml"
+    mine = config_fingerprint(cfg)
+    if path.exists():
+        theirs = path.read_text()
+        if theirs != mine:
+            import difflib
+            diff = "".join(list(difflib.unified_diff(theirs.splitlines(True), mine.splitlines(True),
+                                                     "finished episodes", "this run"))[:40])
+            raise ValueError(f"{out} holds episodes of a different config; resuming would mix them. "
+                             f"Use another hydra.run.dir, or delete the directory.\n{diff}")
+    elif (out / "episodes.csv").exists() and (out / "episodes.csv").stat().st_size > 0:
+        pass  # results from before fingerprints existed: accepted as they are
+    else:
+        atomic_write_text(path, mine)
 
 
 _PROBLEMS: dict[str, Problem] = {}  # per process: domain config (YAML) -> built Problem

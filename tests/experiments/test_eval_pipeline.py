@@ -116,3 +116,10 @@ def test_parallel_workers_give_the_same_rows(tmp_path):
         return sorted((r["planner"], r["setting"], r["seed"], r["return"]) for r in EpisodesFile(p).rows)
 
     assert key_rows(tmp_path / "serial" / "episodes.csv") == key_rows(tmp_path / "parallel" / "episodes.csv")
+
+
+def test_resume_with_a_different_config_is_refused(tmp_path):
+    run(compose_eval(QUICK), tmp_path)
+    run(compose_eval(QUICK + ["eval.episodes=4", "planner.budget=[20,50,80]"]), tmp_path)  # extends: fine
+    with pytest.raises(ValueError, match=r"(?s)different config.*-    exploration: 400.0\n\+    exploration: 3.0"):
+        run(compose_eval(QUICK + ["planner.settings.exploration=3.0"]), tmp_path)

@@ -3,7 +3,6 @@ hydra.compose, TensorBoard scalars, and guided search behind the Planner contrac
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import numpy as np
