@@ -119,7 +119,7 @@ def poly_likelihood(family: str, n: int, data: dict):
             for i in range(n):
                 k, y = int(data["k"][t, i]), bool(data["y"][t, i])
                 c = k / DEN
-                fs.append(((i,), factor((k, y), lambda: BernsteinPoly([0.0, c] if y else [1.0, 1.0 - c]))))
+                fs.append(((i,), factor((k, y), lambda c=c, y=y: BernsteinPoly([0.0, c] if y else [1.0, 1.0 - c]))))
             return FactoredPoly(fs, n)
         return lik
 
@@ -285,7 +285,7 @@ def particle_belief(kind: str, family: str, data: dict, m: int, seed: int, args)
     n = len(data["theta"])
     ent = int(np.random.SeedSequence([seed, FAMILIES.index(family), n, m]).generate_state(1)[0])
     lik = particle_likelihood(family, data)
-    prior = lambda rng, k: rng.random((k, n))  # noqa: E731 - uniform prior on the box
+    prior = lambda rng, k: rng.random((k, n))
     if kind == "WeightedParticles":
         return WeightedParticles(lik, prior_sampler=prior, num_particles=m, seed=ent)
     return ParticleFilter(lik, prior_sampler=prior, num_particles=m, seed=ent, jitter_var=args.pf_jitter,
@@ -349,9 +349,9 @@ def table(rows: list[dict]) -> str:
     for r in rows:
         p = r["polynomial"]
         size = f"{p['coeffs']}{'c' if p['capped'] else ''}"
-        cells = [f"{r['family']:9s} {r['N']:>2d} {r['t']:>4d} | {size:>9s} {_fmt(p['err'], '.1e'):>8s} "
-                 f"{_fmt(1e3 * p['update_s'] / r['t'], '.3g'):>8s} {_fmt(p['update_s'], '.3g'):>8s} "
-                 f"{_fmt(None if p['sample_s'] is None else 1e3 * p['sample_s'], '.3g', 'n/m'):>8s}"]
+        cells = [(f"{r['family']:9s} {r['N']:>2d} {r['t']:>4d} | {size:>9s} {_fmt(p['err'], '.1e'):>8s} "
+                  f"{_fmt(1e3 * p['update_s'] / r['t'], '.3g'):>8s} {_fmt(p['update_s'], '.3g'):>8s} "
+                  f"{_fmt(None if p['sample_s'] is None else 1e3 * p['sample_s'], '.3g', 'n/m'):>8s}")]
         for k in KINDS:
             q = r.get(k)
             if q is None:
@@ -463,7 +463,7 @@ def parse(argv=None) -> argparse.Namespace:
             setattr(args, k, v)
     args.t = sorted(set(args.t))
     steps = round(math.log10(args.m_max / 100) * args.m_per_decade)
-    args.grid = [int(round(100 * 10 ** (i / args.m_per_decade))) for i in range(steps + 1)]
+    args.grid = [round(100 * 10 ** (i / args.m_per_decade)) for i in range(steps + 1)]
     args.out = args.out or f"benchmarks/results/belief_scaling{'_quick' if q else ''}.json"
     args.png = args.png or os.path.splitext(args.out)[0] + ".png"
     return args

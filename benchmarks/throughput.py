@@ -45,7 +45,7 @@ def load_problem(domain: str):
 def beliefs_of(problem) -> dict:
     out = {type(problem.prior).__name__: problem.prior}
     model = problem.model
-    if hasattr(model, "particle_belief"):
+    if hasattr(model, "particle_belief") and hasattr(model, "exact_belief"):  # HP²-MDPs
         out["WeightedParticles(M=100)"] = model.particle_belief("weighted", 100, seed=0)
         out["ParticleFilter(M=100)"] = model.particle_belief("filter", 100, seed=0)
     return out

@@ -149,7 +149,11 @@ def make_navigation_problem(kind: str = "fixed", num_robots: int = 4, map_seed: 
     model = JointSAModel(robots)
 
     def sample_hidden(r: np.random.Generator):
-        return [float(v) for v in r.random(2)]  # θ = (θ_I, θ_II) ~ U[0, 1]^2, hidden
+        # θ = (θ_I, θ_II) ~ U[0, 1]^2, hidden.  The map seed is mixed in: the eval loop gives every
+        # map the same episode seeds (0, 1, ...), so drawing θ from r alone would meet the same few
+        # humans on every map (25 maps x 2 episodes were 2 humans).  Same (map, seed): same θ for
+        # every planner, so comparisons stay paired.
+        return [float(v) for v in np.random.default_rng([map_seed, 11, int(r.integers(2**62))]).random(2)]
 
     return Problem(f"nav_{kind}", model, model.exact_belief(), joint_state(robots, starts), sample_hidden,
                    max_steps=max_steps, timeout_is_failure=True, finite_horizon=False,

@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import hybridsa.beliefs.polynomial as polynomial
-from hybridsa.beliefs import BernsteinPoly, FactoredPoly, PolynomialBelief
+from hybridsa.beliefs import BernsteinPoly, FactoredPoly, PolynomialBelief, polynomial
 from hybridsa.beliefs.bernstein_ops import quadrature
 
 

@@ -45,3 +45,14 @@ def test_hidden_theta_is_uniform():
     p = make_navigation_problem("fixed", 2, map_seed=0)
     xs = np.array([p.sample_hidden(np.random.default_rng(i)) for i in range(2000)])
     assert xs.shape == (2000, 2) and np.allclose(xs.mean(0), 0.5, atol=0.03)
+
+
+def test_hidden_theta_differs_across_maps_for_the_same_episode_seed():
+    # The eval loop gives every map the same episode seeds: θ must still differ from map to map
+    # (otherwise a 25-map x 2-episode run meets only 2 humans), and be the same for the same map.
+    def theta(map_seed, seed):
+        p = make_navigation_problem("fixed", num_robots=2, map_seed=map_seed)
+        return tuple(p.sample_hidden(np.random.default_rng([seed, 0])))
+    per_map = {theta(m, 0) for m in range(10)}
+    assert len(per_map) == 10
+    assert theta(3, 1) == theta(3, 1) and theta(3, 1) != theta(3, 0)
