@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,8 +30,15 @@ class EpisodeResult:
     belief_lost: bool = False
 
 
-def run_episode(problem: Problem, planner, budget: Budget | float | None, seed: int) -> EpisodeResult:
+def run_episode(problem: Problem, planner, budget: Budget | float | None, seed: int,
+                on_decision: Callable | None = None) -> EpisodeResult:
     """Run one episode; the world's randomness depends only on ``seed`` (common random numbers).
+
+    Args:
+        on_decision: optional ``f(s, belief, steps_left, plan_result, reward)`` called after each
+            real step with the state and belief the decision was made in (self-play records its
+            training targets through it); ``steps_left`` is None unless the problem has a finite
+            horizon.
 
     The true hidden start and the world's transitions are drawn from streams derived from
     ``seed`` alone, so every planner meets the same worlds for the same seed.
@@ -52,6 +60,8 @@ def run_episode(problem: Problem, planner, budget: Budget | float | None, seed: 
         secs += time.perf_counter() - t0
         sims += res.simulations
         s2, x, r, done, o = env.step(s, x, res.action, world_rng)
+        if on_decision is not None:
+            on_decision(s, belief, left, res, r)
         ret += disc * r
         disc *= gamma
         steps += 1

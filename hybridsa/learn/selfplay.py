@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing as mp
-import time
 
 import numpy as np
 
+from hybridsa.experiments.episodes import run_episode
 from hybridsa.learn.data import legal_mask
-from hybridsa.types import Budget, ImpossibleObservation, make_rngs
+from hybridsa.types import Budget
 
 
 def episode_seed(seed: int, iteration: int, index: int, stream: int = 0) -> int:
@@ -74,31 +74,19 @@ def play_episodes(job: dict) -> dict:
     for world_seed, planner_seed in job["seeds"]:
         planner, _ = build_search(problem, {**job["settings"], "seed": planner_seed}, job["payload"],
                                   job.get("rollout_steps", 0), job.get("prior_mix", 0.0))
-        world_np, world_rng = make_rngs(np.random.default_rng([world_seed, 0]))
-        s, x, belief = problem.initial_state, problem.sample_hidden(world_np), problem.prior
-        env, gamma, done, steps = problem.env, problem.env.discount, False, 0
-        planner.reset()
         ep, rewards = [], []
-        while steps < problem.max_steps and not done:
-            togo = problem.max_steps - steps if problem.finite_horizon else planner.settings.max_depth
-            t0 = time.perf_counter()
-            res = planner.plan(s, belief, budget, max_depth=togo if problem.finite_horizon else None)
-            secs += time.perf_counter() - t0
-            sims += res.simulations
+
+        def record(s, belief, left, res, r, ep=ep, rewards=rewards, planner=planner):
+            togo = left if left is not None else planner.settings.max_depth
             key = (togo, s, belief.key()) if hasattr(belief, "key") else None
             ep.append({"features": enc(s, belief, togo), "root_value": res.value, "visits": res.visits,
                        "mask": legal_mask(problem.model, s), "key": key})
-            s2, x, r, done, o = env.step(s, x, res.action, world_rng)
             rewards.append(r)
-            steps += 1
-            if not done:
-                try:
-                    belief = belief.update(s, res.action, s2, o)
-                except ImpossibleObservation:
-                    if problem.env is problem.model:
-                        raise
-            planner.advance(res.action, o)
-            s = s2
+
+        out = run_episode(problem, planner, budget, world_seed, on_decision=record)
+        secs += out.mean_decision_seconds * out.steps
+        sims += round(out.simulations * out.steps)
+        gamma = problem.env.discount
         g = 0.0
         for k in range(len(ep) - 1, -1, -1):
             g = rewards[k] + gamma * g

@@ -34,23 +34,13 @@ from bisect import bisect_right
 import numpy as np
 
 from hybridsa.beliefs.particles import ParticleFilter
-from hybridsa.models.mdp import ROW_TOL
+from hybridsa.models.mdp import validate_stochastic
 from hybridsa.types import FastRNG, ModelError
 
 
 def _check_stochastic(P: np.ndarray, what: str, axes: tuple[str, ...]) -> None:
     """Raise ModelError naming the first row (last axis) of ``P`` that is not a distribution."""
-    bad = np.argwhere(~np.isfinite(P) | (P < 0) | (P > 1))
-    if len(bad):
-        idx = tuple(int(i) for i in bad[0])
-        where = ", ".join(f"{n}={v}" for n, v in zip(axes, idx[:-1]))
-        raise ModelError(f"{what}[{where}]: entry {float(P[idx])!r} for s'={idx[-1]} is not a probability")
-    sums = P.sum(axis=-1)
-    bad = np.argwhere(np.abs(sums - 1.0) > ROW_TOL)
-    if len(bad):
-        idx = tuple(int(i) for i in bad[0])
-        where = ", ".join(f"{n}={v}" for n, v in zip(axes, idx))
-        raise ModelError(f"{what}[{where}]: row sums to {float(sums[idx])!r}, not 1")
+    validate_stochastic(P, what, axes)
 
 
 def check_simplex(theta, what: str = "theta") -> np.ndarray:

@@ -118,7 +118,7 @@ def test_validation_names_the_offender():
         tiny(mu=(0.1, 0.1))
     bad = np.stack([T1, T2])[:, None].copy()
     bad[1, 0, 1] = [0.0, 0.5, 0.6]
-    with pytest.raises(ModelError, match=r"human\[behaviour=1, a=0, s=1\]"):
+    with pytest.raises(ModelError, match=r"human row \(behaviour=1, a=0, s=1\) sums to 1\.1"):
         ContMOMDP(bad, np.zeros(2), 0.1, np.zeros((3, 3)), 0, [1, 0])
     with pytest.raises(ModelError, match="theta0"):
         tiny(theta0=(0.5, 0.6))
