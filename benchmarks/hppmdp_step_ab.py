@@ -15,11 +15,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from throughput import load_problem  # noqa: E402
+from throughput import load_problem
 
-from hybridsa.experiments.config import register_configs  # noqa: E402
-from hybridsa.models import hppmdp  # noqa: E402
-from hybridsa.planners.mcts import MCTS, MCTSSettings  # noqa: E402
+from hybridsa.experiments.config import register_configs
+from hybridsa.models import hppmdp
+from hybridsa.planners.mcts import MCTS, MCTSSettings
 
 
 def polynomial_step(self, s, theta, a, rng):
