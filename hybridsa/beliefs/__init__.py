@@ -2,6 +2,7 @@
 
 from hybridsa.beliefs.bernstein import BernsteinPoly, FactoredPoly
 from hybridsa.beliefs.bernstein_ops import certify_range, validate_transition_polys
+from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.beliefs.dirichlet import BAMOMDPBelief, BAMOMDPSample, DirichletCounts, TransitionSample
 from hybridsa.beliefs.particles import ParticleFilter, WeightedParticles, project_simplex, systematic_resample
 from hybridsa.beliefs.polynomial import PolynomialBelief, ReductionReport, SamplerSettings
@@ -10,6 +11,7 @@ __all__ = [
     "BAMOMDPBelief",
     "BAMOMDPSample",
     "BernsteinPoly",
+    "CategoricalBelief",
     "DirichletCounts",
     "FactoredPoly",
     "ParticleFilter",
