@@ -9,7 +9,7 @@ implements the generative :class:`hybridsa.types.Model` contract with a trivial 
 from __future__ import annotations
 
 from bisect import bisect_right
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -18,30 +18,36 @@ from hybridsa.types import FastRNG, ModelError
 ROW_TOL = 1e-9
 
 
-def validate_stochastic(T: np.ndarray, what: str, index_names: Sequence[str]) -> None:
+def validate_stochastic(T: np.ndarray, what: str, index_names: Sequence[str] = (),
+                        where: Callable[[tuple[int, ...]], str] | None = None) -> None:
     """Check that ``T[..., :]`` are probability rows: entries in [0,1], rows summing to 1.
 
     Args:
         T: array whose last axis is the outcome axis.
         what: the name used in the error (e.g. "T").
         index_names: names of the leading axes, for the message (e.g. ("s", "a")).
+        where: optional ``row index -> label`` that names a row in the model's own terms (e.g.
+            "operator 'human', profile 'tired', state W2"); it replaces ``what`` + index names.
 
     Raises:
         ModelError: naming the first offending row and by how much it fails.
     """
-    if not np.all(np.isfinite(T)):
-        idx = tuple(int(i) for i in np.argwhere(~np.isfinite(T))[0])
-        raise ModelError(f"{what}{list(idx)} is not finite")
-    bad = np.argwhere((T < 0) | (T > 1))
+    bad = np.argwhere(~np.isfinite(T) | (T < 0) | (T > 1))
     if len(bad):
         idx = tuple(int(i) for i in bad[0])
-        raise ModelError(f"{what}{list(idx)} = {float(T[idx])!r} is not a probability in [0, 1]")
+        kind = "not finite" if not np.isfinite(T[idx]) else "not a probability in [0, 1]"
+        if where is not None:
+            raise ModelError(f"{where(idx[:-1])}: entry {float(T[idx])!r} for outcome {idx[-1]} is {kind}")
+        raise ModelError(f"{what}{list(idx)} = {float(T[idx])!r} is {kind}")
     sums = T.sum(axis=-1)
     bad = np.argwhere(np.abs(sums - 1.0) > ROW_TOL)
     if len(bad):
         idx = tuple(int(i) for i in bad[0])
-        names = ", ".join(f"{n}={i}" for n, i in zip(index_names, idx))
-        raise ModelError(f"{what} row ({names}) sums to {float(sums[idx])!r}, not 1 "
+        if where is not None:
+            label = f"{where(idx)}: row"
+        else:
+            label = f"{what} row ({', '.join(f'{n}={i}' for n, i in zip(index_names, idx))})"
+        raise ModelError(f"{label} sums to {float(sums[idx])!r}, not 1 "
                          f"(off by {sums[idx] - 1.0:+.3g}; tolerance {ROW_TOL})")
 
 

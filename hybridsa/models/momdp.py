@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hybridsa.beliefs.categorical import CategoricalBelief
-from hybridsa.models.mdp import ROW_TOL
+from hybridsa.models.mdp import validate_stochastic
 from hybridsa.models.pomdp import TabularPOMDP
 from hybridsa.types import ModelError
 
@@ -113,15 +113,7 @@ class Operator:
 
 def _check_rows(P: np.ndarray, where) -> None:
     """Raise ModelError naming ``where(index)`` for the first row of P (last axis) that is not a distribution."""
-    bad = np.argwhere(~np.isfinite(P) | (P < 0) | (P > 1))
-    if len(bad):
-        idx = tuple(int(i) for i in bad[0])
-        raise ModelError(f"{where(idx[:-1])}: entry {float(P[idx])!r} for outcome {idx[-1]} is not a probability")
-    sums = P.sum(axis=-1)
-    bad = np.argwhere(np.abs(sums - 1.0) > ROW_TOL)
-    if len(bad):
-        idx = tuple(int(i) for i in bad[0])
-        raise ModelError(f"{where(idx)}: row sums to {float(sums[idx])!r}, not 1 (off by {sums[idx] - 1:+.3g})")
+    validate_stochastic(P, "", where=where)
 
 
 class SOSAS:
