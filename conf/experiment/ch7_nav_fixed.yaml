@@ -20,6 +20,7 @@ experiment:
          title: "Fixed-path navigation (seed Fig. 5-6)"}
 
 eval:
+  seed_per_setting: true   # each random map meets its own humans and worlds
   episodes: 4
 
 planner:

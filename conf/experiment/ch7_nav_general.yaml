@@ -18,6 +18,7 @@ experiment:
          title: "Generalised grid navigation (seed Fig. 7)"}
 
 eval:
+  seed_per_setting: true   # each random map meets its own humans and worlds
   episodes: 2
 
 planner:

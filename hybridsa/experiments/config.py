@@ -85,12 +85,15 @@ class EvalSettings:
         progress: show a tqdm bar (off when the CI environment variable is set).
         workers: episodes run in this many worker processes (1: in-process); results do not
             depend on it, only the row order of episodes.csv does.
+        seed_per_setting: give every swept setting (budgets excluded) its own episode seeds, so a
+            sweep over random instances (maps) does not replay the same worlds in each.
     """
 
     episodes: int = 20
     seed: int = 0
     progress: bool = True
     workers: int = 1
+    seed_per_setting: bool = False
 
 
 @dataclass

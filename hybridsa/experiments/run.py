@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import multiprocessing
 import os
@@ -64,6 +65,18 @@ def _budgets(pcfg: DictConfig, main_budgets: list) -> list:
     return list(b)
 
 
+def episode_seed(base: int, index: int, setting: dict | None = None) -> int:
+    """The seed of episode ``index``: shared by every planner and budget (common random numbers).
+
+    With ``setting`` (the swept values, budgets excluded) each setting gets its own worlds too:
+    needed when a sweep is over random instances (maps) whose episodes are pooled afterwards.
+    """
+    if setting is None:
+        return base * 1_000_000 + index
+    digest = hashlib.sha256(f"{base}:{setting_json(setting)}:{index}".encode()).digest()
+    return int.from_bytes(digest[:6], "little")
+
+
 def grid(cfg: DictConfig) -> list[dict]:
     """The swept settings: a list of ``{config.path: value}`` dicts (one empty dict if no sweep)."""
     sweep = OmegaConf.to_container(cfg.experiment.sweep)
@@ -103,7 +116,7 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
             for budget in _budgets(pcfg, main_budgets):
                 setting = dict(named, **({"budget": budget} if budget is not None else {}))
                 for i in range(cfg.eval.episodes):
-                    seed = cfg.eval.seed * 1_000_000 + i
+                    seed = episode_seed(cfg.eval.seed, i, named if cfg.eval.seed_per_setting else None)
                     if episode_key(pcfg.name, setting, seed) not in episodes.done:
                         jobs.append((exp, pcfg_root, pcfg, budget, setting, seed))
     bar = tqdm(total=len(jobs), desc=exp, disable=not cfg.eval.progress or bool(os.environ.get("CI")), unit="ep")

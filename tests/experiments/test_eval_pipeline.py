@@ -123,3 +123,11 @@ def test_resume_with_a_different_config_is_refused(tmp_path):
     run(compose_eval(QUICK + ["eval.episodes=4", "planner.budget=[20,50,80]"]), tmp_path)  # extends: fine
     with pytest.raises(ValueError, match=r"(?s)different config.*-    exploration: 400.0\n\+    exploration: 3.0"):
         run(compose_eval(QUICK + ["planner.settings.exploration=3.0"]), tmp_path)
+
+
+def test_seed_per_setting_gives_each_setting_its_own_worlds():
+    from hybridsa.experiments.run import episode_seed
+    assert episode_seed(0, 3) == 3  # default: the same seeds in every setting
+    a, b = episode_seed(0, 3, {"map_seed": 1}), episode_seed(0, 3, {"map_seed": 2})
+    assert a != b and a == episode_seed(0, 3, {"map_seed": 1})
+    assert len({episode_seed(0, i, {"map_seed": 1}) for i in range(1000)}) == 1000
