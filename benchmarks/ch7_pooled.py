@@ -18,6 +18,13 @@ import numpy as np
 from scipy import stats
 
 
+def _interval(xs) -> tuple[float, float, float, int]:
+    """``(mean, ci95_low, ci95_high, n)`` with the t-interval (NaN bounds for a single value)."""
+    xs = np.asarray(xs)
+    half = stats.t.ppf(0.975, len(xs) - 1) * xs.std(ddof=1) / np.sqrt(len(xs)) if len(xs) > 1 else np.nan
+    return float(xs.mean()), float(xs.mean() - half), float(xs.mean() + half), len(xs)
+
+
 def pooled(run_dir: str | Path, default_robots: int = 4) -> dict:
     """``{(planner, k): (mean, ci_low, ci_high, n)}`` of the per-robot return over maps and episodes."""
     groups = defaultdict(list)
@@ -28,9 +35,7 @@ def pooled(run_dir: str | Path, default_robots: int = 4) -> dict:
             groups[(row["planner"], k)].append(float(row["return"]) / k)
     out = {}
     for key, xs in sorted(groups.items()):
-        xs = np.asarray(xs)
-        half = stats.t.ppf(0.975, len(xs) - 1) * xs.std(ddof=1) / np.sqrt(len(xs)) if len(xs) > 1 else np.nan
-        out[key] = (float(xs.mean()), float(xs.mean() - half), float(xs.mean() + half), len(xs))
+        out[key] = _interval(xs)
     return out
 
 
@@ -54,9 +59,7 @@ def paired(run_dir: str | Path, a: str = "bidding", b: str = "dahiya_whittle", d
             diffs[k].append(by[a] - by[b])
     out = {}
     for k, xs in sorted(diffs.items()):
-        xs = np.asarray(xs)
-        half = stats.t.ppf(0.975, len(xs) - 1) * xs.std(ddof=1) / np.sqrt(len(xs)) if len(xs) > 1 else np.nan
-        out[k] = (float(xs.mean()), float(xs.mean() - half), float(xs.mean() + half), len(xs))
+        out[k] = _interval(xs)
     return out
 
 
