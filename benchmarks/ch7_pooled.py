@@ -69,10 +69,11 @@ def main(run_dir: str) -> None:
         print(f"{planner:>15s} k={k}: per-robot reward {m:8.2f}  95% CI [{lo:.2f}, {hi:.2f}]  n={n}")
     for k, (m, lo, hi, n) in paired(run_dir).items():
         print(f"  paired bidding - dahiya_whittle k={k}: {m:+8.2f}  95% CI [{lo:.2f}, {hi:.2f}]  n={n}")
+    diffs = paired(run_dir)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, (ax, axd) = plt.subplots(1, 2, figsize=(10, 4))
     for planner in sorted({p for p, _ in res}):
         ks = sorted(k for p, k in res if p == planner)
         ms = [res[(planner, k)][0] for k in ks]
@@ -80,9 +81,19 @@ def main(run_dir: str) -> None:
                [res[(planner, k)][2] - res[(planner, k)][0] for k in ks]]
         ax.errorbar(ks, ms, yerr=err, marker="o", capsize=3, label=planner)
     ax.set_xlabel("robots k")
-    ax.set_ylabel("average reward per robot")
+    ax.set_ylabel("average reward per robot (95% CI)")
     ax.grid(alpha=0.3)
     ax.legend()
+    # The paired difference is the comparison that matters: same map, same hidden θ, same world.
+    ks = sorted(diffs)
+    axd.errorbar(ks, [diffs[k][0] for k in ks], yerr=[[diffs[k][0] - diffs[k][1] for k in ks],
+                                                      [diffs[k][2] - diffs[k][0] for k in ks]],
+                 marker="o", capsize=3, color="k")
+    axd.axhline(0.0, color="grey", lw=1, ls="--")
+    axd.set_xlabel("robots k")
+    axd.set_ylabel("bidding − Dahiya per robot (paired, 95% CI)")
+    axd.grid(alpha=0.3)
+    fig.suptitle(Path(run_dir).name)
     fig.tight_layout()
     fig.savefig(Path(run_dir) / "per_robot.png", dpi=120)
     print(f"figure: {Path(run_dir) / 'per_robot.png'}")

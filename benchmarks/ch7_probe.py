@@ -3,8 +3,9 @@
     python benchmarks/ch7_probe.py maps=25 map0=0 eps=2 sims=3000 planners=whittle,bid@3000,oracle [evalseeds=1]
 
 Planners: whittle (Dahiya, prior-mean θ), oracle (Dahiya with the episode's true θ), wfixT (Dahiya with
-θ = (T, T)), bid / bidA (bidding, α = 0.99 / A), @N: N simulations per decision.  Seeds: 1000 * map + e
-(independent worlds per map); evalseeds=1 uses the eval loop's seeds e = 0, 1, ... on every map."""
+θ = (T, T)), bid / bidA (bidding, α = 0.99 / A), bidp / bidpA (the same with rescue_value=posterior), @N: N simulations per decision.  Seeds: 1000 * map + e
+(independent worlds per map); evalseeds=1 uses the eval loop's seeds e = 0, 1, ... on every map.
+Domain ranges (make_navigation_problem's human / robot): human=P_I:0.1:1,Q_II:0.1:1 robot=1:0.3:0.6,2:0.2:0.5."""
 import sys, time, json
 import numpy as np
 from hybridsa.domains.navigation import make_navigation_problem
@@ -38,11 +39,17 @@ def main():
     planners = args.get("planners", "whittle,bid").split(",")
     alpha = float(args.get("alpha", 0.99)); kind = args.get("kind", "fixed"); k = int(args.get("k", 4))
     horizon = int(args.get("horizon", 1)); expl = float(args.get("expl", 5.0))
+    human = {k: (float(lo), float(hi)) for k, lo, hi in
+             (x.split(":") for x in args["human"].split(","))} if "human" in args else None
+    robot = {int(k): (float(lo), float(hi)) for k, lo, hi in
+             (x.split(":") for x in args["robot"].split(","))} if "robot" in args else None
+    max_steps = int(args.get("max_steps", 150))
     res = {p: [] for p in planners}
     extra = {p: {"timeouts": 0, "steps": [], "teleop": 0, "rescue": 0, "idle_stuck": 0} for p in planners}
     t0 = time.time()
     for ms in range(int(args.get("map0", 100)), int(args.get("map0", 100)) + maps):
-        prob = make_navigation_problem(kind=kind, num_robots=k, map_seed=ms)
+        prob = make_navigation_problem(kind=kind, num_robots=k, map_seed=ms, human=human, robot=robot,
+                                       max_steps=max_steps)
         m = prob.model
         for e in range(eps):
             seed = (1000 * ms + e) if args.get("evalseeds") is None else e
@@ -56,9 +63,11 @@ def main():
                     pl = None
                 elif p.startswith("bid"):
                     core = p.split("@")[0]
+                    rescue = "posterior" if core.startswith("bidp") else "prior"
+                    core = core.replace("bidp", "bid")
                     a = alpha if core == "bid" else float(core[3:])
                     st = MCTSSettings(simulations=psims, max_depth=50, exploration=expl, reuse_tree=False, final="q")
-                    pl = make_bidding_planner(prob, seed, st, alpha=a, horizon=horizon)
+                    pl = make_bidding_planner(prob, seed, st, alpha=a, horizon=horizon, rescue_value=rescue)
                 if p == "oracle":
                     # the episode's θ: replicate run_episode's draw
                     from hybridsa.types import make_rngs

@@ -2,7 +2,7 @@
 # Seed Ch.4 Fig. 4 on the SIMULATED skill-game stand-in: p_m = p_d from 0 to 100%.
 # Quick (default): 300 games per point, 1000 simulations per shot, p_d in steps of 25.
 # Full:  python eval/evaluate.py experiment=ch4_skill_fig4 eval.episodes=1000 planner.budget=10000 \
-#          'experiment.sweep.domain\.factory\.p_d=[0,10,20,30,40,50,60,70,80,90,100]'
+#          'experiment.sweep={domain.factory.p_d:[0,10,20,30,40,50,60,70,80,90,100]}'
 #        (seed: 3e5 trials, games per point not stated; ours 1e4)
 defaults:
   - /planner@baselines.mdp: mixed_human_mdp

@@ -3,7 +3,7 @@
 # for reference) on domains with p_d swept.
 # Quick (default): 300 games per point, 1000 simulations per shot.
 # Full:  python eval/evaluate.py experiment=ch4_skill_fig5 eval.episodes=1000 planner.budget=10000 \
-#          'experiment.sweep.domain\.factory\.p_d=[0,10,20,30,40,50,60,70,80,90,100]'
+#          'experiment.sweep={domain.factory.p_d:[0,10,20,30,40,50,60,70,80,90,100],domain.factory.p_m:[50,same]}'
 defaults:
   - /planner@baselines.mdp: mixed_human_mdp
   - override /domain: skill_game

@@ -1,7 +1,8 @@
 # @package _global_
 # Seed Ch.4 Fig. 2: correct model (n_f^m = n_f^d), SO-SAS (POMCP) vs the two MDP baselines, n_f swept.
 # Quick (default): 500 episodes per point, 1000 simulations per decision (a few minutes here).
-# Full:  python eval/evaluate.py experiment=ch4_uav_fig2 eval.episodes=2000 planner.budget=10000
+# Full:  python eval/evaluate.py experiment=ch4_uav_fig2 eval.episodes=2000 planner.budget=10000 \
+#          planner.settings.max_depth=12 eval.workers=2
 #        (seed: 2000 runs per point, 3e6 POMCP trials per decision; ours 1e4, ~1 h on 2 cores)
 defaults:
   - /planner@baselines.det_human_mdp: det_human_mdp

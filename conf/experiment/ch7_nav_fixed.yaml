@@ -5,7 +5,7 @@
 # "average reward per robot"; benchmarks/ch7_pooled.py pools the maps.
 # Quick (default): 25 maps x 4 episodes, 0.02 s per decision (~3 min).
 # Full:  python eval/evaluate.py experiment=ch7_nav_fixed eval.episodes=10 planner.budget=0.2 \
-#          'experiment.sweep.domain\.factory\.map_seed=[0,1,...,99]' (write the list out)
+#          'experiment.sweep={domain.factory.map_seed:[0,1,...,99]}' (write the list out)
 #        (seed: >= 100 maps, 2 min per bid)
 defaults:
   - /planner@baselines.dahiya_whittle: whittle

@@ -21,3 +21,4 @@ factory:
   rollout: autonomy
   parallel: false
   workers: 2
+  rescue_value: posterior   # V_i of a stuck robot at the posterior-mean human (see planners/bidding.py)

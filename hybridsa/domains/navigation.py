@@ -36,25 +36,44 @@ from hybridsa.types import Problem
 
 ATTEMPT, FAIL, HELP = -2.0, -4.0, -0.75
 TYPE_I, TYPE_II = 1, 2
-# Human success polynomials in θ = (θ_I, θ_II): (constant, slope, which θ).
-HUMAN = {"P_I": (0.5, 0.45, 0), "P_II": (0.3, 0.5, 1), "Q_II": (0.5, 0.4, 1)}
+# Human success ranges [lo, hi] (linear in θ_I for "P_I", in θ_II for "P_II" and "Q_II") and the
+# robot's success range per edge type: the defaults of nav_fixed / nav_grid.
+HUMAN = {"P_I": (0.5, 0.95), "P_II": (0.3, 0.8), "Q_II": (0.5, 0.9)}
 ROBOT_RANGE = {TYPE_I: (0.6, 0.9), TYPE_II: (0.5, 0.8)}
+_THETA_OF = {"P_I": 0, "P_II": 1, "Q_II": 1}
 MOVES = ((-1, 0), (0, 1), (1, 0), (0, -1))  # N, E, S, W
 
 
-def _human(name: str) -> BernsteinPoly:
-    c0, c1, i = HUMAN[name]
+def _checked_ranges(human: dict | None, robot: dict | None) -> tuple[dict, dict]:
+    """Merge overrides into the default ranges and refuse ranges outside [0, 1] or reversed."""
+    human = {**HUMAN, **{k: tuple(v) for k, v in (human or {}).items()}}
+    robot = {**ROBOT_RANGE, **{int(k): tuple(v) for k, v in (robot or {}).items()}}
+    unknown = set(human) - set(HUMAN) or set(robot) - set(ROBOT_RANGE)
+    if unknown:
+        raise ValueError(f"unknown navigation range key(s) {sorted(unknown)}: human keys are "
+                         f"{sorted(HUMAN)}, robot keys are edge types {sorted(ROBOT_RANGE)}")
+    for name, (lo, hi) in [*human.items(), *robot.items()]:
+        if not 0.0 <= lo <= hi <= 1.0:
+            raise ValueError(f"navigation success range {name!r} = [{lo}, {hi}] must satisfy 0 <= lo <= hi <= 1")
+    return human, robot
+
+
+def _human(name: str, human: dict | None = None) -> BernsteinPoly:
+    """The human's success probability ``lo + (hi - lo) θ_i`` as a linear polynomial of θ."""
+    lo, hi = (human or HUMAN)[name]
     slope = [0.0, 0.0]
-    slope[i] = c1
-    return BernsteinPoly.linear(c0, slope)
+    slope[_THETA_OF[name]] = hi - lo
+    return BernsteinPoly.linear(lo, slope)
 
 
-def graph_robot(num_nodes: int, goal: int, edges: dict, name: str = "robot") -> RobotSA:
+def graph_robot(num_nodes: int, goal: int, edges: dict, name: str = "robot",
+                human: dict | None = None) -> RobotSA:
     """A robot on a directed graph of waypoints (one fail state per directed edge).
 
     Args:
         num_nodes: waypoints ``0..num_nodes-1``; ``goal`` is absorbing.
         edges: ``{(u, choice): (v, type, p_robot)}``: taking choice ``choice`` at u goes to v.
+        human: the human's success ranges (default :data:`HUMAN`).
 
     Returns:
         the SA model: states ``0..num_nodes-1`` the waypoints, then one fail state per edge;
@@ -66,8 +85,8 @@ def graph_robot(num_nodes: int, goal: int, edges: dict, name: str = "robot") -> 
     fail = {e: num_nodes + k for k, e in enumerate(order)}
     S = num_nodes + len(order)
     rows, rewards, outcome = {}, {}, {}
-    P = {TYPE_I: _human("P_I"), TYPE_II: _human("P_II")}
-    Q = _human("Q_II")
+    P = {TYPE_I: _human("P_I", human), TYPE_II: _human("P_II", human)}
+    Q = _human("Q_II", human)
     for (u, c), (v, kind, p) in edges.items():
         if u == goal:
             continue
@@ -84,17 +103,18 @@ def graph_robot(num_nodes: int, goal: int, edges: dict, name: str = "robot") -> 
     return RobotSA(S, num_auto, rows, rewards, outcome, domain="box", dim=2, name=name)
 
 
-def fixed_path_robot(rng: np.random.Generator, segments: int = 8, name: str = "robot") -> RobotSA:
+def fixed_path_robot(rng: np.random.Generator, segments: int = 8, name: str = "robot",
+                     human: dict | None = None, robot: dict | None = None) -> RobotSA:
     """One robot's fixed route: ``segments`` segments of random type and robot success."""
     edges = {}
     for j in range(segments):
         kind = TYPE_I if rng.random() < 0.5 else TYPE_II
-        lo, hi = ROBOT_RANGE[kind]
+        lo, hi = (robot or ROBOT_RANGE)[kind]
         edges[(j, 0)] = (j + 1, kind, float(rng.uniform(lo, hi)))
-    return graph_robot(segments + 1, segments, edges, name)
+    return graph_robot(segments + 1, segments, edges, name, human)
 
 
-def grid_edges(rng: np.random.Generator, size: int = 5) -> dict:
+def grid_edges(rng: np.random.Generator, size: int = 5, robot: dict | None = None) -> dict:
     """Undirected grid edge types and robot successes: ``{(u, v) with u < v: (type, p_robot)}``."""
     out = {}
     for r in range(size):
@@ -103,12 +123,13 @@ def grid_edges(rng: np.random.Generator, size: int = 5) -> dict:
             for dr, dc in ((0, 1), (1, 0)):
                 if r + dr < size and c + dc < size:
                     kind = TYPE_I if rng.random() < 0.5 else TYPE_II
-                    lo, hi = ROBOT_RANGE[kind]
+                    lo, hi = (robot or ROBOT_RANGE)[kind]
                     out[(u, (r + dr) * size + c + dc)] = (kind, float(rng.uniform(lo, hi)))
     return out
 
 
-def grid_robot(edge_types: dict, goal: int, size: int = 5, name: str = "robot") -> RobotSA:
+def grid_robot(edge_types: dict, goal: int, size: int = 5, name: str = "robot",
+               human: dict | None = None) -> RobotSA:
     """A robot on the grid with goal ``goal`` (choices: N, E, S, W where on the grid)."""
     edges = {}
     for r in range(size):
@@ -120,11 +141,12 @@ def grid_robot(edge_types: dict, goal: int, size: int = 5, name: str = "robot") 
                     v = rr * size + cc
                     kind, p = edge_types[(min(u, v), max(u, v))]
                     edges[(u, k)] = (v, kind, p)
-    return graph_robot(size * size, goal, edges, name)
+    return graph_robot(size * size, goal, edges, name, human)
 
 
 def make_navigation_problem(kind: str = "fixed", num_robots: int = 4, map_seed: int = 0, segments: int = 8,
-                            size: int = 5, max_steps: int = 150) -> Problem:
+                            size: int = 5, max_steps: int = 150, human: dict | None = None,
+                            robot: dict | None = None) -> Problem:
     """Hydra factory: the navigation Problem for one random map.
 
     Args:
@@ -132,17 +154,24 @@ def make_navigation_problem(kind: str = "fixed", num_robots: int = 4, map_seed: 
         num_robots: K.
         map_seed: seeds the map (segment types, robot successes, starts and goals).
         max_steps: episode cut-off (reaching it with robots short of their goals is a failure).
+        human: overrides of the human's success ranges, e.g. ``{"Q_II": [0.1, 1.0]}`` (keys of
+            :data:`HUMAN`; each probability is linear in its θ component between ``lo`` and ``hi``).
+        robot: overrides of the robot's success range per edge type, e.g. ``{1: [0.3, 0.6]}``.
+
+    Raises:
+        ValueError: on an unknown range key or a range outside [0, 1].
     """
+    human, robot = _checked_ranges(human, robot)
     rng = np.random.default_rng([map_seed, 7])
     if kind == "fixed":
-        robots = [fixed_path_robot(rng, segments, f"robot{i + 1}") for i in range(num_robots)]
+        robots = [fixed_path_robot(rng, segments, f"robot{i + 1}", human, robot) for i in range(num_robots)]
         starts = [0] * num_robots
     elif kind == "grid":
-        types = grid_edges(rng, size)
+        types = grid_edges(rng, size, robot)
         robots, starts = [], []
         for i in range(num_robots):
             start, goal = (int(v) for v in rng.choice(size * size, 2, replace=False))
-            robots.append(grid_robot(types, goal, size, f"robot{i + 1}"))
+            robots.append(grid_robot(types, goal, size, f"robot{i + 1}", human))
             starts.append(start)
     else:
         raise ValueError(f"navigation kind must be 'fixed' or 'grid', got {kind!r}")
@@ -157,4 +186,5 @@ def make_navigation_problem(kind: str = "fixed", num_robots: int = 4, map_seed: 
 
     return Problem(f"nav_{kind}", model, model.exact_belief(), joint_state(robots, starts), sample_hidden,
                    max_steps=max_steps, timeout_is_failure=True, finite_horizon=False,
-                   info={"kind": kind, "map_seed": map_seed, "num_robots": num_robots})
+                   info={"kind": kind, "map_seed": map_seed, "num_robots": num_robots,
+                         "human": human, "robot": robot})

@@ -110,18 +110,29 @@ class RobotSA:
         leave it") the autonomy-only value would be -inf; there the human's actions are kept, at
         the prior-mean θ, so ``V_i`` is "the robot acts alone and the human only rescues it".
         """
+        mean = PolynomialBelief(self.domain, self.dim, density=self.model.prior_density).mean() \
+            if self.stuck_states else None
+        return self.autonomy_mdp_at(mean)
+
+    def autonomy_mdp_at(self, rescue_theta) -> TabularMDP:
+        """``M_i`` with the human's rescues in stuck states at ``rescue_theta`` (shape (dim,)).
+
+        :attr:`autonomy_mdp` is this at the prior mean; the bidding system's ``rescue_value:
+        posterior`` uses the current posterior mean, so a stuck robot values the rescue it will
+        actually get from this human.
+        """
         S, A = self.num_states, self.model.num_actions
         T, R = np.zeros((S, A, S)), np.zeros((S, A))
         legal = np.zeros((S, A), dtype=bool)
         stuck = self.stuck_states
-        mean = list(PolynomialBelief(self.domain, self.dim, density=self.model.prior_density).mean()) if stuck else None
+        theta = None if rescue_theta is None else [float(v) for v in rescue_theta]
         for s in range(S):
             if self.model.is_terminal(s):
                 T[s, :, s] = 1.0
                 continue
             for a in range(A):
                 if a in self._auto[s] or (s in stuck and a in self._human[s]):
-                    probs = self.model.outcome_probs(s, a, mean if a >= self.num_auto else [0.5] * self.dim)
+                    probs = self.model.outcome_probs(s, a, theta if a >= self.num_auto else [0.5] * self.dim)
                     legal[s, a] = True
                     for s2, p in probs.items():
                         T[s, a, s2] = p
@@ -134,9 +145,16 @@ class RobotSA:
     @cached_property
     def autonomy_values(self) -> np.ndarray:
         """``V_i(s)``, shape (S,): value iteration on the autonomy-only MDP (seed §5.2.1)."""
+        return self._values_of(self.autonomy_mdp)
+
+    def autonomy_values_at(self, rescue_theta) -> np.ndarray:
+        """``V_i(s)``, shape (S,), with the human's rescues at ``rescue_theta`` (see :meth:`autonomy_mdp_at`)."""
+        return self._values_of(self.autonomy_mdp_at(rescue_theta))
+
+    def _values_of(self, mdp: TabularMDP) -> np.ndarray:
         if self.autonomy_horizon is None:
-            return value_iteration(self.autonomy_mdp).V
-        return finite_horizon(self.autonomy_mdp, self.autonomy_horizon).V[-1]
+            return value_iteration(mdp).V
+        return finite_horizon(mdp, self.autonomy_horizon).V[-1]
 
     @cached_property
     def autonomy_policy(self) -> np.ndarray:

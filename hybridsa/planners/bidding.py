@@ -60,9 +60,17 @@ class BonusModel:
         expected_rewards: use the θ-conditional expected immediate reward ``Σ_s' T_θ(s,a,s') r``
             and, at the horizon, ``Σ_s' T_θ(s,a,s') V_i(s')`` instead of the sampled ones (same
             expectation given θ, much less noise in Q and so in the bids).
+        rescue_value: how ``V_i`` values states only the human can leave (navigation fail states):
+            "prior" — the human's rescue at the prior-mean θ, fixed; "posterior" — at the mean of
+            the search's root posterior, recomputed when it moves.  With "prior", a human who
+            turns out poor at rescues makes a stuck robot's bid ``-0.75 + 2.75 P̂/P̄`` negative:
+            nobody asks for the only help that can free it (docs/ch7.md).
     """
 
-    def __init__(self, robot: RobotSA, alpha: float, horizon: int, expected_rewards: bool = True):
+    def __init__(self, robot: RobotSA, alpha: float, horizon: int, expected_rewards: bool = True,
+                 rescue_value: str = "prior"):
+        if rescue_value not in ("prior", "posterior"):
+            raise ValueError(f"rescue_value must be 'prior' or 'posterior', got {rescue_value!r}")
         if not 0.0 <= alpha <= 1.0:
             raise ValueError(f"alpha must lie in [0, 1], got {alpha}")
         if horizon < 1:
@@ -71,7 +79,9 @@ class BonusModel:
         m = robot.model
         self.num_actions, self.discount = m.num_actions, m.discount
         self._step, self._actions = m.step, m.actions
-        self._V = ((1.0 - self.alpha) * robot.autonomy_values).tolist()
+        self._V = self._V_prior = ((1.0 - self.alpha) * robot.autonomy_values).tolist()
+        self._rescue_posterior = rescue_value == "posterior" and bool(robot.stuck_states)
+        self._V_at: dict = {}  # rounded posterior mean -> (1 - α) V_i with rescues at that mean
         self._human = robot.num_auto
         # Per (s, a): outcomes with their full rewards, for the θ-conditional expected reward.
         self._outs = {(s, a): [(s2, m.R[s, a] + m.outcome_rewards.get((s, a, s2), 0.0)) for s2 in row]
@@ -88,11 +98,21 @@ class BonusModel:
         robots' searches in the same process) meet the same roots again and pay nothing.
         """
         self._root = None if belief is None else belief.key()
+        if self._rescue_posterior:
+            self._V = self._V_prior if belief is None else self._rescue_values(belief)
         if belief is not None and (self._root, ()) not in self._beliefs:
             if len(self._beliefs) > 50_000:  # bound the memory of very long runs
                 self._beliefs.clear()
                 self._bonus.clear()
             self._beliefs[(self._root, ())] = belief
+
+    def _rescue_values(self, belief: PolynomialBelief) -> list:
+        """(1 - α) V_i with the human's rescues at ``belief``'s mean (rounded to 1e-3 for the cache)."""
+        key = tuple(np.round(belief.mean(), 3))
+        V = self._V_at.get(key)
+        if V is None:
+            V = self._V_at[key] = ((1.0 - self.alpha) * self.robot.autonomy_values_at(key)).tolist()
+        return V
 
     def root(self, s: int) -> tuple:
         return (s, 0, ())
@@ -159,6 +179,7 @@ class BiddingSettings:
             action, then V_i: what the robot does without the human) or "random" (uniform).
         parallel: run the robots' searches in worker processes.
         workers: number of worker processes (parallel only).
+        rescue_value: "prior" or "posterior" (see :class:`BonusModel`).
     """
 
     alpha: float = 0.5
@@ -168,6 +189,7 @@ class BiddingSettings:
     rollout: str = "autonomy"
     parallel: bool = False
     workers: int = 2
+    rescue_value: str = "prior"
 
 
 def _robot_budget(budget: Budget, share: float) -> Budget:
@@ -228,7 +250,8 @@ class BiddingPlanner:
             raise TypeError(f"the bidding system plans over a JointSAModel, got {type(model).__name__}")
         self.model, self.settings, self.seed = model, settings or BiddingSettings(), int(seed)
         st = self.settings
-        self.bonus_models = [BonusModel(r, st.alpha, st.horizon, st.expected_rewards) for r in model.robots]
+        self.bonus_models = [BonusModel(r, st.alpha, st.horizon, st.expected_rewards, st.rescue_value)
+                             for r in model.robots]
         self.default_budget = Budget(st.search.simulations, st.search.seconds) \
             if st.search.simulations or st.search.seconds else None
         self._pool = None
@@ -324,14 +347,15 @@ class BiddingPlanner:
 
 def make_bidding_planner(problem, seed: int, settings: MCTSSettings, alpha: float = 0.5, horizon: int = 2,
                          expected_rewards: bool = True, rollout: str = "autonomy", parallel: bool = False,
-                         workers: int = 2) -> BiddingPlanner:
+                         workers: int = 2, rescue_value: str = "prior") -> BiddingPlanner:
     """Hydra factory for ``kind: custom``: the bidding system on ``problem.model`` (a JointSAModel).
 
     Args:
         problem: the Problem (its model must be a JointSAModel).
         seed: the planner's seed.
         settings: the engine settings each robot's BAMCP uses (budget defaults, exploration).
-        alpha / horizon / expected_rewards / rollout / parallel / workers: see :class:`BiddingSettings`.
+        alpha / horizon / expected_rewards / rollout / parallel / workers / rescue_value: see
+            :class:`BiddingSettings`.
     """
     if not isinstance(settings, MCTSSettings):  # Hydra hands dataclass arguments over as configs
         from omegaconf import OmegaConf
@@ -340,5 +364,6 @@ def make_bidding_planner(problem, seed: int, settings: MCTSSettings, alpha: floa
     if rollout not in ("autonomy", "random"):
         raise ValueError(f"rollout must be 'autonomy' or 'random', got {rollout!r}")
     st = BiddingSettings(alpha=alpha, horizon=horizon, search=replace(settings, seed=seed),
-                         expected_rewards=expected_rewards, rollout=rollout, parallel=parallel, workers=workers)
+                         expected_rewards=expected_rewards, rollout=rollout, parallel=parallel, workers=workers,
+                         rescue_value=rescue_value)
     return BiddingPlanner(problem.model, st, seed=seed)

@@ -56,3 +56,21 @@ def test_hidden_theta_differs_across_maps_for_the_same_episode_seed():
     per_map = {theta(m, 0) for m in range(10)}
     assert len(per_map) == 10
     assert theta(3, 1) == theta(3, 1) and theta(3, 1) != theta(3, 0)
+
+
+def test_human_and_robot_ranges_are_configurable_and_checked():
+    wide = {"P_I": [0.3, 1.0], "Q_II": [0.3, 1.0]}
+    weak = {1: [0.3, 0.6], 2: [0.2, 0.5]}
+    r = graph_robot(2, 1, {(0, 0): (1, TYPE_I, 0.6)}, human={**wide, "P_II": (0.3, 0.8)})
+    assert r.model.outcome_probs(2, 1, [0.0, 0.0])[1] == pytest.approx(0.3)  # type-I rescue at θ_I = 0
+    assert r.model.outcome_probs(2, 1, [1.0, 0.0])[1] == pytest.approx(1.0)
+    p = make_navigation_problem("fixed", 4, map_seed=3, human=wide, robot=weak)
+    for rb in p.model.robots:
+        for s in range(8):
+            ok = rb.model.outcome_probs(s, 0, [0.5, 0.5])[s + 1]
+            assert 0.2 <= ok <= 0.6
+    assert p.info["human"]["P_II"] == (0.3, 0.8)  # untouched keys keep the defaults
+    with pytest.raises(ValueError, match="unknown navigation range"):
+        make_navigation_problem("fixed", 2, human={"P_III": [0.1, 0.2]})
+    with pytest.raises(ValueError, match="0 <= lo <= hi <= 1"):
+        make_navigation_problem("fixed", 2, robot={1: [0.7, 0.3]})

@@ -94,13 +94,38 @@ def test_parallel_matches_serial():
         par.close()
 
 
+def test_posterior_rescue_value_keeps_a_stuck_robot_asking_for_a_poor_human():
+    # One robot stuck in a fail state; the human (rescue 0.1 + 0.9θ, prior mean 0.55) has failed
+    # 25 rescues there, so the posterior-mean rescue is ~0.13.  With V_i at the prior mean the bid
+    # is -0.75 + 2.75 P̂/P̄ < 0 and nobody would ever free the robot; with V_i at the posterior mean
+    # "help now" beats "wait, then help" by the saved wait, -0.75 + 2.75 = 2.0, whatever P̂ is.
+    from hybridsa.domains.navigation import make_navigation_problem
+
+    wide = {"P_I": [0.1, 1.0], "P_II": [0.1, 1.0], "Q_II": [0.1, 1.0]}
+    p = make_navigation_problem(kind="fixed", num_robots=1, map_seed=3, human=wide)
+    r = p.model.robots[0]
+    f = min(r.stuck_states)
+    b = p.prior
+    for _ in range(25):
+        b = b.condition(r.model.likelihood(f, r.num_auto, f))
+    bids = {}
+    for rescue in ("prior", "posterior"):
+        pl = make_bidding_planner(p, 0, MCTSSettings(exploration=5.0), alpha=0.0, horizon=1, rescue_value=rescue)
+        bids[rescue] = pl.bids((f,), b, Budget(simulations=3000), 1)[0]["bid"]
+    assert bids["prior"] < 0
+    assert bids["posterior"] == pytest.approx(2.0, abs=0.3)
+    with pytest.raises(ValueError, match="rescue_value"):
+        make_bidding_planner(p, 0, MCTSSettings(), rescue_value="later")
+
+
 def test_factory_rejects_a_non_joint_model():
     from hybridsa.domains.tiger import make_tiger_problem
     with pytest.raises(TypeError, match="JointSAModel"):
         make_bidding_planner(make_tiger_problem(), 0, MCTSSettings())
 
 
-@pytest.mark.parametrize("exp", ["ch7_seq_alpha", "ch7_nav_fixed", "ch7_nav_general"])
+@pytest.mark.parametrize("exp", ["ch7_seq_alpha", "ch7_nav_fixed", "ch7_nav_general", "ch7_nav_fixed_hard",
+                                 "ch7_nav_fixed_wide", "ch7_nav_general_hard", "ch7_nav_general_wide"])
 def test_ch7_configs_compose_and_build(exp):
     from pathlib import Path
 
