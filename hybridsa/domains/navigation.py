@@ -13,7 +13,8 @@ Two edge types (seed Fig. 4a):
 The human can also take an edge from its start (success ``P_H`` of its type, failure enters the
 fail state).  The human's probabilities are linear in θ = (θ_I, θ_II) ∈ [0, 1]^2, drawn uniformly
 per episode and hidden; the planners know the ranges (the uniform prior):
-``P_H^I = 0.5 + 0.45 θ_I``, ``P_H^II = 0.3 + 0.5 θ_II``, ``Q_H = 0.5 + 0.4 θ_II``.  The robot's
+``P_H^I = 0.5 + 0.45 θ_I``, ``P_H^II = 0.3 + 0.5 θ_II``, ``Q_H = 0.5 + 0.4 θ_II`` by default; the
+``human`` and ``robot`` arguments set other ranges (conf/domain/nav_*_hard, nav_*_wide).  The robot's
 own success per edge is known, drawn with the map: U[0.6, 0.9] on type I, U[0.5, 0.8] on type II.
 γ = 1; the goal is absorbing.
 

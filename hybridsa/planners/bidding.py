@@ -107,7 +107,10 @@ class BonusModel:
             self._beliefs[(self._root, ())] = belief
 
     def _rescue_values(self, belief: PolynomialBelief) -> list:
-        """(1 - α) V_i with the human's rescues at ``belief``'s mean (rounded to 1e-3 for the cache)."""
+        """(1 - α) V_i with the human's rescues at ``belief``'s mean (rounded to 1e-3 for the cache).
+
+        The mean is the right summary: a rescue probability linear in θ has E[P(θ)] = P(E[θ]).
+        """
         key = tuple(np.round(belief.mean(), 3))
         V = self._V_at.get(key)
         if V is None:
