@@ -1,6 +1,7 @@
 """Pool a Ch.7 navigation run over its random maps: average reward per robot, 95% intervals, figure.
 
     python benchmarks/ch7_pooled.py RUN_DIR        # RUN_DIR of ch7_nav_fixed or ch7_nav_general
+    python benchmarks/ch7_pooled.py RUN_DIR --by-theta   # also: the paired difference by the episode's θ
 
 The eval loop keeps one row per (planner, map); the seed reports the mean over maps and episodes
 of the reward per robot, so this divides each episode's return by its number of robots and pools.
@@ -63,7 +64,44 @@ def paired(run_dir: str | Path, a: str = "bidding", b: str = "dahiya_whittle", d
     return out
 
 
-def main(run_dir: str) -> None:
+def by_theta(run_dir: str | Path, a: str = "bidding", b: str = "dahiya_whittle",
+             kind: str = "fixed") -> list[tuple[str, float, float, tuple]]:
+    """The per-robot paired difference ``a - b`` split by quarter of each θ component.
+
+    θ is recomputed from (map, seed) as the eval loop drew it (``sample_hidden`` on the episode's
+    world stream); it does not depend on the human's ranges, so any nav_* run works.
+
+    Returns:
+        rows ``(component, lo, hi, (mean, ci_low, ci_high, n))``.
+    """
+    from hybridsa.domains.navigation import make_navigation_problem
+    from hybridsa.types import make_rngs
+
+    rets = {}
+    with open(Path(run_dir) / "episodes.csv") as f:
+        for row in csv.DictReader(f):
+            setting = json.loads(row["setting"])
+            k = int(setting.get("num_robots", 4))
+            rets[(row["planner"], k, setting["map_seed"], int(row["seed"]))] = float(row["return"]) / k
+    thetas, diffs = [], []
+    for (planner, k, map_seed, seed), v in rets.items():
+        other = rets.get((b, k, map_seed, seed))
+        if planner != a or other is None:
+            continue
+        prob = make_navigation_problem(kind, k, map_seed=map_seed)
+        thetas.append(prob.sample_hidden(make_rngs(np.random.default_rng([seed, 0]))[0]))
+        diffs.append(v - other)
+    thetas, diffs = np.asarray(thetas), np.asarray(diffs)
+    out = []
+    for j, name in enumerate(("θ_I", "θ_II")):
+        for lo in (0.0, 0.25, 0.5, 0.75):
+            mask = (thetas[:, j] >= lo) & (thetas[:, j] < lo + 0.25)
+            if mask.sum() > 1:
+                out.append((name, lo, lo + 0.25, _interval(diffs[mask])))
+    return out
+
+
+def main(run_dir: str, split_by_theta: bool = False) -> None:
     res = pooled(run_dir)
     for (planner, k), (m, lo, hi, n) in res.items():
         print(f"{planner:>15s} k={k}: per-robot reward {m:8.2f}  95% CI [{lo:.2f}, {hi:.2f}]  n={n}")
@@ -97,7 +135,10 @@ def main(run_dir: str) -> None:
     fig.tight_layout()
     fig.savefig(Path(run_dir) / "per_robot.png", dpi=120)
     print(f"figure: {Path(run_dir) / 'per_robot.png'}")
+    if split_by_theta:
+        for name, lo, hi, (m, clo, chi, n) in by_theta(run_dir):
+            print(f"  {name} in [{lo:.2f}, {hi:.2f}): bidding - dahiya_whittle {m:+8.2f}  95% CI [{clo:.2f}, {chi:.2f}]  n={n}")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], "--by-theta" in sys.argv[2:])
