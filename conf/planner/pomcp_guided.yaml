@@ -19,3 +19,4 @@ factory:
   checkpoint: ${checkpoint}   # the run's checkpoint (eval.yaml): set it with checkpoint=PATH
   rollout_steps: 0      # policy-head rollout steps before the value head
   prior_mix: 0.1        # share of uniform mass mixed into the PUCT prior
+  belief_at: node       # node: the net at each node's belief | root: at the root's, tabulated (compiles for all beliefs)

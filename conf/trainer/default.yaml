@@ -35,4 +35,5 @@ search:
 rollout_steps: 0
 prior_mix: 0.1
 threads: 1
+belief_at: node          # guided self-play: the net at each node's belief (node) or the root's (root: compiled for all beliefs)
 backend: auto            # self-play search (pure and guided): auto (compiled where it lowers) | python | compiled

@@ -132,3 +132,21 @@ def ba_momdp_belief(problem: Problem, seed: int = 0, levels=SEED_LEVELS, top_k: 
                     prior: float = 1.0) -> BAMOMDPBelief:
     """The joint ``(θ̃, φ)`` belief at the known start (θ̃ = 0, zero counts), top-K monitored."""
     return make_uav_ba_momdp(problem, levels, top_k, prior).belief()
+
+
+def make_uav_ba_problem(n_t: float = 5.0, sigma: float = SIGMA, num_waypoints: int = 4, max_steps: int = 100,
+                        levels=SEED_LEVELS, top_k: int | None = 100, prior: float = 1.0) -> Problem:
+    """The episode of :func:`make_uav_continuous_problem` with the BA-MOMDP as the problem's model.
+
+    For nets over Dirichlet counts (issue #20): the learned layer takes ``problem.model`` and
+    ``problem.prior``, so here they are the BA-MOMDP and its joint ``(θ̃, φ)`` belief; the world
+    (``env``) is still the continuous-tiredness cont-MOMDP(n_t).
+
+    Returns:
+        a Problem named "uav_continuous_ba".
+    """
+    base = make_uav_continuous_problem(n_t, "same", sigma, num_waypoints, max_steps, num_particles=1)
+    model = make_uav_ba_momdp(base, levels, top_k, prior)
+    return Problem(name="uav_continuous_ba", model=model, prior=model.belief(), initial_state=base.initial_state,
+                   sample_hidden=base.sample_hidden, max_steps=max_steps, timeout_is_failure=True, env=base.env,
+                   info={**base.info, "levels": [float(v) for v in levels], "top_k": top_k})

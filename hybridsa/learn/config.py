@@ -57,6 +57,8 @@ class TrainerConfig:
         rollout_steps, prior_mix: guided-search options (learn/guided.py).
         threads: torch threads of the training process.
         backend: search back end of the self-play searches (pure and guided), as eval's ``backend``.
+        belief_at: which belief the net sees in guided self-play: "node" (each node's own) or "root"
+            (the frozen-belief leaf, hybridsa/learn/root_leaf.py: compiled for every belief family).
     """
 
     iterations: int = field(default=6, metadata=rule(ge=1))
@@ -87,6 +89,7 @@ class TrainerConfig:
     prior_mix: float = field(default=0.1, metadata=rule(ge=0, le=1))
     threads: int = field(default=1, metadata=rule(ge=1))
     backend: str = field(default="auto", metadata=rule(choices=("auto", "python", "compiled")))
+    belief_at: str = field(default="node", metadata=rule(choices=("node", "root")))
 
 
 @dataclass

@@ -269,9 +269,12 @@ def compiled_refusal(problem, rollout_steps: int = 0) -> str | None:
     return guided_refusal(problem.model, problem.prior)
 
 
+BELIEF_AT = ("node", "root")
+
+
 def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | None = None,
                 rollout_steps: int = 0, prior_mix: float = 0.0, guide: Guide | None = None,
-                backend: str = "auto"):
+                backend: str = "auto", belief_at: str = "node"):
     """Guided search: the engine with the value head as leaf value and (PUCT) the policy head as prior.
 
     A planner factory (conf/planner/pomcp_guided.yaml): ``make(problem, seed, settings, **kwargs)``.
@@ -285,6 +288,10 @@ def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | No
         backend: "python" (the engine with NetValue / NetPrior), "compiled" (the network in the numba
             kernel, hybridsa/planners/compiled/guided.py; refuses what does not compile, naming why) or
             "auto" (compiled where it compiles). ``PlanResult.info["engine"]`` says which ran.
+        belief_at: "node" (the net at every new node's own belief: value leaf and PUCT prior) or
+            "root" (:class:`~hybridsa.learn.root_leaf.RootNetValue`: the value head at the root's
+            belief, tabulated per search, a uniform PUCT prior; it compiles for every belief family
+            whose model lowers, where "node" compiles for categorical beliefs only).
 
     Returns:
         an :class:`~hybridsa.planners.mcts.MCTS` or a
@@ -295,8 +302,14 @@ def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | No
     from hybridsa.planners.factory import BACKENDS
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if belief_at not in BELIEF_AT:
+        raise ValueError(f"belief_at must be one of {BELIEF_AT}, got {belief_at!r}")
     guide = guide if guide is not None else Guide.lazy(checkpoint, problem)
     st = replace(settings, seed=seed)
+    if belief_at == "root":
+        if rollout_steps:
+            raise ValueError("belief_at='root' has no policy-head rollouts: set rollout_steps=0")
+        return _root_leaf_mcts(problem, st, guide, backend)
     if backend != "python":
         reason = compiled_refusal(problem, rollout_steps)
         if reason is None:
@@ -311,6 +324,21 @@ def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | No
                              "use backend=auto or python")
     prior = NetPrior(guide, prior_mix) if settings.selection == "puct" else None
     return MCTS(problem.model, st, evaluator=NetValue(guide, rollout_steps), prior=prior)
+
+
+def _root_leaf_mcts(problem, settings: MCTSSettings, guide: Guide, backend: str):
+    """Guided search with the frozen-belief leaf (``belief_at="root"``), compiled where the model lowers."""
+    from hybridsa.learn.root_leaf import RootNetValue
+    from hybridsa.planners.evaluators import UniformPrior
+
+    prior = UniformPrior() if settings.selection == "puct" else None
+    if backend != "python":
+        from hybridsa.planners.compiled.planner import CompiledMCTS, can_compile
+        if hasattr(problem.model, "lower") and can_compile(problem.model):
+            return CompiledMCTS(problem.model, settings, evaluator=RootNetValue(guide), prior=prior)
+        if backend == "compiled":
+            raise ValueError(f"backend 'compiled': {problem.name!r}'s model does not lower; use backend=auto or python")
+    return MCTS(problem.model, settings, evaluator=RootNetValue(guide), prior=prior)
 
 
 class NetGreedyPolicy:

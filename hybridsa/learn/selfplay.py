@@ -26,7 +26,7 @@ def build_problem(domain_factory: dict):
 
 
 def search_config(settings: dict, payload: dict | None, rollout_steps: int = 0, prior_mix: float = 0.0,
-                  backend: str = "auto") -> dict:
+                  backend: str = "auto", belief_at: str = "node") -> dict:
     """The planner config of a self-play search: pure MCTS (UCB1, random rollouts) without a net,
     else guided search (built by :func:`hybridsa.runs.factory.build_planner`, like every planner)."""
     if payload is None:
@@ -34,17 +34,17 @@ def search_config(settings: dict, payload: dict | None, rollout_steps: int = 0, 
                 "factory": {"_target_": "hybridsa.planners.factory.mcts", "backend": backend}}
     return {"name": "selfplay_guided", "settings": settings,
             "factory": {"_target_": "hybridsa.learn.guided.guided_mcts", "rollout_steps": rollout_steps,
-                        "prior_mix": prior_mix, "backend": backend}}
+                        "prior_mix": prior_mix, "backend": backend, "belief_at": belief_at}}
 
 
 def build_search(problem, settings: dict, payload: dict | None, rollout_steps: int = 0, prior_mix: float = 0.0,
-                 backend: str = "auto"):
+                 backend: str = "auto", belief_at: str = "node"):
     """The self-play planner of ``settings`` (MCTSSettings fields, with ``seed``) and net ``payload``."""
     from hybridsa.learn.features import FeatureEncoder, FeatureSpec
     from hybridsa.learn.guided import Guide, net_from_payload
     from hybridsa.learn.nets import NumpyNet
 
-    pcfg = search_config(settings, payload, rollout_steps, prior_mix, backend)
+    pcfg = search_config(settings, payload, rollout_steps, prior_mix, backend, belief_at)
     if payload is None:
         return build_planner(pcfg, problem, settings["seed"])
     meta = payload["meta"]
@@ -74,7 +74,8 @@ def play_episodes(job: dict) -> dict:
     budget = Budget.of(job["budget"])
     for world_seed, planner_seed in job["seeds"]:
         planner = build_search(problem, {**job["settings"], "seed": planner_seed}, job["payload"],
-                                  job.get("rollout_steps", 0), job.get("prior_mix", 0.0), job.get("backend", "auto"))
+                                  job.get("rollout_steps", 0), job.get("prior_mix", 0.0), job.get("backend", "auto"),
+                                  job.get("belief_at", "node"))
         ep, rewards = [], []
 
         def record(s, belief, left, res, r, ep=ep, rewards=rewards, planner=planner):

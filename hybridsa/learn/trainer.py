@@ -209,7 +209,8 @@ class Trainer:
         tc = self.tc
         job = {"domain_factory": OmegaConf.to_container(self.cfg.domain.factory), "settings": self.search,
                "payload": self._net_payload(), "feature_spec": self.meta["features"], "budget": budget,
-               "rollout_steps": tc.rollout_steps, "prior_mix": tc.prior_mix, "backend": tc.backend}
+               "rollout_steps": tc.rollout_steps, "prior_mix": tc.prior_mix, "backend": tc.backend,
+               "belief_at": tc.belief_at}
         return run_jobs([{**job, "seeds": part} for part in split_seeds(seeds, max(tc.workers, 1))], tc.workers)
 
     def train_step_block(self) -> dict:

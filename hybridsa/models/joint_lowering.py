@@ -334,7 +334,12 @@ def lower_joint(model, max_bytes: int | None = None) -> LoweredModel:
             idx += v * int(mu)
         return idx
 
+    def decode_state(i: int) -> tuple:
+        if not 0 <= int(i) < S:
+            raise ValueError(f"joint state id {i} outside 0..{S - 1}")
+        return tuple(int(int(i) // int(mu) % d) for d, mu in zip(dims, mult))
+
     return LoweredModel("joint", "theta", S, 1, A, S, model.dim, model.discount, legal, count, term, row_start,
                         row_const, s2, np.zeros(Kout, dtype=np.int64), s2.copy(), rew.astype(np.float64),
                         done.astype(bool), cum, out_term_start, term_coef, term_fac_start, fac_var, fac_pow,
-                        state_encoder=encode_state)
+                        state_encoder=encode_state, state_decoder=decode_state)

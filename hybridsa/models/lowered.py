@@ -109,6 +109,8 @@ class LoweredModel:
     #: Hashable model states (and observations, which are next states) -> ids in [0, S), for models
     #: whose states are not ints (the joint model's tuples); None: states are their own ids.
     state_encoder: Callable | None = None
+    #: The inverse of ``state_encoder``: id -> model state (features of a state need the state itself).
+    state_decoder: Callable | None = None
 
     def __post_init__(self):
         if self.hidden not in HIDDEN_KINDS:

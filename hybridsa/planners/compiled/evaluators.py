@@ -11,7 +11,13 @@ RANDOM         RandomRollout                    uniformly random legal actions, 
 POLICY         PolicyTableRollout               ``policy[s, x]`` actions, depth_left steps
 VALUE          ValueTable                       ``values[s, x]`` (0 when depth_left <= 0)
 GOAL           GoalDistance                     ``-cost * min(dist[s], depth_left)``
+VALUE_TOGO     any with ``compiled_values``     ``values[s, min(depth_left, V - 1)]``
 =============  ===============================  ===============================================
+
+``VALUE_TOGO`` is the protocol for evaluators whose table changes with each search (the frozen-belief
+network leaf, hybridsa/learn/root_leaf.py): ``evaluator.compiled_values(lowered)`` returns the
+``(S, V)`` table for the coming search, and the planner re-lowers the evaluator after calling its
+``start_search`` hook at every ``plan``.
 
 The compiled twins run inside the kernel's one step loop (hybridsa/planners/compiled/kernel.py
 says why): a rollout is the same walk as the tree descent with another action rule.
@@ -23,7 +29,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-RANDOM, POLICY, VALUE, GOAL = 0, 1, 2, 3
+RANDOM, POLICY, VALUE, GOAL, VALUE_TOGO = 0, 1, 2, 3, 4
 
 
 class LoweredEvaluator(NamedTuple):
@@ -48,6 +54,15 @@ def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
     ones_f, ones_i = np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
     if getattr(evaluator, "needs_belief", False):
         return None
+    table_fn = getattr(evaluator, "compiled_values", None)
+    if table_fn is not None:
+        V = table_fn(lowered)
+        if V is None:
+            return None
+        V = np.ascontiguousarray(V, dtype=np.float64)
+        if V.ndim != 2 or V.shape[0] != S or V.shape[1] < 1:
+            raise ValueError(f"compiled_values must have shape ({S}, V >= 1), got {V.shape}")
+        return LoweredEvaluator(VALUE_TOGO, V, ones_i, 0.0)
     # Exact types only: a subclass may override evaluate() with anything.
     kind = type(evaluator)
     if evaluator is None or kind is RandomRollout:

@@ -27,7 +27,7 @@ import math
 import numpy as np
 from numba import njit
 
-from hybridsa.planners.compiled.evaluators import GOAL, RANDOM, VALUE
+from hybridsa.planners.compiled.evaluators import GOAL, RANDOM, VALUE, VALUE_TOGO
 from hybridsa.planners.compiled.hidden import draw_level, drift_theta
 from hybridsa.planners.compiled.poly import poly_at
 from hybridsa.planners.compiled.rng import uniform
@@ -173,6 +173,9 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                 break
             if kind == GOAL:
                 leaf = -cost * min(values[s2, 0], left)
+                break
+            if kind == VALUE_TOGO:
+                leaf = values[s2, min(left, values.shape[1] - 1)]
                 break
             in_tree = False  # RANDOM / POLICY: roll out from (s2, x2) for the steps left
             s, x = s2, x2

@@ -173,7 +173,7 @@ class CompiledMCTS:
         budget = Budget.of(budget)
         t0 = time.perf_counter()
         L = self.lowered
-        s = L.state_id(s)
+        s_model, s = s, L.state_id(s)
         if not 0 <= s < L.num_states:
             raise ValueError(f"state {s} is outside 0..{L.num_states - 1} of the lowered model")
         if self._root_state is None or not self.settings.reuse_tree or self._root_state != s:
@@ -182,6 +182,11 @@ class CompiledMCTS:
         depth = self.settings.max_depth if steps_left is None else min(steps_left, self.settings.max_depth)
         if depth < 1:
             raise ValueError(f"the search depth must be >= 1, got {depth} (steps_left {steps_left})")
+        start = getattr(self.evaluator, "start_search", None)
+        if start is not None:  # the engine's plug-in hook; a per-search table is lowered again after it
+            start(s_model, belief, depth)
+            if hasattr(self.evaluator, "compiled_values"):
+                self._ev = tuple(lower_evaluator(self.evaluator, self.model, self.lowered))
         self._rng = new_state(int(self.np_rng.integers(0, 2**63 - 1)))
         sims = self._run(s, belief, budget, t0, depth)
         res = self._result(sims, time.perf_counter() - t0)

@@ -1,0 +1,187 @@
+"""The frozen-belief network leaf: the value head at the *root's* belief, tabulated per search.
+
+Guided search proper (hybridsa/learn/guided.py) asks the net about every new node's own belief,
+so every expansion pays a belief update and a feature projection.  For categorical beliefs the
+compiled kernel does both (hybridsa/planners/compiled/guided.py); for the other families (Bernstein
+coefficients, particle statistics, Dirichlet counts) those updates are Python, and they, not the
+net, bound the search at about 10³ simulations per second (Grid5: 800/s).
+
+:class:`RootNetValue` keeps the search compiled for every family by freezing the belief at the
+root: the leaf value of a node with observable state ``s`` and ``k`` steps left is
+``V_net(s, b_root, k)``.  Before each search it evaluates the value head once for every
+observable state and every ``k`` up to the search depth, one batched forward of ``S·(depth+1)``
+rows, and hands the table ``(S, depth + 1)`` to the compiled kernel (evaluator kind
+``VALUE_TOGO``, hybridsa/planners/compiled/evaluators.py).  What the belief learns inside the tree
+still reaches the value through the root-sampled θ of each simulation (BAMCP); what is lost is
+the net's view of the posterior *at* the leaf, which within one search's few steps of depth moves
+little from the root's.  ``benchmarks/root_leaf_probe.py`` measures what that costs against the
+per-node guide where both run.
+
+The same evaluator runs on the Python engine (``evaluate`` reads the same function at the node's
+state), which is the reference the compiled table is tested against.
+"""
+
+from __future__ import annotations
+
+import weakref
+
+import numpy as np
+
+from hybridsa.learn.guided import Guide
+from hybridsa.planners.evaluators import LeafEvaluator
+
+
+class RootNetValue(LeafEvaluator):
+    """Leaf value ``V_net(s, b_root, depth_left)`` (module docstring).
+
+    Args:
+        guide: the :class:`Guide` with the net and its feature encoder (it may load lazily).
+
+    Attributes:
+        root_belief: the belief of the search in progress (set by :meth:`start_search`).
+    """
+
+    needs_belief = False  # the node's own belief is not needed: that is the point
+
+    def __init__(self, guide: Guide):
+        self.guide = guide
+        self.root_belief = None
+        self._depth = 0
+        self._root_state = None
+        self.tables = 0  # tables built (one per search)
+
+    def start_search(self, s, belief, steps_to_go: int) -> None:
+        """Engine hook: load the net if needed and freeze ``belief`` (and the root ``s``) for this search."""
+        self.guide.ensure()
+        self.root_belief, self._depth, self._root_state = belief, int(steps_to_go), s
+
+    def search_info(self) -> dict:
+        return {"net_tables": self.tables}
+
+    def evaluate(self, s, x, depth_left, rng, belief=None):
+        if depth_left <= 0:
+            return 0.0
+        if self.root_belief is None:
+            raise ValueError("RootNetValue.evaluate before start_search: the engine calls the hook at each plan")
+        return self.guide.outputs(s, self.root_belief, int(depth_left))[0]
+
+    def compiled_values(self, lowered) -> np.ndarray:
+        """The table for the compiled kernel, shape ``(S, depth + 1)``: ``[s, k] = V_net(s, b_root, k)``, 0 at k = 0.
+
+        Only the entries a search can read are computed: ``(s, depth - d)`` for the states ``s``
+        reachable from the root in exactly ``d`` steps (:func:`reachable_layers`); the rest are NaN.
+        On a large joint model (seq_3x10: 10,648 states) the full table was a forward pass of 117k
+        rows, 1.1 s per decision; the reachable entries are a fraction of it.  Before the first
+        search (when the planner lowers its evaluator at construction) the table is ``(S, 1)`` of
+        NaN: a search that read it would return NaN values, never plausible ones.
+
+        Raises:
+            TypeError: a lowered model whose ids are not its states (a state_encoder) and that has no
+                state_decoder to get them back, since the encoder needs the model's own states.
+        """
+        S = lowered.num_states
+        if self.root_belief is None:
+            return np.full((S, 1), np.nan)
+        enc, depth = self.guide.encoder, self._depth
+        st = _state_table(self.model, lowered, enc)
+        layers = _layers(lowered, lowered.state_id(self._root_state), depth)
+        rows_s = np.concatenate([layers[d] for d in range(1, depth)]) if depth > 1 else np.zeros(0, np.int64)
+        rows_k = np.concatenate([np.full(len(layers[d]), depth - d) for d in range(1, depth)]) if depth > 1 \
+            else np.zeros(0, np.int64)
+        table = np.full((S, depth + 1), np.nan)
+        table[:, 0] = 0.0
+        if len(rows_s):
+            cap = enc.spec.max_togo
+            b = _belief_part(enc, self.root_belief)
+            ks = np.minimum(rows_k, cap)
+            X = np.concatenate([st[rows_s], np.broadcast_to(b, (len(rows_s), len(b))), (ks / cap)[:, None],
+                                np.eye(cap + 1)[ks]], axis=1)
+            with _single_blas_thread():
+                table[rows_s, rows_k] = self.guide.net.batch(X)[0]
+        self.tables += 1
+        return table
+
+
+def reachable_layers(lowered, s0: int, depth: int) -> list[np.ndarray]:
+    """``layers[d]``: the lowered states reachable from ``s0`` in exactly ``d`` steps, d = 0 .. depth - 1.
+
+    Through any hidden index and any action (a superset of what a search visits), never through an
+    outcome that ends the episode (nothing is evaluated after it).  Each layer is sorted, int64.
+    """
+    X, A = lowered.num_hidden, lowered.num_actions
+    rs, s2s, done = lowered.row_start, lowered.out_s2, lowered.out_done
+    cur = np.array([int(s0)], dtype=np.int64)
+    layers = [cur]
+    xa = (np.arange(X)[:, None] * A + np.arange(A)[None, :]).ravel()
+    for _ in range(1, depth):
+        rows = (cur[:, None] * (X * A) + xa[None, :]).ravel()
+        lo, hi = rs[rows], rs[rows + 1]
+        n = hi - lo
+        starts = np.repeat(lo - np.cumsum(n) + n, n)
+        idx = starts + np.arange(int(n.sum()))
+        cur = np.unique(s2s[idx][~done[idx]])
+        layers.append(cur)
+    return layers
+
+
+# Reachable layers per (lowered model, root, depth): an episode asks the same few roots again; the
+# state-feature table per model: encoding all 10,648 joint states costs ~0.1 s, once.
+_LAYERS: dict = {}
+_STATE_TABLES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _layers(lowered, s0: int, depth: int) -> list[np.ndarray]:
+    key = (id(lowered), s0, depth)
+    got = _LAYERS.get(key)
+    if got is None or got[0] is not lowered:
+        if len(_LAYERS) > 4096:
+            _LAYERS.clear()
+        got = _LAYERS[key] = (lowered, reachable_layers(lowered, s0, depth))
+    return got[1]
+
+
+def _state_table(model, lowered, encoder) -> np.ndarray:
+    """The encoder's state features of every lowered id, shape (S, S_f), memoised per model."""
+    key = (encoder.state_size, lowered.num_states)
+    try:
+        cached = _STATE_TABLES.get(model)
+    except TypeError:
+        cached = None
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    decode = lowered.state_decoder
+    if lowered.state_encoder is not None and decode is None:
+        raise TypeError("RootNetValue needs the model states of the lowered ids: this lowered model has a "
+                        "state_encoder but no state_decoder")
+    states = range(lowered.num_states) if decode is None else (decode(i) for i in range(lowered.num_states))
+    table = np.stack([encoder.state_part(s) for s in states])
+    try:
+        _STATE_TABLES[model] = (key, table)
+    except TypeError:
+        pass
+    return table
+
+
+_BLAS = None
+
+
+def _single_blas_thread():
+    """A context with OpenBLAS on one thread.  Why: a search's table is a few hundred rows, and on a busy
+    2-core machine multi-threaded OpenBLAS took 29 ms for the sa_simplex table against 2 ms on one thread
+    (the threads spin-wait for cores the other processes hold)."""
+    global _BLAS
+    if _BLAS is None:
+        from threadpoolctl import ThreadpoolController
+        _BLAS = ThreadpoolController()
+    return _BLAS.limit(limits=1, user_api="blas")
+
+
+def _belief_part(encoder, belief) -> np.ndarray:
+    """The encoder's belief features of ``belief``, checked against the width it was built for, shape (B,)."""
+    from hybridsa.learn.features import belief_features
+
+    b = belief_features(belief, encoder.spec)
+    if len(b) != encoder.belief_size:
+        raise ValueError(f"{type(belief).__name__} features have width {len(b)}, the net was trained on "
+                         f"{encoder.belief_type} of width {encoder.belief_size}")
+    return b

@@ -1,0 +1,121 @@
+"""The frozen-belief network leaf (hybridsa/learn/root_leaf.py) on a Bernstein-belief HP²-MDP.
+
+* the compiled table equals the Python evaluator, entry by entry (1e-9), and is rebuilt per search;
+* before any search the table is NaN (a misuse cannot look plausible);
+* the kernel reads column ``depth_left``: a depth-2 search (every leaf has 1 step left) equals a
+  ``ValueTable`` search on that column, bit for bit, and a table shifted in another column changes
+  a deeper search only;
+* Python and compiled searches agree in distribution, and a shifted value head fails that check;
+* the factory compiles it for beliefs the per-node guide cannot, refuses rollouts, and the joint
+  model's ids are decoded back to its tuples.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hybridsa.domains.grid5 import make_grid5_problem
+from hybridsa.learn.guided import guided_mcts
+from hybridsa.learn.root_leaf import RootNetValue, reachable_layers
+from hybridsa.planners.compiled.planner import CompiledMCTS, lowered_of
+from hybridsa.planners.evaluators import ValueTable
+from hybridsa.planners.mcts import MCTS, MCTSSettings
+from tests.learn.test_compiled_guided import make_guide
+from tests.planners.test_compiled_equivalence import ALPHA, Z_MAX, compare
+
+GRID = make_grid5_problem(max_steps=8)
+SET = {"max_depth": 6, "exploration": 5.0, "selection": "puct", "final": "visits"}
+
+
+def _guide(**kw):
+    return make_guide(GRID, max_togo=6, value_scale=3.0, value_loc=-4.0, **kw)
+
+
+def test_table_equals_python_evaluator_and_follows_the_root():
+    ev = RootNetValue(_guide())
+    ev.bind(GRID.model, 1.0, np.random.default_rng(0))
+    L = lowered_of(GRID.model)
+    assert np.isnan(ev.compiled_values(L)).all() and ev.compiled_values(L).shape == (L.num_states, 1)
+    rng = np.random.default_rng(0)
+    tables = []
+    for b in (GRID.prior, GRID.prior.update(0, 1, 1, 1)):
+        ev.start_search(GRID.initial_state, b, 6)
+        T = ev.compiled_values(L)
+        assert T.shape == (L.num_states, 7) and (T[:, 0] == 0).all()
+        layers = reachable_layers(L, GRID.initial_state, 6)
+        for d in range(1, 6):  # what a depth-6 search can read: the states d steps away, with 6 - d left
+            assert len(layers[d]) and np.isfinite(T[layers[d], 6 - d]).all()
+        for s, k in zip(*np.nonzero(np.isfinite(T[:, 1:]))):
+            assert abs(T[s, k + 1] - ev.evaluate(int(s), None, int(k + 1), rng)) < 1e-9
+        tables.append(T)
+    assert np.nanmax(np.abs(tables[0] - tables[1])) > 1e-6  # the posterior moved the table
+
+
+def _searches(guide, engine, seeds, settings=SET, sims=300, belief=None):
+    Q, V, acts = [], [], []
+    for seed in seeds:
+        cls = CompiledMCTS if engine == "compiled" else MCTS
+        p = cls(GRID.model, MCTSSettings(seed=seed, **settings), evaluator=RootNetValue(guide))
+        r = p.plan(GRID.initial_state, belief or GRID.prior, sims)
+        Q.append(r.q_values)
+        V.append(r.visits / r.visits.sum())
+        acts.append(r.action)
+    return np.array(Q), np.array(V), np.array(acts)
+
+
+def test_kernel_reads_the_steps_left_column():
+    g = _guide()
+    ev = RootNetValue(g)
+    ev.bind(GRID.model, 1.0, np.random.default_rng(0))
+    ev.start_search(GRID.initial_state, GRID.prior, 2)
+    col = np.nan_to_num(ev.compiled_values(lowered_of(GRID.model))[:, 1], nan=1e9)  # 1e9: read where it must not
+    st = {**SET, "max_depth": 2}
+    a = CompiledMCTS(GRID.model, MCTSSettings(seed=3, **st), evaluator=RootNetValue(g)).plan(0, GRID.prior, 500)
+    b = CompiledMCTS(GRID.model, MCTSSettings(seed=3, **st), evaluator=ValueTable(col)).plan(0, GRID.prior, 500)
+    np.testing.assert_array_equal(a.q_values, b.q_values)
+    np.testing.assert_array_equal(a.visits, b.visits)
+
+
+def test_python_and_compiled_agree_and_a_shifted_head_is_detected():
+    g = _guide()
+    py = _searches(g, "python", range(30), sims=200)
+    co = _searches(g, "compiled", range(10_000, 10_200), sims=200)
+    stats = compare(py, co, GRID.model.num_actions)
+    assert stats["z_q"] < Z_MAX and stats["z_visits"] < Z_MAX and stats["p_action"] > ALPHA, stats
+    shifted = make_guide(GRID, max_togo=6, value_scale=3.0, value_loc=-1.0)  # the value head up by 3
+    shifted = _searches(shifted, "compiled", range(10_000, 10_200), sims=200)
+    stats = compare(py, shifted, GRID.model.num_actions)
+    assert not (stats["z_q"] < Z_MAX and stats["z_visits"] < Z_MAX), stats
+
+
+def test_factory_compiles_it_for_polynomial_beliefs_and_refuses_rollouts():
+    g = _guide()
+    st = MCTSSettings(**SET)
+    p = guided_mcts(GRID, 0, st, guide=g, belief_at="root")
+    assert isinstance(p, CompiledMCTS)
+    r = p.plan(GRID.initial_state, GRID.prior, 200)
+    assert r.info["engine"] == "compiled" and np.isfinite(r.q_values[list(GRID.model.actions(0))]).all()
+    assert isinstance(guided_mcts(GRID, 0, st, guide=g, belief_at="root", backend="python"), MCTS)
+    with pytest.raises(ValueError, match="rollout"):
+        guided_mcts(GRID, 0, st, guide=g, belief_at="root", rollout_steps=2)
+    with pytest.raises(ValueError, match="belief_at"):
+        guided_mcts(GRID, 0, st, guide=g, belief_at="leaf")
+
+
+def test_joint_model_ids_decode_to_its_states():
+    from hybridsa.domains.sequential_tasks import make_sequential_problem
+
+    prob = make_sequential_problem(num_robots=2, num_tasks=3)
+    L = lowered_of(prob.model)
+    for i in range(L.num_states):
+        assert L.state_id(L.state_decoder(i)) == i
+    g = make_guide(prob, max_togo=3, value_scale=0.5, value_loc=0.5)
+    ev = RootNetValue(g)
+    ev.bind(prob.model, 1.0, np.random.default_rng(0))
+    ev.start_search(prob.initial_state, prob.prior, 3)
+    T = ev.compiled_values(L)
+    s0 = prob.initial_state
+    for i in np.flatnonzero(np.isfinite(T[:, 2])):
+        s = L.state_decoder(int(i))
+        assert abs(T[i, 2] - ev.evaluate(s, None, 2, np.random.default_rng(0))) < 1e-9
