@@ -115,7 +115,6 @@ def test_joint_model_ids_decode_to_its_states():
     ev.bind(prob.model, 1.0, np.random.default_rng(0))
     ev.start_search(prob.initial_state, prob.prior, 3)
     T = ev.compiled_values(L)
-    s0 = prob.initial_state
     for i in np.flatnonzero(np.isfinite(T[:, 2])):
         s = L.state_decoder(int(i))
         assert abs(T[i, 2] - ev.evaluate(s, None, 2, np.random.default_rng(0))) < 1e-9
