@@ -3,7 +3,7 @@
     python train/plot_curve.py RUN_DIR OUT_STEM [--title TEXT] [--command TEXT]
 
 Writes ``OUT_STEM.png`` (return with the paired exact return, regret with its paired 95 % interval,
-value RMSE against exact) and ``OUT_STEM.json`` (the per-iteration numbers shown, plus the command).
+value RMSE against exact; where the domain has no exact value, the training losses and the search speed) and ``OUT_STEM.json`` (the per-iteration numbers shown, plus the command).
 """
 
 from __future__ import annotations
@@ -44,20 +44,33 @@ def main() -> None:
     fig, ax = plt.subplots(1, 3, figsize=(14, 4))
     ret, sem = col("eval/return_mean"), col("eval/return_sem")
     ax[0].errorbar(it, ret, yerr=[1.96 * s for s in sem], fmt="o-", ms=3, label="guided search")
-    ax[0].plot(it, col("eval/exact_return_mean"), "k--", label="exact policy, same worlds")
-    ax[0].plot(it, col("eval/exact_value"), "k:", label="V*")
+    if any("eval/exact_value" in r for r in rows):
+        ax[0].plot(it, col("eval/exact_return_mean"), "k--", label="exact policy, same worlds")
+        ax[0].plot(it, col("eval/exact_value"), "k:", label="V*")
     ax[0].set(xlabel="iteration", ylabel="mean discounted return", title="return")
     ax[0].legend(fontsize=8)
-    reg, half = col("eval/regret_paired"), col("eval/regret_paired_ci95")
-    ax[1].errorbar(it, reg, yerr=half, fmt="o-", ms=3, label="paired regret vs exact (95 % CI)")
-    ax[1].axhline(0, color="k", lw=0.8)
-    v = abs(rows[-1].get("eval/exact_value", float("nan")))
-    ax[1].axhline(0.02 * v, color="g", ls="--", lw=0.8, label="2 % of |V*|")
-    ax[1].set(xlabel="iteration", ylabel="regret", title="regret")
+    def has(k):
+        return any(k in r for r in rows)
+
+    if has("eval/regret_paired"):
+        reg, half = col("eval/regret_paired"), col("eval/regret_paired_ci95")
+        ax[1].errorbar(it, reg, yerr=half, fmt="o-", ms=3, label="paired regret vs exact (95 % CI)")
+        ax[1].axhline(0, color="k", lw=0.8)
+        v = abs(rows[-1].get("eval/exact_value", float("nan")))
+        ax[1].axhline(0.02 * v, color="g", ls="--", lw=0.8, label="2 % of |V*|")
+        ax[1].set(xlabel="iteration", ylabel="regret", title="regret")
+    else:  # no exact value for this domain: what the trainer does measure
+        ax[1].plot(it, col("loss/value"), "o-", ms=3, label="value loss (normalised targets)")
+        ax[1].plot(it, col("loss/policy"), "s-", ms=3, label="policy loss")
+        ax[1].set(xlabel="iteration", ylabel="training loss", title="losses (no exact value here)", yscale="log")
     ax[1].legend(fontsize=8)
-    ax[2].plot(it, col("value_error/heldout_rmse"), "o-", ms=3, label="held-out beliefs")
-    ax[2].plot(it, col("value_error/table_rmse"), "s-", ms=3, label="whole exact table")
-    ax[2].set(xlabel="iteration", ylabel="RMSE of V against exact", title="value error", yscale="log")
+    if has("value_error/heldout_rmse"):
+        ax[2].plot(it, col("value_error/heldout_rmse"), "o-", ms=3, label="held-out beliefs")
+        ax[2].plot(it, col("value_error/table_rmse"), "s-", ms=3, label="whole exact table")
+        ax[2].set(xlabel="iteration", ylabel="RMSE of V against exact", title="value error", yscale="log")
+    else:
+        ax[2].plot(it, col("search/simulations_per_s"), "o-", ms=3, label="self-play search")
+        ax[2].set(xlabel="iteration", ylabel="simulations per second", title="search speed (no exact value here)")
     ax[2].legend(fontsize=8)
     if a.title:
         fig.suptitle(a.title)

@@ -9,6 +9,7 @@
 #     --compare guided pure_100x 100x --compare guided_time pure_time equal_time
 defaults:
   - /planner@baselines.pure: pomcp
+  - /planner@baselines.pure_same: pomcp
   - /planner@baselines.pure_time: pomcp
   - /planner@baselines.guided_time: pomcp_guided
   - override /domain: seq_3x10
@@ -31,6 +32,10 @@ baselines:
   pure:
     name: pomcp_100x
     budget: 10000
+    settings: {max_depth: 10, exploration: 1.0, selection: ucb1, final: q}
+  pure_same:   # pure search at the guided budget: how much headroom the domain leaves
+    name: pomcp_same
+    budget: 100
     settings: {max_depth: 10, exploration: 1.0, selection: ucb1, final: q}
   pure_time:
     name: pomcp_time

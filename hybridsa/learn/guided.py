@@ -121,6 +121,17 @@ class Guide:
         self._last = (belief, s, togo, out)
         return out
 
+    def togo(self, k: int) -> int:
+        """The steps-to-go input for a node with ``k`` steps of search left.
+
+        On a finite-horizon problem that is ``k``.  On a goal problem (meta ``finite_horizon`` False)
+        the trainer records every target with the root's search depth (there is no horizon to count
+        down), so the net has only seen that one value: a leaf asks it with the root's ``root_togo``
+        too, the value to go of a problem whose end is the goal, not a step count.  (Asked with
+        ``k`` instead, the steps-to-go one-hot reaches slots no target ever set.)
+        """
+        return int(k) if self.meta.get("finite_horizon", True) else int(self.root_togo)
+
     def policy(self, s, belief, togo: int, actions) -> np.ndarray:
         """Policy-head probabilities over ``actions`` (legal ones), shape (len(actions),)."""
         return masked_softmax(self.outputs(s, belief, togo)[1], actions)
@@ -174,7 +185,7 @@ class NetPrior:
         self.guide.root_togo = steps_to_go
 
     def probabilities(self, s, actions, belief, depth: int) -> list[float]:
-        p = self.guide.policy(s, belief, self.guide.root_togo - depth, actions)
+        p = self.guide.policy(s, belief, self.guide.togo(self.guide.root_togo - depth), actions)
         if self.mix:
             p = (1.0 - self.mix) * p + self.mix / len(actions)
         return p.tolist()
@@ -210,12 +221,12 @@ class NetValue(LeafEvaluator):
         if belief is None:
             raise ValueError("NetValue needs the node's belief (the engine passes it when needs_belief is True)")
         if not self.rollout_steps:
-            return self.guide.outputs(s, belief, depth_left)[0]
+            return self.guide.outputs(s, belief, self.guide.togo(depth_left))[0]
         model, gamma, guide = self.model, self.discount, self.guide
         ret, disc = 0.0, 1.0
         for k in range(min(self.rollout_steps, depth_left)):
             acts = model.actions(s)
-            a = acts[int(np.argmax(guide.policy(s, belief, depth_left - k, acts)))]
+            a = acts[int(np.argmax(guide.policy(s, belief, guide.togo(depth_left - k), acts)))]
             s2, x, r, done, o = model.step(s, x, a, rng)
             ret += disc * r
             disc *= gamma
@@ -227,7 +238,7 @@ class NetValue(LeafEvaluator):
                 pass  # an approximate belief can miss a sampled outcome; keep it
             s = s2
         left = depth_left - min(self.rollout_steps, depth_left)
-        return ret + (disc * guide.outputs(s, belief, left)[0] if left > 0 else 0.0)
+        return ret + (disc * guide.outputs(s, belief, guide.togo(left))[0] if left > 0 else 0.0)
 
 
 def lower_guide(guide: Guide, lowered) -> tuple:
@@ -253,7 +264,7 @@ def lower_guide(guide: Guide, lowered) -> tuple:
                         f"{lowered.num_hidden}, this one was trained on {enc.belief_type} of width {enc.belief_size}")
     table = np.stack([enc.state_part(s) for s in range(lowered.num_states)])
     return (LoweredNet.from_layers(net.W, net.b, net.Wh, net.bh, net.relu, net.loc, net.scale),
-            LoweredFeatures(table, int(enc.spec.max_togo)))
+            LoweredFeatures(table, int(enc.spec.max_togo), not guide.meta.get("finite_horizon", True)))
 
 
 def compiled_refusal(problem, rollout_steps: int = 0) -> str | None:

@@ -53,6 +53,7 @@ class RootNetValue(LeafEvaluator):
     def start_search(self, s, belief, steps_to_go: int) -> None:
         """Engine hook: load the net if needed and freeze ``belief`` (and the root ``s``) for this search."""
         self.guide.ensure()
+        self.guide.root_togo = int(steps_to_go)
         self.root_belief, self._depth, self._root_state = belief, int(steps_to_go), s
 
     def search_info(self) -> dict:
@@ -63,7 +64,7 @@ class RootNetValue(LeafEvaluator):
             return 0.0
         if self.root_belief is None:
             raise ValueError("RootNetValue.evaluate before start_search: the engine calls the hook at each plan")
-        return self.guide.outputs(s, self.root_belief, int(depth_left))[0]
+        return self.guide.outputs(s, self.root_belief, self.guide.togo(int(depth_left)))[0]
 
     def compiled_values(self, lowered) -> np.ndarray:
         """The table for the compiled kernel, shape ``(S, depth + 1)``: ``[s, k] = V_net(s, b_root, k)``, 0 at k = 0.
@@ -93,7 +94,7 @@ class RootNetValue(LeafEvaluator):
         if len(rows_s):
             cap = enc.spec.max_togo
             b = _belief_part(enc, self.root_belief)
-            ks = np.minimum(rows_k, cap)
+            ks = np.minimum([self.guide.togo(k) for k in rows_k] if len(rows_k) else rows_k, cap).astype(np.int64)
             X = np.concatenate([st[rows_s], np.broadcast_to(b, (len(rows_s), len(b))), (ks / cap)[:, None],
                                 np.eye(cap + 1)[ks]], axis=1)
             with _single_blas_thread():

@@ -118,3 +118,19 @@ def test_joint_model_ids_decode_to_its_states():
     for i in np.flatnonzero(np.isfinite(T[:, 2])):
         s = L.state_decoder(int(i))
         assert abs(T[i, 2] - ev.evaluate(s, None, 2, np.random.default_rng(0))) < 1e-9
+
+
+def test_goal_problem_nets_are_asked_with_the_roots_steps_to_go():
+    """The trainer records a goal problem's targets with the root's search depth only; leaves ask the same."""
+    g = _guide()
+    g.meta = {"finite_horizon": False}
+    ev = RootNetValue(g)
+    ev.bind(GRID.model, 1.0, np.random.default_rng(0))
+    ev.start_search(GRID.initial_state, GRID.prior, 6)
+    T = ev.compiled_values(lowered_of(GRID.model))
+    entries = list(zip(*np.nonzero(np.isfinite(T[:, 1:]))))
+    assert len({k for _, k in entries}) == 5  # leaves with 1..5 steps left
+    for s, k in entries:
+        assert abs(T[s, k + 1] - g.outputs(int(s), GRID.prior, 6)[0]) < 1e-9
+    g.meta = {"finite_horizon": True}
+    assert g.togo(3) == 3 and RootNetValue(g).guide.togo(3) == 3

@@ -142,7 +142,8 @@ class CompiledGuidedMCTS(CompiledMCTS):
                              f"{net.num_actions} logits, its state table has {feats.state_table.shape[0]} rows; the "
                              f"model needs {D} features, {L.num_actions} actions and {L.num_states} states")
         self._net = tuple(net)
-        self._feats = (np.ascontiguousarray(feats.state_table, dtype=np.float64), int(feats.max_togo))
+        self._feats = (np.ascontiguousarray(feats.state_table, dtype=np.float64), int(feats.max_togo),
+                       bool(feats.fixed_togo))
 
     def plan(self, s: Hashable, belief: Belief, budget: Budget | float,
              steps_left: int | None = None) -> PlanResult:

@@ -6,7 +6,7 @@ function so the unguided loop stays as it is:
 * every node carries its categorical belief ``node_belief[n] (X,)``, computed at expansion from
   the parent's by :func:`~hybridsa.planners.compiled.belief.categorical_update` (the Python
   engine's ``_node_belief``; an impossible observation keeps the parent's belief, as there);
-* a new node's features ``(s', b', togo = max_depth - depth)`` go through the MLP once
+* a new node's features ``(s', b', togo = max_depth - depth)`` (``max_depth`` on a goal problem: Guide.togo) go through the MLP once
   (:mod:`hybridsa.planners.compiled.net`): the value head is the leaf value (``NetValue``) and,
   under PUCT, the masked softmax of the policy head mixed with uniform is stored per edge
   (``NetPrior``), as the Python engine asks the prior and the evaluator about the same node;
@@ -140,7 +140,8 @@ def simulate_guided(m, out_p, t, node_belief, edge_prior, net, feats, s0, root_x
             if child >= 0:
                 node, s, x = child, s2, x2
                 continue
-            togo = max_depth - depth
+            fixed = feats[2]  # a goal problem's net: the root's steps to go everywhere (Guide.togo)
+            togo = max_depth if fixed else max_depth - depth
             expanded = count[0] < max_nodes
             n_new = count[0]
             if expanded:
@@ -166,11 +167,11 @@ def simulate_guided(m, out_p, t, node_belief, edge_prior, net, feats, s0, root_x
             for j in range(X):
                 rb[j] = bel[j]
             rs, rx, leaf, disc = s2, x2, 0.0, 1.0
-            steps = min(rollout_steps, togo)
+            steps = min(rollout_steps, max_depth - depth)
             ended = False
             for kk in range(steps):
                 if kk > 0:
-                    net_eval(net, feats, memo, counts, rs, rb, togo - kk, feat, h, h2, out)
+                    net_eval(net, feats, memo, counts, rs, rb, togo if fixed else togo - kk, feat, h, h2, out)
                 kr = legal_count[rs]
                 ra, zbest = legal[rs, 0], -np.inf
                 for j in range(kr):  # argmax of the masked softmax = of the legal logits (first on ties)
@@ -198,8 +199,8 @@ def simulate_guided(m, out_p, t, node_belief, edge_prior, net, feats, s0, root_x
                     for j in range(X):
                         rb[j] = rb2[j]
                 rs, rx = out_s2[o_k], out_x2[o_k]
-            if not ended and togo - steps > 0:
-                net_eval(net, feats, memo, counts, rs, rb, togo - steps, feat, h, h2, out)
+            if not ended and max_depth - depth - steps > 0:
+                net_eval(net, feats, memo, counts, rs, rb, togo if fixed else togo - steps, feat, h, h2, out)
                 leaf += disc * (out[0] * scale + loc)
             break
         g = leaf

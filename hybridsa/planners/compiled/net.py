@@ -80,6 +80,8 @@ class LoweredNet(NamedTuple):
 class LoweredFeatures(NamedTuple):
     state_table: np.ndarray
     max_togo: int
+    #: a goal problem's net: every node is asked with the root's steps to go (Guide.togo says why)
+    fixed_togo: bool = False
 
     def size(self, num_hidden: int) -> int:
         """D for a belief over ``num_hidden`` indices."""
