@@ -83,24 +83,56 @@ class RootNetValue(LeafEvaluator):
         S = lowered.num_states
         if self.root_belief is None:
             return np.full((S, 1), np.nan)
-        enc, depth = self.guide.encoder, self._depth
-        st = _state_table(self.model, lowered, enc)
-        layers = _layers(lowered, lowered.state_id(self._root_state), depth)
-        rows_s = np.concatenate([layers[d] for d in range(1, depth)]) if depth > 1 else np.zeros(0, np.int64)
-        rows_k = np.concatenate([np.full(len(layers[d]), depth - d) for d in range(1, depth)]) if depth > 1 \
-            else np.zeros(0, np.int64)
+        enc, depth, net = self.guide.encoder, self._depth, self.guide.net
+        rows_s, rows_k, base = self._rows(lowered, enc, net)
         table = np.full((S, depth + 1), np.nan)
         table[:, 0] = 0.0
         if len(rows_s):
-            cap = enc.spec.max_togo
+            # The first layer's pre-activation is [state | belief | togo] @ W1 + b1; the state and togo parts
+            # are fixed per (root, depth) and cached in ``base``, the belief part is one row per search.
+            sf, B = enc.state_size, enc.belief_size
             b = _belief_part(enc, self.root_belief)
-            ks = np.minimum([self.guide.togo(k) for k in rows_k] if len(rows_k) else rows_k, cap).astype(np.int64)
-            X = np.concatenate([st[rows_s], np.broadcast_to(b, (len(rows_s), len(b))), (ks / cap)[:, None],
-                                np.eye(cap + 1)[ks]], axis=1)
             with _single_blas_thread():
-                table[rows_s, rows_k] = self.guide.net.batch(X)[0]
+                h = base + b @ net.W[0][sf:sf + B]
+                table[rows_s, rows_k] = _value_from_first(net, h)
         self.tables += 1
         return table
+
+    def _rows(self, lowered, enc, net) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The readable entries ``(rows_s, rows_k)`` of this search and their belief-free first-layer part, memoised."""
+        depth = self._depth
+        s0 = lowered.state_id(self._root_state)
+        key = (id(lowered), s0, depth, id(net), self.guide.togo(1))
+        got = _ROWS.get(key)
+        if got is not None and got[0] is lowered and got[1] is net:
+            return got[2]
+        layers = _layers(lowered, s0, depth)
+        rows_s = np.concatenate([layers[d] for d in range(1, depth)]) if depth > 1 else np.zeros(0, np.int64)
+        rows_k = (np.concatenate([np.full(len(layers[d]), depth - d) for d in range(1, depth)]) if depth > 1
+                  else np.zeros(0, np.int64)).astype(np.int64)
+        cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
+        ks = np.minimum(rows_k if self.guide.togo(1) == 1 else np.full_like(rows_k, self.guide.togo(1)), cap)
+        togo = np.concatenate([(ks / cap)[:, None], np.eye(cap + 1)[ks]], axis=1)
+        st = _state_table(self.model, lowered, enc)
+        W1 = net.W[0]
+        with _single_blas_thread():
+            base = st[rows_s] @ W1[:sf] + togo @ W1[sf + B:] + net.b[0]
+        if len(_ROWS) > 1024:
+            _ROWS.clear()
+        _ROWS[key] = (lowered, net, (rows_s, rows_k, base))
+        return rows_s, rows_k, base
+
+
+def _value_from_first(net, h: np.ndarray) -> np.ndarray:
+    """The value head of ``net`` (a NumpyNet) from the first layer's pre-activation ``h (N, H)``, shape (N,)."""
+    act = (lambda z: np.maximum(z, 0.0)) if net.relu else np.tanh
+    h = act(h)
+    for W, b in zip(net.W[1:], net.b[1:]):
+        h = act(h @ W + b)
+    return (h @ net.Wh[:, 0] + net.bh[0]) * net.scale + net.loc
+
+
+_ROWS: dict = {}
 
 
 def reachable_layers(lowered, s0: int, depth: int) -> list[np.ndarray]:
