@@ -13,7 +13,9 @@ rule: >-
   95 % interval of A's estimated value minus it); it is contradicted when the
   interval lies below 0. A claim "A matches B" holds when a TOST equivalence test at the 5 % level with the
   margin named in the row passes (an interval that merely contains 0 is not evidence of equality); it is
-  contradicted when the 95 % interval excludes 0. **yes**: the claim holds at every point the seed makes it for,
+  contradicted when the 95 % interval excludes 0. A claim "A is no worse than B by more than Δ" holds when the
+  one-sided test of A − B ≤ −Δ at the 5 % level rejects (the lower half of that TOST); it is contradicted when
+  the 95 % interval lies below −Δ. **yes**: the claim holds at every point the seed makes it for,
   on the seed's protocol or with the deviations the row and its chapter page list; **partly**: it holds at some
   points or in some of the variants tried, and the row says which; **no**: it holds nowhere and is contradicted
   somewhere; **not shown**: the evidence is insufficient either way (intervals contain 0, the equivalence test

@@ -11,6 +11,10 @@ YAML, rendered above the table):
 * a claim ``equal`` ("A matches B") holds at a point if a TOST equivalence test with the stated
   margin passes (:mod:`hybridsa.experiments.equivalence`), is contradicted if the 95 % interval
   excludes 0, and is not shown otherwise (including when no interval or no n was recorded);
+* a claim ``noninferior`` ("A is no worse than B by more than the margin Δ") holds at a point if
+  the one-sided test of ``H0: A − B ≤ −Δ`` at 5 % rejects (the lower half of the TOST: the 90 %
+  interval's lower end above −Δ), is contradicted if the 95 % interval lies below −Δ, and is not
+  shown otherwise;
 * a finding is **yes** if it holds at every point, **partly** at some, **no** if it holds at none
   and is contradicted at one, else **not shown**; a row combines its findings the same way.
 
@@ -224,10 +228,18 @@ def point_verdict(claim: str, p: Point, margin: float | None = None) -> tuple[st
         if p.lo > 0:
             return YES, ""
         return ("against", "interval below 0") if p.hi < 0 else (NOT_SHOWN, "interval contains 0")
-    if claim != "equal":
-        raise ValueError(f"claim must be 'better' or 'equal', got {claim!r}")
+    if claim not in ("equal", "noninferior"):
+        raise ValueError(f"claim must be 'better', 'equal' or 'noninferior', got {claim!r}")
     if margin is None:
-        raise ValueError("an 'equal' claim needs a margin")
+        raise ValueError(f"an {claim!r} claim needs a margin")
+    if claim == "noninferior":
+        if p.n is None:
+            return ("against", "interval below -margin") if p.hi < -margin else (NOT_SHOWN, "n not recorded")
+        r = tost(mean=p.mean, sem=sem_from_ci(p.lo, p.hi, p.n), n=p.n, margin=margin)
+        detail = "one-sided p < 0.001" if r.p_lower < 0.001 else f"one-sided p = {r.p_lower:.2g}"
+        if r.p_lower < r.alpha:
+            return YES, detail
+        return ("against", detail + ", interval below -margin") if p.hi < -margin else (NOT_SHOWN, detail)
     if p.n is None:
         return ("against", "interval excludes 0") if excludes_zero else (NOT_SHOWN, "n not recorded: no TOST")
     r = tost(mean=p.mean, sem=sem_from_ci(p.lo, p.hi, p.n), n=p.n, margin=margin)
@@ -255,18 +267,18 @@ def finding_verdict(f: dict, values: dict) -> tuple[str, str]:
     labels, notes = [], []
     for p in pts:
         margin = None
-        if f["claim"] == "equal":
+        if f["claim"] in ("equal", "noninferior"):
             m = margins.get(str(p.x), f.get("margin"))
             margin = float(values[m]) * f.get("margin_rel", 1.0) if isinstance(m, str) else m
             margin = abs(margin) if margin is not None else None
         v, detail = point_verdict(f["claim"], p, margin)
         labels.append(v)
-        if f["claim"] == "equal" and detail:
+        if f["claim"] in ("equal", "noninferior") and detail:
             notes.append(f"{p.x}: {detail}")
     k = sum(v == YES for v in labels)
     against = sum(v == "against" for v in labels)
     label = f.get("label", f["points"])
-    if f["claim"] == "equal" and f.get("margin") is not None and not margins:
+    if f["claim"] in ("equal", "noninferior") and f.get("margin") is not None and not margins:
         label += f" (TOST margin ±{Num(margin):.3g})"
     account = f"{label}: {k}/{len(labels)} yes"
     if against:

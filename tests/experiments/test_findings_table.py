@@ -69,6 +69,11 @@ def test_point_and_combination_rule():
     assert point_verdict("equal", Point(1, 0.1, -0.4, 0.6, 500), margin=1.0)[0] == "yes"
     assert point_verdict("equal", Point(1, 0.2, -6.5, 6.9, 500), margin=4.6)[0] == "not shown"
     assert point_verdict("equal", Point(1, 6.1, 3.3, 8.9, None), margin=0.13)[0] == "against"
+    # no worse by more than the margin: a better A passes, an equal one with a tight interval too
+    assert point_verdict("noninferior", Point(1, 3.0, 2.1, 3.9, 500), margin=0.5)[0] == "yes"
+    assert point_verdict("noninferior", Point(1, -0.1, -0.3, 0.1, 500), margin=0.5)[0] == "yes"
+    assert point_verdict("noninferior", Point(1, -0.3, -0.7, 0.1, 500), margin=0.5)[0] == "not shown"
+    assert point_verdict("noninferior", Point(1, -2.0, -2.5, -1.5, 500), margin=0.5)[0] == "against"
     assert combine(["yes", "yes"]) == "yes"
     assert combine(["yes", "not shown"]) == "partly"
     assert combine(["against", "not shown"]) == "no"
