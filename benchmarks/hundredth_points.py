@@ -1,0 +1,60 @@
+"""Collect the issue #20 comparisons of docs/learned/hundredth/*_paired.json into the points the findings table reads.
+
+    python benchmarks/hundredth_points.py [--dir docs/learned/hundredth]
+
+Writes ``<dir>/points.json``: ``hundredth`` (guided at b vs pure at 100·b) and ``equal_time`` (guided vs pure at
+the same wall time), each a list of ``{x, mean, lo, hi, n}`` (x = the domain), plus ``margins`` (2 % of |pure's
+return| per domain, the margin each comparison was run with) and ``headroom`` (pure at 100·b − pure at b, where
+it was run). The comparisons are picked by their arm names (``SELECT``), one per domain and kind.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+#: (file stem, domain label) -> arm pairs (a, b) for hundredth / equal_time / headroom
+SELECT = {
+    ("uav_h12", "Ch.4 uav_h12"): {"hundredth": ("guided_100", "pure_10000"), "equal_time": ("guided_100_t", "pure_1000_t")},
+    ("tag", "Tag"): {"hundredth": ("guided_100", "pure_10000"), "equal_time": ("guided_100_t", "pure_150_t")},
+    ("sa_simplex", "Ch.5 sa_simplex"): {"hundredth": ("guided", "pure_100x"), "equal_time": ("guided_time", "pure_time"),
+                                        "headroom": ("pure_100x", "pure_same")},
+    ("seq_3x10", "Ch.7 seq_3x10"): {"hundredth": ("guided", "pure_100x"), "equal_time": ("guided_time", "pure_time"),
+                                    "headroom": ("pure_100x", "pure_same")},
+    ("uav_continuous", "Ch.6 uav_continuous"): {"hundredth": ("guided", "pure_100x"),
+                                                "equal_time": ("guided_time", "pure_time"),
+                                                "headroom": ("pure_100x", "pure_same")},
+    ("uav_continuous_ba_selfplay100", "Ch.6 uav_continuous_ba"): {"hundredth": ("guided", "pure_100x"),
+                                                                  "equal_time": ("guided_time", "pure_time"),
+                                                                  "headroom": ("pure_100x", "pure_same")},
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dir", default="docs/learned/hundredth", type=Path)
+    args = ap.parse_args(argv)
+    out: dict = {"command": "python benchmarks/hundredth_points.py", "hundredth": [], "equal_time": [],
+                 "headroom": [], "margins": {}}
+    for (stem, label), kinds in SELECT.items():
+        path = args.dir / f"{stem}_paired.json"
+        if not path.is_file():
+            print(f"skip {label}: {path} missing", file=sys.stderr)
+            continue
+        comps = {(c["a"], c["b"]): c for c in json.loads(path.read_text())["comparisons"]}
+        for kind, pair in kinds.items():
+            c = comps.get(pair)
+            if c is None:
+                raise SystemExit(f"{path}: no comparison {pair[0]} - {pair[1]} (have {sorted(comps)})")
+            out[kind].append({"x": label, "mean": c["mean"], "lo": c["ci95"][0], "hi": c["ci95"][1], "n": c["n"]})
+            if kind == "hundredth":
+                out["margins"][label] = c["margin"]
+    (args.dir / "points.json").write_text(json.dumps(out, indent=1) + "\n")
+    print(f"wrote {args.dir / 'points.json'}: " + ", ".join(f"{k} {len(out[k])}" for k in ("hundredth", "equal_time")))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
