@@ -370,6 +370,36 @@ rows:
         and seq_2x3 the 95 % intervals (±{d[UAV].hw:.1f}, ±{d[seq_2x3].hw:.3f}) are wider than the margins (2 % of |V*|), and for any n ≥ 10
         the 90 % interval a TOST uses is at least 0.8 of that width, so it would fail
 
+  - id: learned_hundredth
+    chapter: "learned ([docs](docs/learned/hundredth_beliefs.md))"
+    seed: "issue #20: guided search at 1/100 of the simulations is no worse than pure search by more than 2 %, and beats it at equal wall time"
+    command: >-
+      python eval/evaluate.py experiment=hundredth_DOMAIN checkpoint=docs/learned/hundredth/DOMAIN_net.pt
+      hydra.run.dir=RUN && python benchmarks/hundredth.py --domain DOMAIN --out docs/learned/hundredth --arm ... &&
+      python benchmarks/hundredth_points.py (uav_h12 and Tag: docs/learned/hundredth.md)
+    values:
+      h: {json: docs/learned/hundredth/points.json, key: hundredth}
+      e: {json: docs/learned/hundredth/points.json, key: equal_time}
+      r: {json: docs/learned/hundredth/points.json, key: headroom}
+      m4: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.4 uav_h12"]}
+      mt: {json: docs/learned/hundredth/points.json, key: [margins, "Tag"]}
+      m5: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.5 sa_simplex"]}
+      m7: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.7 seq_3x10"]}
+      m6: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous"]}
+      m6b: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_ba"]}
+    ours: >-
+      500 paired runs per point (equal time on uav_h12: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
+      At equal wall time: {e:+.3g}. Headroom (pure 10⁴ − pure 100): {r:+.3g}. Categorical beliefs (uav_h12, Tag) use
+      the per-node guide; the others the frozen-belief leaf (compiled for every family)
+    verdict:
+      findings:
+        - claim: noninferior
+          points: h
+          margins: {"Ch.4 uav_h12": m4, "Tag": mt, "Ch.5 sa_simplex": m5, "Ch.7 seq_3x10": m7, "Ch.6 uav_continuous": m6, "Ch.6 uav_continuous_ba": m6b}
+          label: "no worse than 100× pure (margin 2 % of |pure|)"
+        - {claim: better, points: e, label: "equal wall time"}
+      note: "Where pure search has room to gain from 100× the simulations (sa_simplex, seq_3x10) the frozen-belief leaf falls short of it; on the Ch.6 UAVs the budget hardly matters"
+
   - id: learned_time
     chapter: "learned"
     seed: "guided beats pure at equal wall time"
