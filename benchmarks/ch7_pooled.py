@@ -2,6 +2,7 @@
 
     python benchmarks/ch7_pooled.py RUN_DIR        # RUN_DIR of ch7_nav_fixed or ch7_nav_general
     python benchmarks/ch7_pooled.py RUN_DIR --by-theta   # also: the paired difference by the episode's θ
+    python benchmarks/ch7_pooled.py RUN_DIR --json OUT   # also: write the pooled rows and the paired points
 
 The eval loop keeps one row per (planner, map); the seed reports the mean over maps and episodes
 of the reward per robot, so this divides each episode's return by its number of robots and pools.
@@ -101,7 +102,22 @@ def by_theta(run_dir: str | Path, a: str = "bidding", b: str = "dahiya_whittle",
     return out
 
 
-def main(run_dir: str, split_by_theta: bool = False) -> None:
+def write_json(run_dir: str | Path, out: str | Path, command: str) -> dict:
+    """Write the pooled per-robot rows and the paired bidding − Dahiya points per k (docs/findings.yaml form).
+
+    Returns:
+        ``{"command", "pooled": [{planner, k, mean, lo, hi, n}], "points": [{x: k, mean, lo, hi, n}]}``.
+    """
+    doc = {"command": command,
+           "pooled": [{"planner": p, "k": k, "mean": m, "lo": lo, "hi": hi, "n": n}
+                      for (p, k), (m, lo, hi, n) in pooled(run_dir).items()],
+           "points": [{"x": k, "mean": m, "lo": lo, "hi": hi, "n": n}
+                      for k, (m, lo, hi, n) in paired(run_dir).items()]}
+    Path(out).write_text(json.dumps(doc, indent=1) + "\n")
+    return doc
+
+
+def main(run_dir: str, split_by_theta: bool = False, json_out: str | None = None) -> None:
     res = pooled(run_dir)
     for (planner, k), (m, lo, hi, n) in res.items():
         print(f"{planner:>15s} k={k}: per-robot reward {m:8.2f}  95% CI [{lo:.2f}, {hi:.2f}]  n={n}")
@@ -140,5 +156,11 @@ def main(run_dir: str, split_by_theta: bool = False) -> None:
             print(f"  {name} in [{lo:.2f}, {hi:.2f}): bidding - dahiya_whittle {m:+8.2f}  95% CI [{clo:.2f}, {chi:.2f}]  n={n}")
 
 
+    if json_out:
+        write_json(run_dir, json_out, "python benchmarks/ch7_pooled.py " + " ".join(sys.argv[1:]))
+        print(f"wrote {json_out}")
+
+
 if __name__ == "__main__":
-    main(sys.argv[1], "--by-theta" in sys.argv[2:])
+    rest = sys.argv[2:]
+    main(sys.argv[1], "--by-theta" in rest, rest[rest.index("--json") + 1] if "--json" in rest else None)
