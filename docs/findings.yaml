@@ -29,9 +29,12 @@ rows:
     command: >-
       python eval/evaluate.py experiment=ch4_uav_fig2 eval.episodes=2000 planner.budget=10000
       planner.settings.max_depth=12 eval.workers=2 hydra.run.dir=RUN; python benchmarks/ch4_optimality_bound.py --horizon 20;
-      python benchmarks/ch4_fig2_gap.py --budgets 1000 10000 100000 300000 1000000 3000000 --episodes 300 300 200 100 50 20
+      python benchmarks/ch4_fig2_gap.py --budgets 1000 10000 100000 300000 1000000 3000000 --episodes 300 300 200 100 50 20;
+      python benchmarks/ch4_fig2_gap.py --n-f N --budgets 100000 --episodes 50 --out benchmarks/results/ch4_fig2_gap_nfN.json
+      (N = 1, 3, 5, 7, 10, 13) && python benchmarks/ch4_fig2_gap_by_nf.py --budget 100000 ...
     values:
       gap: {json: benchmarks/results/ch4_fig2_gap.json, key: saving_points}
+      gnf: {json: benchmarks/results/ch4_fig2_gap_by_nf.json, key: points}
       det: {json: docs/ch4/ch4_findings.json, key: fig2_1e4.vs_det}
       stoch: {json: docs/ch4/ch4_findings.json, key: fig2_1e4.vs_stoch}
       so3: {json: docs/ch4/ch4_uav_fig2_1e4_summary.json, list: rows, where: {planner: sosas_pomcp, setting: {n_f_d: 3}}, field: mean}
@@ -47,13 +50,16 @@ rows:
       simulations, measuring POMCP's regret exactly (the sum of exact Q* action gaps along its own decisions, H = 20):
       saving over the deterministic MDP {gap[1000]} at 10³, {gap[10000]} at 10⁴, {gap[100000]} at 10⁵,
       {gap[300000]} at 3×10⁵, {gap[1000000]} at 10⁶, {gap[3000000]} at 3×10⁶ simulations. POMCP finds about 70 % of
-      the possible {b2:.2f}; the rest does not shrink past 10⁵ simulations
+      the possible {b2:.2f}; the rest does not shrink past 10⁵ simulations. The same estimator at 10⁵ simulations for
+      every n_f (50 episodes each, 200 at n_f = 2): saving n_f = 3 {gnf[3]}, 5 {gnf[5]}, 7 {gnf[7]}, 10 {gnf[10]},
+      13 {gnf[13]}; at n_f = 1 {gnf[1]:.4f}, i.e. nothing (bound {b1:.4f})
     verdict:
       findings:
         - {claim: better, points: det, label: "vs det. MDP"}
         - {claim: better, points: gap, label: "n_f = 2 by exact regret, 10³–3×10⁶ sims"}
+        - {claim: better, points: gnf, label: "n_f = 1…13 by exact regret at 10⁵ sims"}
         - {claim: better, points: stoch, label: "vs stoch. MDP"}
-      note: "At n_f = 1 the claim is impossible in this model (proved: saving ≤ {b1:.4f})"
+      note: "At n_f = 1 the claim is impossible in this model (proved: saving ≤ {b1:.4f}); the exact-regret point there passes the rule with a saving of {gnf[1].mean:.4f} petrol, which is nothing"
 
   - id: ch4_fig3
     chapter: "4"
