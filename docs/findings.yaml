@@ -157,6 +157,14 @@ rows:
       hc: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
       bc: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: theta_blind}, field: cost}
       cc: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
+      tg: {md: docs/ch5/strait_30x/table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
+      tp: {md: docs/ch5/strait_30x/table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
+      th: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: sims}
+      tps: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: bamcp_pf_seed_M500}, field: sims}
+      thc: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
+      tbc: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: theta_blind}, field: cost}
+      tcc: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
+      dh: {json: docs/ch5/strait_30x/paired_hp2_1.5s_minus_0.05s.json, key: points}
     ours: >-
       On fields where learning θ is worth 26 % (SeaGrid strait) and 45 % (Grid5-hard) of the clairvoyant cost; 100
       paired runs per point, the seed's BAMCP-G / -PF, equal total time (0.05 s per decision for update + sampling +
@@ -164,14 +172,19 @@ rows:
       {sg.min:+.2f} … {sg.max:+.2f}, BAMCP-PF {sp.min:+.2f} … {sp.max:+.2f}; Grid5-hard: BAMCP-G {gg.min:+.2f} …
       {gg.max:+.2f}, BAMCP-PF {gp.min:+.2f} … {gp.max:+.2f}. On the strait HP² fails {hf:.0%} of runs (cost
       {hc:.1f}; θ-blind {bc:.1f}, clairvoyant {cc:.1f}): its exact update and sampling leave it {hs:.0f} simulations
-      per decision against {ps:.0f} for PF M = 300
+      per decision against {ps:.0f} for PF M = 300. At 30× the time (1.5 s per decision, M = 500, 31 paired runs):
+      particle − HP² cost, BAMCP-G {tg[500]}, BAMCP-PF {tp[500]}; HP² costs {thc:.1f} (θ-blind {tbc:.1f}, clairvoyant
+      {tcc:.1f}) with {th:.0f} simulations per decision against {tps:.0f} for PF; against its own 0.05 s runs on the
+      same seeds HP²'s cost fell by {dh[all]}
     verdict:
       findings:
         - {claim: better, points: sg, label: "strait G"}
         - {claim: better, points: sp, label: "strait PF"}
+        - {claim: better, points: tg, label: "strait G at 1.5 s"}
+        - {claim: better, points: tp, label: "strait PF at 1.5 s"}
         - {claim: better, points: gg, label: "Grid5-hard G"}
         - {claim: better, points: gp, label: "Grid5-hard PF"}
-      note: "The comparison falls against HP² on the strait: at equal total time its exact update and root sampling take about half of each decision"
+      note: "The comparison falls against HP² on the strait at 0.05 s: at equal total time its exact update and root sampling take about half of each decision. At 1.5 s HP² is level with both within noise (31 runs), still with about half the particle rows' simulations (root sampling 0.5 s of each 1.5 s)"
 
   - id: ch5_value
     chapter: "5"
