@@ -327,16 +327,21 @@ rows:
       sb: {json: docs/ch7/ch7_findings.json, key: nav_fixed.seed_bidding}
       sd: {json: docs/ch7/ch7_findings.json, key: nav_fixed.seed_dahiya}
       sg: {json: docs/ch7/ch7_findings.json, key: nav_fixed.seed_gap}
+      nb: {json: docs/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: bidding}, field: mean}
+      nd: {json: docs/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: dahiya_whittle}, field: mean}
+      ns: {json: docs/ch7/seed_budget_nav/pooled.json, key: points}
     ours: >-
       paired bidding − Dahiya per robot in three human-range regimes (the seed gives none): near the prior mean
       (`nav_fixed`) {r[nav_fixed]}; human in [0.3, 1], weak robots (`_hard`) {r[nav_fixed_hard]}; human in [0.1, 1],
       weak robots (`_wide`) {r[nav_fixed_wide]}, bidding {wb:.1f} vs Dahiya {wd:.1f}. The gap appears only after V_i
       was changed (a stuck robot's rescue valued at the posterior mean) and in the third regime tried; it is
       {r[nav_fixed_wide].mean:.0f} per robot against the seed's {sg:.0f}, and bidding scores {wb:.0f} against the
-      seed's {sb:.0f}
+      seed's {sb:.0f}. Wide regime with each bid searched at ≥ 10⁵ simulations (compiled; 0.02 s per decision
+      before), 30 of maps 0–99 × 1 episode: bidding {nb:.1f} vs Dahiya {nd:.1f}, paired {ns[4]} per robot
     verdict:
       findings:
         - {claim: better, points: r, label: "regimes"}
+        - {claim: better, points: ns, label: "wide, 10⁵ sims per bid"}
 
   - id: ch7_grid
     chapter: "7"
