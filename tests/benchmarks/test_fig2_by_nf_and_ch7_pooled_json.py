@@ -59,5 +59,5 @@ def test_ch7_pooled_json_is_per_robot_and_paired_on_map_and_seed(tmp_path):
     # 4 robots: per-robot differences 10, 0, 20 -> mean 10
     (p,) = doc["points"]
     assert p["x"] == 4 and p["n"] == 3 and p["mean"] == pytest.approx(10.0)
-    bid = [r for r in doc["pooled"] if r["planner"] == "bidding"][0]
+    bid = next(r for r in doc["pooled"] if r["planner"] == "bidding")
     assert bid["mean"] == pytest.approx((-10.0 - 25.0 - 15.0) / 3) and json.loads((tmp_path / "out.json").read_text()) == doc
