@@ -31,9 +31,12 @@ rows:
     command: >-
       python eval/evaluate.py experiment=ch4_uav_fig2 eval.episodes=2000 planner.budget=10000
       planner.settings.max_depth=12 eval.workers=2 hydra.run.dir=RUN; python benchmarks/ch4_optimality_bound.py --horizon 20;
-      python benchmarks/ch4_fig2_gap.py --budgets 1000 10000 100000 300000 1000000 3000000 --episodes 300 300 200 100 50 20
+      python benchmarks/ch4_fig2_gap.py --budgets 1000 10000 100000 300000 1000000 3000000 --episodes 300 300 200 100 50 20;
+      python benchmarks/ch4_fig2_gap.py --n-f N --budgets 100000 --episodes 50 --out benchmarks/results/ch4_fig2_gap_nfN.json
+      (N = 1, 3, 5, 7, 10, 13) && python benchmarks/ch4_fig2_gap_by_nf.py --budget 100000 ...
     values:
       gap: {json: benchmarks/results/ch4_fig2_gap.json, key: saving_points}
+      gnf: {json: benchmarks/results/ch4_fig2_gap_by_nf.json, key: points}
       det: {json: docs/ch4/ch4_findings.json, key: fig2_1e4.vs_det}
       stoch: {json: docs/ch4/ch4_findings.json, key: fig2_1e4.vs_stoch}
       so3: {json: docs/ch4/ch4_uav_fig2_1e4_summary.json, list: rows, where: {planner: sosas_pomcp, setting: {n_f_d: 3}}, field: mean}
@@ -49,13 +52,16 @@ rows:
       simulations, measuring POMCP's regret exactly (the sum of exact Q* action gaps along its own decisions, H = 20):
       saving over the deterministic MDP {gap[1000]} at 10³, {gap[10000]} at 10⁴, {gap[100000]} at 10⁵,
       {gap[300000]} at 3×10⁵, {gap[1000000]} at 10⁶, {gap[3000000]} at 3×10⁶ simulations. POMCP finds about 70 % of
-      the possible {b2:.2f}; the rest does not shrink past 10⁵ simulations
+      the possible {b2:.2f}; the rest does not shrink past 10⁵ simulations. The same estimator at 10⁵ simulations for
+      every n_f (50 episodes each, 200 at n_f = 2): saving n_f = 3 {gnf[3]}, 5 {gnf[5]}, 7 {gnf[7]}, 10 {gnf[10]},
+      13 {gnf[13]}; at n_f = 1 {gnf[1]:.4f}, i.e. nothing (bound {b1:.4f})
     verdict:
       findings:
         - {claim: better, points: det, label: "vs det. MDP"}
         - {claim: better, points: gap, label: "n_f = 2 by exact regret, 10³–3×10⁶ sims"}
+        - {claim: better, points: gnf, label: "n_f = 1…13 by exact regret at 10⁵ sims"}
         - {claim: better, points: stoch, label: "vs stoch. MDP"}
-      note: "At n_f = 1 the claim is impossible in this model (proved: saving ≤ {b1:.4f})"
+      note: "At n_f = 1 the claim is impossible in this model (proved: saving ≤ {b1:.4f}); the exact-regret point there passes the rule with a saving of {gnf[1].mean:.4f} petrol, which is nothing"
 
   - id: ch4_fig3
     chapter: "4"
@@ -153,6 +159,14 @@ rows:
       hc: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
       bc: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: theta_blind}, field: cost}
       cc: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
+      tg: {md: docs/ch5/strait_30x/table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
+      tp: {md: docs/ch5/strait_30x/table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
+      th: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: sims}
+      tps: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: bamcp_pf_seed_M500}, field: sims}
+      thc: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
+      tbc: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: theta_blind}, field: cost}
+      tcc: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
+      dh: {json: docs/ch5/strait_30x/paired_hp2_1.5s_minus_0.05s.json, key: points}
     ours: >-
       On fields where learning θ is worth 26 % (SeaGrid strait) and 45 % (Grid5-hard) of the clairvoyant cost; 100
       paired runs per point, the seed's BAMCP-G / -PF, equal total time (0.05 s per decision for update + sampling +
@@ -160,14 +174,19 @@ rows:
       {sg.min:+.2f} … {sg.max:+.2f}, BAMCP-PF {sp.min:+.2f} … {sp.max:+.2f}; Grid5-hard: BAMCP-G {gg.min:+.2f} …
       {gg.max:+.2f}, BAMCP-PF {gp.min:+.2f} … {gp.max:+.2f}. On the strait HP² fails {hf:.0%} of runs (cost
       {hc:.1f}; θ-blind {bc:.1f}, clairvoyant {cc:.1f}): its exact update and sampling leave it {hs:.0f} simulations
-      per decision against {ps:.0f} for PF M = 300
+      per decision against {ps:.0f} for PF M = 300. At 30× the time (1.5 s per decision, M = 500, 31 paired runs):
+      particle − HP² cost, BAMCP-G {tg[500]}, BAMCP-PF {tp[500]}; HP² costs {thc:.1f} (θ-blind {tbc:.1f}, clairvoyant
+      {tcc:.1f}) with {th:.0f} simulations per decision against {tps:.0f} for PF; against its own 0.05 s runs on the
+      same seeds HP²'s cost fell by {dh[all]}
     verdict:
       findings:
         - {claim: better, points: sg, label: "strait G"}
         - {claim: better, points: sp, label: "strait PF"}
+        - {claim: better, points: tg, label: "strait G at 1.5 s"}
+        - {claim: better, points: tp, label: "strait PF at 1.5 s"}
         - {claim: better, points: gg, label: "Grid5-hard G"}
         - {claim: better, points: gp, label: "Grid5-hard PF"}
-      note: "The comparison falls against HP² on the strait: at equal total time its exact update and root sampling take about half of each decision"
+      note: "The comparison falls against HP² on the strait at 0.05 s: at equal total time its exact update and root sampling take about half of each decision. At 1.5 s HP² is level with both within noise (31 runs), still with about half the particle rows' simulations (root sampling 0.5 s of each 1.5 s)"
 
   - id: ch5_value
     chapter: "5"
@@ -310,16 +329,21 @@ rows:
       sb: {json: docs/ch7/ch7_findings.json, key: nav_fixed.seed_bidding}
       sd: {json: docs/ch7/ch7_findings.json, key: nav_fixed.seed_dahiya}
       sg: {json: docs/ch7/ch7_findings.json, key: nav_fixed.seed_gap}
+      nb: {json: docs/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: bidding}, field: mean}
+      nd: {json: docs/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: dahiya_whittle}, field: mean}
+      ns: {json: docs/ch7/seed_budget_nav/pooled.json, key: points}
     ours: >-
       paired bidding − Dahiya per robot in three human-range regimes (the seed gives none): near the prior mean
       (`nav_fixed`) {r[nav_fixed]}; human in [0.3, 1], weak robots (`_hard`) {r[nav_fixed_hard]}; human in [0.1, 1],
       weak robots (`_wide`) {r[nav_fixed_wide]}, bidding {wb:.1f} vs Dahiya {wd:.1f}. The gap appears only after V_i
       was changed (a stuck robot's rescue valued at the posterior mean) and in the third regime tried; it is
       {r[nav_fixed_wide].mean:.0f} per robot against the seed's {sg:.0f}, and bidding scores {wb:.0f} against the
-      seed's {sb:.0f}
+      seed's {sb:.0f}. Wide regime with each bid searched at ≥ 10⁵ simulations (compiled; 0.02 s per decision
+      before), 30 of maps 0–99 × 1 episode: bidding {nb:.1f} vs Dahiya {nd:.1f}, paired {ns[4]} per robot
     verdict:
       findings:
         - {claim: better, points: r, label: "regimes"}
+        - {claim: better, points: ns, label: "wide, 10⁵ sims per bid"}
 
   - id: ch7_grid
     chapter: "7"
