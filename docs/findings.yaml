@@ -20,9 +20,11 @@ rule: >-
   points or in some of the variants tried, and the row says which; **no**: it holds nowhere and is contradicted
   somewhere; **not shown**: the evidence is insufficient either way (intervals contain 0, the equivalence test
   fails or could not be computed, or no interval was recorded). Rows marked **new** measure something the seed
-  does not claim; **trend** rows check a growth claim, not a comparison of planners. Budgets are quick protocols
-  on a 2-core machine (10²–10⁴ simulations or 0.02–0.05 s per decision, against the seed's 3×10⁵–3×10⁶ trials
-  and 20–120 s); each chapter's page has the full commands and the reasons for every difference.
+  does not claim; **trend** rows check a growth claim, not a comparison of planners. The first budgets were quick
+  protocols on a 2-core machine (10²–10⁴ simulations or 0.02–0.05 s per decision, against the seed's 3×10⁵–3×10⁶
+  trials and 20–120 s); rows F1, F2, F6, F10, F11 and F12 add points re-run at ≥ 30× those budgets or at the
+  seed's own, with fewer runs, as each row says; each chapter's page has the full commands and the reasons for
+  every difference.
 
 rows:
   - id: ch4_fig2

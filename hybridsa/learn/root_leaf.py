@@ -14,8 +14,8 @@ rows, and hands the table ``(S, depth + 1)`` to the compiled kernel (evaluator k
 ``VALUE_TOGO``, hybridsa/planners/compiled/evaluators.py).  What the belief learns inside the tree
 still reaches the value through the root-sampled θ of each simulation (BAMCP); what is lost is
 the net's view of the posterior *at* the leaf, which within one search's few steps of depth moves
-little from the root's.  ``benchmarks/root_leaf_probe.py`` measures what that costs against the
-per-node guide where both run.
+little from the root's.  docs/learned/hundredth_beliefs.md measures what it buys (500 paired
+episodes per domain against pure search at 1x and 100x the simulations).
 
 The same evaluator runs on the Python engine (``evaluate`` reads the same function at the node's
 state), which is the reference the compiled table is tested against.
