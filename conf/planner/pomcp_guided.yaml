@@ -20,3 +20,4 @@ factory:
   rollout_steps: 0      # policy-head rollout steps before the value head
   prior_mix: 0.1        # share of uniform mass mixed into the PUCT prior
   belief_at: node       # node: the net at each node's belief | root: at the root's, tabulated (compiles for all beliefs)
+  root_prior: true      # belief_at=root under PUCT: the policy head at the root's belief as prior (false: uniform)

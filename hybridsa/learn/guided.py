@@ -285,7 +285,7 @@ BELIEF_AT = ("node", "root")
 
 def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | None = None,
                 rollout_steps: int = 0, prior_mix: float = 0.0, guide: Guide | None = None,
-                backend: str = "auto", belief_at: str = "node"):
+                backend: str = "auto", belief_at: str = "node", root_prior: bool = True):
     """Guided search: the engine with the value head as leaf value and (PUCT) the policy head as prior.
 
     A planner factory (conf/planner/pomcp_guided.yaml): ``make(problem, seed, settings, **kwargs)``.
@@ -301,8 +301,10 @@ def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | No
             "auto" (compiled where it compiles). ``PlanResult.info["engine"]`` says which ran.
         belief_at: "node" (the net at every new node's own belief: value leaf and PUCT prior) or
             "root" (:class:`~hybridsa.learn.root_leaf.RootNetValue`: the value head at the root's
-            belief, tabulated per search, a uniform PUCT prior; it compiles for every belief family
+            belief, tabulated per search, and under PUCT the policy head there as prior; it compiles for every belief family
             whose model lowers, where "node" compiles for categorical beliefs only).
+        root_prior: with ``belief_at="root"`` and PUCT, the policy head at the root's belief as the
+            prior (tabulated per state and steps left like the value); False: a uniform prior.
 
     Returns:
         an :class:`~hybridsa.planners.mcts.MCTS` or a
@@ -320,7 +322,7 @@ def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | No
     if belief_at == "root":
         if rollout_steps:
             raise ValueError("belief_at='root' has no policy-head rollouts: set rollout_steps=0")
-        return _root_leaf_mcts(problem, st, guide, backend)
+        return _root_leaf_mcts(problem, st, guide, backend, root_prior, prior_mix)
     if backend != "python":
         reason = compiled_refusal(problem, rollout_steps)
         if reason is None:
@@ -337,19 +339,22 @@ def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | No
     return MCTS(problem.model, st, evaluator=NetValue(guide, rollout_steps), prior=prior)
 
 
-def _root_leaf_mcts(problem, settings: MCTSSettings, guide: Guide, backend: str):
+def _root_leaf_mcts(problem, settings: MCTSSettings, guide: Guide, backend: str, root_prior: bool,
+                    prior_mix: float):
     """Guided search with the frozen-belief leaf (``belief_at="root"``), compiled where the model lowers."""
-    from hybridsa.learn.root_leaf import RootNetValue
+    from hybridsa.learn.root_leaf import RootNetPrior, RootNetValue
     from hybridsa.planners.evaluators import UniformPrior
 
-    prior = UniformPrior() if settings.selection == "puct" else None
+    puct = settings.selection == "puct"
+    leaf = RootNetValue(guide, prior=puct and root_prior, prior_mix=prior_mix)
     if backend != "python":
         from hybridsa.planners.compiled.planner import CompiledMCTS, can_compile
         if hasattr(problem.model, "lower") and can_compile(problem.model):
-            return CompiledMCTS(problem.model, settings, evaluator=RootNetValue(guide), prior=prior)
+            return CompiledMCTS(problem.model, settings, evaluator=leaf, prior=UniformPrior() if puct else None)
         if backend == "compiled":
             raise ValueError(f"backend 'compiled': {problem.name!r}'s model does not lower; use backend=auto or python")
-    return MCTS(problem.model, settings, evaluator=RootNetValue(guide), prior=prior)
+    prior = (RootNetPrior(leaf) if leaf.prior else UniformPrior()) if puct else None
+    return MCTS(problem.model, settings, evaluator=leaf, prior=prior)
 
 
 class NetGreedyPolicy:

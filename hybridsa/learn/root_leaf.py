@@ -36,6 +36,9 @@ class RootNetValue(LeafEvaluator):
 
     Args:
         guide: the :class:`Guide` with the net and its feature encoder (it may load lazily).
+        prior: also give the compiled kernel a PUCT prior: the policy head at the root's belief, per
+            (state, steps left), tabulated like the value (:meth:`compiled_prior`); False: uniform.
+        prior_mix: share of uniform mass mixed into that prior.
 
     Attributes:
         root_belief: the belief of the search in progress (set by :meth:`start_search`).
@@ -43,8 +46,11 @@ class RootNetValue(LeafEvaluator):
 
     needs_belief = False  # the node's own belief is not needed: that is the point
 
-    def __init__(self, guide: Guide):
-        self.guide = guide
+    def __init__(self, guide: Guide, prior: bool = False, prior_mix: float = 0.0):
+        if not 0.0 <= prior_mix <= 1.0:
+            raise ValueError(f"prior mix must lie in [0, 1], got {prior_mix}")
+        self.guide, self.prior, self.prior_mix = guide, bool(prior), float(prior_mix)
+        self._logits = None  # (rows, A) policy logits of the last table, for compiled_prior
         self.root_belief = None
         self._depth = 0
         self._root_state = None
@@ -94,9 +100,32 @@ class RootNetValue(LeafEvaluator):
             b = _belief_part(enc, self.root_belief)
             with _single_blas_thread():
                 h = base + b @ net.W[0][sf:sf + B]
-                table[rows_s, rows_k] = _value_from_first(net, h)
+                values, self._logits = _heads_from_first(net, h, self.prior)
+                table[rows_s, rows_k] = values
         self.tables += 1
         return table
+
+    def compiled_prior(self, lowered) -> np.ndarray | None:
+        """The PUCT prior of the last :meth:`compiled_values` table, shape ``(S, depth + 1, A)`` by legal slot.
+
+        ``[s, k, j]`` is the policy head's masked softmax at ``(s, b_root, k)`` over the legal actions
+        of ``s`` (slot j = ``lowered.legal[s, j]``), mixed with ``prior_mix`` uniform; entries no search
+        reads are 0.  None when this evaluator has no prior (or before the first search).
+        """
+        if not self.prior or self.root_belief is None or self._logits is None:
+            return None
+        rows_s, rows_k, _ = self._rows(lowered, self.guide.encoder, self.guide.net)
+        legal, count = lowered.legal[rows_s], lowered.legal_count[rows_s]
+        z = np.take_along_axis(self._logits, legal, axis=1)
+        ok = np.arange(legal.shape[1])[None, :] < count[:, None]
+        z = np.where(ok, z, -np.inf)
+        p = np.exp(z - z.max(axis=1, keepdims=True))
+        p /= p.sum(axis=1, keepdims=True)
+        if self.prior_mix:
+            p = np.where(ok, (1.0 - self.prior_mix) * p + self.prior_mix / count[:, None], 0.0)
+        out = np.zeros((lowered.num_states, self._depth + 1, lowered.num_actions))
+        out[rows_s, rows_k, :] = p
+        return out
 
     def _rows(self, lowered, enc, net) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The readable entries ``(rows_s, rows_k)`` of this search and their belief-free first-layer part, memoised."""
@@ -106,10 +135,9 @@ class RootNetValue(LeafEvaluator):
         got = _ROWS.get(key)
         if got is not None and got[0] is lowered and got[1] is net:
             return got[2]
-        layers = _layers(lowered, s0, depth)
-        rows_s = np.concatenate([layers[d] for d in range(1, depth)]) if depth > 1 else np.zeros(0, np.int64)
-        rows_k = (np.concatenate([np.full(len(layers[d]), depth - d) for d in range(1, depth)]) if depth > 1
-                  else np.zeros(0, np.int64)).astype(np.int64)
+        layers = _layers(lowered, s0, depth)  # layer 0, the root, for the prior (its value is never read)
+        rows_s = np.concatenate([layers[d] for d in range(depth)])
+        rows_k = np.concatenate([np.full(len(layers[d]), depth - d) for d in range(depth)]).astype(np.int64)
         cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
         ks = np.minimum(rows_k if self.guide.togo(1) == 1 else np.full_like(rows_k, self.guide.togo(1)), cap)
         togo = np.concatenate([(ks / cap)[:, None], np.eye(cap + 1)[ks]], axis=1)
@@ -123,13 +151,17 @@ class RootNetValue(LeafEvaluator):
         return rows_s, rows_k, base
 
 
-def _value_from_first(net, h: np.ndarray) -> np.ndarray:
-    """The value head of ``net`` (a NumpyNet) from the first layer's pre-activation ``h (N, H)``, shape (N,)."""
+def _heads_from_first(net, h: np.ndarray, logits: bool) -> tuple[np.ndarray, np.ndarray | None]:
+    """``net``'s (a NumpyNet) value, shape (N,), and policy logits (N, A) if asked, from the first layer's
+    pre-activation ``h (N, H)``."""
     act = (lambda z: np.maximum(z, 0.0)) if net.relu else np.tanh
     h = act(h)
     for W, b in zip(net.W[1:], net.b[1:]):
         h = act(h @ W + b)
-    return (h @ net.Wh[:, 0] + net.bh[0]) * net.scale + net.loc
+    if not logits:
+        return (h @ net.Wh[:, 0] + net.bh[0]) * net.scale + net.loc, None
+    out = h @ net.Wh + net.bh
+    return out[:, 0] * net.scale + net.loc, out[:, 1:]
 
 
 _ROWS: dict = {}
@@ -196,6 +228,26 @@ def _state_table(model, lowered, encoder) -> np.ndarray:
 
 
 _BLAS = None
+
+
+class RootNetPrior:
+    """The Python engine's twin of :meth:`RootNetValue.compiled_prior`: the policy head at the root's belief.
+
+    It reads the root belief and steps to go from the :class:`RootNetValue` it serves (whose
+    ``start_search`` the engine calls first), so both plug-ins see the same search.
+    """
+
+    needs_belief = False
+
+    def __init__(self, leaf: RootNetValue):
+        self.leaf = leaf
+
+    def probabilities(self, s, actions, belief, depth: int) -> list[float]:
+        g, leaf = self.leaf.guide, self.leaf
+        p = g.policy(s, leaf.root_belief, g.togo(leaf._depth - depth), actions)
+        if leaf.prior_mix:
+            p = (1.0 - leaf.prior_mix) * p + leaf.prior_mix / len(actions)
+        return p.tolist()
 
 
 def _single_blas_thread():

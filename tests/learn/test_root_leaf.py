@@ -129,8 +129,34 @@ def test_goal_problem_nets_are_asked_with_the_roots_steps_to_go():
     ev.start_search(GRID.initial_state, GRID.prior, 6)
     T = ev.compiled_values(lowered_of(GRID.model))
     entries = list(zip(*np.nonzero(np.isfinite(T[:, 1:]))))
-    assert len({k for _, k in entries}) == 5  # leaves with 1..5 steps left
+    assert len({k for _, k in entries}) == 6  # leaves with 1..5 steps left, and the root (6)
     for s, k in entries:
         assert abs(T[s, k + 1] - g.outputs(int(s), GRID.prior, 6)[0]) < 1e-9
     g.meta = {"finite_horizon": True}
     assert g.togo(3) == 3 and RootNetValue(g).guide.togo(3) == 3
+
+
+def test_root_prior_agrees_across_engines_and_moves_the_search():
+    """The policy head at the root's belief as PUCT prior: the compiled table and the Python plug-in agree in
+    distribution, and a net whose policy head prefers one action changes the visit shares (the prior is used)."""
+    g = make_guide(GRID, max_togo=6, value_scale=3.0, value_loc=-4.0)
+    g.net.bh[1 + 2] += 4.0  # the policy head prefers action 2
+    st = MCTSSettings(**{**SET, "exploration": 20.0})
+
+    def runs(backend, seeds):
+        Q, V, acts = [], [], []
+        for seed in seeds:
+            p = guided_mcts(GRID, seed, st, guide=g, belief_at="root", backend=backend, prior_mix=0.1)
+            r = p.plan(GRID.initial_state, GRID.prior, 200)
+            Q.append(r.q_values)
+            V.append(r.visits / r.visits.sum())
+            acts.append(r.action)
+        return np.array(Q), np.array(V), np.array(acts)
+
+    py, co = runs("python", range(30)), runs("compiled", range(10_000, 10_200))
+    stats = compare(py, co, GRID.model.num_actions)
+    assert stats["z_q"] < Z_MAX and stats["z_visits"] < Z_MAX and stats["p_action"] > ALPHA, stats
+    uniform = [guided_mcts(GRID, s, st, guide=g, belief_at="root", root_prior=False).plan(0, GRID.prior, 200)
+               for s in range(10_000, 10_050)]
+    share = np.mean([r.visits[2] / r.visits.sum() for r in uniform])
+    assert co[1][:, 2].mean() > share + 0.1, (co[1][:, 2].mean(), share)

@@ -47,7 +47,7 @@ def simulate_bid(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, 
      _drift_act, _drift_mu, _drift_noise, _level_group,  # the Ch.6 fields: a bid search has no drift
      row_bonus, row_horizon, out_v, out_gate, expected) = m
     node_visits, node_state, node_obs, node_next, edge_n, edge_q, child_head, child_dense, dense, count = t
-    kind, values, policy, cost = ev
+    kind, values, policy, cost = ev[0], ev[1], ev[2], ev[3]
     wide_values, wide_policy = values.shape[1] > 1, policy.shape[1] > 1
     capacity = node_visits.shape[0]
     path_node = np.empty(max_depth, dtype=np.int64)

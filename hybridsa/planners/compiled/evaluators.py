@@ -17,7 +17,9 @@ VALUE_TOGO     any with ``compiled_values``     ``values[s, min(depth_left, V - 
 ``VALUE_TOGO`` is the protocol for evaluators whose table changes with each search (the frozen-belief
 network leaf, hybridsa/learn/root_leaf.py): ``evaluator.compiled_values(lowered)`` returns the
 ``(S, V)`` table for the coming search, and the planner re-lowers the evaluator after calling its
-``start_search`` hook at every ``plan``.
+``start_search`` hook at every ``plan``.  Such an evaluator may also give ``compiled_prior(lowered)``,
+the PUCT prior ``(S, K, A)`` by state, steps left (capped at K - 1) and legal slot, which the kernel
+uses in place of the uniform one (None: uniform).
 
 The compiled twins run inside the kernel's one step loop (hybridsa/planners/compiled/kernel.py
 says why): a rollout is the same walk as the tree descent with another action rule.
@@ -37,6 +39,8 @@ class LoweredEvaluator(NamedTuple):
     values: np.ndarray
     policy: np.ndarray
     cost: float
+    #: PUCT prior per (state, steps left, legal slot), shape (S, K, A); (1, 1, 1) for none (uniform)
+    prior: np.ndarray = np.zeros((1, 1, 1))
 
 
 def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
@@ -62,7 +66,14 @@ def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
         V = np.ascontiguousarray(V, dtype=np.float64)
         if V.ndim != 2 or V.shape[0] != S or V.shape[1] < 1:
             raise ValueError(f"compiled_values must have shape ({S}, V >= 1), got {V.shape}")
-        return LoweredEvaluator(VALUE_TOGO, V, ones_i, 0.0)
+        prior_fn = getattr(evaluator, "compiled_prior", None)
+        P = prior_fn(lowered) if prior_fn is not None else None
+        if P is None:
+            return LoweredEvaluator(VALUE_TOGO, V, ones_i, 0.0)
+        P = np.ascontiguousarray(P, dtype=np.float64)
+        if P.ndim != 3 or P.shape[0] != S or P.shape[2] != lowered.num_actions:
+            raise ValueError(f"compiled_prior must have shape ({S}, K, {lowered.num_actions}), got {P.shape}")
+        return LoweredEvaluator(VALUE_TOGO, V, ones_i, 0.0, P)
     # Exact types only: a subclass may override evaluate() with anything.
     kind = type(evaluator)
     if evaluator is None or kind is RandomRollout:

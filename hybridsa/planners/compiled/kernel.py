@@ -54,7 +54,8 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
      out_term_start, term_coef, term_fac_start, fac_var, fac_pow, drift_act, drift_mu, drift_noise,
      level_group) = m
     node_visits, node_state, node_obs, node_next, edge_n, edge_q, child_head, child_dense, dense, count = t
-    kind, values, policy, cost = ev
+    kind, values, policy, cost, prior = ev
+    has_prior = prior.shape[0] > 1  # a per-search PUCT prior (S, K, A) instead of the uniform one
     wide_values, wide_policy = values.shape[1] > 1, policy.shape[1] > 1
     capacity = node_visits.shape[0]
     path_node = np.empty(max_depth, dtype=np.int64)
@@ -83,12 +84,20 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                 st = node_state[node]
                 k = legal_count[st]
                 if puct:
-                    sq = c * math.sqrt(node_visits[node] + 1.0) / k  # uniform prior 1/k
                     best = -np.inf
-                    for j in range(k):
-                        v = edge_q[node, j] + sq / (1.0 + edge_n[node, j])
-                        if v > best:
-                            i, best = j, v
+                    if has_prior:
+                        sq = c * math.sqrt(node_visits[node] + 1.0)
+                        col = min(max_depth - depth, prior.shape[1] - 1)
+                        for j in range(k):
+                            v = edge_q[node, j] + sq * prior[st, col, j] / (1.0 + edge_n[node, j])
+                            if v > best:
+                                i, best = j, v
+                    else:
+                        sq = c * math.sqrt(node_visits[node] + 1.0) / k  # uniform prior 1/k
+                        for j in range(k):
+                            v = edge_q[node, j] + sq / (1.0 + edge_n[node, j])
+                            if v > best:
+                                i, best = j, v
                 else:
                     i = -1
                     for j in range(k):
