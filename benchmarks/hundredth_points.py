@@ -19,9 +19,9 @@ from pathlib import Path
 SELECT = {
     ("uav_h12", "Ch.4 uav_h12"): {"hundredth": ("guided_100", "pure_10000"), "equal_time": ("guided_100_t", "pure_1000_t")},
     ("tag", "Tag"): {"hundredth": ("guided_100", "pure_10000"), "equal_time": ("guided_100_t", "pure_150_t")},
-    ("sa_simplex", "Ch.5 sa_simplex"): {"hundredth": ("guided", "pure_100x"), "equal_time": ("guided_time", "pure_time"),
+    ("sa_simplex_prior", "Ch.5 sa_simplex"): {"hundredth": ("guided", "pure_100x"), "equal_time": ("guided_time", "pure_time"),
                                         "headroom": ("pure_100x", "pure_same")},
-    ("seq_3x10", "Ch.7 seq_3x10"): {"hundredth": ("guided", "pure_100x"), "equal_time": ("guided_time", "pure_time"),
+    ("seq_3x10_prior", "Ch.7 seq_3x10"): {"hundredth": ("guided", "pure_100x"), "equal_time": ("guided_time", "pure_time"),
                                     "headroom": ("pure_100x", "pure_same")},
     ("uav_continuous", "Ch.6 uav_continuous"): {"hundredth": ("guided", "pure_100x"),
                                                 "equal_time": ("guided_time", "pure_time"),

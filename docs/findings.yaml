@@ -416,7 +416,8 @@ rows:
     ours: >-
       500 paired runs per point (equal time on uav_h12: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
       At equal wall time: {e:+.3g}. Headroom (pure 10⁴ − pure 100): {r:+.3g}. Categorical beliefs (uav_h12, Tag) use
-      the per-node guide; the others the frozen-belief leaf (compiled for every family)
+      the per-node guide; the others the frozen-belief leaf (compiled for every family; on sa_simplex and seq_3x10
+      with the root-belief policy prior)
     verdict:
       findings:
         - claim: noninferior
@@ -424,7 +425,7 @@ rows:
           margins: {"Ch.4 uav_h12": m4, "Tag": mt, "Ch.5 sa_simplex": m5, "Ch.7 seq_3x10": m7, "Ch.6 uav_continuous": m6, "Ch.6 uav_continuous_ba": m6b}
           label: "no worse than 100× pure (margin 2 % of |pure|)"
         - {claim: better, points: e, label: "equal wall time"}
-      note: "Where pure search has room to gain from 100× the simulations (sa_simplex, seq_3x10) the frozen-belief leaf falls short of it; on the Ch.6 UAVs the budget hardly matters"
+      note: "On seq_3x10 guided at 100 is within 0.027 of pure at 10⁴ but the interval is wider than the margin (0.021); at equal wall time the four frozen-belief domains tie; on the Ch.6 UAVs the budget hardly matters, so they say little about the net"
 
   - id: learned_time
     chapter: "learned"
