@@ -113,8 +113,8 @@ class FeatureEncoder:
             return v
         return np.asarray(s, dtype=float).ravel()
 
-    def __call__(self, s: Hashable, belief, togo: int) -> np.ndarray:
-        """Shape (D,) float64.
+    def belief_part(self, belief) -> np.ndarray:
+        """The belief's features, shape (B,).
 
         Raises:
             ValueError: when the belief's features have another width than the prior's (the
@@ -124,6 +124,11 @@ class FeatureEncoder:
         if len(b) != self.belief_size:
             raise ValueError(f"{type(belief).__name__} features have width {len(b)}, the encoder was built "
                              f"for {self.belief_type} of width {self.belief_size}")
+        return b
+
+    def __call__(self, s: Hashable, belief, togo: int) -> np.ndarray:
+        """Shape (D,) float64 (raises as :meth:`belief_part`)."""
+        b = self.belief_part(belief)
         k = min(max(int(togo), 0), self.spec.max_togo)
         return np.concatenate([self.state_part(s), b, [k / self.spec.max_togo], self._togo[k]])
 

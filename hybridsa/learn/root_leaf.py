@@ -97,7 +97,7 @@ class RootNetValue(LeafEvaluator):
             # The first layer's pre-activation is [state | belief | togo] @ W1 + b1; the state and togo parts
             # are fixed per (root, depth) and cached in ``base``, the belief part is one row per search.
             sf, B = enc.state_size, enc.belief_size
-            b = _belief_part(enc, self.root_belief)
+            b = enc.belief_part(self.root_belief)
             with _single_blas_thread():
                 h = base + b @ net.W[0][sf:sf + B]
                 values, self._logits = _heads_from_first(net, h, self.prior)
@@ -259,14 +259,3 @@ def _single_blas_thread():
         from threadpoolctl import ThreadpoolController
         _BLAS = ThreadpoolController()
     return _BLAS.limit(limits=1, user_api="blas")
-
-
-def _belief_part(encoder, belief) -> np.ndarray:
-    """The encoder's belief features of ``belief``, checked against the width it was built for, shape (B,)."""
-    from hybridsa.learn.features import belief_features
-
-    b = belief_features(belief, encoder.spec)
-    if len(b) != encoder.belief_size:
-        raise ValueError(f"{type(belief).__name__} features have width {len(b)}, the net was trained on "
-                         f"{encoder.belief_type} of width {encoder.belief_size}")
-    return b

@@ -1,20 +1,14 @@
 """benchmarks/ch4_fig2_gap_by_nf.py (collecting per-n_f runs) and ch7_pooled.py --json, worked by hand."""
 
 import csv
-import importlib.util
 import json
 from pathlib import Path
 
 import pytest
 
+from tests.eval_modules import load_benchmark as _load
+
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def _load(name):
-    spec = importlib.util.spec_from_file_location(name, ROOT / f"benchmarks/{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 by_nf = _load("ch4_fig2_gap_by_nf")

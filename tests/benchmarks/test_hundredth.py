@@ -1,15 +1,12 @@
 """benchmarks/hundredth.py: paired difference, TOST margin and step-weighted decision time, worked by hand."""
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
 
-_spec = importlib.util.spec_from_file_location("hundredth",
-                                               Path(__file__).resolve().parents[2] / "benchmarks/hundredth.py")
-hundredth = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(hundredth)
+from tests.eval_modules import load_benchmark
+
+hundredth = load_benchmark("hundredth")
 
 
 def _row(ret, steps=1, sec=0.0, sims=0.0):

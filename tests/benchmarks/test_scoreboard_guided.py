@@ -1,20 +1,13 @@
 """benchmarks/scoreboard.py group ``guided`` and benchmarks/export_guided.py."""
 
-import importlib.util
 from pathlib import Path
 
 import pytest
 
 from hybridsa.learn.checkpoint import load_checkpoint, save_checkpoint
+from tests.eval_modules import load_benchmark as _load
 
 _ROOT = Path(__file__).resolve().parents[2]
-
-
-def _load(name):
-    spec = importlib.util.spec_from_file_location(name, _ROOT / f"benchmarks/{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def _run_payload(trained: bool) -> dict:

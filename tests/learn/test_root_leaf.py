@@ -160,3 +160,33 @@ def test_root_prior_agrees_across_engines_and_moves_the_search():
                for s in range(10_000, 10_050)]
     share = np.mean([r.visits[2] / r.visits.sum() for r in uniform])
     assert co[1][:, 2].mean() > share + 0.1, (co[1][:, 2].mean(), share)
+
+
+def test_bad_input_is_refused_naming_the_problem():
+    from dataclasses import replace
+
+    from hybridsa.beliefs.categorical import CategoricalBelief
+    from hybridsa.learn.root_leaf import _state_table
+    from hybridsa.planners.compiled.evaluators import lower_evaluator
+
+    g = _guide()
+    with pytest.raises(ValueError, match="prior mix"):
+        RootNetValue(g, prior_mix=1.5)
+    ev = RootNetValue(g)
+    ev.bind(GRID.model, 1.0, np.random.default_rng(0))
+    with pytest.raises(ValueError, match="before start_search"):
+        ev.evaluate(0, None, 2, np.random.default_rng(0))
+    ev.start_search(0, CategoricalBelief(np.array([0.5, 0.5])), 3)  # a belief of another type than the net's
+    with pytest.raises(ValueError, match="width"):
+        ev.compiled_values(lowered_of(GRID.model))
+    L = lowered_of(GRID.model)
+    ev.start_search(0, GRID.prior, 3)
+    with pytest.raises(TypeError, match="state_decoder"):  # ids that are not states, and no way back
+        _state_table(object(), replace(L, state_encoder=int), g.encoder)
+
+    class BadShape(RootNetValue):
+        def compiled_values(self, lowered):
+            return np.zeros((3, 2))
+
+    with pytest.raises(ValueError, match="compiled_values must have shape"):
+        lower_evaluator(BadShape(g), GRID.model, L)
