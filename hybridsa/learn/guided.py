@@ -37,18 +37,30 @@ from hybridsa.types import ImpossibleObservation
 _LOADED: dict = {}
 
 
-def _read(checkpoint: str | os.PathLike) -> dict:
-    """Load (and memoise by path, size and mtime: the eval loop builds a planner per episode)."""
+def _file_key(checkpoint: str | os.PathLike) -> tuple:
+    """``(resolved path, size, mtime)``: what the memos below are keyed by (a rewritten file is read again)."""
     p = Path(checkpoint).expanduser().resolve()
     if not p.is_file():
         raise CheckpointError(f"checkpoint {str(checkpoint)!r} does not exist (train one with "
                               f"python train/train.py domain=<domain>, or pass checkpoint=...)")
     st = p.stat()
-    key = (str(p), st.st_size, st.st_mtime_ns)
+    return str(p), st.st_size, st.st_mtime_ns
+
+
+def _read(checkpoint: str | os.PathLike) -> dict:
+    """Load (and memoise by path, size and mtime: the eval loop builds a planner per episode)."""
+    key = _file_key(checkpoint)
     if key not in _LOADED:
         _LOADED.clear()
-        _LOADED[key] = load_checkpoint(p)
+        _LOADED[key] = load_checkpoint(key[0])
     return _LOADED[key]
+
+
+# The checked net and encoder per (file, model, prior, domain, initial state): the eval loop builds
+# a planner per episode, and rebuilding them cost 7-22 ms inside each episode's first decision (under
+# a seconds budget, search time lost to guided search alone).  Values hold the model and prior so an
+# id reused by a new object cannot hit a stale entry.
+_GUIDES: dict = {}
 
 
 def net_from_payload(payload: dict) -> BeliefNet:
@@ -144,10 +156,17 @@ def load_guide(checkpoint: str | os.PathLike, problem=None, model=None, prior=No
         CheckpointError: missing/corrupt file, or trained for another domain, feature size or
             action count (both sides are named).
     """
-    payload = _read(checkpoint)
-    meta = payload["meta"]
     model = problem.model if problem is not None else model
     prior = problem.prior if problem is not None else prior
+    fkey = _file_key(checkpoint)
+    key = (fkey, id(model), id(prior), getattr(problem, "name", None),
+           getattr(problem, "initial_state", None), getattr(problem, "max_steps", None))
+    got = _GUIDES.get(key)
+    if got is not None and got[0] is model and got[1] is prior:
+        net, enc, meta = got[2]
+        return Guide(net, enc, cache_size, meta)
+    payload = _read(checkpoint)
+    meta = payload["meta"]
     s0 = problem.initial_state if problem is not None else meta.get("initial_state", 0)
     try:
         enc = FeatureEncoder(model, prior, FeatureSpec(**meta["features"]), s0)
@@ -166,7 +185,11 @@ def load_guide(checkpoint: str | os.PathLike, problem=None, model=None, prior=No
     if problem is not None and problem.finite_horizon and trained_h is not None and trained_h != this_h:
         raise CheckpointError(f"checkpoint {str(checkpoint)!r} was trained for a horizon of {trained_h} decisions "
                               f"on domain {meta['domain']!r}, but this problem has {this_h}")
-    return Guide(NumpyNet(net_from_payload(payload)), enc, cache_size, meta)
+    net = NumpyNet(net_from_payload(payload))
+    if len(_GUIDES) > 16:
+        _GUIDES.clear()
+    _GUIDES[key] = (model, prior, (net, enc, meta))
+    return Guide(net, enc, cache_size, meta)
 
 
 class NetPrior:

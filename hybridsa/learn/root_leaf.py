@@ -55,6 +55,7 @@ class RootNetValue(LeafEvaluator):
         self._depth = 0
         self._root_state = None
         self.tables = 0  # tables built (one per search)
+        self._value_buf, self._prior_buf = _TableBuffer(), _TableBuffer()
 
     def start_search(self, s, belief, steps_to_go: int) -> None:
         """Engine hook: load the net if needed and freeze ``belief`` (and the root ``s``) for this search."""
@@ -91,7 +92,7 @@ class RootNetValue(LeafEvaluator):
             return np.full((S, 1), np.nan)
         enc, depth, net = self.guide.encoder, self._depth, self.guide.net
         rows_s, rows_k, base = self._rows(lowered, enc, net)
-        table = np.full((S, depth + 1), np.nan)
+        table = self._value_buf.take((S, depth + 1), np.nan, rows_s, rows_k)
         table[:, 0] = 0.0
         if len(rows_s):
             # The first layer's pre-activation is [state | belief | togo] @ W1 + b1; the state and togo parts
@@ -123,7 +124,7 @@ class RootNetValue(LeafEvaluator):
         p /= p.sum(axis=1, keepdims=True)
         if self.prior_mix:
             p = np.where(ok, (1.0 - self.prior_mix) * p + self.prior_mix / count[:, None], 0.0)
-        out = np.zeros((lowered.num_states, self._depth + 1, lowered.num_actions))
+        out = self._prior_buf.take((lowered.num_states, self._depth + 1, lowered.num_actions), 0.0, rows_s, rows_k)
         out[rows_s, rows_k, :] = p
         return out
 
@@ -149,6 +150,29 @@ class RootNetValue(LeafEvaluator):
             _ROWS.clear()
         _ROWS[key] = (lowered, net, (rows_s, rows_k, base))
         return rows_s, rows_k, base
+
+
+class _TableBuffer:
+    """One search's table, reused by the next: only the entries the last search wrote are reset.
+
+    Why: the tables are dense over all states (seq_3x10's joint model: 10,648 states, a 5.6 MB prior
+    table), and allocating and filling them anew took ~1 ms of a 2 ms guided decision, while a search
+    writes a few hundred entries.  The table returned is the same array each time: the kernel reads it
+    during the search it was built for only.
+    """
+
+    def __init__(self):
+        self.array, self._rows = None, None
+
+    def take(self, shape: tuple, fill: float, rows_s: np.ndarray, rows_k: np.ndarray) -> np.ndarray:
+        """The buffer of ``shape`` with every entry ``fill`` again, ready for ``[rows_s, rows_k]`` to be written."""
+        a = self.array
+        if a is None or a.shape != shape:
+            a = self.array = np.full(shape, fill)
+        elif self._rows is not None:
+            a[self._rows] = fill
+        self._rows = (rows_s, rows_k)
+        return a
 
 
 def _heads_from_first(net, h: np.ndarray, logits: bool) -> tuple[np.ndarray, np.ndarray | None]:

@@ -48,8 +48,26 @@ def test_table_equals_python_evaluator_and_follows_the_root():
             assert len(layers[d]) and np.isfinite(T[layers[d], 6 - d]).all()
         for s, k in zip(*np.nonzero(np.isfinite(T[:, 1:]))):
             assert abs(T[s, k + 1] - ev.evaluate(int(s), None, int(k + 1), rng)) < 1e-9
-        tables.append(T)
+        tables.append(T.copy())  # copy: the evaluator reuses its table buffer at the next search
     assert np.nanmax(np.abs(tables[0] - tables[1])) > 1e-6  # the posterior moved the table
+
+
+def test_a_reused_table_equals_a_fresh_one_after_searches_from_other_roots():
+    """The value and prior buffers are reused across searches: what the last search wrote is reset (NaN / 0),
+    so a table after searches from other roots and depths equals one built by a fresh evaluator."""
+    g = _guide()
+    L = lowered_of(GRID.model)
+    used = RootNetValue(g, prior=True)
+    used.bind(GRID.model, 1.0, np.random.default_rng(0))
+    roots = [(GRID.initial_state, 6), (7, 6), (12, 4), (3, 6)]
+    for s, depth in roots:
+        used.start_search(s, GRID.prior, depth)
+        V, P = used.compiled_values(L), used.compiled_prior(L)
+        fresh = RootNetValue(g, prior=True)
+        fresh.bind(GRID.model, 1.0, np.random.default_rng(0))
+        fresh.start_search(s, GRID.prior, depth)
+        np.testing.assert_array_equal(V, fresh.compiled_values(L))  # NaN where unread, in the same places
+        np.testing.assert_array_equal(P, fresh.compiled_prior(L))
 
 
 def _searches(guide, engine, seeds, settings=SET, sims=300, belief=None):

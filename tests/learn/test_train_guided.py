@@ -184,6 +184,25 @@ def test_missing_and_incompatible_checkpoints_name_both(trained, tmp_path):
         load_guide(out / "checkpoint.pt", replace(p, max_steps=40))
 
 
+def test_guides_are_memoised_per_file_and_problem_and_checked_on_each_new_pair(trained, tmp_path):
+    """The eval loop builds a planner per episode: the checked net is built once per (file, problem), a rewritten
+    file is read again, and a problem it does not fit is still refused after a hit."""
+    import shutil
+    out, _ = trained
+    p = make_tiger_problem(max_steps=8)
+    ck = tmp_path / "c.pt"
+    shutil.copy(out / "checkpoint.pt", ck)
+    a, b = load_guide(ck, p), load_guide(ck, p)
+    assert a is not b and a.net is b.net  # fresh memo/counters per planner, one net
+    from dataclasses import replace
+    with pytest.raises(CheckpointError, match="horizon of 8 decisions"):
+        load_guide(ck, replace(p, max_steps=40))
+    save_checkpoint(ck, load_checkpoint(ck))  # rewritten (new mtime): read again
+    import os
+    os.utime(ck, ns=(1, 1))
+    assert load_guide(ck, p).net is not a.net
+
+
 def test_eval_configs_build_guided_planners(trained):
     from hybridsa.experiments.config import register_configs
     from hybridsa.runs.factory import build_planner
