@@ -5,7 +5,9 @@
 Writes ``<dir>/points.json``: ``hundredth`` (guided at b vs pure at 100·b) and ``equal_time`` (guided vs pure at
 the same wall time), each a list of ``{x, mean, lo, hi, n}`` (x = the domain), plus ``margins`` (2 % of |pure's
 return| per domain, the margin each comparison was run with) and ``headroom`` (pure at 100·b − pure at b, where
-it was run). The comparisons are picked by their arm names (``SELECT``), one per domain and kind.
+it was run). The comparisons are picked by their arm names (``SELECT``), one per domain and kind; a pair
+``(stem, a, b)`` reads ``<stem>_paired.json`` instead of the domain's own file (the equal-time confirmations at
+2 ms on fresh seeds).
 """
 
 from __future__ import annotations
@@ -19,10 +21,12 @@ from pathlib import Path
 SELECT = {
     ("uav_h12", "Ch.4 uav_h12"): {"hundredth": ("guided_100", "pure_10000"), "equal_time": ("guided_100_t", "pure_1000_t")},
     ("tag", "Tag"): {"hundredth": ("guided_100", "pure_10000"), "equal_time": ("guided_100_t", "pure_150_t")},
-    ("sa_simplex_prior", "Ch.5 sa_simplex"): {"hundredth": ("guided", "pure_100x"), "equal_time": ("guided_time", "pure_time"),
-                                        "headroom": ("pure_100x", "pure_same")},
-    ("seq_3x10_prior", "Ch.7 seq_3x10"): {"hundredth": ("guided", "pure_100x"), "equal_time": ("guided_time", "pure_time"),
-                                    "headroom": ("pure_100x", "pure_same")},
+    ("sa_simplex_prior", "Ch.5 sa_simplex"): {"hundredth": ("guided", "pure_100x"),
+                                             "equal_time": ("sa_simplex_2ms_confirm", "guided_time", "pure_time"),
+                                             "headroom": ("pure_100x", "pure_same")},
+    ("seq_3x10_prior", "Ch.7 seq_3x10"): {"hundredth": ("guided", "pure_100x"),
+                                         "equal_time": ("seq_3x10_2ms_confirm", "guided_time", "pure_time"),
+                                         "headroom": ("pure_100x", "pure_same")},
     ("uav_continuous", "Ch.6 uav_continuous"): {"hundredth": ("guided", "pure_100x"),
                                                 "equal_time": ("guided_time", "pure_time"),
                                                 "headroom": ("pure_100x", "pure_same")},
@@ -43,11 +47,13 @@ def main(argv: list[str] | None = None) -> int:
         if not path.is_file():
             print(f"skip {label}: {path} missing", file=sys.stderr)
             continue
-        comps = {(c["a"], c["b"]): c for c in json.loads(path.read_text())["comparisons"]}
         for kind, pair in kinds.items():
+            src = args.dir / f"{pair[0]}_paired.json" if len(pair) == 3 else path
+            pair = pair[-2:]
+            comps = {(c["a"], c["b"]): c for c in json.loads(src.read_text())["comparisons"]}
             c = comps.get(pair)
             if c is None:
-                raise SystemExit(f"{path}: no comparison {pair[0]} - {pair[1]} (have {sorted(comps)})")
+                raise SystemExit(f"{src}: no comparison {pair[0]} - {pair[1]} (have {sorted(comps)})")
             out[kind].append({"x": label, "mean": c["mean"], "lo": c["ci95"][0], "hi": c["ci95"][1], "n": c["n"]})
             if kind == "hundredth":
                 out["margins"][label] = c["margin"]
