@@ -159,8 +159,10 @@ def load_guide(checkpoint: str | os.PathLike, problem=None, model=None, prior=No
     model = problem.model if problem is not None else model
     prior = problem.prior if problem is not None else prior
     fkey = _file_key(checkpoint)
+    info = getattr(problem, "info", None) or {}
+    scalars = tuple(sorted((k, v) for k, v in info.items() if isinstance(v, (bool, int, float, str))))
     key = (fkey, id(model), id(prior), getattr(problem, "name", None),
-           getattr(problem, "initial_state", None), getattr(problem, "max_steps", None))
+           getattr(problem, "initial_state", None), getattr(problem, "max_steps", None), scalars)
     got = _GUIDES.get(key)
     if got is not None and got[0] is model and got[1] is prior:
         net, enc, meta = got[2]
@@ -180,6 +182,12 @@ def load_guide(checkpoint: str | os.PathLike, problem=None, model=None, prior=No
     if enc is None or name != meta["domain"] or size != meta["feature_size"] or model.num_actions != meta["num_actions"]:
         raise CheckpointError(f"checkpoint {str(checkpoint)!r} is incompatible: it was trained on {mine}, "
                               f"but this problem is {theirs}")
+    # A net learnt on other parameters of the same domain (Ch.6's sigma, n_t) is refused by name: its values are
+    # another problem's.  Checkpoints from before "problem_info" was recorded are not checked.
+    for k, trained in (meta.get("problem_info") or {}).items():
+        if k in info and isinstance(info[k], (bool, int, float, str)) and info[k] != trained:
+            raise CheckpointError(f"checkpoint {str(checkpoint)!r} was trained on domain {meta['domain']!r} with "
+                                  f"{k} = {trained!r}, but this problem has {k} = {info[k]!r}")
     # A value head learnt for one horizon is wrong for another (steps to go past its cap look alike).
     trained_h, this_h = meta.get("max_steps"), getattr(problem, "max_steps", None)
     if problem is not None and problem.finite_horizon and trained_h is not None and trained_h != this_h:

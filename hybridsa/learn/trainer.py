@@ -90,6 +90,8 @@ class Trainer:
             "net": OmegaConf.to_container(cfg.net), "initial_state": p.initial_state,
             "finite_horizon": p.finite_horizon, "max_steps": p.max_steps,
             "togo_start": togo_start,
+            # the problem's scalar parameters (Ch.6: n_t, sigma, ...): a net is refused on a problem whose differ
+            "problem_info": {k: v for k, v in p.info.items() if isinstance(v, (bool, int, float, str))},
         }
         self.solver = None
         self.heldout = None

@@ -203,6 +203,20 @@ def test_guides_are_memoised_per_file_and_problem_and_checked_on_each_new_pair(t
     assert load_guide(ck, p).net is not a.net
 
 
+def test_a_net_trained_on_other_problem_parameters_is_refused_by_name(trained, tmp_path):
+    """Same domain name, another parameter (Ch.6's sigma): the checkpoint's problem_info names the difference."""
+    from dataclasses import replace
+    out, _ = trained
+    payload = load_checkpoint(out / "checkpoint.pt")
+    assert "problem_info" in payload["meta"]  # the trainer records the problem's scalar parameters
+    payload["meta"]["problem_info"] = {"sigma": 0.1, "note": "x"}
+    save_checkpoint(tmp_path / "c.pt", payload)
+    p = make_tiger_problem(max_steps=8)
+    load_guide(tmp_path / "c.pt", replace(p, info={**p.info, "sigma": 0.1}))  # the same: accepted
+    with pytest.raises(CheckpointError, match="with sigma = 0.1, but this problem has sigma = 0.3"):
+        load_guide(tmp_path / "c.pt", replace(p, info={**p.info, "sigma": 0.3}))
+
+
 def test_eval_configs_build_guided_planners(trained):
     from hybridsa.experiments.config import register_configs
     from hybridsa.runs.factory import build_planner
