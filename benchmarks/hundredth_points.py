@@ -6,8 +6,8 @@ Writes ``<dir>/points.json``: ``hundredth`` (guided at b vs pure at 100·b) and 
 the same wall time), each a list of ``{x, mean, lo, hi, n}`` (x = the domain), plus ``margins`` (2 % of |pure's
 return| per domain, the margin each comparison was run with) and ``headroom`` (pure at 100·b − pure at b, where
 it was run). The comparisons are picked by their arm names (``SELECT``), one per domain and kind; a pair
-``(stem, a, b)`` reads ``<stem>_paired.json`` instead of the domain's own file (the equal-time confirmations at
-2 ms on fresh seeds).
+``(stem, a, b)`` reads ``<stem>_paired.json`` instead of the domain's own file (the confirmations on 2000 fresh
+seeds: equal time at 2 ms on sa_simplex and seq_3x10, and seq_3x10's 1/100 comparison).
 """
 
 from __future__ import annotations
@@ -24,12 +24,15 @@ SELECT = {
     ("sa_simplex_prior", "Ch.5 sa_simplex"): {"hundredth": ("guided", "pure_100x"),
                                              "equal_time": ("sa_simplex_2ms_confirm", "guided_time", "pure_time"),
                                              "headroom": ("pure_100x", "pure_same")},
-    ("seq_3x10_prior", "Ch.7 seq_3x10"): {"hundredth": ("guided", "pure_100x"),
+    ("seq_3x10_prior", "Ch.7 seq_3x10"): {"hundredth": ("seq_3x10_100x_seed1", "guided", "pure_100x"),
                                          "equal_time": ("seq_3x10_2ms_confirm", "guided_time", "pure_time"),
                                          "headroom": ("pure_100x", "pure_same")},
     ("uav_continuous", "Ch.6 uav_continuous"): {"hundredth": ("guided", "pure_100x"),
-                                                "equal_time": ("guided_time", "pure_time"),
+                                                "equal_time": ("uav_continuous_time_curve", "guided_0.002", "pure_0.002"),
                                                 "headroom": ("pure_100x", "pure_same")},
+    ("uav_continuous_wide", "Ch.6 uav_continuous_wide"): {"hundredth": ("guided", "pure_100x"),
+                                                          "equal_time": ("guided_time_2ms", "pure_time_2ms"),
+                                                          "headroom": ("pure_100x", "pure_same")},
     ("uav_continuous_ba_selfplay100", "Ch.6 uav_continuous_ba"): {"hundredth": ("guided", "pure_100x"),
                                                                   "equal_time": ("guided_time", "pure_time"),
                                                                   "headroom": ("pure_100x", "pure_same")},

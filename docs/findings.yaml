@@ -413,19 +413,24 @@ rows:
       m7: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.7 seq_3x10"]}
       m6: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous"]}
       m6b: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_ba"]}
+      m6w: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_wide"]}
     ours: >-
-      500 paired runs per point (equal time on uav_h12: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
-      At equal wall time: {e:+.3g}. Headroom (pure 10⁴ − pure 100): {r:+.3g}. Categorical beliefs (uav_h12, Tag) use
+      500 paired runs per point, 2000 on fresh seeds for seq_3x10 at 1/100 and for sa_simplex and seq_3x10 at equal
+      time (uav_h12 equal time: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
+      At equal wall time (2 ms per decision on the frozen-belief domains except uav_continuous_ba, 0.01 s): {e:+.3g}.
+      Headroom (pure 10⁴ − pure 100): {r:+.3g}. Categorical beliefs (uav_h12, Tag) use
       the per-node guide; the others the frozen-belief leaf (compiled for every family; on sa_simplex and seq_3x10
-      with the root-belief policy prior)
+      with the root-belief policy prior). uav_continuous_wide is the Ch.6 UAV with a tiredness drift σ = 0.3, where
+      the clairvoyant beats the θ-blind reference by +9.96 [+4.39, +15.53]; at our default σ = 0.1 (the seed gives none) they tie
+      (−2.76 [−7.85, +2.33])
     verdict:
       findings:
         - claim: noninferior
           points: h
-          margins: {"Ch.4 uav_h12": m4, "Tag": mt, "Ch.5 sa_simplex": m5, "Ch.7 seq_3x10": m7, "Ch.6 uav_continuous": m6, "Ch.6 uav_continuous_ba": m6b}
+          margins: {"Ch.4 uav_h12": m4, "Tag": mt, "Ch.5 sa_simplex": m5, "Ch.7 seq_3x10": m7, "Ch.6 uav_continuous": m6, "Ch.6 uav_continuous_wide": m6w, "Ch.6 uav_continuous_ba": m6b}
           label: "no worse than 100× pure (margin 2 % of |pure|)"
         - {claim: better, points: e, label: "equal wall time"}
-      note: "On seq_3x10 guided at 100 is within 0.027 of pure at 10⁴ but the interval is wider than the margin (0.021); at equal wall time the four frozen-belief domains tie; on the Ch.6 UAVs the budget hardly matters, so they say little about the net"
+      note: "Ch.4, Tag and Ch.5 sa_simplex pass both parts. Ch.7 seq_3x10 beats pure at equal time but at 1/100 is behind pure at 10⁴ by 3.5 % on 2000 seeds. On Ch.6 no equal-time point is separated in guided's favour: the spread of the paired differences (sd ≈ 90) dwarfs what any planner can gain (clairvoyant − pure 10⁴ = +7.1 on the wide variant), and at 2 ms on the wide variant guided is behind"
 
   - id: learned_time
     chapter: "learned"

@@ -92,6 +92,10 @@ class Trainer:
             "togo_start": togo_start,
             # the problem's scalar parameters (Ch.6: n_t, sigma, ...): a net is refused on a problem whose differ
             "problem_info": {k: v for k, v in p.info.items() if isinstance(v, (bool, int, float, str))},
+            # how the targets were made, so that an exported net says how to use it (belief_at=root nets are
+            # meant for the frozen-belief leaf; value_target says what the value head estimates)
+            "trained_with": {"targets": str(self.tc.targets), "belief_at": str(self.tc.belief_at),
+                             "value_target": str(self.tc.value_target), "search": self.search},
         }
         self.solver = None
         self.heldout = None

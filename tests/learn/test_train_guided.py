@@ -209,6 +209,7 @@ def test_a_net_trained_on_other_problem_parameters_is_refused_by_name(trained, t
     out, _ = trained
     payload = load_checkpoint(out / "checkpoint.pt")
     assert "problem_info" in payload["meta"]  # the trainer records the problem's scalar parameters
+    assert set(payload["meta"]["trained_with"]) == {"targets", "belief_at", "value_target", "search"}
     payload["meta"]["problem_info"] = {"sigma": 0.1, "note": "x"}
     save_checkpoint(tmp_path / "c.pt", payload)
     p = make_tiger_problem(max_steps=8)
