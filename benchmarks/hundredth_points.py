@@ -7,7 +7,7 @@ the same wall time), each a list of ``{x, mean, lo, hi, n}`` (x = the domain), p
 return| per domain, the margin each comparison was run with) and ``headroom`` (pure at 100·b − pure at b, where
 it was run). The comparisons are picked by their arm names (``SELECT``), one per domain and kind; a pair
 ``(stem, a, b)`` reads ``<stem>_paired.json`` instead of the domain's own file (the confirmations on 2000 fresh
-seeds: equal time at 2 ms on sa_simplex and seq_3x10, and seq_3x10's 1/100 comparison).
+seeds: equal time at 2 ms on sa_simplex, seq_3x10 and uav_continuous_wide, and seq_3x10's 1/100 comparison).
 """
 
 from __future__ import annotations
@@ -31,7 +31,8 @@ SELECT = {
                                                 "equal_time": ("uav_continuous_time_curve", "guided_0.002", "pure_0.002"),
                                                 "headroom": ("pure_100x", "pure_same")},
     ("uav_continuous_wide", "Ch.6 uav_continuous_wide"): {"hundredth": ("guided", "pure_100x"),
-                                                          "equal_time": ("guided_time_2ms", "pure_time_2ms"),
+                                                          "equal_time": ("uav_continuous_wide_confirm", "guided_time_2ms",
+                                                                         "pure_time_2ms"),
                                                           "headroom": ("pure_100x", "pure_same")},
     ("uav_continuous_ba_selfplay100", "Ch.6 uav_continuous_ba"): {"hundredth": ("guided", "pure_100x"),
                                                                   "equal_time": ("guided_time", "pure_time"),

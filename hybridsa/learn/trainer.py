@@ -90,7 +90,7 @@ class Trainer:
             "net": OmegaConf.to_container(cfg.net), "initial_state": p.initial_state,
             "finite_horizon": p.finite_horizon, "max_steps": p.max_steps,
             "togo_start": togo_start,
-            # the problem's scalar parameters (Ch.6: n_t, sigma, ...): a net is refused on a problem whose differ
+            # the problem's scalar parameters (Ch.6: n_t, sigma, ...): a net is refused where they differ
             "problem_info": {k: v for k, v in p.info.items() if isinstance(v, (bool, int, float, str))},
             # how the targets were made, so that an exported net says how to use it (belief_at=root nets are
             # meant for the frozen-belief leaf; value_target says what the value head estimates)

@@ -83,7 +83,7 @@ class DriftReferencePlanner:
 
 def drift_reference(problem, seed: int, settings, mode: str, num_particles: int = 200, backend: str = "auto",
                     evaluator=None):
-    """Planner factory (conf/planner/drift_clairvoyant.yaml, drift_theta_blind.yaml): pure search
+    """Planner factory (conf/planner/drift_reference.yaml, ``mode`` clairvoyant or blind): pure search
     (:func:`~hybridsa.planners.factory.mcts`) from the clairvoyant or θ-blind root belief."""
     if not hasattr(problem.model, "drift_batch"):
         raise ValueError(f"drift references need a model with a drifting θ (drift_batch); {problem.name!r}'s "
