@@ -41,3 +41,23 @@ def test_describe_drops_the_first_episode_and_weights_by_steps():
     assert d["n"] == 3 and d["mean"] == pytest.approx(2.0) and d["mean_steps"] == pytest.approx(2.0)
     assert d["decision_seconds"] == pytest.approx((0.004 + 3 * 0.002) / 4)
     assert d["simulations_per_second"] == pytest.approx(100.0 / 0.0025)
+
+
+def test_points_read_a_comparison_from_its_own_file_or_another(tmp_path, monkeypatch):
+    """benchmarks/hundredth_points.py: (a, b) reads the domain's file, (stem, a, b) the stem's; a missing pair is named."""
+    points = load_benchmark("hundredth_points")
+
+    def comp(a, b, mean):
+        return {"a": a, "b": b, "mean": mean, "ci95": [mean - 1, mean + 1], "n": 7, "margin": 0.5}
+
+    (tmp_path / "dom_paired.json").write_text(json.dumps({"comparisons": [comp("g", "p", 1.0)]}))
+    (tmp_path / "dom_more_paired.json").write_text(json.dumps({"comparisons": [comp("gt", "pt", 2.0)]}))
+    monkeypatch.setattr(points, "SELECT", {("dom", "D"): {"hundredth": ("g", "p"),
+                                                           "equal_time": ("dom_more", "gt", "pt")}})
+    assert points.main(["--dir", str(tmp_path)]) == 0
+    out = json.loads((tmp_path / "points.json").read_text())
+    assert [r["mean"] for r in out["hundredth"]] == [1.0] and [r["mean"] for r in out["equal_time"]] == [2.0]
+    assert out["margins"] == {"D": 0.5}
+    monkeypatch.setattr(points, "SELECT", {("dom", "D"): {"equal_time": ("dom_more", "g", "p")}})
+    with pytest.raises(SystemExit, match="dom_more_paired.json: no comparison g - p"):
+        points.main(["--dir", str(tmp_path)])
