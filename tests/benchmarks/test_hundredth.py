@@ -61,3 +61,13 @@ def test_points_read_a_comparison_from_its_own_file_or_another(tmp_path, monkeyp
     monkeypatch.setattr(points, "SELECT", {("dom", "D"): {"equal_time": ("dom_more", "g", "p")}})
     with pytest.raises(SystemExit, match="dom_more_paired.json: no comparison g - p"):
         points.main(["--dir", str(tmp_path)])
+
+
+def test_guided_overhead_benchmark_times_both_planners(tmp_path):
+    """benchmarks/guided_overhead.py builds the guided and pure rows of a hundredth experiment and times them."""
+    overhead = load_benchmark("guided_overhead")
+    out = tmp_path / "o.json"
+    assert overhead.main(["--domains", "sa_simplex", "--reps", "3", "--per-planner", "2", "--out", str(out)]) == 0
+    (row,) = json.loads(out.read_text())["rows"]
+    assert row["domain"] == "sa_simplex" and row["guided_ms"] > 0 and row["pure_ms"] > 0
+    assert row["ratio"] == pytest.approx(row["guided_ms"] / row["pure_ms"])
