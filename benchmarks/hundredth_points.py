@@ -34,7 +34,7 @@ SELECT = {
                                                           "equal_time": ("uav_continuous_wide_confirm", "guided_time_2ms",
                                                                          "pure_time_2ms"),
                                                           "headroom": ("pure_100x", "pure_same")},
-    ("uav_continuous_ba_selfplay100", "Ch.6 uav_continuous_ba"): {"hundredth": ("guided", "pure_100x"),
+    ("uav_continuous_ba_v2", "Ch.6 uav_continuous_ba"): {"hundredth": ("guided", "pure_100x"),
                                                                   "equal_time": ("guided_time", "pure_time"),
                                                                   "headroom": ("pure_100x", "pure_same")},
 }

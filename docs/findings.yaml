@@ -417,7 +417,7 @@ rows:
     ours: >-
       500 paired runs per point, 2000 on fresh seeds for seq_3x10 at 1/100 and for sa_simplex, seq_3x10 and
       uav_continuous_wide at equal time (uav_h12 equal time: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
-      At equal wall time (2 ms per decision on the frozen-belief domains except uav_continuous_ba, 0.01 s): {e:+.3g}.
+      At equal wall time (2 ms per decision on the frozen-belief domains): {e:+.3g}.
       Headroom (pure 10⁴ − pure 100): {r:+.3g}. Categorical beliefs (uav_h12, Tag) use
       the per-node guide; the others the frozen-belief leaf (compiled for every family; on sa_simplex and seq_3x10
       with the root-belief policy prior). uav_continuous_wide is the Ch.6 UAV with a tiredness drift σ = 0.3, where
