@@ -415,8 +415,8 @@ rows:
       m6b: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_ba"]}
       m6w: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_wide"]}
     ours: >-
-      500 paired runs per point, 2000 on fresh seeds for seq_3x10 at 1/100 and for sa_simplex, seq_3x10 and
-      uav_continuous_wide at equal time (uav_h12 equal time: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
+      500 paired runs per point, 2000 on fresh seeds for seq_3x10 (both parts, its second net: value target = the
+      root's search value) and for sa_simplex and uav_continuous_wide at equal time (uav_h12 equal time: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
       At equal wall time (2 ms per decision on the frozen-belief domains): {e:+.3g}.
       Headroom (pure 10⁴ − pure 100): {r:+.3g}. Categorical beliefs (uav_h12, Tag) use
       the per-node guide; the others the frozen-belief leaf (compiled for every family; on sa_simplex and seq_3x10
@@ -430,7 +430,7 @@ rows:
           margins: {"Ch.4 uav_h12": m4, "Tag": mt, "Ch.5 sa_simplex": m5, "Ch.7 seq_3x10": m7, "Ch.6 uav_continuous": m6, "Ch.6 uav_continuous_wide": m6w, "Ch.6 uav_continuous_ba": m6b}
           label: "no worse than 100× pure (margin 2 % of |pure|)"
         - {claim: better, points: e, label: "equal wall time"}
-      note: "Ch.4, Tag and Ch.5 sa_simplex pass both parts. Ch.7 seq_3x10 beats pure at equal time but at 1/100 is behind pure at 10⁴ by 3.5 % on 2000 seeds. On Ch.6 no equal-time point is separated in guided's favour: the spread of the paired differences (sd ≈ 90) dwarfs what any planner can gain (clairvoyant − pure 10⁴ = +7.1 on the wide variant), and on the wide variant guided is level at 2 ms and behind at 5 ms (−5.25 [−10.06, −0.44], 2000 seeds)"
+      note: "Ch.4, Tag and Ch.5 sa_simplex pass both parts. Ch.7 seq_3x10 beats pure at equal time, but at 1/100 its interval (−0.017 [−0.046, +0.012]) reaches past the 0.020 margin; with the first net pure at 10⁴ was better (−0.034 [−0.060, −0.008]). On Ch.6 no equal-time point is separated in guided's favour: the spread of the paired differences (sd ≈ 90) dwarfs what any planner can gain (clairvoyant − pure 10⁴ = +7.1 on the wide variant), and on the wide variant guided is level at 2 ms and behind at 5 ms (−5.25 [−10.06, −0.44], 2000 seeds)"
 
   - id: learned_time
     chapter: "learned"
