@@ -128,10 +128,21 @@ class NumpyNet:
 
     def batch(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(N, D) -> (values (N,), logits (N, A))."""
-        h = np.asarray(X, dtype=float)
-        for W, b in zip(self.W, self.b):
-            h = h @ W + b
-            h = np.maximum(h, 0.0) if self.relu else np.tanh(h)
+        return self.heads_from_first(np.asarray(X, dtype=float) @ self.W[0] + self.b[0])
+
+    def heads_from_first(self, h: np.ndarray, logits: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+        """The rest of :meth:`batch` from the first layer's pre-activation ``h`` (N, H): ``(values (N,), logits
+        (N, A))``, logits None when not asked (the value head alone is one matrix-vector product).
+
+        Why a separate entry: the frozen-belief table (hybridsa/learn/root_leaf.py) caches the part of the
+        first layer that does not depend on the belief and adds the belief's part per search.
+        """
+        act = (lambda z: np.maximum(z, 0.0)) if self.relu else np.tanh
+        h = act(h)
+        for W, b in zip(self.W[1:], self.b[1:]):
+            h = act(h @ W + b)
+        if not logits:
+            return (h @ self.Wh[:, 0] + self.bh[0]) * self.scale + self.loc, None
         out = h @ self.Wh + self.bh
         return out[:, 0] * self.scale + self.loc, out[:, 1:]
 

@@ -101,7 +101,7 @@ class RootNetValue(LeafEvaluator):
             b = enc.belief_part(self.root_belief)
             with _single_blas_thread():
                 h = base + b @ net.W[0][sf:sf + B]
-                values, self._logits = _heads_from_first(net, h, self.prior)
+                values, self._logits = net.heads_from_first(h, self.prior)
                 table[rows_s, rows_k] = values
         self.tables += 1
         return table
@@ -173,19 +173,6 @@ class _TableBuffer:
             a[self._rows] = fill
         self._rows = (rows_s, rows_k)
         return a
-
-
-def _heads_from_first(net, h: np.ndarray, logits: bool) -> tuple[np.ndarray, np.ndarray | None]:
-    """``net``'s (a NumpyNet) value, shape (N,), and policy logits (N, A) if asked, from the first layer's
-    pre-activation ``h (N, H)``."""
-    act = (lambda z: np.maximum(z, 0.0)) if net.relu else np.tanh
-    h = act(h)
-    for W, b in zip(net.W[1:], net.b[1:]):
-        h = act(h @ W + b)
-    if not logits:
-        return (h @ net.Wh[:, 0] + net.bh[0]) * net.scale + net.loc, None
-    out = h @ net.Wh + net.bh
-    return out[:, 0] * net.scale + net.loc, out[:, 1:]
 
 
 _ROWS: dict = {}
