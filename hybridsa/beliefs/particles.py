@@ -20,6 +20,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
+from numba import njit
 from scipy.special import logsumexp
 
 from hybridsa.types import ImpossibleObservation, ModelError
@@ -83,6 +84,36 @@ def weighted_quantiles(x: np.ndarray, w: np.ndarray, qs: Sequence[float]) -> np.
         idx = np.searchsorted(cw[:, j], np.asarray(qs) - 1e-12, side="left")
         out[:, j] = xs[np.minimum(idx, len(w) - 1), j]
     return out
+
+
+@njit(cache=True)
+def _summary(x, w, qs, out):
+    """``out ((2 + Q) N,) = [mean (N), std (N), q_1 (N), ..., q_Q (N)]`` of particles ``x (M, N)``, weights ``w (M,)``.
+
+    The same statistics as :meth:`ParticleBelief.mean`, :meth:`~ParticleBelief.var` and
+    :func:`weighted_quantiles` (a stable sort, the first cumulative weight >= q - 1e-12), compiled: a belief's
+    features are asked once per guided decision, and numpy's per-call overhead made them 0.2 ms of it.
+    """
+    M, N = x.shape
+    Q = qs.shape[0]
+    cw = np.empty(M)
+    for j in range(N):
+        m = 0.0
+        for i in range(M):
+            m += w[i] * x[i, j]
+        v = 0.0
+        for i in range(M):
+            d = x[i, j] - m
+            v += w[i] * d * d
+        out[j], out[N + j] = m, math.sqrt(max(v, 0.0))
+        order = np.argsort(x[:, j], kind="mergesort")
+        c = 0.0
+        for r in range(M):
+            c += w[order[r]]
+            cw[r] = c
+        for q in range(Q):
+            idx = min(np.searchsorted(cw, qs[q] - 1e-12), M - 1)
+            out[(2 + q) * N + j] = x[order[idx], j]
 
 
 class ParticleBelief:
@@ -265,9 +296,10 @@ class ParticleBelief:
         """
         qs = DEFAULT_QUANTILES if spec is None else (spec["quantiles"] if hasattr(spec, "keys")
                                                      else spec)
-        std = np.sqrt(np.maximum(self.var(), 0.0))
-        quant = weighted_quantiles(self._thetas, self._w, qs)
-        return np.concatenate([self.mean(), std, quant.ravel()]).astype(np.float32)
+        x = self._thetas
+        out = np.empty((2 + len(qs)) * x.shape[1])
+        _summary(x if x.dtype == np.float64 else x.astype(np.float64), self._w, np.asarray(qs, dtype=np.float64), out)
+        return out.astype(np.float32)
 
     def __repr__(self) -> str:
         m, n = self._thetas.shape

@@ -50,7 +50,7 @@ class RootNetValue(LeafEvaluator):
         if not 0.0 <= prior_mix <= 1.0:
             raise ValueError(f"prior mix must lie in [0, 1], got {prior_mix}")
         self.guide, self.prior, self.prior_mix = guide, bool(prior), float(prior_mix)
-        self._logits = None  # (rows, A) policy logits of the last table, for compiled_prior
+        self._prior_table = None  # (S, depth + 1, A) prior of the last table, for compiled_prior
         self.root_belief = None
         self._depth = 0
         self._root_state = None
@@ -81,28 +81,33 @@ class RootNetValue(LeafEvaluator):
         On a large joint model (seq_3x10: 10,648 states) the full table was a forward pass of 117k
         rows, 1.1 s per decision; the reachable entries are a fraction of it.  Before the first
         search (when the planner lowers its evaluator at construction) the table is ``(S, 1)`` of
-        NaN: a search that read it would return NaN values, never plausible ones.
+        NaN: a search that read it would return NaN values, never plausible ones.  With ``prior``
+        the same forward pass fills the table :meth:`compiled_prior` returns.
 
         Raises:
             TypeError: a lowered model whose ids are not its states (a state_encoder) and that has no
                 state_decoder to get them back, since the encoder needs the model's own states.
         """
+        from hybridsa.planners.compiled.net import frozen_belief_tables  # numba: compiled use only
+
         S = lowered.num_states
+        self._prior_table = None
         if self.root_belief is None:
             return np.full((S, 1), np.nan)
         enc, depth, net = self.guide.encoder, self._depth, self.guide.net
-        rows_s, rows_k, base = self._rows(lowered, enc, net)
+        rows_s, rows_k, base, low = self._rows(lowered, enc, net)
         table = self._value_buf.take((S, depth + 1), np.nan, rows_s, rows_k)
         table[:, 0] = 0.0
+        prior = self._prior_buf.take((S, depth + 1, lowered.num_actions), 0.0, rows_s, rows_k) if self.prior \
+            else _NO_PRIOR
         if len(rows_s):
             # The first layer's pre-activation is [state | belief | togo] @ W1 + b1; the state and togo parts
             # are fixed per (root, depth) and cached in ``base``, the belief part is one row per search.
             sf, B = enc.state_size, enc.belief_size
-            b = enc.belief_part(self.root_belief)
-            with _single_blas_thread():
-                h = base + b @ net.W[0][sf:sf + B]
-                values, self._logits = net.heads_from_first(h, self.prior)
-                table[rows_s, rows_k] = values
+            first = base + enc.belief_part(self.root_belief) @ net.W[0][sf:sf + B]
+            frozen_belief_tables(first, low.Wm, low.B, low.Wh, low.bh, low.relu, low.loc, low.scale, rows_s, rows_k,
+                                 lowered.legal, lowered.legal_count, self.prior_mix, table, prior, self.prior)
+        self._prior_table = prior if self.prior else None
         self.tables += 1
         return table
 
@@ -113,29 +118,46 @@ class RootNetValue(LeafEvaluator):
         of ``s`` (slot j = ``lowered.legal[s, j]``), mixed with ``prior_mix`` uniform; entries no search
         reads are 0.  None when this evaluator has no prior (or before the first search).
         """
-        if not self.prior or self.root_belief is None or self._logits is None:
-            return None
-        rows_s, rows_k, _ = self._rows(lowered, self.guide.encoder, self.guide.net)
-        legal, count = lowered.legal[rows_s], lowered.legal_count[rows_s]
-        z = np.take_along_axis(self._logits, legal, axis=1)
-        ok = np.arange(legal.shape[1])[None, :] < count[:, None]
-        z = np.where(ok, z, -np.inf)
-        p = np.exp(z - z.max(axis=1, keepdims=True))
-        p /= p.sum(axis=1, keepdims=True)
-        if self.prior_mix:
-            p = np.where(ok, (1.0 - self.prior_mix) * p + self.prior_mix / count[:, None], 0.0)
-        out = self._prior_buf.take((lowered.num_states, self._depth + 1, lowered.num_actions), 0.0, rows_s, rows_k)
-        out[rows_s, rows_k, :] = p
-        return out
+        return self._prior_table if self.prior and self.root_belief is not None else None
 
-    def _rows(self, lowered, enc, net) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The readable entries ``(rows_s, rows_k)`` of this search and their belief-free first-layer part, memoised."""
+    def compiled_net(self, lowered):
+        """The lazy table the compiled kernel fills as it reads it (kind NET_TOGO), or None before the first search.
+
+        Returns:
+            a :class:`~hybridsa.planners.compiled.net.LazyNetTable` of shape ``(S, K)``, K > the search depth,
+            with nothing computed yet: entry ``(s, k)`` becomes ``V_net(s, b_root, k)`` (and the prior with it)
+            when the search first reads it.  The same values as :meth:`compiled_values`'s eager table, to
+            rounding (tests/learn/test_root_leaf.py): the eager table computes every reachable entry, hundreds,
+            where a search of a hundred simulations reads a few dozen.  It is shared by every planner of this
+            net, problem and prior in the process (one search runs at a time), so a planner built per episode
+            allocates nothing.
+        """
+        if self.root_belief is None:
+            return None
+        enc, net = self.guide.encoder, self.guide.net
+        lazy = _lazy_table(self.model, lowered, enc, net, self.prior, self.prior_mix, self._depth + 1)
+        lazy.reset()
+        cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
+        togo_key = self.guide.togo(1) == 1 or self.guide.togo(1)  # True: k itself; else the fixed root value
+        if lazy.togo_key != togo_key:
+            ks = np.minimum([self.guide.togo(k) for k in range(lazy.shape[1])], cap)
+            togo = np.concatenate([(ks / cap)[:, None], np.eye(cap + 1)[ks]], axis=1)
+            lazy.KW[:] = togo @ net.W[0][sf + B:]
+            lazy.togo_key = togo_key
+        lazy.hb[:] = net.b[0] + enc.belief_part(self.root_belief) @ net.W[0][sf:sf + B]
+        self.tables += 1
+        return lazy
+
+    def _rows(self, lowered, enc, net) -> tuple:
+        """The readable entries ``(rows_s, rows_k)`` of this search, their belief-free first-layer part ``(R, H)``
+        and the net as compiled arrays (a LoweredNet), memoised."""
         depth = self._depth
         s0 = lowered.state_id(self._root_state)
         key = (id(lowered), s0, depth, id(net), self.guide.togo(1))
         got = _ROWS.get(key)
         if got is not None and got[0] is lowered and got[1] is net:
             return got[2]
+        from hybridsa.planners.compiled.net import LoweredNet
         layers = _layers(lowered, s0, depth)  # layer 0, the root, for the prior (its value is never read)
         rows_s = np.concatenate([layers[d] for d in range(depth)])
         rows_k = np.concatenate([np.full(len(layers[d]), depth - d) for d in range(depth)]).astype(np.int64)
@@ -146,10 +168,33 @@ class RootNetValue(LeafEvaluator):
         W1 = net.W[0]
         with _single_blas_thread():
             base = st[rows_s] @ W1[:sf] + togo @ W1[sf + B:] + net.b[0]
+        low = LoweredNet.from_layers(net.W, net.b, net.Wh, net.bh, net.relu, net.loc, net.scale)
         if len(_ROWS) > 1024:
             _ROWS.clear()
-        _ROWS[key] = (lowered, net, (rows_s, rows_k, base))
-        return rows_s, rows_k, base
+        _ROWS[key] = (lowered, net, (rows_s, rows_k, base, low))
+        return rows_s, rows_k, base, low
+
+
+def _lazy_table(model, lowered, enc, net, prior: bool, mix: float, K: int):
+    """The process's LazyNetTable for (lowered model, net, prior, mix) with at least K columns (memoised)."""
+    from hybridsa.planners.compiled.net import LazyNetTable, LoweredNet
+
+    key = (id(lowered), id(net), bool(prior), float(mix))
+    got = _LAZY.get(key)
+    if got is not None and got[0] is lowered and got[1] is net and got[2].shape[1] >= K:
+        return got[2]
+    sf = enc.state_size
+    with _single_blas_thread():
+        SW = _state_table(model, lowered, enc) @ net.W[0][:sf]
+    low = LoweredNet.from_layers(net.W, net.b, net.Wh, net.bh, net.relu, net.loc, net.scale)
+    lazy = LazyNetTable(low, SW, np.zeros((K, SW.shape[1])), np.zeros(SW.shape[1]), lowered.num_actions, prior, mix)
+    if len(_LAZY) > 64:
+        _LAZY.clear()
+    _LAZY[key] = (lowered, net, lazy)
+    return lazy
+
+
+_LAZY: dict = {}
 
 
 class _TableBuffer:
@@ -176,6 +221,7 @@ class _TableBuffer:
 
 
 _ROWS: dict = {}
+_NO_PRIOR = np.zeros((1, 1, 1))  # the kernel's placeholder when a table has no prior
 
 
 def reachable_layers(lowered, s0: int, depth: int) -> list[np.ndarray]:

@@ -153,6 +153,23 @@ def test_features_hand_quantiles_and_spec():
     np.testing.assert_allclose(q[:, 0], [0.0, 1.0])
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_compiled_features_equal_the_numpy_statistics(seed):
+    """features() is compiled (_summary); it must equal mean, var and weighted_quantiles, ties and dead particles
+    included (a wrong tie order or an off-by-one cumulative weight would move a quantile to another particle)."""
+    rng = np.random.default_rng(seed)
+    x = rng.random((200, 3))
+    x[::7] = x[1]  # ties
+    w = rng.random(200) ** 3
+    w[::5] = 0.0  # dead particles
+    w /= w.sum()
+    b = WeightedParticles(flat, x)
+    b._w, b._logw = w, np.log(w, where=w > 0, out=np.full(200, -np.inf))
+    qs = [0.05, 0.5, 0.9, 1.0]
+    want = np.concatenate([b.mean(), np.sqrt(b.var()), weighted_quantiles(x, w, qs).ravel()]).astype(np.float32)
+    np.testing.assert_allclose(b.features(qs), want, rtol=1e-6, atol=1e-7)
+
+
 def test_sample_frequencies_follow_weights():
     b = WeightedParticles(coin, np.array([[0.2], [0.5], [0.8]])).update(0, 0, 1)
     xs = b.sample(np.random.default_rng(5), 30000)

@@ -70,6 +70,51 @@ def test_a_reused_table_equals_a_fresh_one_after_searches_from_other_roots():
         np.testing.assert_array_equal(P, fresh.compiled_prior(L))
 
 
+class _Eager(RootNetValue):
+    """The frozen-belief leaf with its lazy table hidden: the kernel gets the eager ``compiled_values`` table."""
+
+    compiled_net = None
+
+
+def test_the_lazy_table_computes_only_what_searches_read_and_equals_the_eager_one():
+    """The kernel fills the lazy table as it reads it (NET_TOGO): searches equal the eager table's bit for bit,
+    every entry computed equals the eager one, far fewer are computed, and the next search starts afresh (the
+    second root's searches would differ from the eager ones if entries of the first survived)."""
+    from hybridsa.planners.evaluators import UniformPrior
+
+    g = _guide()
+    L = lowered_of(GRID.model)
+    for prior in (False, True):
+        lazy, eager = RootNetValue(g, prior=prior, prior_mix=0.1), _Eager(g, prior=prior, prior_mix=0.1)
+        planners = [CompiledMCTS(GRID.model, MCTSSettings(seed=5, **SET), evaluator=ev, prior=UniformPrior())
+                    for ev in (lazy, eager)]
+        for s, b in [(GRID.initial_state, GRID.prior), (7, GRID.prior.update(0, 1, 1, 1))]:
+            a, e = (p.plan(s, b, 300) for p in planners)
+            np.testing.assert_array_equal(a.visits, e.visits)  # the same tree: entries agree to rounding
+            np.testing.assert_allclose(a.q_values, e.q_values, rtol=0, atol=1e-12)
+        lazy.start_search(7, GRID.prior, 6)
+        eager.start_search(7, GRID.prior, 6)
+        E = eager.compiled_values(L)
+        planners[0].plan(7, GRID.prior, 50)
+        T = _LAZY_TABLE(lazy, L)
+        done = np.isfinite(T.values[:, 1:])
+        assert 0 < done.sum() < np.isfinite(E[:, 1:]).sum() / 2, (done.sum(), np.isfinite(E[:, 1:]).sum())
+        assert T.nw[0] == done.sum()  # each entry computed once
+        np.testing.assert_allclose(T.values[:, 1:7][done[:, :6]], E[:, 1:][done[:, :6]], rtol=0, atol=1e-9)
+        if prior:
+            P = eager.compiled_prior(L)
+            rows = np.nonzero(done[:, :6])
+            np.testing.assert_allclose(T.prior[rows[0], rows[1] + 1], P[rows[0], rows[1] + 1], rtol=0, atol=1e-9)
+
+
+def _LAZY_TABLE(ev, lowered):
+    """The shared lazy table ``ev``'s last search filled (without resetting it)."""
+    from hybridsa.learn.root_leaf import _LAZY
+
+    return next(t for low, net, t in _LAZY.values() if low is lowered and net is ev.guide.net
+                and (t.prior.shape[0] > 1) == ev.prior)
+
+
 def _searches(guide, engine, seeds, settings=SET, sims=300, belief=None):
     Q, V, acts = [], [], []
     for seed in seeds:

@@ -12,6 +12,7 @@ POLICY         PolicyTableRollout               ``policy[s, x]`` actions, depth_
 VALUE          ValueTable                       ``values[s, x]`` (0 when depth_left <= 0)
 GOAL           GoalDistance                     ``-cost * min(dist[s], depth_left)``
 VALUE_TOGO     any with ``compiled_values``     ``values[s, min(depth_left, V - 1)]``
+NET_TOGO       any with ``compiled_net``        the same, each entry computed on first read
 =============  ===============================  ===============================================
 
 ``VALUE_TOGO`` is the protocol for evaluators whose table changes with each search (the frozen-belief
@@ -20,6 +21,13 @@ network leaf, hybridsa/learn/root_leaf.py): ``evaluator.compiled_values(lowered)
 ``start_search`` hook at every ``plan``.  Such an evaluator may also give ``compiled_prior(lowered)``,
 the PUCT prior ``(S, K, A)`` by state, steps left (capped at K - 1) and legal slot, which the kernel
 uses in place of the uniform one (None: uniform).
+
+``NET_TOGO`` is the lazy form of the frozen-belief table: ``evaluator.compiled_net(lowered)`` returns a
+:class:`~hybridsa.planners.compiled.net.LazyNetTable`, whose ``values`` are NaN until the kernel first reads
+an entry and computes it (and the prior with it) from the net's first-layer parts
+(:func:`~hybridsa.planners.compiled.net.fill_entry`).  Why: a search of a hundred simulations reads a few dozen
+of the hundreds of entries an eager table computes (uav_continuous_wide: 265), and computing them was most of a
+guided decision's cost outside the search.
 
 The compiled twins run inside the kernel's one step loop (hybridsa/planners/compiled/kernel.py
 says why): a rollout is the same walk as the tree descent with another action rule.
@@ -31,7 +39,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-RANDOM, POLICY, VALUE, GOAL, VALUE_TOGO = 0, 1, 2, 3, 4
+from hybridsa.planners.compiled.net import NO_NET
+
+RANDOM, POLICY, VALUE, GOAL, VALUE_TOGO, NET_TOGO = 0, 1, 2, 3, 4, 5
 
 
 class LoweredEvaluator(NamedTuple):
@@ -41,6 +51,8 @@ class LoweredEvaluator(NamedTuple):
     cost: float
     #: PUCT prior per (state, steps left, legal slot), shape (S, K, A); (1, 1, 1) for none (uniform)
     prior: np.ndarray = np.zeros((1, 1, 1))
+    #: NET_TOGO: LazyNetTable.arrays() (hybridsa/planners/compiled/net.py); placeholders of the same types otherwise
+    net: tuple = NO_NET
 
 
 def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
@@ -58,6 +70,11 @@ def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
     ones_f, ones_i = np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
     if getattr(evaluator, "needs_belief", False):
         return None
+    lazy_fn = getattr(evaluator, "compiled_net", None)
+    if lazy_fn is not None:
+        lazy = lazy_fn(lowered)
+        if lazy is not None:
+            return LoweredEvaluator(NET_TOGO, lazy.values, ones_i, 0.0, lazy.prior, lazy.arrays())
     table_fn = getattr(evaluator, "compiled_values", None)
     if table_fn is not None:
         V = table_fn(lowered)

@@ -13,7 +13,7 @@ written out here, as do the child lookup and the expansion (hybridsa/planners/co
 documents the layout; its helpers serve the Python side).  Calling the same code as an
 ``inline="always"`` helper measured 4-5x slower per step (a Tiger step: 70 ns inline against
 290-380 ns through the helper, numba 0.68), so the hot path has no calls but ``uniform`` and
-the θ-polynomial of HP²-MDP rows, and the hidden dynamics of seed Ch.6's models (a drifting θ, a
+the θ-polynomial of HP²-MDP rows, the first read of a lazy net-table entry, and the hidden dynamics of seed Ch.6's models (a drifting θ, a
 level drawn from θ; hybridsa/planners/compiled/hidden.py; other models never reach them).
 
 Randomness is the explicit stream of hybridsa/planners/compiled/rng.py, whose state array the
@@ -27,8 +27,9 @@ import math
 import numpy as np
 from numba import njit
 
-from hybridsa.planners.compiled.evaluators import GOAL, RANDOM, VALUE, VALUE_TOGO
+from hybridsa.planners.compiled.evaluators import GOAL, NET_TOGO, RANDOM, VALUE, VALUE_TOGO
 from hybridsa.planners.compiled.hidden import draw_level, drift_theta
+from hybridsa.planners.compiled.net import fill_entry
 from hybridsa.planners.compiled.poly import poly_at
 from hybridsa.planners.compiled.rng import uniform
 
@@ -54,8 +55,9 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
      out_term_start, term_coef, term_fac_start, fac_var, fac_pow, drift_act, drift_mu, drift_noise,
      level_group) = m
     node_visits, node_state, node_obs, node_next, edge_n, edge_q, child_head, child_dense, dense, count = t
-    kind, values, policy, cost, prior = ev
+    kind, values, policy, cost, prior, net = ev
     has_prior = prior.shape[0] > 1  # a per-search PUCT prior (S, K, A) instead of the uniform one
+    lazy = kind == NET_TOGO  # values (and prior) computed on first read: NaN until then
     wide_values, wide_policy = values.shape[1] > 1, policy.shape[1] > 1
     capacity = node_visits.shape[0]
     path_node = np.empty(max_depth, dtype=np.int64)
@@ -88,6 +90,8 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                     if has_prior:
                         sq = c * math.sqrt(node_visits[node] + 1.0)
                         col = min(max_depth - depth, prior.shape[1] - 1)
+                        if lazy and math.isnan(values[st, col]):
+                            fill_entry(net, values, prior, legal, legal_count, st, col)
                         for j in range(k):
                             v = edge_q[node, j] + sq * prior[st, col, j] / (1.0 + edge_n[node, j])
                             if v > best:
@@ -183,8 +187,11 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
             if kind == GOAL:
                 leaf = -cost * min(values[s2, 0], left)
                 break
-            if kind == VALUE_TOGO:
-                leaf = values[s2, min(left, values.shape[1] - 1)]
+            if kind == VALUE_TOGO or lazy:
+                col = min(left, values.shape[1] - 1)
+                if lazy and math.isnan(values[s2, col]):
+                    fill_entry(net, values, prior, legal, legal_count, s2, col)
+                leaf = values[s2, col]
                 break
             in_tree = False  # RANDOM / POLICY: roll out from (s2, x2) for the steps left
             s, x = s2, x2

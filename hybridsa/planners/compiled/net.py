@@ -120,6 +120,14 @@ def net_forward(W1, Wm, B, Wh, bh, relu, feat, h, h2, out):
         if f != 0.0:
             for j in range(H):
                 h[j] += f * W1[i, j]
+    trunk_from_first(Wm, B, relu, h, h2)
+    heads(Wh, bh, h, out, Wh.shape[1])
+
+
+@njit(cache=True)
+def trunk_from_first(Wm, B, relu, h, h2):
+    """The hidden layers from the first layer's pre-activation, in place: ``h (H,)`` becomes the last hidden layer."""
+    H = h.shape[0]
     for j in range(H):
         h[j] = max(h[j], 0.0) if relu else math.tanh(h[j])
     for layer in range(Wm.shape[0]):
@@ -132,13 +140,43 @@ def net_forward(W1, Wm, B, Wh, bh, relu, feat, h, h2, out):
                     h2[j] += f * Wm[layer, i, j]
         for j in range(H):
             h[j] = max(h2[j], 0.0) if relu else math.tanh(h2[j])
-    for j in range(Wh.shape[1]):
+
+
+@njit(cache=True)
+def heads(Wh, bh, h, out, n):
+    """The first ``n`` head outputs ``out[:n] = h @ Wh[:, :n] + bh[:n]`` (n = 1: the value alone)."""
+    for j in range(n):
         out[j] = bh[j]
-    for i in range(H):
+    for i in range(h.shape[0]):
         f = h[i]
         if f != 0.0:
-            for j in range(Wh.shape[1]):
+            for j in range(n):
                 out[j] += f * Wh[i, j]
+
+
+@njit(cache=True)
+def frozen_belief_tables(first, Wm, B, Wh, bh, relu, loc, scale, rows_s, rows_k, legal, legal_count, mix,
+                         values, prior, with_prior):
+    """The frozen-belief leaf's tables from each row's first-layer pre-activation (hybridsa/learn/root_leaf.py).
+
+    Row r is the entry ``(rows_s[r], rows_k[r])``; ``first (R, H)`` its pre-activation (state, belief and
+    steps-to-go parts already summed).  Writes ``values[s, k]`` (reward units) and, when ``with_prior``,
+    ``prior[s, k, :legal_count[s]]``, the masked policy softmax mixed with ``mix`` uniform (:func:`masked_prior`)
+    over ``legal[s]``.  Why compiled: a table is a few hundred rows, where numpy's per-call overhead
+    (matrix products, softmax, fancy indexing) cost ~0.7 ms of a 1.4 ms decision.
+    """
+    R, H = first.shape
+    h, h2, out = np.empty(H), np.empty(H), np.empty(Wh.shape[1])
+    n = Wh.shape[1] if with_prior else 1
+    for r in range(R):
+        for j in range(H):
+            h[j] = first[r, j]
+        trunk_from_first(Wm, B, relu, h, h2)
+        heads(Wh, bh, h, out, n)
+        s, k = rows_s[r], rows_k[r]
+        values[s, k] = out[0] * scale + loc
+        if with_prior:
+            masked_prior(out, legal[s], legal_count[s], mix, prior[s, k])
 
 
 @njit(cache=True)
@@ -158,6 +196,78 @@ def masked_prior(out, legal_row, k, mix, prior_row):
     for j in range(k):
         p = prior_row[j] / tot
         prior_row[j] = (1.0 - mix) * p + mix / k if mix != 0.0 else p
+
+
+class LazyNetTable:
+    """The frozen-belief leaf's value (and prior) table, each entry computed by the kernel on first read.
+
+    ``values[s, k]`` is the net's value at ``(s, b_root, k)``, NaN until computed (column 0, no steps left,
+    is 0); ``prior[s, k, :legal_count[s]]`` its masked policy softmax (a (1, 1, 1) placeholder without a
+    prior).  An entry is the net's forward pass from the first-layer pre-activation
+    ``SW[s] + KW[k] + hb``: the state part ``SW (S, H)`` and the steps-to-go part ``KW (K, H)`` are fixed
+    per model and net, the belief part ``hb (H,)`` (first bias included) changes per search.
+    ``written[:nw[0]]`` lists the entries computed (flat ``s * K + k``), so :meth:`reset` restores only
+    those: a search writes a few dozen entries of tables of up to millions.
+
+    Args:
+        net: the LoweredNet; SW, KW, hb as above; num_actions: A; prior: also keep the prior table;
+        mix: share of uniform mass in the prior.
+    """
+
+    def __init__(self, net: LoweredNet, SW: np.ndarray, KW: np.ndarray, hb: np.ndarray, num_actions: int,
+                 prior: bool, mix: float):
+        S, K = SW.shape[0], KW.shape[0]
+        self.net, self.SW, self.KW = net, np.ascontiguousarray(SW, dtype=np.float64), np.ascontiguousarray(KW)
+        self.hb = np.ascontiguousarray(hb, dtype=np.float64)
+        self.values = np.full((S, K), np.nan)
+        self.values[:, 0] = 0.0
+        self.prior = np.zeros((S, K, num_actions)) if prior else np.zeros((1, 1, 1))
+        self.par = np.array([1.0 if net.relu else 0.0, net.loc, net.scale, float(mix)])
+        self.written, self.nw = np.zeros(S * K, dtype=np.int64), np.zeros(1, dtype=np.int64)
+        H = net.W1.shape[1]
+        self.scratch = np.zeros((3, max(H, net.Wh.shape[1])))
+        self.togo_key = None  # the owner's tag of which steps-to-go inputs KW holds
+
+    @property
+    def shape(self) -> tuple:
+        return self.values.shape
+
+    def reset(self) -> None:
+        """Forget every computed entry (NaN values, zero prior), as a fresh table."""
+        done = self.written[:self.nw[0]]
+        self.values.reshape(-1)[done] = np.nan
+        if self.prior.shape[0] > 1:
+            self.prior.reshape(-1, self.prior.shape[2])[done] = 0.0
+        self.nw[0] = 0
+
+    def arrays(self) -> tuple:
+        """The kernel's tuple (:func:`fill_entry` unpacks it)."""
+        n = self.net
+        return (self.SW, self.KW, self.hb, n.Wm, n.B, n.Wh, n.bh, self.par, self.written, self.nw, self.scratch)
+
+
+#: the kernel's placeholder for evaluators without a lazy net table (the same array types)
+NO_NET = (np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(1), np.zeros((0, 1, 1)), np.zeros((1, 1)), np.zeros((1, 1)),
+          np.zeros(1), np.zeros(4), np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64), np.zeros((3, 1)))
+
+
+@njit(cache=True)
+def fill_entry(net, values, prior, legal, legal_count, s, k):
+    """Compute entry ``(s, k)`` of a :class:`LazyNetTable` (value, and prior when the table has one) in place."""
+    SW, KW, hb, Wm, B, Wh, bh, par, written, nw, scratch = net
+    H = hb.shape[0]
+    h, h2, out = scratch[0, :H], scratch[1, :H], scratch[2]
+    for j in range(H):
+        h[j] = SW[s, j] + KW[k, j] + hb[j]
+    trunk_from_first(Wm, B, par[0] != 0.0, h, h2)
+    with_prior = prior.shape[0] > 1
+    heads(Wh, bh, h, out, Wh.shape[1] if with_prior else 1)
+    values[s, k] = out[0] * par[2] + par[1]
+    if with_prior:
+        masked_prior(out, legal[s], legal_count[s], par[3], prior[s, k])
+    if nw[0] < written.shape[0]:
+        written[nw[0]] = s * values.shape[1] + k
+        nw[0] += 1
 
 
 def forward(net: LoweredNet, feat: np.ndarray) -> tuple[float, np.ndarray]:

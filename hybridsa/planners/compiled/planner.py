@@ -185,7 +185,7 @@ class CompiledMCTS:
         start = getattr(self.evaluator, "start_search", None)
         if start is not None:  # the engine's plug-in hook; a per-search table is lowered again after it
             start(s_model, belief, depth)
-            if hasattr(self.evaluator, "compiled_values"):
+            if hasattr(self.evaluator, "compiled_values") or hasattr(self.evaluator, "compiled_net"):
                 self._ev = tuple(lower_evaluator(self.evaluator, self.model, self.lowered))
         self._rng = new_state(int(self.np_rng.integers(0, 2**63 - 1)))
         sims = self._run(s, belief, budget, t0, depth)
