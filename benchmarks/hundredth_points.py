@@ -7,7 +7,7 @@ the same wall time), each a list of ``{x, mean, lo, hi, n}`` (x = the domain), p
 return| per domain, the margin each comparison was run with) and ``headroom`` (pure at 100·b − pure at b, where
 it was run). The comparisons are picked by their arm names (``SELECT``), one per domain and kind; a pair
 ``(stem, a, b)`` reads ``<stem>_paired.json`` instead of the domain's own file (the confirmations on 2000 fresh
-seeds: equal time at 2 ms on sa_simplex and uav_continuous_wide, and seq_3x10 with its second net, both parts).
+seeds: equal time at 2 ms on sa_simplex and uav_continuous_wide, and seq_3x10's lookahead, both parts).
 """
 
 from __future__ import annotations
@@ -24,8 +24,10 @@ SELECT = {
     ("sa_simplex_prior", "Ch.5 sa_simplex"): {"hundredth": ("guided", "pure_100x"),
                                              "equal_time": ("sa_simplex_2ms_confirm", "guided_time", "pure_time"),
                                              "headroom": ("pure_100x", "pure_same")},
-    ("seq_3x10_prior", "Ch.7 seq_3x10"): {"hundredth": ("seq_3x10_vroot_confirm", "guided", "pure_100x"),
-                                         "equal_time": ("seq_3x10_vroot_confirm", "guided_time", "pure_time"),
+    # Ch.7: the net's exact one-step lookahead (<= 64 net evaluations per decision); in that run pure search at 10^4
+    # took as long per decision as the lookahead (29.3 vs 28.8 ms), so the one comparison is both parts
+    ("seq_3x10_prior", "Ch.7 seq_3x10"): {"hundredth": ("seq_3x10_lookahead_confirm", "lookahead", "pure_100x"),
+                                         "equal_time": ("seq_3x10_lookahead_confirm", "lookahead", "pure_100x"),
                                          "headroom": ("pure_100x", "pure_same")},
     ("uav_continuous", "Ch.6 uav_continuous"): {"hundredth": ("guided", "pure_100x"),
                                                 "equal_time": ("uav_continuous_time_curve", "guided_0.002", "pure_0.002"),

@@ -23,7 +23,8 @@ baselines:
     name: pomcp_100x
     budget: 10000
     settings: {max_depth: 10, exploration: 1.0, selection: ucb1, final: q}
-  pure_time:   # seconds per decision: at least what the lookahead spends (about 8 ms unloaded, measured per row)
+  pure_time:   # seconds per decision, for the curve; the equal-time row is whichever took at least the lookahead's
+               # measured time (in the 2000-seed confirmation: pure at 10^4, 29.3 against 28.8 ms)
     name: pomcp_time
     budget: [0.01, 0.02]
     settings: {max_depth: 10, exploration: 1.0, selection: ucb1, final: q}

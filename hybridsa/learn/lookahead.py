@@ -16,9 +16,11 @@ seq_3x10 (8 joint actions) gets ~12 of them, and its Q is a sample mean of outco
 expectation over outcomes is exact and every outcome's posterior is the one the agent would hold,
 so the only error left is the net's (docs/learned/hundredth_beliefs.md measures it).
 
-Cost: one net evaluation per distinct (state, posterior) leaf, at most the number of depth-d
-outcome paths (seq_3x10, depth 1: 64).  ``PlanResult.simulations`` reports that count (each is
-what ends one simulation of a search), ``info["leaf_evaluations"]`` too.
+Cost: one net evaluation per depth-d outcome path (seq_3x10, depth 1: at most 64), fewer where
+equal posteriors of a belief with a canonical ``key()`` share one.  ``PlanResult.simulations``
+reports the count (each is what ends one simulation of a search), ``info["leaf_evaluations"]`` too.
+Models: any explicit one (Tiger, the SO-SAS, HP²-MDPs, the joint multi-robot model) and the
+cont-MOMDP, whose predictive is its row at the particle mean.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ import time
 import numpy as np
 
 from hybridsa.learn.guided import Guide
-from hybridsa.planners.exact import belief_key, check_explicit
+from hybridsa.planners.exact import check_explicit
 from hybridsa.planners.factory import budgetless
 from hybridsa.types import PlanResult
 
@@ -76,13 +78,13 @@ class NetLookahead:
         k = self._steps_to_go(steps_left)
         self.guide.root_togo = k  # what a continuing problem's net is asked at every leaf (Guide.togo)
         self._t += 1
-        self._leaves = {}
+        self._leaves, self._evals = {}, 0
         A = self.model.num_actions
         q = np.full(A, np.nan)
         for a in self.model.actions(s):
             q[a] = self._q(s, belief, a, k, self.depth)
         action = int(np.nanargmax(q))
-        n = len(self._leaves)
+        n = self._evals
         return PlanResult(action, q, np.zeros(A, dtype=np.int64), n, time.perf_counter() - t0,
                           float(q[action]), {"engine": "lookahead", "leaf_evaluations": n})
 
@@ -108,10 +110,15 @@ class NetLookahead:
 
     def _value(self, s, belief, k: int, d: int) -> float:
         if d == 0:
-            key = (s, k, belief_key(belief))
-            v = self._leaves.get(key)
+            # Equal posteriors reached by different outcomes share one evaluation, for beliefs with a canonical
+            # key; a keyless belief (particles) is evaluated each time (an id could be reused once it is freed).
+            key = (s, k, belief.key()) if getattr(belief, "key", None) is not None else None
+            v = self._leaves.get(key) if key is not None else None
             if v is None:
-                v = self._leaves[key] = float(self.guide.outputs(s, belief, self.guide.togo(k))[0])
+                self._evals += 1
+                v = float(self.guide.outputs(s, belief, self.guide.togo(k))[0])
+                if key is not None:
+                    self._leaves[key] = v
             return v
         return max(self._q(s, belief, a, k, d) for a in self.model.actions(s))
 

@@ -254,6 +254,25 @@ class ContMOMDP:
                              rows, drift_act=np.arange(A) < Ah, drift_mu=mu,
                              drift_noise=self.sigma if self._k2 else self._scale)
 
+    # ----- explicit one-step model (hybridsa/learn/lookahead.py) -----
+    def predictive(self, s: int, a: int, belief) -> list[tuple[int, int, float]]:
+        """``[(s2, s2, P_b(s2 | s, a))]`` for outcomes of positive probability under ``belief``.
+
+        Eq. 3 is linear in θ, so the predictive of a human action is its row at the belief's mean θ
+        (``belief.mean()``, shape (K,): the weighted particle mean); an autonomy row does not depend on θ.
+        """
+        if a < self.num_human:
+            probs = np.asarray(belief.mean(), dtype=float) @ self.human[:, a, s]
+        else:
+            probs = self.auto[a - self.num_human, s]
+        return [(int(j), int(j), float(probs[j])) for j in np.flatnonzero(probs > 1e-15)]
+
+    def expected_reward(self, s: int, a: int, belief) -> float:
+        """``E_b[R(s, s2)]`` over :meth:`predictive` (0 from a terminal state: nothing happens there)."""
+        if self._term[s]:
+            return 0.0
+        return float(sum(p * self._R[s][j] for j, _, p in self.predictive(s, a, belief)))
+
     # ----- what the particle filter consumes -----
     def transition_prob(self, s: int, theta, a: int, s2: int) -> float:
         """Eq. 3 (human) or ``T_auto`` (eq. 10): ``P(s2 | s, a, θ)``."""

@@ -89,6 +89,9 @@ class ExactSolver:
         if horizon < 1:
             raise ValueError(f"horizon must be >= 1, got {horizon}")
         check_explicit(model)
+        if getattr(belief0, "key", None) is None:
+            raise NotExplicit(f"the belief {type(belief0).__name__} has no canonical key(): the exact solver needs an "
+                              "exact belief that has one (a particle belief is an approximation)")
         self.model, self.horizon, self.max_entries = model, int(horizon), int(max_entries)
         self.discount = model.discount if discount is None else float(discount)
         self.policy = policy

@@ -148,3 +148,27 @@ def test_belief_and_planner_contracts():
     check_belief(b, (0, 0, 1))
     check_belief(b.update(0, 0, 0), (0, 1, 2))
     check_planner(MCTS(m, MCTSSettings(max_depth=10, exploration=2.0, seed=0)), 0, b, m)
+
+
+def test_predictive_and_expected_reward_are_the_particle_average():
+    """predictive(s, a, b) = Σ_m w_m P(s2 | s, a, θ_m) (eq. 3 is linear in θ), summing to 1; the evidence of an
+    outcome equals the particle filter's; the reward is its expectation; the exact solver refuses the keyless
+    particle belief by name."""
+    from hybridsa.planners.exact import ExactSolver, NotExplicit
+
+    R = -np.tile(np.arange(1.0, 4.0), (3, 1))  # R(s, s2) = -(s2 + 1)
+    m = ContMOMDP(np.stack([T1, T2])[:, None], np.array([-0.25, 0.25]), 0.1, R, 0, (1.0, 0.0), auto=TA[None],
+                  terminal=[False, False, True])
+    b = m.particle_belief(3, seed=0, theta0=np.array([[1.0, 0.0], [0.25, 0.75], [0.0, 1.0]])).update(0, 1, 0)
+    b = b.update(0, 0, 0)  # unequal weights
+    for a in (0, 1):
+        pred = {j: p for j, o, p in m.predictive(0, a, b)}
+        want = {j: sum(w * m.transition_prob(0, th, a, j) for th, w in zip(b.particles, b.weights)) for j in range(3)}
+        assert sum(pred.values()) == pytest.approx(1.0)
+        assert pred == pytest.approx({j: p for j, p in want.items() if p > 1e-15})
+        for j, p in pred.items():
+            assert math.exp(b.update(0, a, j).log_evidence - b.log_evidence) == pytest.approx(p)
+        assert m.expected_reward(0, a, b) == pytest.approx(sum(-(j + 1) * p for j, p in want.items()))
+    assert m.expected_reward(2, 0, b) == 0.0  # terminal: nothing happens
+    with pytest.raises(NotExplicit, match="ParticleFilter has no canonical key"):
+        ExactSolver(m, 0, b, 3)
