@@ -138,7 +138,8 @@ class RootNetValue(LeafEvaluator):
         lazy = _lazy_table(self.model, lowered, enc, net, self.prior, self.prior_mix, self._depth + 1)
         lazy.reset()
         cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
-        togo_key = self.guide.togo(1) == 1 or self.guide.togo(1)  # True: k itself; else the fixed root value
+        # Which steps-to-go inputs KW holds: k itself (finite horizon), or the root's for every k (Guide.togo).
+        togo_key = "k" if self.guide.meta.get("finite_horizon", True) else ("root", self.guide.togo(1))
         if lazy.togo_key != togo_key:
             ks = np.minimum([self.guide.togo(k) for k in range(lazy.shape[1])], cap)
             togo = np.concatenate([(ks / cap)[:, None], np.eye(cap + 1)[ks]], axis=1)

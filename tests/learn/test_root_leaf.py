@@ -195,6 +195,17 @@ def test_goal_problem_nets_are_asked_with_the_roots_steps_to_go():
     assert len({k for _, k in entries}) == 6  # leaves with 1..5 steps left, and the root (6)
     for s, k in entries:
         assert abs(T[s, k + 1] - g.outputs(int(s), GRID.prior, 6)[0]) < 1e-9
+    # The lazy table the kernel fills: a search's entries are the same root-togo values (then a finite-horizon
+    # search on the same net re-fills its steps-to-go rows with k itself).
+    for finite in (False, True):
+        g.meta = {"finite_horizon": finite}
+        CompiledMCTS(GRID.model, MCTSSettings(seed=1, **SET), evaluator=RootNetValue(g)).plan(0, GRID.prior, 200)
+        lazy = _LAZY_TABLE(RootNetValue(g), lowered_of(GRID.model))
+        done = list(zip(*np.nonzero(np.isfinite(lazy.values[:, 1:]))))
+        assert len({k for _, k in done}) > 2
+        for s, k in done:
+            want = g.outputs(int(s), GRID.prior, 6 if not finite else int(k + 1))[0]
+            assert abs(lazy.values[s, k + 1] - want) < 1e-9
     g.meta = {"finite_horizon": True}
     assert g.togo(3) == 3 and RootNetValue(g).guide.togo(3) == 3
 
