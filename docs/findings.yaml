@@ -433,7 +433,7 @@ rows:
           margins: {"Ch.4 uav_h12": m4, "Tag": mt, "Ch.5 sa_simplex": m5, "Ch.7 seq_3x10": m7, "Ch.6 uav_continuous": m6, "Ch.6 uav_continuous_wide": m6w, "Ch.6 uav_continuous_ba": m6b}
           label: "no worse than 100× pure (margin 2 % of |pure|)"
         - {claim: better, points: e, label: "equal wall time"}
-      note: "Ch.4, Tag, Ch.5 sa_simplex and Ch.7 seq_3x10 pass both parts. On Ch.7 guided PUCT search at 100 simulations did not (−0.017 [−0.046, +0.012] against a 0.020 margin, its sampled outcome rewards at ~12 simulations per root action being the error), its exact lookahead does. On Ch.6 no equal-time point is separated in guided's favour: the spread of the paired differences (sd ≈ 90) dwarfs what any planner can gain (clairvoyant − pure 10⁴ = +7.1 on the wide variant), pure search's return stops rising after ~200 simulations (0.5 ms), and on the wide variant guided is level at 2 ms and behind at 5 ms (−5.25 [−10.06, −0.44], 2000 seeds)"
+      note: "Ch.4, Tag, Ch.5 sa_simplex and Ch.7 seq_3x10 pass both parts. On Ch.7 guided PUCT search at 100 simulations did not (−0.017 [−0.046, +0.012] against a 0.020 margin, its sampled outcome rewards at ~12 simulations per root action being the error), its exact lookahead does. On Ch.6 no equal-time point is separated in guided's favour: the spread of the paired differences (sd ≈ 90) dwarfs what any planner can gain (clairvoyant − pure 10⁴ = +7.1 on the wide variant), pure search is on its plateau from 75 simulations (0.37 ms; guided at 25, 0.51 ms, − pure at 150, 0.46 ms = +1.65 [−1.63, +4.93] on 4000 seeds), and on the wide variant guided is level at 2 ms and behind at 5 ms (−5.25 [−10.06, −0.44], 2000 seeds)"
 
   - id: learned_time
     chapter: "learned"
