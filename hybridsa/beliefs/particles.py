@@ -88,7 +88,8 @@ def weighted_quantiles(x: np.ndarray, w: np.ndarray, qs: Sequence[float]) -> np.
 
 @njit(cache=True)
 def _summary(x, w, qs, out):
-    """``out ((2 + Q) N,) = [mean (N), std (N), q_1 (N), ..., q_Q (N)]`` of particles ``x (M, N)``, weights ``w (M,)``.
+    """``out ((2 + Q) N [+ 1],) = [mean (N), std (N), q_1 (N), ..., q_Q (N) [, ESS / M]]`` of particles ``x (M, N)``,
+    weights ``w (M,)``; the ESS fraction ``1 / (M Σ w²)`` when ``out`` has the extra slot.
 
     The same statistics as :meth:`ParticleBelief.mean`, :meth:`~ParticleBelief.var` and
     :func:`weighted_quantiles` (a stable sort, the first cumulative weight >= q - 1e-12), compiled: a belief's
@@ -114,6 +115,11 @@ def _summary(x, w, qs, out):
         for q in range(Q):
             idx = min(np.searchsorted(cw, qs[q] - 1e-12), M - 1)
             out[(2 + q) * N + j] = x[order[idx], j]
+    if out.shape[0] > (2 + Q) * N:
+        s2 = 0.0
+        for i in range(M):
+            s2 += w[i] * w[i]
+        out[(2 + Q) * N] = 1.0 / (s2 * M)
 
 
 class ParticleBelief:
@@ -284,22 +290,29 @@ class ParticleBelief:
         out = self._thetas[idx]
         return out[0] if n is None else out
 
-    def features(self, spec: Sequence[float] | dict | None = None) -> np.ndarray:
+    def features(self, spec: Sequence[float] | dict | None = None, ess: bool = False) -> np.ndarray:
         """Weighted mean, std and quantiles per dimension, flattened.
 
         Args:
             spec: the quantile levels (a sequence, or a mapping with key ``"quantiles"``);
                 default ``(0.1, 0.5, 0.9)``.
+            ess: also append the effective sample size as a fraction of M (the net's feature layout,
+                hybridsa/learn/features.py), in the same compiled pass.
 
         Returns:
-            shape ((2 + Q) * N,) float32: ``[mean (N), std (N), q_1 (N), ..., q_Q (N)]``.
+            shape ((2 + Q) * N,) float32: ``[mean (N), std (N), q_1 (N), ..., q_Q (N)]``; with ``ess``,
+            shape ((2 + Q) * N + 1,) float64: those float32 values, then ``ess / M`` unrounded.
         """
         qs = DEFAULT_QUANTILES if spec is None else (spec["quantiles"] if hasattr(spec, "keys")
                                                      else spec)
         x = self._thetas
-        out = np.empty((2 + len(qs)) * x.shape[1])
+        n = (2 + len(qs)) * x.shape[1]
+        out = np.empty(n + 1 if ess else n)
         _summary(x if x.dtype == np.float64 else x.astype(np.float64), self._w, np.asarray(qs, dtype=np.float64), out)
-        return out.astype(np.float32)
+        if not ess:
+            return out.astype(np.float32)
+        out[:n] = out[:n].astype(np.float32)  # the statistics as float32, as without ess
+        return out
 
     def __repr__(self) -> str:
         m, n = self._thetas.shape

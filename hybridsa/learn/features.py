@@ -65,8 +65,7 @@ def belief_features(belief, spec: FeatureSpec) -> np.ndarray:
     if isinstance(belief, PolynomialBelief):
         return np.asarray(belief.features({"degree": spec.poly_degree} if spec.poly_degree else None), dtype=float)
     if isinstance(belief, ParticleBelief):
-        ess = float(getattr(belief, "ess", belief.num_particles)) / belief.num_particles
-        return np.concatenate([belief.features(spec.quantiles).astype(float), [ess]])
+        return belief.features(spec.quantiles, ess=True)  # [statistics (float32 values), ess / M]
     if isinstance(belief, DirichletCounts | BAMOMDPBelief):
         return np.asarray(belief.features(), dtype=float)
     fn = getattr(belief, "features", None)

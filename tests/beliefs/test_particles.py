@@ -168,6 +168,9 @@ def test_compiled_features_equal_the_numpy_statistics(seed):
     qs = [0.05, 0.5, 0.9, 1.0]
     want = np.concatenate([b.mean(), np.sqrt(b.var()), weighted_quantiles(x, w, qs).ravel()]).astype(np.float32)
     np.testing.assert_allclose(b.features(qs), want, rtol=1e-6, atol=1e-7)
+    with_ess = b.features(qs, ess=True)  # the net's layout: the same statistics, then ESS / M unrounded
+    np.testing.assert_array_equal(with_ess[:-1], b.features(qs))
+    assert with_ess[-1] == pytest.approx(b.ess / 200, rel=1e-12)
 
 
 def test_sample_frequencies_follow_weights():

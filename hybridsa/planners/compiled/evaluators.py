@@ -42,6 +42,7 @@ import numpy as np
 from hybridsa.planners.compiled.net import NO_NET
 
 RANDOM, POLICY, VALUE, GOAL, VALUE_TOGO, NET_TOGO = 0, 1, 2, 3, 4, 5
+_NO_POLICY = np.zeros((1, 1), dtype=np.int64)  # the policy placeholder of a NET_TOGO evaluator (never read)
 
 
 class LoweredEvaluator(NamedTuple):
@@ -66,15 +67,15 @@ def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
     from hybridsa.planners.goal_distance import GoalDistance
     from hybridsa.planners.policy_table import PolicyTableRollout
 
-    S, X = lowered.num_states, lowered.num_hidden
-    ones_f, ones_i = np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
     if getattr(evaluator, "needs_belief", False):
         return None
     lazy_fn = getattr(evaluator, "compiled_net", None)
-    if lazy_fn is not None:
+    if lazy_fn is not None:  # first: it is re-lowered at every search
         lazy = lazy_fn(lowered)
         if lazy is not None:
-            return LoweredEvaluator(NET_TOGO, lazy.values, ones_i, 0.0, lazy.prior, lazy.arrays())
+            return LoweredEvaluator(NET_TOGO, lazy.values, _NO_POLICY, 0.0, lazy.prior, lazy.arrays())
+    S, X = lowered.num_states, lowered.num_hidden
+    ones_f, ones_i = np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
     table_fn = getattr(evaluator, "compiled_values", None)
     if table_fn is not None:
         V = table_fn(lowered)
