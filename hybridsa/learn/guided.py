@@ -21,7 +21,7 @@ incompatible checkpoint then fails naming the checkpoint's domain and feature si
 from __future__ import annotations
 
 import os
-from pathlib import Path
+import stat
 
 import numpy as np
 
@@ -38,21 +38,29 @@ _LOADED: dict = {}
 
 
 def _file_key(checkpoint: str | os.PathLike) -> tuple:
-    """``(resolved path, size, mtime)``: what the memos below are keyed by (a rewritten file is read again)."""
-    p = Path(checkpoint).expanduser().resolve()
-    if not p.is_file():
+    """``(path, (device, inode, size, mtime))``: the memos below are keyed by the second part, which names the file
+    whatever path reaches it and changes when it is rewritten (in place, or atomically by a rename).
+
+    One ``stat`` and no path resolution: this runs in the first decision of every episode's planner, where
+    ``Path.resolve`` (an ``lstat`` per path component) cost ~0.1 ms.
+    """
+    path = os.path.abspath(os.path.expanduser(os.fspath(checkpoint)))
+    try:
+        st = os.stat(path)
+    except OSError:
+        st = None
+    if st is None or not stat.S_ISREG(st.st_mode):
         raise CheckpointError(f"checkpoint {str(checkpoint)!r} does not exist (train one with "
                               f"python train/train.py domain=<domain>, or pass checkpoint=...)")
-    st = p.stat()
-    return str(p), st.st_size, st.st_mtime_ns
+    return path, (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
 
 
 def _read(checkpoint: str | os.PathLike) -> dict:
-    """Load (and memoise by path, size and mtime: the eval loop builds a planner per episode)."""
-    key = _file_key(checkpoint)
+    """Load (and memoise by file, size and mtime: the eval loop builds a planner per episode)."""
+    path, key = _file_key(checkpoint)
     if key not in _LOADED:
         _LOADED.clear()
-        _LOADED[key] = load_checkpoint(key[0])
+        _LOADED[key] = load_checkpoint(path)
     return _LOADED[key]
 
 
@@ -158,7 +166,7 @@ def load_guide(checkpoint: str | os.PathLike, problem=None, model=None, prior=No
     """
     model = problem.model if problem is not None else model
     prior = problem.prior if problem is not None else prior
-    fkey = _file_key(checkpoint)
+    fkey = _file_key(checkpoint)[1]
     info = getattr(problem, "info", None) or {}
     scalars = tuple(sorted((k, v) for k, v in info.items() if isinstance(v, (bool, int, float, str))))
     key = (fkey, id(model), id(prior), getattr(problem, "name", None),
