@@ -7,7 +7,8 @@ the same wall time), each a list of ``{x, mean, lo, hi, n}`` (x = the domain), p
 return| per domain, the margin each comparison was run with) and ``headroom`` (pure at 100·b − pure at b, where
 it was run). The comparisons are picked by their arm names (``SELECT``), one per domain and kind; a pair
 ``(stem, a, b)`` reads ``<stem>_paired.json`` instead of the domain's own file (the confirmations on 2000 fresh
-seeds: equal time at 2 ms on sa_simplex and uav_continuous_wide, and seq_3x10's lookahead, both parts).
+seeds: equal time at 2 ms on sa_simplex and uav_continuous_wide, seq_3x10's lookahead, both parts, and the
+Dirichlet UAV at 1/100).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ SELECT = {
                                                           "equal_time": ("uav_continuous_wide_confirm", "guided_time_2ms",
                                                                          "pure_time_2ms"),
                                                           "headroom": ("pure_100x", "pure_same")},
-    ("uav_continuous_ba_v2", "Ch.6 uav_continuous_ba"): {"hundredth": ("guided", "pure_100x"),
+    ("uav_continuous_ba_v2", "Ch.6 uav_continuous_ba"): {"hundredth": ("uav_continuous_ba_confirm", "guided", "pure_100x"),
                                                                   "equal_time": ("guided_time", "pure_time"),
                                                                   "headroom": ("pure_100x", "pure_same")},
 }

@@ -415,8 +415,8 @@ rows:
       m6b: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_ba"]}
       m6w: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_wide"]}
     ours: >-
-      500 paired runs per point, 2000 on fresh seeds for seq_3x10 (both parts) and for sa_simplex and
-      uav_continuous_wide at equal time (uav_h12 equal time: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
+      500 paired runs per point, 2000 on fresh seeds for seq_3x10 (both parts), for sa_simplex and
+      uav_continuous_wide at equal time, and for uav_continuous_ba at 1/100 (uav_h12 equal time: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
       At equal wall time (2 ms per decision on the frozen-belief domains): {e:+.3g}.
       Headroom (pure 10⁴ − pure 100): {r:+.3g}. Categorical beliefs (uav_h12, Tag) use
       the per-node guide; sa_simplex and the Ch.6 UAVs the frozen-belief leaf (compiled for every family; on
