@@ -141,6 +141,13 @@ class Guide:
         self._last = (belief, s, togo, out)
         return out
 
+    def episode_togo(self, t: int, start: int | None = None) -> int:
+        """The steps-to-go input at decision ``t`` (0-based) of an episode that starts with ``start`` decisions
+        (default the checkpoint's ``togo_start``): ``start - t`` (at least 1), or ``start`` at every decision of a
+        continuing problem, whose targets were all recorded with it."""
+        start = int(self.meta.get("togo_start", 1)) if start is None else int(start)
+        return start if not self.meta.get("finite_horizon", True) else max(start - t, 1)
+
     def togo(self, k: int) -> int:
         """The steps-to-go input for a node with ``k`` steps of search left.
 
@@ -302,8 +309,8 @@ def lower_guide(guide: Guide, lowered) -> tuple:
         raise TypeError(f"the compiled guide needs a net trained on CategoricalBelief features of width "
                         f"{lowered.num_hidden}, this one was trained on {enc.belief_type} of width {enc.belief_size}")
     table = np.stack([enc.state_part(s) for s in range(lowered.num_states)])
-    return (LoweredNet.from_layers(net.W, net.b, net.Wh, net.bh, net.relu, net.loc, net.scale),
-            LoweredFeatures(table, int(enc.spec.max_togo), not guide.meta.get("finite_horizon", True)))
+    fixed_togo = not guide.meta.get("finite_horizon", True)
+    return LoweredNet.of(net), LoweredFeatures(table, int(enc.spec.max_togo), fixed_togo)
 
 
 def compiled_refusal(problem, rollout_steps: int = 0) -> str | None:
@@ -421,9 +428,7 @@ class NetGreedyPolicy:
         if self.guide is None:
             self.guide = load_guide(self.checkpoint, self.problem) if self.problem is not None else \
                 load_guide(self.checkpoint, model=self.model, prior=belief)
-        togo = max(int(self.guide.meta.get("togo_start", 1)) - self.t, 1)
-        if not self.guide.meta.get("finite_horizon", True):
-            togo = int(self.guide.meta.get("togo_start", 1))
+        togo = self.guide.episode_togo(self.t)
         self.t += 1
         acts = self.model.actions(s)
         return int(acts[int(np.argmax(self.guide.policy(s, belief, togo, acts)))])

@@ -89,12 +89,7 @@ class NetLookahead:
                           float(q[action]), {"engine": "lookahead", "leaf_evaluations": n})
 
     def _steps_to_go(self, steps_left: int | None) -> int:
-        if steps_left is not None:
-            return int(steps_left)
-        start = self.horizon if self.horizon is not None else int(self.guide.meta.get("togo_start", 1))
-        if not self.guide.meta.get("finite_horizon", True):
-            return start  # a continuing problem: every decision has the same steps to go
-        return max(start - self._t, 1)
+        return int(steps_left) if steps_left is not None else self.guide.episode_togo(self._t, self.horizon)
 
     def _q(self, s, belief, a, k: int, d: int) -> float:
         m = self.model

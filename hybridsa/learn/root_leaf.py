@@ -142,8 +142,7 @@ class RootNetValue(LeafEvaluator):
         togo_key = "k" if self.guide.meta.get("finite_horizon", True) else ("root", self.guide.togo(1))
         if lazy.togo_key != togo_key:
             ks = np.minimum([self.guide.togo(k) for k in range(lazy.shape[1])], cap)
-            togo = np.concatenate([(ks / cap)[:, None], np.eye(cap + 1)[ks]], axis=1)
-            lazy.KW[:] = togo @ net.W[0][sf + B:]
+            lazy.KW[:] = _togo_features(ks, cap) @ net.W[0][sf + B:]
             lazy.togo_key = togo_key
         lazy.hb[:] = net.b[0] + enc.belief_part(self.root_belief) @ net.W[0][sf:sf + B]
         self.tables += 1
@@ -164,12 +163,12 @@ class RootNetValue(LeafEvaluator):
         rows_k = np.concatenate([np.full(len(layers[d]), depth - d) for d in range(depth)]).astype(np.int64)
         cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
         ks = np.minimum(rows_k if self.guide.togo(1) == 1 else np.full_like(rows_k, self.guide.togo(1)), cap)
-        togo = np.concatenate([(ks / cap)[:, None], np.eye(cap + 1)[ks]], axis=1)
+        togo = _togo_features(ks, cap)
         st = _state_table(self.model, lowered, enc)
         W1 = net.W[0]
         with _single_blas_thread():
             base = st[rows_s] @ W1[:sf] + togo @ W1[sf + B:] + net.b[0]
-        low = LoweredNet.from_layers(net.W, net.b, net.Wh, net.bh, net.relu, net.loc, net.scale)
+        low = LoweredNet.of(net)
         if len(_ROWS) > 1024:
             _ROWS.clear()
         _ROWS[key] = (lowered, net, (rows_s, rows_k, base, low))
@@ -187,8 +186,8 @@ def _lazy_table(model, lowered, enc, net, prior: bool, mix: float, K: int):
     sf = enc.state_size
     with _single_blas_thread():
         SW = _state_table(model, lowered, enc) @ net.W[0][:sf]
-    low = LoweredNet.from_layers(net.W, net.b, net.Wh, net.bh, net.relu, net.loc, net.scale)
-    lazy = LazyNetTable(low, SW, np.zeros((K, SW.shape[1])), np.zeros(SW.shape[1]), lowered.num_actions, prior, mix)
+    H = SW.shape[1]
+    lazy = LazyNetTable(LoweredNet.of(net), SW, np.zeros((K, H)), np.zeros(H), lowered.num_actions, prior, mix)
     if len(_LAZY) > 64:
         _LAZY.clear()
     _LAZY[key] = (lowered, net, lazy)
@@ -196,6 +195,11 @@ def _lazy_table(model, lowered, enc, net, prior: bool, mix: float, K: int):
 
 
 _LAZY: dict = {}
+
+
+def _togo_features(ks: np.ndarray, cap: int) -> np.ndarray:
+    """The encoder's steps-to-go part ``[k / K, one-hot(k)]`` of each ``ks`` (already capped at K), shape (n, K + 2)."""
+    return np.concatenate([(ks / cap)[:, None], np.eye(cap + 1)[ks]], axis=1)
 
 
 class _TableBuffer:

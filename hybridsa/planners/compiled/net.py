@@ -68,6 +68,11 @@ class LoweredNet(NamedTuple):
         Wm = f64(np.stack(W[1:])) if len(W) > 1 else np.zeros((0, H, H))
         return cls(f64(W[0]), Wm, f64(np.stack(b)), f64(Wh), f64(bh), bool(relu), float(loc), float(scale))
 
+    @classmethod
+    def of(cls, net) -> LoweredNet:
+        """The lowered form of a ``hybridsa.learn.nets.NumpyNet`` (its ``W, b, Wh, bh, relu, loc, scale``)."""
+        return cls.from_layers(net.W, net.b, net.Wh, net.bh, net.relu, net.loc, net.scale)
+
     @property
     def in_size(self) -> int:
         return self.W1.shape[0]
@@ -167,16 +172,23 @@ def frozen_belief_tables(first, Wm, B, Wh, bh, relu, loc, scale, rows_s, rows_k,
     """
     R, H = first.shape
     h, h2, out = np.empty(H), np.empty(H), np.empty(Wh.shape[1])
-    n = Wh.shape[1] if with_prior else 1
     for r in range(R):
         for j in range(H):
             h[j] = first[r, j]
-        trunk_from_first(Wm, B, relu, h, h2)
-        heads(Wh, bh, h, out, n)
-        s, k = rows_s[r], rows_k[r]
-        values[s, k] = out[0] * scale + loc
-        if with_prior:
-            masked_prior(out, legal[s], legal_count[s], mix, prior[s, k])
+        write_entry(h, h2, out, Wm, B, Wh, bh, relu, loc, scale, mix, legal, legal_count, values, prior,
+                    rows_s[r], rows_k[r], with_prior)
+
+
+@njit(cache=True)
+def write_entry(h, h2, out, Wm, B, Wh, bh, relu, loc, scale, mix, legal, legal_count, values, prior, s, k,
+                with_prior):
+    """From the first layer's pre-activation ``h (H,)`` (``h2`` scratch, ``out (1 + A,)``): ``values[s, k]`` in
+    reward units and, ``with_prior``, ``prior[s, k]``, the masked policy softmax (:func:`masked_prior`)."""
+    trunk_from_first(Wm, B, relu, h, h2)
+    heads(Wh, bh, h, out, Wh.shape[1] if with_prior else 1)
+    values[s, k] = out[0] * scale + loc
+    if with_prior:
+        masked_prior(out, legal[s], legal_count[s], mix, prior[s, k])
 
 
 @njit(cache=True)
@@ -259,12 +271,8 @@ def fill_entry(net, values, prior, legal, legal_count, s, k):
     h, h2, out = scratch[0, :H], scratch[1, :H], scratch[2]
     for j in range(H):
         h[j] = SW[s, j] + KW[k, j] + hb[j]
-    trunk_from_first(Wm, B, par[0] != 0.0, h, h2)
-    with_prior = prior.shape[0] > 1
-    heads(Wh, bh, h, out, Wh.shape[1] if with_prior else 1)
-    values[s, k] = out[0] * par[2] + par[1]
-    if with_prior:
-        masked_prior(out, legal[s], legal_count[s], par[3], prior[s, k])
+    write_entry(h, h2, out, Wm, B, Wh, bh, par[0] != 0.0, par[1], par[2], par[3], legal, legal_count, values, prior,
+                s, k, prior.shape[0] > 1)
     if nw[0] < written.shape[0]:
         written[nw[0]] = s * values.shape[1] + k
         nw[0] += 1
