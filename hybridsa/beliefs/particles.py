@@ -87,17 +87,24 @@ def weighted_quantiles(x: np.ndarray, w: np.ndarray, qs: Sequence[float]) -> np.
 
 
 @njit(cache=True)
-def _summary(x, w, qs, out):
+def particle_summary(x, w, qs, out):
     """``out ((2 + Q) N [+ 1],) = [mean (N), std (N), q_1 (N), ..., q_Q (N) [, ESS / M]]`` of particles ``x (M, N)``,
-    weights ``w (M,)``; the ESS fraction ``1 / (M Σ w²)`` when ``out`` has the extra slot.
+    weights ``w (M,)``; the statistics rounded to float32 (the features' precision), the ESS fraction
+    ``1 / (M Σ w²)`` unrounded when ``out`` has the extra slot.
 
     The same statistics as :meth:`ParticleBelief.mean`, :meth:`~ParticleBelief.var` and
-    :func:`weighted_quantiles` (a stable sort, the first cumulative weight >= q - 1e-12), compiled: a belief's
+    :func:`weighted_quantiles` (the first cumulative weight >= q - 1e-12 in sorted order), compiled: a belief's
     features are asked once per guided decision, and numpy's per-call overhead made them 0.2 ms of it.
+    A quantile does not depend on how ties are ordered (the cumulative weight at either end of a run of
+    equal values is the same), so a column sorted by the previous column's order reversed, as θ_2 = 1 - θ_1
+    on a 2-simplex is, reuses that order instead of sorting again (a sort of 200 particles is ~5 µs);
+    with no quantile levels (Q = 0) nothing is sorted.
     """
     M, N = x.shape
     Q = qs.shape[0]
     cw = np.empty(M)
+    order = np.empty(M, dtype=np.int64)
+    rev = np.empty(M, dtype=np.int64)
     for j in range(N):
         m = 0.0
         for i in range(M):
@@ -106,20 +113,37 @@ def _summary(x, w, qs, out):
         for i in range(M):
             d = x[i, j] - m
             v += w[i] * d * d
-        out[j], out[N + j] = m, math.sqrt(max(v, 0.0))
-        order = np.argsort(x[:, j], kind="mergesort")
+        out[j], out[N + j] = np.float32(m), np.float32(math.sqrt(max(v, 0.0)))
+        if Q == 0:  # moments only: no sort
+            continue
+        reuse = j > 0
+        if reuse:
+            for r in range(M):
+                rev[r] = order[M - 1 - r]
+            for r in range(1, M):
+                if x[rev[r], j] < x[rev[r - 1], j]:
+                    reuse = False
+                    break
+        if reuse:
+            order[:] = rev
+        else:
+            order[:] = np.argsort(x[:, j])
         c = 0.0
         for r in range(M):
             c += w[order[r]]
             cw[r] = c
         for q in range(Q):
             idx = min(np.searchsorted(cw, qs[q] - 1e-12), M - 1)
-            out[(2 + q) * N + j] = x[order[idx], j]
+            out[(2 + q) * N + j] = np.float32(x[order[idx], j])
     if out.shape[0] > (2 + Q) * N:
         s2 = 0.0
         for i in range(M):
             s2 += w[i] * w[i]
         out[(2 + Q) * N] = 1.0 / (s2 * M)
+
+
+#: the quantile levels as arrays, per tuple of levels (a feature call is ~10 µs; converting them was ~1 µs of it)
+_QUANTILE_ARRAYS: dict = {}
 
 
 class ParticleBelief:
@@ -305,14 +329,14 @@ class ParticleBelief:
         """
         qs = DEFAULT_QUANTILES if spec is None else (spec["quantiles"] if hasattr(spec, "keys")
                                                      else spec)
+        qa = _QUANTILE_ARRAYS.get(tuple(qs))
+        if qa is None:
+            qa = _QUANTILE_ARRAYS[tuple(qs)] = np.asarray(qs, dtype=np.float64)
         x = self._thetas
-        n = (2 + len(qs)) * x.shape[1]
+        n = (2 + len(qa)) * x.shape[1]
         out = np.empty(n + 1 if ess else n)
-        _summary(x if x.dtype == np.float64 else x.astype(np.float64), self._w, np.asarray(qs, dtype=np.float64), out)
-        if not ess:
-            return out.astype(np.float32)
-        out[:n] = out[:n].astype(np.float32)  # the statistics as float32, as without ess
-        return out
+        particle_summary(x if x.dtype == np.float64 else x.astype(np.float64), self._w, qa, out)
+        return out if ess else out.astype(np.float32)
 
     def __repr__(self) -> str:
         m, n = self._thetas.shape

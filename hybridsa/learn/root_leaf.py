@@ -27,6 +27,7 @@ import weakref
 
 import numpy as np
 
+from hybridsa.beliefs.particles import ParticleBelief
 from hybridsa.learn.guided import Guide
 from hybridsa.planners.evaluators import LeafEvaluator
 
@@ -56,6 +57,18 @@ class RootNetValue(LeafEvaluator):
         self._root_state = None
         self.tables = 0  # tables built (one per search)
         self._value_buf, self._prior_buf = _TableBuffer(), _TableBuffer()
+        self._lazy = None  # (lowered, net, LazyNetTable) of the last compiled_net
+        self._quantiles = None  # (encoder, its particle quantile levels as an array)
+
+    def prepare(self, lowered, max_depth: int) -> None:
+        """Engine hook at ``reset`` (before an episode): load the net and, for the compiled engine (``lowered`` not
+        None), take its lazy table, so that the first decision's time is its search's alone, as a pure search's is
+        (its lowering and tree are made with the planner).  Raises CheckpointError as the first search would."""
+        self.guide.ensure()
+        if lowered is not None and self._lazy is None:
+            enc, net = self.guide.encoder, self.guide.net
+            self._lazy = (lowered, net, _lazy_table(self.model, lowered, enc, net, self.prior, self.prior_mix,
+                                                    int(max_depth) + 1))
 
     def start_search(self, s, belief, steps_to_go: int) -> None:
         """Engine hook: load the net if needed and freeze ``belief`` (and the root ``s``) for this search."""
@@ -135,16 +148,28 @@ class RootNetValue(LeafEvaluator):
         if self.root_belief is None:
             return None
         enc, net = self.guide.encoder, self.guide.net
-        lazy = _lazy_table(self.model, lowered, enc, net, self.prior, self.prior_mix, self._depth + 1)
-        lazy.reset()
-        cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
+        # This evaluator's last table, while it is the one for this model, net and depth (a dict lookup and
+        # key build per decision cost more than the rest of this method).
+        lazy = self._lazy
+        if lazy is None or lazy[0] is not lowered or lazy[1] is not net or lazy[2].shape[1] <= self._depth:
+            lazy = self._lazy = (lowered, net, _lazy_table(self.model, lowered, enc, net, self.prior,
+                                                           self.prior_mix, self._depth + 1))
+        lazy = lazy[2]
         # Which steps-to-go inputs KW holds: k itself (finite horizon), or the root's for every k (Guide.togo).
         togo_key = "k" if self.guide.meta.get("finite_horizon", True) else ("root", self.guide.togo(1))
         if lazy.togo_key != togo_key:
+            cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
             ks = np.minimum([self.guide.togo(k) for k in range(lazy.shape[1])], cap)
             lazy.KW[:] = _togo_features(ks, cap) @ net.W[0][sf + B:]
             lazy.togo_key = togo_key
-        lazy.hb[:] = net.b[0] + enc.belief_part(self.root_belief) @ net.W[0][sf:sf + B]
+        b = self.root_belief  # then: reset, and the belief's first-layer part
+        if isinstance(b, ParticleBelief) and type(b).features is ParticleBelief.features:
+            if self._quantiles is None or self._quantiles[0] is not enc:
+                self._quantiles = (enc, np.asarray(enc.spec.quantiles, dtype=np.float64))
+            x = b.particles
+            lazy.begin_particles(x if x.dtype == np.float64 else x.astype(np.float64), b.weights, self._quantiles[1])
+        else:
+            lazy.begin(enc.belief_part(b))
         self.tables += 1
         return lazy
 
@@ -183,11 +208,12 @@ def _lazy_table(model, lowered, enc, net, prior: bool, mix: float, K: int):
     got = _LAZY.get(key)
     if got is not None and got[0] is lowered and got[1] is net and got[2].shape[1] >= K:
         return got[2]
-    sf = enc.state_size
+    sf, B = enc.state_size, enc.belief_size
     with _single_blas_thread():
         SW = _state_table(model, lowered, enc) @ net.W[0][:sf]
     H = SW.shape[1]
-    lazy = LazyNetTable(LoweredNet.of(net), SW, np.zeros((K, H)), np.zeros(H), lowered.num_actions, prior, mix)
+    lazy = LazyNetTable(LoweredNet.of(net), SW, np.zeros((K, H)), np.zeros(H), lowered.num_actions, prior, mix,
+                        WB=net.W[0][sf:sf + B])
     if len(_LAZY) > 64:
         _LAZY.clear()
     _LAZY[key] = (lowered, net, lazy)

@@ -98,10 +98,17 @@ class MCTS:
             self.prior = UniformPrior()
         self.select = SELECTIONS[settings.selection]
         self.tree = Tree()
-        self.reset()
+        self._drop_tree()  # not reset(): the evaluator's prepare hook may load a checkpoint, which waits for use
 
     def reset(self) -> None:
-        """Drop the tree (the random streams continue)."""
+        """Drop the tree (the random streams continue), and let the evaluator prepare an episode (its optional
+        ``prepare(lowered=None, max_depth)`` hook: what its first search would otherwise load)."""
+        self._drop_tree()
+        prepare = getattr(self.evaluator, "prepare", None)
+        if prepare is not None:
+            prepare(None, self.settings.max_depth)
+
+    def _drop_tree(self) -> None:
         self.tree.clear()
         # Node beliefs by (parent belief key, transition): nodes reached by different histories
         # with equal beliefs (counts in another order) share one update and one belief object.

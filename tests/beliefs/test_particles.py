@@ -153,12 +153,18 @@ def test_features_hand_quantiles_and_spec():
     np.testing.assert_allclose(q[:, 0], [0.0, 1.0])
 
 
+@pytest.mark.parametrize("layout", ["free", "simplex"])
 @pytest.mark.parametrize("seed", range(4))
-def test_compiled_features_equal_the_numpy_statistics(seed):
-    """features() is compiled (_summary); it must equal mean, var and weighted_quantiles, ties and dead particles
-    included (a wrong tie order or an off-by-one cumulative weight would move a quantile to another particle)."""
+def test_compiled_features_equal_the_numpy_statistics(seed, layout):
+    """features() is compiled (particle_summary); it must equal mean, var and weighted_quantiles, ties and dead particles
+    included (a wrong tie order or an off-by-one cumulative weight would move a quantile to another particle).
+    "simplex": columns (θ, 1 - θ, θ, free), where particle_summary reuses the previous column's order reversed for the
+    second and third column and must sort the fourth itself."""
     rng = np.random.default_rng(seed)
     x = rng.random((200, 3))
+    if layout == "simplex":
+        t = np.round(rng.random(200), 1)  # many ties
+        x = np.column_stack([t, 1.0 - t, t, rng.random(200)])
     x[::7] = x[1]  # ties
     w = rng.random(200) ** 3
     w[::5] = 0.0  # dead particles
@@ -171,6 +177,8 @@ def test_compiled_features_equal_the_numpy_statistics(seed):
     with_ess = b.features(qs, ess=True)  # the net's layout: the same statistics, then ESS / M unrounded
     np.testing.assert_array_equal(with_ess[:-1], b.features(qs))
     assert with_ess[-1] == pytest.approx(b.ess / 200, rel=1e-12)
+    moments = b.features([], ess=True)  # no quantile levels: the moments and the ESS alone
+    np.testing.assert_array_equal(moments, np.concatenate([with_ess[:2 * x.shape[1]], with_ess[-1:]]))
 
 
 def test_sample_frequencies_follow_weights():

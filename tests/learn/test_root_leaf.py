@@ -107,6 +107,54 @@ def test_the_lazy_table_computes_only_what_searches_read_and_equals_the_eager_on
             np.testing.assert_allclose(T.prior[rows[0], rows[1] + 1], P[rows[0], rows[1] + 1], rtol=0, atol=1e-9)
 
 
+def test_lazy_table_begin_resets_and_sets_the_belief_part():
+    """LazyNetTable.begin(f): the computed entries are forgotten (value NaN, prior 0) and hb = b1 + f @ WB; a
+    feature vector of another width is refused by name."""
+    from hybridsa.planners.compiled.net import LazyNetTable, LoweredNet
+
+    rng = np.random.default_rng(3)
+    H, B, S, K, A = 5, 4, 6, 3, 2
+    net = LoweredNet.from_layers([rng.normal(size=(9, H))], [rng.normal(size=H)], rng.normal(size=(H, 1 + A)),
+                                 rng.normal(size=1 + A), True, 0.0, 1.0)
+    WB = rng.normal(size=(B, H))
+    t = LazyNetTable(net, rng.normal(size=(S, H)), rng.normal(size=(K, H)), np.zeros(H), A, True, 0.0, WB=WB)
+    t.values[2, 1], t.prior[2, 1] = 7.0, 0.5
+    t.written[0], t.nw[0] = 2 * K + 1, 1
+    f = np.array([0.5, 0.0, -1.0, 2.0])
+    t.begin(f)
+    assert np.isnan(t.values[2, 1]) and not t.prior.any() and t.nw[0] == 0
+    np.testing.assert_allclose(t.hb, net.B[0] + f @ WB, rtol=0, atol=1e-12)
+    with pytest.raises(ValueError, match=r"belief features must have shape \(4,\)"):
+        t.begin(np.zeros(3))
+
+
+@pytest.mark.parametrize("quantiles", [[], [0.1, 0.5, 0.9]])
+def test_lazy_table_begin_particles_equals_begin_with_the_belief_features(quantiles):
+    """The fused particle path (features and table in one compiled call) is begin(belief.features(q, ess=True)),
+    and a belief of the wrong width is refused by name."""
+    from hybridsa.domains.uav_continuous import make_uav_continuous_problem
+    from hybridsa.planners.compiled.net import LazyNetTable, LoweredNet
+
+    p = make_uav_continuous_problem(sigma=0.3)
+    b = p.prior.update(p.initial_state, 0, p.initial_state, p.initial_state)  # spread, reweighted particles
+    f = b.features(quantiles, ess=True)
+    rng = np.random.default_rng(1)
+    H, B = 6, len(f)
+    net = LoweredNet.from_layers([rng.normal(size=(B + 3, H))], [rng.normal(size=H)], rng.normal(size=(H, 3)),
+                                 rng.normal(size=3), True, 0.0, 1.0)
+    tables = [LazyNetTable(net, rng.normal(size=(4, H)), rng.normal(size=(3, H)), np.zeros(H), 2, True, 0.0,
+                           WB=rng.normal(size=(B, H))) for _ in range(2)]
+    tables[1].WB[:] = tables[0].WB
+    for t in tables:
+        t.values[1, 2], t.written[0], t.nw[0] = 3.0, 1 * 3 + 2, 1
+    tables[0].begin(f)
+    tables[1].begin_particles(b.particles, b.weights, np.asarray(quantiles, dtype=float))
+    np.testing.assert_array_equal(tables[1].hb, tables[0].hb)
+    assert np.isnan(tables[1].values[1, 2]) and tables[1].nw[0] == 0
+    with pytest.raises(ValueError, match="have width .* first layer takes"):
+        tables[1].begin_particles(b.particles, b.weights, np.array([0.5, 0.6, 0.7, 0.8]))
+
+
 def _LAZY_TABLE(ev, lowered):
     """The shared lazy table ``ev``'s last search filled (without resetting it)."""
     from hybridsa.learn.root_leaf import _LAZY

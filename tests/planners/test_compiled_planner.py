@@ -151,6 +151,27 @@ def test_tree_reuse_after_advance():
     assert p.num_nodes == 0
 
 
+@pytest.mark.parametrize("make", [make_tiger, lambda: chain(S=60)])  # a dense and a sparse child table
+def test_a_cleared_tree_is_a_fresh_one(make):
+    """clear() resets only the nodes in use (the kernel never writes past the count): every array must then equal
+    a newly allocated tree's, and a search on it must equal a new planner's, after a search that grew the tree."""
+    from hybridsa.planners.compiled.tree import _FIELDS, CompiledTree
+
+    m = make()
+    b = tiger_prior(m) if isinstance(m, type(make_tiger())) else POINT
+    used = CompiledMCTS(m, max_depth=12, exploration=5.0, seed=4, capacity=64)
+    used.plan(0, b, 3000)
+    assert used.tree.capacity > 64 and used.num_nodes > 64  # it grew
+    used.tree.clear()
+    fresh = CompiledTree(used.tree.num_actions, used.tree.num_observations, used.tree.capacity)
+    for f in _FIELDS:
+        np.testing.assert_array_equal(getattr(used.tree, f), getattr(fresh, f), err_msg=f)
+    assert used.tree.num_nodes == 0
+    used.reset()
+    again, new = used.plan(0, b, 500), CompiledMCTS(m, max_depth=12, exploration=5.0, seed=4).plan(0, b, 500)
+    assert again.visits.sum() == new.visits.sum() == 500 and again.info["tree_nodes"] == new.info["tree_nodes"]
+
+
 def test_no_reuse_setting_rebuilds_each_call():
     tiger = make_tiger()
     p = CompiledMCTS(tiger, max_depth=5, exploration=20, reuse_tree=False)

@@ -56,6 +56,12 @@ class LoweredEvaluator(NamedTuple):
     net: tuple = NO_NET
 
 
+def lower_net_table(lazy) -> LoweredEvaluator:
+    """The NET_TOGO evaluator of a :class:`~hybridsa.planners.compiled.net.LazyNetTable` (its arrays, not copies:
+    the table updates them in place between searches, so the result stays valid for the table's life)."""
+    return LoweredEvaluator(NET_TOGO, lazy.values, _NO_POLICY, 0.0, lazy.prior, lazy.arrays())
+
+
 def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
     """The compiled form of a *bound* Python evaluator, or None when it has none.
 
@@ -73,7 +79,7 @@ def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
     if lazy_fn is not None:  # first: it is re-lowered at every search
         lazy = lazy_fn(lowered)
         if lazy is not None:
-            return LoweredEvaluator(NET_TOGO, lazy.values, _NO_POLICY, 0.0, lazy.prior, lazy.arrays())
+            return lower_net_table(lazy)
     S, X = lowered.num_states, lowered.num_hidden
     ones_f, ones_i = np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
     table_fn = getattr(evaluator, "compiled_values", None)

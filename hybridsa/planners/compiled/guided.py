@@ -69,6 +69,11 @@ class GuidedTree(CompiledTree):
         self.node_belief = np.zeros((n, self.num_hidden))
         self.edge_prior = np.zeros((n, self.num_actions))
 
+    def _reset_nodes(self, n: int) -> None:
+        super()._reset_nodes(n)
+        self.node_belief[:n] = 0.0
+        self.edge_prior[:n] = 0.0
+
     def new_root(self, s: int) -> None:
         super().new_root(s)
         self.fresh_root = True

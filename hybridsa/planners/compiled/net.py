@@ -35,6 +35,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from hybridsa.beliefs.particles import particle_summary
+
 
 class LoweredNet(NamedTuple):
     W1: np.ndarray
@@ -217,26 +219,32 @@ class LazyNetTable:
     is 0); ``prior[s, k, :legal_count[s]]`` its masked policy softmax (a (1, 1, 1) placeholder without a
     prior).  An entry is the net's forward pass from the first-layer pre-activation
     ``SW[s] + KW[k] + hb``: the state part ``SW (S, H)`` and the steps-to-go part ``KW (K, H)`` are fixed
-    per model and net, the belief part ``hb (H,)`` (first bias included) changes per search.
+    per model and net, the belief part ``hb (H,)`` (first bias included) changes per search:
+    :meth:`begin` sets it from the root's belief features ``f (B,)`` as ``b1 + f @ WB``.
     ``written[:nw[0]]`` lists the entries computed (flat ``s * K + k``), so :meth:`reset` restores only
     those: a search writes a few dozen entries of tables of up to millions.
 
     Args:
         net: the LoweredNet; SW, KW, hb as above; num_actions: A; prior: also keep the prior table;
         mix: share of uniform mass in the prior.
+        WB: the first layer's belief rows, shape (B, H) (None: only ``hb`` set directly, no :meth:`begin`).
     """
 
     def __init__(self, net: LoweredNet, SW: np.ndarray, KW: np.ndarray, hb: np.ndarray, num_actions: int,
-                 prior: bool, mix: float):
+                 prior: bool, mix: float, WB: np.ndarray | None = None):
         S, K = SW.shape[0], KW.shape[0]
         self.net, self.SW, self.KW = net, np.ascontiguousarray(SW, dtype=np.float64), np.ascontiguousarray(KW)
         self.hb = np.ascontiguousarray(hb, dtype=np.float64)
+        H = net.W1.shape[1]
+        self.WB = np.zeros((0, H)) if WB is None else np.ascontiguousarray(WB, dtype=np.float64)
+        if self.WB.shape[1] != H:
+            raise ValueError(f"WB must have shape (B, {H}), got {self.WB.shape}")
+        self._feat = np.empty(self.WB.shape[0])  # begin_particles' feature scratch
         self.values = np.full((S, K), np.nan)
         self.values[:, 0] = 0.0
         self.prior = np.zeros((S, K, num_actions)) if prior else np.zeros((1, 1, 1))
         self.par = np.array([1.0 if net.relu else 0.0, net.loc, net.scale, float(mix)])
         self.written, self.nw = np.zeros(S * K, dtype=np.int64), np.zeros(1, dtype=np.int64)
-        H = net.W1.shape[1]
         self.scratch = np.zeros((3, max(H, net.Wh.shape[1])))
         self.togo_key = None  # the owner's tag of which steps-to-go inputs KW holds
 
@@ -251,6 +259,32 @@ class LazyNetTable:
         if self.prior.shape[0] > 1:
             self.prior.reshape(-1, self.prior.shape[2])[done] = 0.0
         self.nw[0] = 0
+
+    def begin(self, features: np.ndarray) -> None:
+        """Start a search at a root belief with features ``features (B,)``: :meth:`reset`, then
+        ``hb = b1 + features @ WB``, in one compiled call (it runs at every guided decision)."""
+        f = features if features.dtype == np.float64 else features.astype(np.float64)
+        if f.shape != (self.WB.shape[0],):
+            raise ValueError(f"belief features must have shape ({self.WB.shape[0]},), got {f.shape}")
+        begin_search(self.values, self.prior, self.written, self.nw, self.hb, self.net.B[0], self.WB, f)
+
+    def begin_particles(self, particles: np.ndarray, weights: np.ndarray, quantiles: np.ndarray) -> None:
+        """:meth:`begin` with the features of a particle belief computed in the same compiled call: the layout
+        of ``ParticleBelief.features(quantiles, ess=True)``, ``[mean, std, quantiles (N each), ESS / M]``.
+
+        Args:
+            particles: θ, shape (M, N) float64; weights: shape (M,), normalised; quantiles: levels, shape (Q,).
+
+        Why: at ~0.2 ms a decision, the features' and the table's Python calls were a fifth of guided search.
+        """
+        B = (2 + quantiles.shape[0]) * particles.shape[1] + 1
+        if B != self.WB.shape[0]:
+            raise ValueError(f"particle features of {particles.shape[1]} dimensions and {quantiles.shape[0]} "
+                             f"quantiles have width {B}, the table's first layer takes {self.WB.shape[0]}")
+        if self._feat.shape[0] != B:
+            self._feat = np.empty(B)
+        begin_search_particles(self.values, self.prior, self.written, self.nw, self.hb, self.net.B[0], self.WB,
+                               particles, weights, quantiles, self._feat)
 
     def arrays(self) -> tuple:
         """The kernel's tuple (:func:`fill_entry` unpacks it)."""
@@ -276,6 +310,37 @@ def fill_entry(net, values, prior, legal, legal_count, s, k):
     if nw[0] < written.shape[0]:
         written[nw[0]] = s * values.shape[1] + k
         nw[0] += 1
+
+
+@njit(cache=True)
+def begin_search(values, prior, written, nw, hb, b1, WB, f):
+    """:meth:`LazyNetTable.begin`: forget the computed entries ``written[:nw[0]]`` (NaN value, zero prior), then
+    ``hb (H,) = b1 (H,) + f (B,) @ WB (B, H)``."""
+    K = values.shape[1]
+    with_prior = prior.shape[0] > 1
+    for r in range(nw[0]):
+        s, k = written[r] // K, written[r] % K
+        values[s, k] = np.nan
+        if with_prior:
+            for j in range(prior.shape[2]):
+                prior[s, k, j] = 0.0
+    nw[0] = 0
+    H = hb.shape[0]
+    for j in range(H):
+        hb[j] = b1[j]
+    for i in range(f.shape[0]):
+        x = f[i]
+        if x != 0.0:
+            for j in range(H):
+                hb[j] += x * WB[i, j]
+
+
+@njit(cache=True)
+def begin_search_particles(values, prior, written, nw, hb, b1, WB, x, w, qs, f):
+    """:meth:`LazyNetTable.begin_particles`: ``f`` (B,) becomes the particle features of ``x (M, N)``, ``w (M,)``
+    (:func:`~hybridsa.beliefs.particles.particle_summary` with the ESS slot), then :func:`begin_search`."""
+    particle_summary(x, w, qs, f)
+    begin_search(values, prior, written, nw, hb, b1, WB, f)
 
 
 def forward(net: LoweredNet, feat: np.ndarray) -> tuple[float, np.ndarray]:

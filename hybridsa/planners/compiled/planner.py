@@ -27,7 +27,7 @@ from collections.abc import Hashable
 
 import numpy as np
 
-from hybridsa.planners.compiled.evaluators import lower_evaluator
+from hybridsa.planners.compiled.evaluators import lower_evaluator, lower_net_table
 from hybridsa.planners.compiled.kernel import simulate
 from hybridsa.planners.compiled.rng import new_state
 from hybridsa.planners.compiled.tree import CompiledTree
@@ -136,6 +136,7 @@ class CompiledMCTS:
                             f"{type(model).__name__}")
         self.prior = prior
         self._ev = tuple(ev)
+        self._lazy = None  # the lazy net table self._ev lowers, if any (_lower_search_table)
         self._m = self.lowered.arrays()
         cap = settings.max_nodes
         if cap is not None and cap < 1:
@@ -151,9 +152,13 @@ class CompiledMCTS:
         return self.tree.num_nodes if self._root_state is not None else 0
 
     def reset(self) -> None:
-        """Drop the tree (the random streams continue)."""
+        """Drop the tree (the random streams continue), and let the evaluator prepare an episode (its ``prepare``
+        hook, if it has one: what its first search would otherwise load)."""
         self._root_state = None
         self.tree.clear()
+        prepare = getattr(self.evaluator, "prepare", None)
+        if prepare is not None:
+            prepare(self.lowered, self.settings.max_depth)
 
     def plan(self, s: Hashable, belief: Belief, budget: Budget | float,
              steps_left: int | None = None) -> PlanResult:
@@ -185,13 +190,29 @@ class CompiledMCTS:
         start = getattr(self.evaluator, "start_search", None)
         if start is not None:  # the engine's plug-in hook; a per-search table is lowered again after it
             start(s_model, belief, depth)
-            if hasattr(self.evaluator, "compiled_values") or hasattr(self.evaluator, "compiled_net"):
-                self._ev = tuple(lower_evaluator(self.evaluator, self.model, self.lowered))
+            self._lower_search_table()
         self._rng = new_state(int(self.np_rng.integers(0, 2**63 - 1)))
         sims = self._run(s, belief, budget, t0, depth)
         res = self._result(sims, time.perf_counter() - t0)
         res.info["sampling_seconds"] = self._sampling_seconds
         return res
+
+    def _lower_search_table(self) -> None:
+        """Lower the evaluator's table for the search that ``start_search`` just began.
+
+        A lazy net table (``compiled_net``) that is the object of the last search keeps its lowered tuple:
+        it updates its arrays in place, and lowering it anew cost ~8 µs of a ~0.2 ms guided decision.
+        """
+        ev = self.evaluator
+        net_fn = getattr(ev, "compiled_net", None)
+        if net_fn is not None:
+            lazy = net_fn(self.lowered)
+            if lazy is not None:
+                if lazy is not self._lazy:
+                    self._ev, self._lazy = tuple(lower_net_table(lazy)), lazy
+                return
+        if net_fn is not None or hasattr(ev, "compiled_values"):
+            self._ev, self._lazy = tuple(lower_evaluator(ev, self.model, self.lowered)), None
 
     def _run(self, s: int, belief, budget: Budget, t0: float, depth: int) -> int:
         st, tree = self.settings, self.tree
@@ -283,12 +304,12 @@ class CompiledMCTS:
         visits[acts] = tree.edge_n[0, :k]
         seen = tree.edge_n[0, :k] > 0
         q[acts[seen]] = tree.edge_q[0, :k][seen]
-        if visits.sum() == 0:
-            action = int(acts[0])
-        elif self.settings.final == "visits":
-            action = int(np.argmax(visits))
+        # np.nanargmax / nanmax are what this computes; their Python wrappers cost ~20 µs of a 0.15 ms decision.
+        q_seen = np.where(visits > 0, q, -np.inf)
+        if not seen.any():
+            action, value = int(acts[0]), float("nan")
         else:
-            action = int(np.nanargmax(q))
-        value = float(np.nanmax(q)) if visits.sum() else float("nan")
+            action = int(np.argmax(visits)) if self.settings.final == "visits" else int(np.argmax(q_seen))
+            value = float(q_seen.max())
         return PlanResult(action, q, visits, sims, seconds, value,
                           {"tree_nodes": tree.num_nodes, "engine": "compiled"})

@@ -73,8 +73,26 @@ class CompiledTree:
         return int(self.count[0])
 
     def clear(self) -> None:
-        """Drop every node (keeps the capacity)."""
-        self._alloc(self.capacity)
+        """Drop every node (keeps the capacity).
+
+        Only the nodes in use are reset to their initial values: the kernel writes a node only once it
+        has counted it, so every node at or past the count is still as allocated.  Why: reallocating
+        the whole capacity took ~35 µs, a fifth of a 3-simulation decision.
+        """
+        self._reset_nodes(self.num_nodes)
+        self.count[0] = 0
+
+    def _reset_nodes(self, n: int) -> None:
+        """Give nodes ``0 .. n - 1`` the values :meth:`_alloc` gives (a subclass with more arrays extends it)."""
+        self.node_visits[:n] = 0
+        self.node_state[:n] = 0
+        self.node_obs[:n] = -1
+        self.node_next[:n] = -1
+        self.edge_n[:n] = 0
+        self.edge_q[:n] = 0.0
+        self.child_head[:n] = -1
+        if self.dense:
+            self.child_dense[:n] = -1
 
     def new_root(self, s: int) -> None:
         """Clear the tree and add the root (node 0) in observable state ``s``."""
