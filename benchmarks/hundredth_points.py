@@ -7,8 +7,8 @@ the same wall time), each a list of ``{x, mean, lo, hi, n}`` (x = the domain), p
 return| per domain, the margin each comparison was run with) and ``headroom`` (pure at 100·b − pure at b, where
 it was run). The comparisons are picked by their arm names (``SELECT``), one per domain and kind; a pair
 ``(stem, a, b)`` reads ``<stem>_paired.json`` instead of the domain's own file (the confirmations on 2000 fresh
-seeds: equal time at 2 ms on sa_simplex and uav_continuous_wide, seq_3x10's lookahead, both parts, and the
-Dirichlet UAV at 1/100).
+seeds: equal time at 2 ms on sa_simplex and uav_continuous_wide, seq_3x10's lookahead, both parts, the
+Dirichlet UAV at 1/100, and uav_continuous_wide6 at equal time, 6000 seeds).
 """
 
 from __future__ import annotations
@@ -37,6 +37,13 @@ SELECT = {
                                                           "equal_time": ("uav_continuous_wide_confirm", "guided_time_2ms",
                                                                          "pure_time_2ms"),
                                                           "headroom": ("pure_100x", "pure_same")},
+    # Ch.6 on 6 waypoints, where pure search is slow to reach its plateau: guided at 3 simulations against the pure
+    # row with the smallest budget whose time per decision is at least guided's (pure at 40: 0.281 vs 0.266 ms),
+    # the rule fixed before the 6000-seed run; the 1/100 row and the references on its first 2000 seeds
+    ("uav_continuous_wide6_references", "Ch.6 uav_continuous_wide6"): {
+        "hundredth": ("guided", "pure_100x"),
+        "equal_time": ("uav_continuous_wide6_equal_time", "guided_3", "pure_40"),
+        "headroom": ("pure_100x", "pure_same")},
     ("uav_continuous_ba_v2", "Ch.6 uav_continuous_ba"): {"hundredth": ("uav_continuous_ba_confirm", "guided", "pure_100x"),
                                                                   "equal_time": ("guided_time", "pure_time"),
                                                                   "headroom": ("pure_100x", "pure_same")},

@@ -71,3 +71,7 @@ def test_guided_overhead_benchmark_times_both_planners(tmp_path):
     (row,) = json.loads(out.read_text())["rows"]
     assert row["domain"] == "sa_simplex" and row["guided_ms"] > 0 and row["pure_ms"] > 0
     assert row["ratio"] == pytest.approx(row["guided_ms"] / row["pure_ms"])
+    # --episodes: whole interleaved episodes, as the eval harness runs them
+    assert overhead.main(["--domains", "uav_continuous_wide6", "--sims", "3", "--episodes", "2", "--out", str(out)]) == 0
+    (row,) = json.loads(out.read_text())["rows"]
+    assert row["episodes"] == 2 and row["guided_ms"] > 0 and row["pure_ms"] > 0

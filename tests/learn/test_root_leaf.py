@@ -155,6 +155,34 @@ def test_lazy_table_begin_particles_equals_begin_with_the_belief_features(quanti
         tables[1].begin_particles(b.particles, b.weights, np.array([0.5, 0.6, 0.7, 0.8]))
 
 
+@pytest.mark.parametrize("engine", ["compiled", "python"])
+def test_reset_loads_the_net_before_the_first_decision(engine):
+    """The evaluator's prepare hook: a planner's reset (before an episode) loads the net once and, on the compiled
+    engine, takes its lazy table, so the first decision times its search alone; a load that fails fails there."""
+    from hybridsa.learn.checkpoint import CheckpointError
+    from hybridsa.learn.guided import Guide
+
+    g, loads = _guide(), []
+
+    def load():
+        loads.append(1)
+        return g
+
+    ev = RootNetValue(Guide(None, None, loader=load))
+    cls = CompiledMCTS if engine == "compiled" else MCTS
+    planner = cls(GRID.model, MCTSSettings(seed=0, **SET), evaluator=ev)
+    assert loads == []  # building a planner loads nothing
+    planner.reset()
+    assert loads == [1] and ev.guide.net is g.net
+    assert (ev._lazy is not None) == (engine == "compiled")
+    planner.plan(GRID.initial_state, GRID.prior, 20)
+    planner.reset()
+    assert loads == [1]
+    bad = cls(GRID.model, MCTSSettings(seed=0, **SET), evaluator=RootNetValue(Guide.lazy(None, GRID)))
+    with pytest.raises(CheckpointError, match="needs a checkpoint"):
+        bad.reset()
+
+
 def _LAZY_TABLE(ev, lowered):
     """The shared lazy table ``ev``'s last search filled (without resetting it)."""
     from hybridsa.learn.root_leaf import _LAZY

@@ -254,11 +254,7 @@ class LazyNetTable:
 
     def reset(self) -> None:
         """Forget every computed entry (NaN values, zero prior), as a fresh table."""
-        done = self.written[:self.nw[0]]
-        self.values.reshape(-1)[done] = np.nan
-        if self.prior.shape[0] > 1:
-            self.prior.reshape(-1, self.prior.shape[2])[done] = 0.0
-        self.nw[0] = 0
+        forget_entries(self.values, self.prior, self.written, self.nw)
 
     def begin(self, features: np.ndarray) -> None:
         """Start a search at a root belief with features ``features (B,)``: :meth:`reset`, then
@@ -313,9 +309,8 @@ def fill_entry(net, values, prior, legal, legal_count, s, k):
 
 
 @njit(cache=True)
-def begin_search(values, prior, written, nw, hb, b1, WB, f):
-    """:meth:`LazyNetTable.begin`: forget the computed entries ``written[:nw[0]]`` (NaN value, zero prior), then
-    ``hb (H,) = b1 (H,) + f (B,) @ WB (B, H)``."""
+def forget_entries(values, prior, written, nw):
+    """:meth:`LazyNetTable.reset`: the computed entries ``written[:nw[0]]`` become NaN values and zero priors."""
     K = values.shape[1]
     with_prior = prior.shape[0] > 1
     for r in range(nw[0]):
@@ -325,14 +320,13 @@ def begin_search(values, prior, written, nw, hb, b1, WB, f):
             for j in range(prior.shape[2]):
                 prior[s, k, j] = 0.0
     nw[0] = 0
-    H = hb.shape[0]
-    for j in range(H):
-        hb[j] = b1[j]
-    for i in range(f.shape[0]):
-        x = f[i]
-        if x != 0.0:
-            for j in range(H):
-                hb[j] += x * WB[i, j]
+
+
+@njit(cache=True)
+def begin_search(values, prior, written, nw, hb, b1, WB, f):
+    """:meth:`LazyNetTable.begin`: :func:`forget_entries`, then ``hb (H,) = b1 (H,) + f (B,) @ WB (B, H)``."""
+    forget_entries(values, prior, written, nw)
+    heads(WB, b1, f, hb, hb.shape[0])  # the same product as the heads': hb = f @ WB + b1
 
 
 @njit(cache=True)
