@@ -304,7 +304,7 @@ class CompiledMCTS:
         visits[acts] = tree.edge_n[0, :k]
         seen = tree.edge_n[0, :k] > 0
         q[acts[seen]] = tree.edge_q[0, :k][seen]
-        # np.nanargmax / nanmax are what this computes; their Python wrappers cost ~20 µs of a 0.15 ms decision.
+        # np.nanargmax / nanmax are what this computes; their Python wrappers took ~15 µs more (34 against 19 µs).
         q_seen = np.where(visits > 0, q, -np.inf)
         if not seen.any():
             action, value = int(acts[0]), float("nan")
