@@ -172,6 +172,35 @@ def test_a_cleared_tree_is_a_fresh_one(make):
     assert again.visits.sum() == new.visits.sum() == 500 and again.info["tree_nodes"] == new.info["tree_nodes"]
 
 
+def test_root_summary_is_numpys_argmax_and_nanmax():
+    """root_summary (one compiled call) gives what the numpy it replaced gives: visits and Q by action id (0 / NaN
+    where illegal or unvisited), the first of tied maxima, legal[0] and NaN when nothing was visited."""
+    from hybridsa.planners.compiled.tree import root_summary
+
+    rng = np.random.default_rng(0)
+    for trial in range(300):
+        A = int(rng.integers(1, 6))
+        k = int(rng.integers(1, A + 1))
+        legal = np.full(A, -1, dtype=np.int64)
+        legal[:k] = rng.permutation(A)[:k]
+        edge_n = rng.integers(0, 3, size=A) * (trial % 7 != 0)  # every 7th: nothing visited
+        edge_q = rng.integers(-2, 2, size=A).astype(float)  # ties
+        for by_visits in (False, True):
+            got = root_summary(edge_n, edge_q, legal, k, A, by_visits)
+            q, visits = np.full(A, np.nan), np.zeros(A, dtype=np.int64)
+            acts = legal[:k]
+            visits[acts] = edge_n[:k]
+            seen = edge_n[:k] > 0
+            q[acts[seen]] = edge_q[:k][seen]
+            if not seen.any():
+                want = (acts[0], np.nan)
+            else:
+                want = (np.argmax(visits) if by_visits else np.nanargmax(q), np.nanmax(q))
+            assert got[0] == want[0] and (got[1] == want[1] or np.isnan(got[1]) and np.isnan(want[1])), (trial, got)
+            np.testing.assert_array_equal(got[2], q)
+            np.testing.assert_array_equal(got[3], visits)
+
+
 def test_no_reuse_setting_rebuilds_each_call():
     tiger = make_tiger()
     p = CompiledMCTS(tiger, max_depth=5, exploration=20, reuse_tree=False)

@@ -30,7 +30,7 @@ import numpy as np
 from hybridsa.planners.compiled.evaluators import lower_evaluator, lower_net_table
 from hybridsa.planners.compiled.kernel import simulate
 from hybridsa.planners.compiled.rng import new_state
-from hybridsa.planners.compiled.tree import CompiledTree
+from hybridsa.planners.compiled.tree import CompiledTree, root_summary
 from hybridsa.planners.evaluators import RandomRollout, UniformPrior
 from hybridsa.planners.mcts import MCTSSettings
 from hybridsa.types import Belief, Budget, PlanResult, make_rngs
@@ -296,20 +296,8 @@ class CompiledMCTS:
     def _result(self, sims: int, seconds: float) -> PlanResult:
         L, tree = self.lowered, self.tree
         s = self._root_state
-        A = L.num_actions
-        k = int(L.legal_count[s])
-        acts = L.legal[s, :k]
-        q = np.full(A, np.nan)
-        visits = np.zeros(A, dtype=np.int64)
-        visits[acts] = tree.edge_n[0, :k]
-        seen = tree.edge_n[0, :k] > 0
-        q[acts[seen]] = tree.edge_q[0, :k][seen]
-        # np.nanargmax / nanmax are what this computes; their Python wrappers took ~15 µs more (34 against 19 µs).
-        q_seen = np.where(visits > 0, q, -np.inf)
-        if not seen.any():
-            action, value = int(acts[0]), float("nan")
-        else:
-            action = int(np.argmax(visits)) if self.settings.final == "visits" else int(np.argmax(q_seen))
-            value = float(q_seen.max())
-        return PlanResult(action, q, visits, sims, seconds, value,
+        # One compiled call: the dozen small numpy calls it replaces took ~60 µs of a cold decision.
+        action, value, q, visits = root_summary(tree.edge_n[0], tree.edge_q[0], L.legal[s], int(L.legal_count[s]),
+                                                L.num_actions, self.settings.final == "visits")
+        return PlanResult(int(action), q, visits, sims, seconds, float(value),
                           {"tree_nodes": tree.num_nodes, "engine": "compiled"})

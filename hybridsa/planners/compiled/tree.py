@@ -27,6 +27,8 @@ have at most 4 outcomes, so a list is at most 4 long, needs no hashing and grows
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -172,3 +174,27 @@ def subtree_order(child_head, node_next, root, num_nodes):
                 k += 1
                 c = node_next[c]
     return order[:k]
+
+
+@njit(cache=True)
+def root_summary(edge_n, edge_q, legal, k, num_actions, by_visits):
+    """The root's ``(action, value, q (A,), visits (A,))`` from its edges ``edge_n``, ``edge_q`` (slot order) and
+    its first ``k`` legal actions ``legal``: ``q`` NaN and ``visits`` 0 where an action is illegal or unvisited;
+    ``value`` the largest visited Q (NaN if none); ``action`` the most visited (``by_visits``) or the one with the
+    largest visited Q, the lowest action id among ties (``np.argmax`` / ``np.nanargmax``), ``legal[0]`` if none."""
+    q = np.full(num_actions, np.nan)
+    visits = np.zeros(num_actions, dtype=np.int64)
+    for j in range(k):
+        a = legal[j]
+        visits[a] = edge_n[j]
+        if edge_n[j] > 0:
+            q[a] = edge_q[j]
+    action, value, most = legal[0], np.nan, 0
+    for a in range(num_actions):
+        if visits[a] > 0 and (math.isnan(value) or q[a] > value):
+            value = q[a]
+            if not by_visits:
+                action = a
+        if by_visits and visits[a] > most:
+            most, action = visits[a], a
+    return action, value, q, visits
