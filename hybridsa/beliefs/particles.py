@@ -146,6 +146,15 @@ def particle_summary(x, w, qs, out):
 _QUANTILE_ARRAYS: dict = {}
 
 
+def quantile_levels(qs: Sequence[float]) -> np.ndarray:
+    """The levels ``qs`` as the float64 array :func:`particle_summary` takes, shape (Q,), memoised (read-only use)."""
+    key = tuple(qs)
+    qa = _QUANTILE_ARRAYS.get(key)
+    if qa is None:
+        qa = _QUANTILE_ARRAYS[key] = np.asarray(key, dtype=np.float64)
+    return qa
+
+
 class ParticleBelief:
     """Base of the particle beliefs: shared state and statistics (``isinstance`` tells a particle belief)."""
 
@@ -329,9 +338,7 @@ class ParticleBelief:
         """
         qs = DEFAULT_QUANTILES if spec is None else (spec["quantiles"] if hasattr(spec, "keys")
                                                      else spec)
-        qa = _QUANTILE_ARRAYS.get(tuple(qs))
-        if qa is None:
-            qa = _QUANTILE_ARRAYS[tuple(qs)] = np.asarray(qs, dtype=np.float64)
+        qa = quantile_levels(qs)
         x = self._thetas
         n = (2 + len(qa)) * x.shape[1]
         out = np.empty(n + 1 if ess else n)

@@ -27,7 +27,7 @@ import weakref
 
 import numpy as np
 
-from hybridsa.beliefs.particles import ParticleBelief
+from hybridsa.beliefs.particles import ParticleBelief, quantile_levels
 from hybridsa.learn.guided import Guide
 from hybridsa.planners.evaluators import LeafEvaluator
 
@@ -57,18 +57,24 @@ class RootNetValue(LeafEvaluator):
         self._root_state = None
         self.tables = 0  # tables built (one per search)
         self._value_buf, self._prior_buf = _TableBuffer(), _TableBuffer()
-        self._lazy = None  # (lowered, net, LazyNetTable) of the last compiled_net
-        self._quantiles = None  # (encoder, its particle quantile levels as an array)
+        self._lazy = None  # (lowered, net, LazyNetTable) of the last search (_table)
 
     def prepare(self, lowered, max_depth: int) -> None:
         """Engine hook at ``reset`` (before an episode): load the net and, for the compiled engine (``lowered`` not
         None), take its lazy table, so that the first decision's time is its search's alone, as a pure search's is
         (its lowering and tree are made with the planner).  Raises CheckpointError as the first search would."""
         self.guide.ensure()
-        if lowered is not None and self._lazy is None:
-            enc, net = self.guide.encoder, self.guide.net
-            self._lazy = (lowered, net, _lazy_table(self.model, lowered, enc, net, self.prior, self.prior_mix,
-                                                    int(max_depth) + 1))
+        if lowered is not None:
+            self._table(lowered, int(max_depth))
+
+    def _table(self, lowered, depth: int):
+        """The lazy table for ``lowered`` and this net with more than ``depth`` columns: this evaluator's last one
+        while it fits (a dict lookup and key build per decision cost more than the rest of compiled_net)."""
+        net, got = self.guide.net, self._lazy
+        if got is None or got[0] is not lowered or got[1] is not net or got[2].shape[1] <= depth:
+            got = self._lazy = (lowered, net, _lazy_table(self.model, lowered, self.guide.encoder, net, self.prior,
+                                                          self.prior_mix, depth + 1))
+        return got[2]
 
     def start_search(self, s, belief, steps_to_go: int) -> None:
         """Engine hook: load the net if needed and freeze ``belief`` (and the root ``s``) for this search."""
@@ -148,13 +154,7 @@ class RootNetValue(LeafEvaluator):
         if self.root_belief is None:
             return None
         enc, net = self.guide.encoder, self.guide.net
-        # This evaluator's last table, while it is the one for this model, net and depth (a dict lookup and
-        # key build per decision cost more than the rest of this method).
-        lazy = self._lazy
-        if lazy is None or lazy[0] is not lowered or lazy[1] is not net or lazy[2].shape[1] <= self._depth:
-            lazy = self._lazy = (lowered, net, _lazy_table(self.model, lowered, enc, net, self.prior,
-                                                           self.prior_mix, self._depth + 1))
-        lazy = lazy[2]
+        lazy = self._table(lowered, self._depth)
         # Which steps-to-go inputs KW holds: k itself (finite horizon), or the root's for every k (Guide.togo).
         togo_key = "k" if self.guide.meta.get("finite_horizon", True) else ("root", self.guide.togo(1))
         if lazy.togo_key != togo_key:
@@ -164,10 +164,9 @@ class RootNetValue(LeafEvaluator):
             lazy.togo_key = togo_key
         b = self.root_belief  # then: reset, and the belief's first-layer part
         if isinstance(b, ParticleBelief) and type(b).features is ParticleBelief.features:
-            if self._quantiles is None or self._quantiles[0] is not enc:
-                self._quantiles = (enc, np.asarray(enc.spec.quantiles, dtype=np.float64))
             x = b.particles
-            lazy.begin_particles(x if x.dtype == np.float64 else x.astype(np.float64), b.weights, self._quantiles[1])
+            lazy.begin_particles(x if x.dtype == np.float64 else x.astype(np.float64), b.weights,
+                                 quantile_levels(enc.spec.quantiles))
         else:
             lazy.begin(enc.belief_part(b))
         self.tables += 1

@@ -126,6 +126,8 @@ def test_lazy_table_begin_resets_and_sets_the_belief_part():
     np.testing.assert_allclose(t.hb, net.B[0] + f @ WB, rtol=0, atol=1e-12)
     with pytest.raises(ValueError, match=r"belief features must have shape \(4,\)"):
         t.begin(np.zeros(3))
+    with pytest.raises(ValueError, match=r"WB must have shape \(B, 5\), got \(4, 3\)"):
+        LazyNetTable(net, t.SW, t.KW, np.zeros(H), A, True, 0.0, WB=np.zeros((B, 3)))
 
 
 @pytest.mark.parametrize("quantiles", [[], [0.1, 0.5, 0.9]])

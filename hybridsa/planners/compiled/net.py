@@ -221,7 +221,7 @@ class LazyNetTable:
     ``SW[s] + KW[k] + hb``: the state part ``SW (S, H)`` and the steps-to-go part ``KW (K, H)`` are fixed
     per model and net, the belief part ``hb (H,)`` (first bias included) changes per search:
     :meth:`begin` sets it from the root's belief features ``f (B,)`` as ``b1 + f @ WB``.
-    ``written[:nw[0]]`` lists the entries computed (flat ``s * K + k``), so :meth:`reset` restores only
+    ``written[:nw[0]]`` lists the entries computed (flat ``s * K + k``), so :meth:`begin` resets only
     those: a search writes a few dozen entries of tables of up to millions.
 
     Args:
@@ -252,13 +252,10 @@ class LazyNetTable:
     def shape(self) -> tuple:
         return self.values.shape
 
-    def reset(self) -> None:
-        """Forget every computed entry (NaN values, zero prior), as a fresh table."""
-        forget_entries(self.values, self.prior, self.written, self.nw)
-
     def begin(self, features: np.ndarray) -> None:
-        """Start a search at a root belief with features ``features (B,)``: :meth:`reset`, then
-        ``hb = b1 + features @ WB``, in one compiled call (it runs at every guided decision)."""
+        """Start a search at a root belief with features ``features (B,)``: forget the computed entries (NaN values,
+        zero prior, :func:`forget_entries`), then ``hb = b1 + features @ WB``, in one compiled call (it runs at every
+        guided decision)."""
         f = features if features.dtype == np.float64 else features.astype(np.float64)
         if f.shape != (self.WB.shape[0],):
             raise ValueError(f"belief features must have shape ({self.WB.shape[0]},), got {f.shape}")
@@ -310,7 +307,7 @@ def fill_entry(net, values, prior, legal, legal_count, s, k):
 
 @njit(cache=True)
 def forget_entries(values, prior, written, nw):
-    """:meth:`LazyNetTable.reset`: the computed entries ``written[:nw[0]]`` become NaN values and zero priors."""
+    """The computed entries ``written[:nw[0]]`` of a :class:`LazyNetTable` become NaN values and zero priors."""
     K = values.shape[1]
     with_prior = prior.shape[0] > 1
     for r in range(nw[0]):

@@ -36,6 +36,10 @@ from numba import njit
 DENSE_MAX = 64
 
 _FIELDS = ("node_visits", "node_state", "node_obs", "node_next", "edge_n", "edge_q", "child_head", "child_dense")
+#: each field's value in a fresh node, and its dtype
+_INITIAL = {"node_visits": (0, np.int64), "node_state": (0, np.int64), "node_obs": (-1, np.int64),
+            "node_next": (-1, np.int32), "edge_n": (0, np.int64), "edge_q": (0.0, np.float64),
+            "child_head": (-1, np.int32), "child_dense": (-1, np.int32)}
 
 
 class CompiledTree:
@@ -56,14 +60,11 @@ class CompiledTree:
 
     def _alloc(self, n: int) -> None:
         A, Z = self.num_actions, self.num_observations
-        self.node_visits = np.zeros(n, dtype=np.int64)
-        self.node_state = np.zeros(n, dtype=np.int64)
-        self.node_obs = np.full(n, -1, dtype=np.int64)
-        self.node_next = np.full(n, -1, dtype=np.int32)
-        self.edge_n = np.zeros((n, A), dtype=np.int64)
-        self.edge_q = np.zeros((n, A), dtype=np.float64)
-        self.child_head = np.full((n, A), -1, dtype=np.int32)
-        self.child_dense = np.full((n, A, Z) if self.dense else (1, 1, 1), -1, dtype=np.int32)
+        shapes = {"node_visits": (n,), "node_state": (n,), "node_obs": (n,), "node_next": (n,), "edge_n": (n, A),
+                  "edge_q": (n, A), "child_head": (n, A), "child_dense": (n, A, Z) if self.dense else (1, 1, 1)}
+        for f in _FIELDS:
+            fill, dtype = _INITIAL[f]
+            setattr(self, f, np.full(shapes[f], fill, dtype=dtype))
         self.count = np.zeros(1, dtype=np.int64)
 
     @property
@@ -86,15 +87,9 @@ class CompiledTree:
 
     def _reset_nodes(self, n: int) -> None:
         """Give nodes ``0 .. n - 1`` the values :meth:`_alloc` gives (a subclass with more arrays extends it)."""
-        self.node_visits[:n] = 0
-        self.node_state[:n] = 0
-        self.node_obs[:n] = -1
-        self.node_next[:n] = -1
-        self.edge_n[:n] = 0
-        self.edge_q[:n] = 0.0
-        self.child_head[:n] = -1
-        if self.dense:
-            self.child_dense[:n] = -1
+        for f in _FIELDS:
+            if f != "child_dense" or self.dense:
+                getattr(self, f)[:n] = _INITIAL[f][0]
 
     def new_root(self, s: int) -> None:
         """Clear the tree and add the root (node 0) in observable state ``s``."""
