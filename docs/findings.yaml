@@ -432,8 +432,8 @@ rows:
       that UAV on 6 waypoints (our variant), where pure search is slow to reach its plateau; its net reads the
       particle moments only (features.quantiles=[], 32 hidden units, trained in 68 s); the clairvoyant beats the
       θ-blind reference by +10.4 [+7.6, +13.3] and pure at 10⁴ by +9.7 [+7.0, +12.4], while pure at 10⁴ and guided
-      are level with the θ-blind one (+0.75 [−1.33, +2.83], +0.72 [−5.16, +6.60]): the win there is search
-      effort, not inference of θ
+      are level with the θ-blind one (+0.75 [−1.33, +2.83], +0.72 [−5.16, +6.60]; both equivalent within 2 %,
+      TOST p < 0.001): the win there is search effort, not inference of θ
     verdict:
       findings:
         - claim: noninferior
@@ -441,7 +441,7 @@ rows:
           margins: {"Ch.4 uav_h12": m4, "Tag": mt, "Ch.5 sa_simplex": m5, "Ch.7 seq_3x10": m7, "Ch.6 uav_continuous": m6, "Ch.6 uav_continuous_wide": m6w, "Ch.6 uav_continuous_wide6": m66, "Ch.6 uav_continuous_ba": m6b}
           label: "no worse than 100× pure (margin 2 % of |pure|)"
         - {claim: better, points: e, label: "equal wall time"}
-      note: "Ch.4 uav_h12, Tag, Ch.5 sa_simplex, Ch.7 seq_3x10 and Ch.6 uav_continuous_wide6 pass both parts: every chapter has a domain that does. On Ch.7 guided PUCT search at 100 simulations did not (−0.017 [−0.046, +0.012] against a 0.020 margin, its sampled outcome rewards at ~12 simulations per root action being the error), its exact lookahead does. On the 4-waypoint Ch.6 UAVs no equal-time point is separated in guided's favour: pure search is on its plateau from about 50 simulations (0.3 ms), guided's fixed cost per decision (0.05–0.09 ms) buys pure that many, and on the wide variant guided is level at 2 ms and behind at 5 ms (−5.25 [−10.06, −0.44], 2000 seeds). On 6 waypoints guided at 3 simulations beats pure at 40 to 100 (0.28 to 0.39 ms per decision) and is level with pure at 10⁴ (+0.45 [−5.09, +5.99])"
+      note: "Ch.4 uav_h12, Tag, Ch.5 sa_simplex, Ch.7 seq_3x10 and Ch.6 uav_continuous_wide6 pass both parts: every chapter has a domain that does. On Ch.7 guided PUCT search at 100 simulations did not (−0.017 [−0.046, +0.012] against a 0.020 margin, its sampled outcome rewards at ~12 simulations per root action being the error), its exact lookahead does. On the 4-waypoint Ch.6 UAVs no equal-time point is separated in guided's favour: pure search is on its plateau from about 50 simulations (0.3 ms), guided's fixed cost per decision (0.05–0.09 ms) buys pure that many, and on the wide variant guided is level at 2 ms and behind at 5 ms (−5.25 [−10.06, −0.44], 2000 seeds). On 6 waypoints guided at 3 simulations beats pure at 40 to 100 (0.28 to 0.39 ms per decision) and is equivalent to pure at 10⁴ within 2 % (+0.45 [−5.09, +5.99], TOST p < 0.001)"
 
   - id: learned_time
     chapter: "learned"
