@@ -46,3 +46,6 @@ baselines:
     budget: 0.01
     settings: {max_depth: 18, exploration: 5.0, selection: puct, final: visits}
     factory: {belief_at: root}
+
+# the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
+checkpoint: ${repo:docs/learned/hundredth/sa_simplex_net.pt}

@@ -28,3 +28,6 @@ baselines:
     name: pomcp_time
     budget: [0.01, 0.02]
     settings: {max_depth: 10, exploration: 1.0, selection: ucb1, final: q}
+
+# the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
+checkpoint: ${repo:docs/learned/hundredth/seq_3x10_vroot_net.pt}

@@ -60,3 +60,6 @@ baselines:
     budget: 100
     settings: {max_depth: 10, exploration: 1.0, selection: puct, final: q}
     factory: {belief_at: root}
+
+# the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
+checkpoint: ${repo:docs/learned/hundredth/seq_3x10_net.pt}

@@ -46,3 +46,6 @@ baselines:
     budget: 0.02
     settings: {max_depth: 40, exploration: 300.0, selection: puct, final: visits}
     factory: {belief_at: root}
+
+# the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
+checkpoint: ${repo:docs/learned/hundredth/uav_continuous_net.pt}

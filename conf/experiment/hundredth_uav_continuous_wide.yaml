@@ -17,3 +17,6 @@ baselines:
     budget: [0.002, 0.005]
   guided_time:
     budget: [0.002, 0.005]
+
+# the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
+checkpoint: ${repo:docs/learned/hundredth/uav_continuous_wide_net.pt}

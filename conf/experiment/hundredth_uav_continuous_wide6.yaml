@@ -16,3 +16,6 @@ defaults:
 
 experiment:
   name: hundredth_uav_continuous_wide6
+
+# the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
+checkpoint: ${repo:docs/learned/hundredth/uav_continuous_wide6_net.pt}

@@ -36,3 +36,6 @@ baselines:
     name: drift_theta_blind
     budget: 10000
     factory: {mode: blind}
+
+# the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
+checkpoint: ${repo:docs/learned/hundredth/uav_continuous_wide6_net.pt}

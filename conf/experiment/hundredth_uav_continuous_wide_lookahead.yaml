@@ -27,3 +27,6 @@ baselines:
     name: pomcp_time
     budget: [0.002, 0.005]
     settings: {max_depth: 40, exploration: 300.0, selection: ucb1, final: q}
+
+# the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
+checkpoint: ${repo:docs/learned/hundredth/uav_continuous_wide_net.pt}

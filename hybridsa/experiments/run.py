@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import multiprocessing
 import os
+from dataclasses import replace
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
@@ -47,6 +48,28 @@ def grid(cfg: DictConfig) -> list[dict]:
     return [dict(zip(keys, vals)) for vals in itertools.product(*(sweep[k] for k in keys))]
 
 
+def grid_points(cfg: DictConfig):
+    """Yield ``(point, config at that point, {short name: value})`` for every swept setting (:func:`grid`)."""
+    for point in grid(cfg):
+        root = cfg.copy()
+        for path, value in point.items():
+            OmegaConf.update(root, path, value, merge=False)
+        yield point, root, {path.rsplit(".", 1)[-1]: value for path, value in point.items()}
+
+
+def planner_rows(root: DictConfig) -> list[tuple[str, DictConfig, list]]:
+    """The rows of an experiment at one point: ``(config key, planner config, budgets)``, the main planner first.
+
+    Raises:
+        ValueError: the main planner needs a budget and has none.
+    """
+    main_budgets = _budgets(root.planner, [None], "planner")
+    if main_budgets == [None] and uses_budget(root.planner):
+        raise ValueError("the main planner needs a budget (planner.budget=...)")
+    planners = [("planner", root.planner)] + [(f"baselines.{k}", v) for k, v in root.baselines.items()]
+    return [(key, pcfg, _budgets(pcfg, main_budgets, key)) for key, pcfg in planners]
+
+
 def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     """Run every (setting, planner, budget, episode) not already in ``episodes.csv``.
 
@@ -60,11 +83,7 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     episodes = EpisodesFile(out / "episodes.csv")
     exp = cfg.experiment.name
     jobs, references = [], []
-    for point in grid(cfg):
-        pcfg_root = cfg.copy()
-        for path, value in point.items():
-            OmegaConf.update(pcfg_root, path, value, merge=False)
-        named = {path.rsplit(".", 1)[-1]: value for path, value in point.items()}
+    for point, pcfg_root, named in grid_points(cfg):
         if cfg.experiment.reference == "exact":
             problem = instantiate(pcfg_root.domain.factory)
             solver = ExactSolver(problem.model, problem.initial_state, problem.prior, problem.max_steps)
@@ -72,12 +91,8 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
                                "entries": solver.num_entries})
         elif cfg.experiment.reference is not None:
             raise ValueError(f"experiment.reference must be null or 'exact', got {cfg.experiment.reference!r}")
-        main_budgets = _budgets(pcfg_root.planner, [None], "planner")
-        if main_budgets == [None] and uses_budget(pcfg_root.planner):
-            raise ValueError("the main planner needs a budget (planner.budget=...)")
-        planners = [("planner", pcfg_root.planner)] + [(f"baselines.{k}", v) for k, v in pcfg_root.baselines.items()]
-        for key, pcfg in planners:
-            for budget in _budgets(pcfg, main_budgets, key):
+        for key, pcfg, budgets in planner_rows(pcfg_root):
+            for budget in budgets:
                 setting = dict(named, **({"budget": budget} if budget is not None else {}))
                 for i in range(cfg.eval.episodes):
                     seed = eval_episode_seed(cfg.eval.seed, i, named if cfg.eval.seed_per_setting else None)
@@ -86,7 +101,7 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     if cfg.eval.interleave:  # seed-major (stable: planner order kept within a seed); see EvalSettings
         jobs.sort(key=lambda job: job[5])
     bar = tqdm(total=len(jobs), desc=exp, disable=not cfg.eval.progress or bool(os.environ.get("CI")), unit="ep")
-    rows = (_episode_row(*job) for job in jobs) if cfg.eval.workers <= 1 else _parallel_rows(jobs, cfg.eval.workers)
+    rows = (episode_row(*job) for job in jobs) if cfg.eval.workers <= 1 else _parallel_rows(jobs, cfg.eval.workers)
     try:
         for row in rows:
             episodes.append(row)
@@ -141,8 +156,13 @@ def check_fingerprint(cfg: DictConfig, out: Path) -> None:
 _PROBLEMS: dict[str, Problem] = {}  # per process: domain config (YAML) -> built Problem
 
 
-def _episode_row(exp: str, root: DictConfig, pcfg: DictConfig, budget, setting: dict, seed: int) -> dict:
-    """Run one episode and return its episodes.csv row (deterministic in ``seed`` alone)."""
+def episode_row(exp: str, root: DictConfig, pcfg: DictConfig, budget, setting: dict, seed: int,
+                 max_steps: int | None = None) -> dict:
+    """Run one episode and return its episodes.csv row (deterministic in ``seed`` alone).
+
+    ``max_steps`` cuts the episode short (the smoke test, hybridsa/experiments/smoke.py): the planner is built for
+    the problem as configured, and only the episode it acts in stops earlier.
+    """
     key = OmegaConf.to_yaml(root.domain)
     problem = _PROBLEMS.get(key)
     if problem is None:
@@ -150,6 +170,8 @@ def _episode_row(exp: str, root: DictConfig, pcfg: DictConfig, budget, setting: 
     planner = build_planner(pcfg, problem, seed=seed * 7919 + 1)
     if pcfg.belief is not None:
         problem = _with_prior(problem, planner_belief(pcfg, problem, seed=seed * 7919 + 2))
+    if max_steps is not None:
+        problem = _with_max_steps(problem, max_steps)
     res = run_episode(problem, planner, None if budget is None else Budget.of(budget), seed,
                       charge_belief_update=root.eval.equal_total_time)
     return {
@@ -166,7 +188,7 @@ def _parallel_rows(jobs: list, workers: int):
     """Yield rows as episodes finish in ``workers`` processes (spawned: safe with threads/torch)."""
     ctx = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=init_worker) as pool:
-        futures = [pool.submit(_episode_row, *job) for job in jobs]
+        futures = [pool.submit(episode_row, *job) for job in jobs]
         try:
             for fut in as_completed(futures):
                 yield fut.result()
@@ -190,5 +212,8 @@ def smallest_zero_regret_budget(summary: dict, planner: str, domain: str | None 
 
 
 def _with_prior(problem: Problem, prior) -> Problem:
-    from dataclasses import replace
     return replace(problem, prior=prior)
+
+
+def _with_max_steps(problem: Problem, max_steps: int) -> Problem:
+    return replace(problem, max_steps=min(problem.max_steps, max_steps))

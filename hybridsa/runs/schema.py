@@ -8,10 +8,11 @@ are the kwargs (nested ``_target_`` entries are instantiated first).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING
+from omegaconf import MISSING, OmegaConf
 
 from hybridsa.planners.mcts import MCTSSettings
 from hybridsa.runs.validate import rule
@@ -50,8 +51,24 @@ class PlannerConfig:
     belief: Any = None
 
 
+#: the repository root (an editable install keeps conf/ and docs/ beside the package)
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+
+def repo_path(relative: str) -> str:
+    """The ``${repo:PATH}`` resolver: ``PATH`` under the repository root, as an absolute path.
+
+    Why: a config that names a committed file (an experiment's trained net under docs/learned/) must find
+    it from any working directory, and a bare relative path is read against the caller's.
+    """
+    return str(REPO_ROOT / relative)
+
+
 def register_run_schemas() -> None:
-    """Register ``domain/domain_schema`` and ``planner/planner_schema`` (named by conf/ YAMLs)."""
+    """Register ``domain/domain_schema`` and ``planner/planner_schema`` (named by conf/ YAMLs), and the
+    ``${repo:PATH}`` resolver (:func:`repo_path`)."""
+    if not OmegaConf.has_resolver("repo"):
+        OmegaConf.register_new_resolver("repo", repo_path)
     cs = ConfigStore.instance()
     cs.store(group="planner", name="planner_schema", node=PlannerConfig)
     cs.store(group="domain", name="domain_schema", node=DomainConfig)

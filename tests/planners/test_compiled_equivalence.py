@@ -177,3 +177,18 @@ def test_uav_ba_momdp_root_sampled_dynamics():
     p = make_uav_continuous_problem()
     m = make_uav_ba_momdp(p)
     assert_equivalent(m, p.initial_state, m.belief(), 150, {"max_depth": 40, "exploration": 300.0})
+
+
+def test_read_only_leaf_tables_lower_and_stay_unwritten():
+    """A memoised read-only table (the θ-free value leaf) once failed to type in the kernel's first decision
+    (numba's 'Cannot modify readonly array' at the lazy net path); the lowering copies it, and the memo's array is
+    never written."""
+    m = random_mdp(4)
+    V = value_iteration(m).V.copy()
+    table = np.random.default_rng(0).integers(0, m.num_actions, m.num_states)
+    for arr in (V, table):
+        arr.setflags(write=False)
+    for ev in (ValueTable(V), PolicyTableRollout(table)):
+        res = CompiledMCTS(m, MCTSSettings(max_depth=4, seed=1), evaluator=ev).plan(0, point(), 50)
+        assert res.simulations == 50 and res.info["engine"] == "compiled"
+    assert not V.flags.writeable and not table.flags.writeable

@@ -56,6 +56,18 @@ class LoweredEvaluator(NamedTuple):
     net: tuple = NO_NET
 
 
+def kernel_array(a, dtype=np.float64) -> np.ndarray:
+    """``a`` as a C-contiguous, writable array of ``dtype``: a copy only when ``a`` is read-only or not already so.
+
+    Why: numba types a read-only array as another type, and the kernel's one signature writes into the
+    evaluator's tables on its lazy path (:func:`~hybridsa.planners.compiled.net.fill_entry`), so a read-only
+    table (the memoised θ-free value leaf, hybridsa/planners/value_leaf.py) failed to type in the first
+    decision.  The copy also keeps the kernel from ever writing into a table a memo shares.
+    """
+    out = np.ascontiguousarray(a, dtype=dtype)
+    return out if out.flags.writeable else out.copy()
+
+
 def lower_net_table(lazy) -> LoweredEvaluator:
     """The NET_TOGO evaluator of a :class:`~hybridsa.planners.compiled.net.LazyNetTable` (its arrays, not copies:
     the table updates them in place between searches, so the result stays valid for the table's life)."""
@@ -87,14 +99,14 @@ def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
         V = table_fn(lowered)
         if V is None:
             return None
-        V = np.ascontiguousarray(V, dtype=np.float64)
+        V = kernel_array(V)
         if V.ndim != 2 or V.shape[0] != S or V.shape[1] < 1:
             raise ValueError(f"compiled_values must have shape ({S}, V >= 1), got {V.shape}")
         prior_fn = getattr(evaluator, "compiled_prior", None)
         P = prior_fn(lowered) if prior_fn is not None else None
         if P is None:
             return LoweredEvaluator(VALUE_TOGO, V, ones_i, 0.0)
-        P = np.ascontiguousarray(P, dtype=np.float64)
+        P = kernel_array(P)
         if P.ndim != 3 or P.shape[0] != S or P.shape[2] != lowered.num_actions:
             raise ValueError(f"compiled_prior must have shape ({S}, K, {lowered.num_actions}), got {P.shape}")
         return LoweredEvaluator(VALUE_TOGO, V, ones_i, 0.0, P)
@@ -106,15 +118,15 @@ def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
         table = evaluator.table
         if table.shape[0] != S or (table.ndim == 2 and (table.shape[1] != X or lowered.hidden != "categorical")):
             return None
-        return LoweredEvaluator(POLICY, ones_f, np.ascontiguousarray(table.reshape(S, -1)), 0.0)
+        return LoweredEvaluator(POLICY, ones_f, kernel_array(table.reshape(S, -1), np.int64), 0.0)
     if kind is ValueTable:
         V = evaluator.V
         if V.shape[0] != S or (V.ndim == 2 and (V.shape[1] != X or lowered.hidden != "categorical")):
             return None
-        return LoweredEvaluator(VALUE, np.ascontiguousarray(V.reshape(S, -1), dtype=np.float64), ones_i, 0.0)
+        return LoweredEvaluator(VALUE, kernel_array(V.reshape(S, -1)), ones_i, 0.0)
     if kind is GoalDistance:
         dist = evaluator.distances
         if dist is None or len(dist) != S:
             return None
-        return LoweredEvaluator(GOAL, np.asarray(dist, dtype=np.float64).reshape(S, 1), ones_i, evaluator.cost)
+        return LoweredEvaluator(GOAL, kernel_array(np.reshape(dist, (S, 1))), ones_i, evaluator.cost)
     return None
