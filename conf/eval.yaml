@@ -21,6 +21,10 @@ eval:
   progress: true
 
 hydra:
+  callbacks:
+    # refuse an unwritable or busy output directory in one line, before Hydra writes its log there
+    run_dir_check:
+      _target_: hybridsa.experiments.cli.RunDirCheck
   run:
     dir: outputs/eval/${experiment.name}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

@@ -1,5 +1,6 @@
 # Training runs: python train/train.py [domain=NAME] [trainer.iterations=N] [trainer.resume=true]
-# The run directory is fixed per domain so that trainer.resume=true finds it again.
+# The run directory is fixed per domain so that trainer.resume=true finds it again; a fresh run into it
+# moves the run there to archive/<run id>/ first (hybridsa/learn/train_dir.py).
 defaults:
   - train_schema
   - domain: tiger

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 
 from hybridsa.experiments.merge import merge_runs
-from hybridsa.experiments.run import smallest_zero_regret_budget
+from hybridsa.experiments.run import smallest_zero_regret_budget, zero_regret_margin
 
 
 def main(argv=None) -> None:
@@ -20,7 +20,8 @@ def main(argv=None) -> None:
     for ref in summary.get("reference", []):
         for planner in searched:
             b = smallest_zero_regret_budget(summary, planner, ref.get("domain"))
-            print(f"smallest_zero_regret_budget[{ref.get('domain')}, {planner}]={b}  (V* = {ref['value']:.4f})")
+            print(f"smallest_zero_regret_budget[{ref.get('domain')}, {planner}]={b}  (V* = {ref['value']:.4f}; "
+                  f"{zero_regret_margin({'reference': [ref]})})")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,8 @@
 Writes TensorBoard logs and checkpoints into the Hydra run directory (default
 ``outputs/train/<domain>``, fixed so that ``trainer.resume=true`` finds the run again) and prints
 how to look at them and how to evaluate the checkpoint against the pure planner.
+``trainer.resume=true`` continues the latest run there (``force``: with changed hyperparameters); a
+fresh run moves an older one to ``archive/<run id>/`` (see hybridsa/learn/train_dir.py).
 Same function as the ``hybridsa-train`` console script.
 """
 

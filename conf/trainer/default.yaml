@@ -5,7 +5,7 @@ defaults:
 
 iterations: 6
 seed: 0
-resume: false
+resume: false             # false: fresh run (an older one here moves to archive/) | true: continue the latest run | force: continue it with changed hyperparameters
 workers: 0                # self-play worker processes (spawn, 1 torch thread each); 0: in-process
 targets: auto             # exact | selfplay | auto (exact where the belief tree fits, plus self-play)
 exact_max_entries: 200000

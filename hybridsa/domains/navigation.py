@@ -188,4 +188,4 @@ def make_navigation_problem(kind: str = "fixed", num_robots: int = 4, map_seed: 
     return Problem(f"nav_{kind}", model, model.exact_belief(), joint_state(robots, starts), sample_hidden,
                    max_steps=max_steps, timeout_is_failure=True, finite_horizon=False,
                    info={"kind": kind, "map_seed": map_seed, "num_robots": num_robots,
-                         "human": human, "robot": robot})
+                         "segments": segments, "size": size, "human": human, "robot": robot})

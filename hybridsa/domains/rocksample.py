@@ -284,4 +284,6 @@ def make_rocksample_problem(n: int = 7, k: int = 8, seed: int = 0, half_efficien
     prior = CategoricalBelief.uniform(model.num_hidden, model)
     return Problem(name=f"rocksample_{n}_{k}", model=model, prior=prior, initial_state=s0,
                    sample_hidden=lambda rng: int(rng.integers(model.num_hidden)), max_steps=max_steps,
-                   timeout_is_failure=False, info={"rocks": model.rocks, "n": n})
+                   timeout_is_failure=False,
+                   info={"rocks": model.rocks, "n": n, "k": k, "seed": seed, "half_efficiency": float(half_efficiency),
+                         "discount": float(discount)})

@@ -73,4 +73,4 @@ def make_skill_chain_problem(num_params: int = 2, num_tasks: int = 12, seed: int
     model = make_skill_chain(num_params, num_tasks, seed, degree_cap)
     return Problem(name=f"skill_chain_n{num_params}", model=model, prior=model.exact_belief(), initial_state=0,
                    sample_hidden=lambda rng: rng.random(num_params).tolist(), max_steps=max_steps,
-                   timeout_is_failure=True, finite_horizon=False, info=dict(model.info))
+                   timeout_is_failure=True, finite_horizon=False, info={**model.info, "seed": seed})

@@ -204,4 +204,4 @@ def make_skill_game_problem(p_d: float = 50.0, p_m: float | str = "same", games:
         raise ValueError(f"world must be 'simulator' or 'model', got {world!r}")
     return Problem(name="skill_game", model=model, prior=model.prior_belief(), initial_state=model.sosas.initial_state,
                    sample_hidden=hidden, max_steps=BIRDS, timeout_is_failure=False, env=env,
-                   info={"p_d": float(p_d), "p_m": pm, "world": world})
+                   info={"p_d": float(p_d), "p_m": pm, "world": world, "games": games, "seed": seed})

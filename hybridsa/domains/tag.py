@@ -123,4 +123,6 @@ def make_tag_problem(robot_start: int = 0, move_away: float = 0.8, discount: flo
     prior = CategoricalBelief.uniform(model.num_hidden, model)
     return Problem(name="tag", model=model, prior=prior, initial_state=robot_start,
                    sample_hidden=lambda rng: int(rng.integers(model.num_hidden)), max_steps=max_steps,
-                   timeout_is_failure=False)
+                   timeout_is_failure=False,
+                   # the parameters, so a net trained on one Tag is refused for another (learn/guided.py)
+                   info={"robot_start": int(robot_start), "move_away": float(move_away), "discount": float(discount)})

@@ -101,8 +101,19 @@ def make_tiger_problem(variant: str = "reset", accuracy: float = 0.85, discount:
     """Tiger as an episode: uniform prior, tiger placed uniformly, ``max_steps`` real steps.
 
     The continuing ("reset") variant has no failure; the episodic one ends when a door opens.
+    ``info`` records the parameters (accuracy, discount, rewards), so that a net trained on one
+    Tiger is refused for another (``problem_info`` of the checkpoint's meta, learn/guided.py).  The
+    horizon is not repeated there: it is ``max_steps``, which checkpoints record and compare apart.
     """
     model = make_tiger(variant, accuracy, discount)
     return Problem(name=f"tiger-{variant}", model=model, prior=tiger_prior(model), initial_state=0,
                    sample_hidden=lambda rng: int(rng.integers(2)), max_steps=max_steps,
-                   timeout_is_failure=False, finite_horizon=True)
+                   timeout_is_failure=False, finite_horizon=True, info=tiger_info(model, variant, accuracy))
+
+
+def tiger_info(model: TabularPOMDP, variant: str, accuracy: float) -> dict:
+    """The parameters of a Tiger model as scalars; the rewards are read back from ``model.R``, so they
+    are the model's whatever defaults :func:`make_tiger` had."""
+    return {"variant": variant, "accuracy": float(accuracy), "discount": float(model.discount),
+            "listen_cost": float(-model.R[0, 0, LISTEN]), "tiger_penalty": float(-model.R[0, 0, OPEN_LEFT]),
+            "treasure": float(model.R[0, 0, OPEN_RIGHT])}

@@ -11,10 +11,12 @@ from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
+from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
 from hybridsa.experiments.config import register_configs
-from hybridsa.experiments.run import run, smallest_zero_regret_budget
+from hybridsa.experiments.run import run, smallest_zero_regret_budget, zero_regret_margin
+from hybridsa.experiments.run_lock import RunDirInUse, check_not_locked, unwritable_reason
 from hybridsa.runs.validate import ConfigError, validate_config
 
 CONF_DIR = str(Path(__file__).resolve().parents[2] / "conf")
@@ -32,7 +34,36 @@ def report(cfg: DictConfig, summary: dict, out: str) -> None:
               f"({ref['entries']} belief-tree entries)")
     if summary.get("reference"):
         b = smallest_zero_regret_budget(summary, cfg.planner.name, cfg.domain.name)
-        print(f"smallest_zero_regret_budget[{cfg.domain.name}]={b}")
+        print(f"smallest_zero_regret_budget[{cfg.domain.name}]={b}  "
+              f"({zero_regret_margin(summary, cfg.domain.name)})")
+
+
+class RunDirCheck(Callback):
+    """Refuse an output directory that cannot be written, or that another eval run holds, in one line.
+
+    Runs at Hydra's ``on_run_start`` / ``on_multirun_start`` (conf/eval.yaml ``hydra.callbacks``): before
+    Hydra creates the directory, opens its job log there and writes ``.hydra/``. Without it a read-only
+    directory ends in Hydra's "Unable to configure handler 'file'" with the cause buried, and a second
+    run into a busy directory would overwrite the first one's ``.hydra/`` files before :func:`run` refuses it.
+    """
+
+    def on_run_start(self, config: DictConfig, **kwargs) -> None:
+        _refuse_output_dir("hydra.run.dir", config.hydra.run.dir, locked_too=True)
+
+    def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
+        _refuse_output_dir("hydra.sweep.dir", config.hydra.sweep.dir, locked_too=False)
+
+
+def _refuse_output_dir(key: str, path: str, locked_too: bool) -> None:
+    """Exit with one line when ``path`` cannot be written (or, with ``locked_too``, another run holds it)."""
+    reason = unwritable_reason(path)
+    if reason is not None:
+        sys.exit(f"config error: {key}: cannot write results into {path}: {reason}")
+    if locked_too:
+        try:
+            check_not_locked(path)
+        except RunDirInUse as err:
+            sys.exit(f"error: {key}: {err}")
 
 
 @hydra.main(version_base="1.3", config_path=CONF_DIR, config_name="eval")
@@ -43,4 +74,10 @@ def eval_main(cfg: DictConfig) -> None:
     except ConfigError as err:
         sys.exit(f"config error: {err}")
     out = HydraConfig.get().runtime.output_dir
-    report(cfg, run(cfg, out), out)
+    try:
+        summary = run(cfg, out)
+    except ConfigError as err:  # found while preparing the run (a missing checkpoint): nothing written
+        sys.exit(f"config error: {err}")
+    except RunDirInUse as err:
+        sys.exit(f"error: {err}")
+    report(cfg, summary, out)

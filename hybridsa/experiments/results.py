@@ -2,7 +2,12 @@
 
 Rows are appended one episode at a time and flushed to disk, so a killed run loses at most
 the episode in flight; a torn last line (the process died mid-write) is detected and dropped
-on resume.  ``summary.json`` is written atomically (temporary file + rename).
+on resume.  ``summary.json`` is written atomically (temporary file + rename), with the mode a plain
+``open()`` would give (0644 under the usual umask), like ``episodes.csv``.
+
+Duplicated episodes (the same domain, planner, setting and seed twice, as two runs writing into one
+directory before run directories were locked left them) are dropped on load with a warning, so that
+no summary counts an episode twice; see :class:`EpisodesFile`.
 """
 
 from __future__ import annotations
@@ -13,6 +18,7 @@ import json
 import math
 import os
 import tempfile
+import warnings
 from collections import defaultdict
 from collections.abc import Iterable
 from pathlib import Path
@@ -41,16 +47,37 @@ def episode_key(planner: str, setting: dict | str, seed: int) -> tuple[str, str,
     return planner, setting if isinstance(setting, str) else setting_json(setting), int(seed)
 
 
+def row_key(row: dict) -> tuple[str, str, str, int]:
+    """The identity of an episode row: (domain, planner, setting, seed); no two rows of one file share it."""
+    return (row["domain"], *episode_key(row["planner"], row["setting"], row["seed"]))
+
+
+#: Columns two copies of one episode agree in when its budget is in simulations (episodes are then
+#: deterministic in their seed): everything but wall time.
+_RESULT_COLUMNS = [c for c in COLUMNS if c not in TIME_COLUMNS]
+
+
 class EpisodesFile:
     """Append-only ``episodes.csv`` with resume.
 
+    Duplicated rows in an existing file (one episode written twice, e.g. by two concurrent runs) are
+    de-duplicated, keeping the first, with a warning, rather than refused: the directory's config
+    fingerprint makes every copy an episode of the same config on the same seed (the same episode, or
+    with seconds budgets one as valid as the other), so keeping one loses no evidence, while refusing
+    would only make the user edit the file by hand. The file itself is left as it is (nothing
+    written is lost); ``duplicates`` counts the rows dropped.
+
     Args:
         path: the CSV path; created with a header if missing.
+
+    Raises:
+        ValueError: a foreign header or a malformed row.
     """
 
     def __init__(self, path: str | os.PathLike):
         self.path = Path(path)
         self.rows: list[dict] = []
+        self.duplicates = 0
         if self.path.exists():
             self._load()
         else:
@@ -58,6 +85,7 @@ class EpisodesFile:
             with open(self.path, "w", newline="") as f:
                 csv.writer(f).writerow(COLUMNS)
         self.done = {episode_key(r["planner"], r["setting"], r["seed"]) for r in self.rows}
+        self._keys = {row_key(r) for r in self.rows}
 
     def _load(self) -> None:
         text = self.path.read_text()
@@ -68,10 +96,24 @@ class EpisodesFile:
         complete = text if text.endswith("\n") else text[: text.rfind("\n") + 1]
         if complete != text:  # a torn last row from a killed run: drop it on disk too
             self._rewrite(complete)
+        seen: dict[tuple, dict] = {}
+        differing = 0
         for row in csv.DictReader(io.StringIO(complete)):
             if None in row.values() or len(row) != len(COLUMNS):
                 raise ValueError(f"{self.path} has a malformed row: {row}")
-            self.rows.append(_typed(row))
+            typed = _typed(row)
+            first = seen.setdefault(row_key(typed), typed)
+            if first is typed:
+                self.rows.append(typed)
+                continue
+            self.duplicates += 1
+            differing += any(first[c] != typed[c] and not _both_nan(first[c], typed[c]) for c in _RESULT_COLUMNS)
+        if self.duplicates:
+            note = (f"; {differing} of them differ in results (seconds budgets make an episode depend on the "
+                    "machine's load)") if differing else ""
+            warnings.warn(f"{self.path} holds {self.duplicates} duplicated episode rows (an episode's domain, planner, "
+                          f"setting and seed again); the first copy of each is used, so no episode is counted "
+                          f"twice{note}", stacklevel=3)
 
     def _rewrite(self, text: str) -> None:
         atomic_write_text(self.path, text)
@@ -89,10 +131,17 @@ class EpisodesFile:
         return buf.getvalue()
 
     def append(self, row: dict) -> None:
-        """Append one finished episode and flush it to disk."""
+        """Append one finished episode and flush it to disk.
+
+        Raises:
+            ValueError: the row lacks columns, or its episode is in the file already (it would count twice).
+        """
         missing = set(COLUMNS) - set(row)
         if missing:
             raise ValueError(f"episode row lacks columns {sorted(missing)}")
+        key = row_key(row)
+        if key in self._keys:
+            raise ValueError(f"episode {key} is in {self.path} already")
         buf = io.StringIO()
         csv.writer(buf).writerow([row[c] for c in COLUMNS])
         with open(self.path, "a", newline="") as f:
@@ -102,6 +151,11 @@ class EpisodesFile:
         typed = _typed({c: str(row[c]) for c in COLUMNS})
         self.rows.append(typed)
         self.done.add(episode_key(typed["planner"], typed["setting"], typed["seed"]))
+        self._keys.add(key)
+
+
+def _both_nan(a, b) -> bool:
+    return isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b)
 
 
 def _typed(row: dict) -> dict:
@@ -119,11 +173,39 @@ def _typed(row: dict) -> dict:
     return out
 
 
+def _umask() -> int:
+    """The process's umask, read without changing it where Linux shows it (``os.umask`` sets it, racing threads)."""
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except OSError:
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def plain_open_mode(path: Path) -> int:
+    """The permission bits ``open(path, "w")`` would leave: the existing file's, else 0666 less the umask."""
+    try:
+        return path.stat().st_mode & 0o7777
+    except FileNotFoundError:
+        return 0o666 & ~_umask()
+
+
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    """Write ``text`` to ``path`` so that readers see the old or the new file, never a torn one."""
+    """Write ``text`` to ``path`` so that readers see the old or the new file, never a torn one.
+
+    The file gets the mode a plain ``open()`` would give it (:func:`plain_open_mode`): ``mkstemp`` creates
+    its temporary file 0600, which would make results unreadable to the group when renamed into place.
+    """
     path = Path(path)
+    mode = plain_open_mode(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
     try:
+        os.fchmod(fd, mode)
         with os.fdopen(fd, "w") as f:
             f.write(text)
             f.flush()
@@ -139,9 +221,18 @@ def summarise(rows: Iterable[dict], experiment: str) -> dict:
     """Group episodes by (domain, planner, setting) into the summary.json structure of DESIGN.md.
 
     Rows carry ``domain`` besides DESIGN.md's keys, so that a sweep over domains merges cleanly.
+
+    Raises:
+        ValueError: two rows of the same episode (domain, planner, setting, seed): n would count it twice.
+            :class:`EpisodesFile` drops such duplicates on load, so this guards other callers.
     """
     groups: dict[tuple[str, str, str], list[dict]] = defaultdict(list)
+    seen: set[tuple] = set()
     for r in rows:
+        key = row_key(r)
+        if key in seen:
+            raise ValueError(f"episode {key} appears twice; a summary would count it twice")
+        seen.add(key)
         groups[(r["domain"], r["planner"], r["setting"])].append(r)
     out = []
     for (domain, planner, setting), rs in sorted(groups.items()):

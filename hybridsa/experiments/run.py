@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import itertools
+import logging
+import math
 import multiprocessing
 import os
-from dataclasses import replace
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import replace
 from pathlib import Path
 
 from hydra.utils import instantiate
@@ -14,72 +15,54 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from hybridsa.experiments.figures import plot_summary
+from hybridsa.experiments.findings import YES, Point, point_verdict
+from hybridsa.experiments.fingerprint import check_fingerprint, checkpoint_hashes
+from hybridsa.experiments.grid import grid_points, planner_rows
 from hybridsa.experiments.results import (
     EpisodesFile,
     add_regret,
-    atomic_write_text,
     episode_key,
     setting_json,
     summarise,
     write_summary,
 )
+from hybridsa.experiments.run_lock import lock_run_dir
 from hybridsa.planners.exact import ExactSolver
 from hybridsa.runs.episodes import run_episode
-from hybridsa.runs.factory import build_planner, planner_belief, uses_budget
+from hybridsa.runs.factory import build_planner, planner_belief
 from hybridsa.runs.seeds import eval_episode_seed, init_worker
-from hybridsa.runs.validate import parse_budget, validate_config
+from hybridsa.runs.validate import validate_config
 from hybridsa.types import Budget, Problem
 
-
-def _budgets(pcfg: DictConfig, main_budgets: list, key: str) -> list:
-    """The budgets a planner runs at: its own, the main planner's (budget None) or [None] (budgetless)."""
-    if not uses_budget(pcfg):
-        return [None]
-    if pcfg.budget is None:
-        return main_budgets
-    return parse_budget(OmegaConf.to_container(pcfg.budget) if OmegaConf.is_list(pcfg.budget) else pcfg.budget,
-                        f"{key}.budget")
-
-
-def grid(cfg: DictConfig) -> list[dict]:
-    """The swept settings: a list of ``{config.path: value}`` dicts (one empty dict if no sweep)."""
-    sweep = OmegaConf.to_container(cfg.experiment.sweep)
-    keys = list(sweep)
-    return [dict(zip(keys, vals)) for vals in itertools.product(*(sweep[k] for k in keys))]
-
-
-def grid_points(cfg: DictConfig):
-    """Yield ``(point, config at that point, {short name: value})`` for every swept setting (:func:`grid`)."""
-    for point in grid(cfg):
-        root = cfg.copy()
-        for path, value in point.items():
-            OmegaConf.update(root, path, value, merge=False)
-        yield point, root, {path.rsplit(".", 1)[-1]: value for path, value in point.items()}
-
-
-def planner_rows(root: DictConfig) -> list[tuple[str, DictConfig, list]]:
-    """The rows of an experiment at one point: ``(config key, planner config, budgets)``, the main planner first.
-
-    Raises:
-        ValueError: the main planner needs a budget and has none.
-    """
-    main_budgets = _budgets(root.planner, [None], "planner")
-    if main_budgets == [None] and uses_budget(root.planner):
-        raise ValueError("the main planner needs a budget (planner.budget=...)")
-    planners = [("planner", root.planner)] + [(f"baselines.{k}", v) for k, v in root.baselines.items()]
-    return [(key, pcfg, _budgets(pcfg, main_budgets, key)) for key, pcfg in planners]
+log = logging.getLogger(__name__)
 
 
 def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     """Run every (setting, planner, budget, episode) not already in ``episodes.csv``.
 
+    The run directory is locked for the whole run (:func:`hybridsa.experiments.run_lock.lock_run_dir`):
+    a second run into it is refused before it writes anything.
+
     Returns:
         the summary dict (also written to ``summary.json``); the figure goes beside it.
+
+    Raises:
+        ConfigError: a bad config value, or a checkpoint a row loads is missing (nothing written yet).
+        RunDirInUse: another run holds ``output_dir``.
+        ValueError: ``output_dir`` holds episodes of a different config (or checkpoint content).
     """
     validate_config(cfg)
+    if cfg.experiment.reference not in (None, "exact"):
+        raise ValueError(f"experiment.reference must be null or 'exact', got {cfg.experiment.reference!r}")
+    checkpoints = checkpoint_hashes(cfg)  # before the lock: a missing net is a config error, nothing written
     out = Path(output_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    check_fingerprint(cfg, out)
+    with lock_run_dir(out):
+        return _run_locked(cfg, out, checkpoints)
+
+
+def _run_locked(cfg: DictConfig, out: Path, checkpoints: dict) -> dict:
+    """:func:`run` with the run directory's lock held."""
+    check_fingerprint(cfg, out, checkpoints)
     episodes = EpisodesFile(out / "episodes.csv")
     exp = cfg.experiment.name
     jobs, references = [], []
@@ -89,8 +72,6 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
             solver = ExactSolver(problem.model, problem.initial_state, problem.prior, problem.max_steps)
             references.append({"domain": pcfg_root.domain.name, "setting": named, "value": solver.value,
                                "entries": solver.num_entries})
-        elif cfg.experiment.reference is not None:
-            raise ValueError(f"experiment.reference must be null or 'exact', got {cfg.experiment.reference!r}")
         for key, pcfg, budgets in planner_rows(pcfg_root):
             for budget in budgets:
                 setting = dict(named, **({"budget": budget} if budget is not None else {}))
@@ -100,8 +81,9 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
                         jobs.append((exp, pcfg_root, pcfg, budget, setting, seed))
     if cfg.eval.interleave:  # seed-major (stable: planner order kept within a seed); see EvalSettings
         jobs.sort(key=lambda job: job[5])
+    workers = worker_count(cfg.eval.workers, len(jobs))
     bar = tqdm(total=len(jobs), desc=exp, disable=not cfg.eval.progress or bool(os.environ.get("CI")), unit="ep")
-    rows = (episode_row(*job) for job in jobs) if cfg.eval.workers <= 1 else _parallel_rows(jobs, cfg.eval.workers)
+    rows = (episode_row(*job) for job in jobs) if workers <= 1 else _parallel_rows(jobs, workers)
     try:
         for row in rows:
             episodes.append(row)
@@ -117,40 +99,25 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     return summary
 
 
-def config_fingerprint(cfg: DictConfig) -> str:
-    """The config with the keys that cannot change finished episodes removed, as sorted YAML.
+def available_cpus() -> int:
+    """The CPUs this process may run on (its affinity mask where the OS has one, e.g. under taskset or SLURM)."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
 
-    Episode counts, workers, progress bars, the interleave order and budget lists only add or skip (planner, setting,
-    seed) rows, so a run may resume with other values; anything else (planner settings, domain
-    parameters, seeds) would mix results of two experiments under the same keys.
+
+def worker_count(requested: int, jobs: int, cpus: int | None = None) -> int:
+    """The worker processes to start for ``jobs`` episodes: ``eval.workers``, at most the CPUs and the jobs.
+
+    Why: each worker is a whole Python process with its own problem and planners (~250 MB), and more
+    of them than CPUs only makes them share the CPUs (and skews seconds budgets); more than jobs would
+    sit idle. A capped value is logged, so the user sees what ran.
     """
-    c = OmegaConf.to_container(cfg, resolve=False)
-    c.pop("hydra", None)
-    for k in ("episodes", "workers", "progress", "interleave"):
-        c.get("eval", {}).pop(k, None)
-    for p in [c.get("planner", {}), *c.get("baselines", {}).values()]:
-        p.pop("budget", None)
-    c.get("experiment", {}).pop("sweep", None)
-    c.get("experiment", {}).pop("plot", None)
-    return OmegaConf.to_yaml(OmegaConf.create(c), sort_keys=True)
-
-
-def check_fingerprint(cfg: DictConfig, out: Path) -> None:
-    """Refuse to resume into a run directory that was written by a different experiment config."""
-    path = out / "config_fingerprint.yaml"
-    mine = config_fingerprint(cfg)
-    if path.exists():
-        theirs = path.read_text()
-        if theirs != mine:
-            import difflib
-            diff = "".join(list(difflib.unified_diff(theirs.splitlines(True), mine.splitlines(True),
-                                                     "finished episodes", "this run"))[:40])
-            raise ValueError(f"{out} holds episodes of a different config; resuming would mix them. "
-                             f"Use another hydra.run.dir, or delete the directory.\n{diff}")
-    elif (out / "episodes.csv").exists() and (out / "episodes.csv").stat().st_size > 0:
-        pass  # results from before fingerprints existed: accepted as they are
-    else:
-        atomic_write_text(path, mine)
+    cpus = available_cpus() if cpus is None else cpus
+    n = max(1, min(requested, cpus, jobs))
+    if n < requested:
+        log.warning("eval.workers=%d capped at %d (%d CPUs available, %d episodes to run)", requested, n, cpus, jobs)
+    return n
 
 
 _PROBLEMS: dict[str, Problem] = {}  # per process: domain config (YAML) -> built Problem
@@ -185,9 +152,14 @@ def episode_row(exp: str, root: DictConfig, pcfg: DictConfig, budget, setting: d
 
 
 def _parallel_rows(jobs: list, workers: int):
-    """Yield rows as episodes finish in ``workers`` processes (spawned: safe with threads/torch)."""
+    """Yield rows as episodes finish in ``workers`` processes (spawned: safe with threads/torch).
+
+    The workers get this process's PID and exit when it dies (:func:`hybridsa.runs.seeds.init_worker`):
+    a ``kill -9`` of the eval would otherwise leave them blocked on the task queue for ever.
+    """
     ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=init_worker) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=init_worker,
+                             initargs=(os.getpid(),)) as pool:
         futures = [pool.submit(episode_row, *job) for job in jobs]
         try:
             for fut in as_completed(futures):
@@ -198,17 +170,46 @@ def _parallel_rows(jobs: list, workers: int):
             raise
 
 
-def smallest_zero_regret_budget(summary: dict, planner: str, domain: str | None = None):
-    """The smallest budget of ``planner`` whose regret interval contains 0 (None if none does).
+#: The margin of the zero-regret printout: regret within 2 % of |V*| counts as none, the margin the README's
+#: findings use for "no worse than" / "equal" against V* (docs/findings.yaml: "Margins: 2 % of |V*|").
+ZERO_REGRET_MARGIN_REL = 0.02
 
-    The interval is that of V* - mean return: V* is exact, so only the planner's own episode
-    variance enters (the paired regret also carries the exact planner's, and is reported beside).
+
+def zero_regret_margin(summary: dict, domain: str | None = None, margin_rel: float = ZERO_REGRET_MARGIN_REL) -> str:
+    """The margin of :func:`smallest_zero_regret_budget` in words, for its printout."""
+    values = sorted({abs(r["value"]) * margin_rel for r in summary.get("reference", [])
+                     if domain is None or r.get("domain", domain) == domain})
+    absolute = f" = {values[0]:.4g}" if len(values) == 1 else ""
+    return f"regret < {margin_rel * 100:g} % of |V*|{absolute}, one-sided t-test at 5 %"
+
+
+def smallest_zero_regret_budget(summary: dict, planner: str, domain: str | None = None,
+                                margin_rel: float = ZERO_REGRET_MARGIN_REL):
+    """The smallest budget of ``planner`` at which its regret is shown to be below the margin (None if none is).
+
+    "Zero regret" is the README's non-inferiority rule ("How 'reproduced?' is decided";
+    :func:`hybridsa.experiments.findings.point_verdict` with claim ``noninferior``): the planner is no
+    worse than V* by more than ``margin_rel * |V*|`` when the one-sided test of ``H0: regret >= margin``
+    rejects at 5 %. An interval that merely contains 0 is not evidence: two episodes with a regret of
+    232 and an interval of +-1000 contain 0 too.
+
+    The regret is V* - mean return with the interval of the planner's own returns: V* is exact, so
+    only the planner's episode variance enters (the paired regret also carries the exact planner's).
     """
-    budgets = sorted(r["setting"]["budget"] for r in summary["rows"]
-                     if r["planner"] == planner and "regret" in r and "budget" in r["setting"]
-                     and (domain is None or r["domain"] == domain)
-                     and r["regret_ci95_low"] <= 0.0 <= r["regret_ci95_high"])
-    return budgets[0] if budgets else None
+    budgets = []
+    for r in summary["rows"]:
+        if (r["planner"] != planner or "regret" not in r or "budget" not in r["setting"]
+                or (domain is not None and r["domain"] != domain)):
+            continue
+        margin = abs(r["reference_value"]) * margin_rel
+        if not (margin > 0 and r["n"] >= 2 and math.isfinite(r["regret_ci95_low"])
+                and math.isfinite(r["regret_ci95_high"])):
+            continue  # no margin (V* = 0) or no interval: nothing can be shown
+        # A - B = return - V* = -regret, so the regret interval [lo, hi] is [-hi, -lo] of A - B
+        point = Point(r["setting"]["budget"], -r["regret"], -r["regret_ci95_high"], -r["regret_ci95_low"], r["n"])
+        if point_verdict("noninferior", point, margin)[0] == YES:
+            budgets.append(r["setting"]["budget"])
+    return min(budgets) if budgets else None
 
 
 def _with_prior(problem: Problem, prior) -> Problem:

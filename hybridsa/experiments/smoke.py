@@ -20,7 +20,8 @@ from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
 from hybridsa.experiments.config import register_configs
-from hybridsa.experiments.run import episode_row, grid_points, planner_rows
+from hybridsa.experiments.grid import grid_points, planner_rows
+from hybridsa.experiments.run import episode_row
 from hybridsa.runs.schema import REPO_ROOT
 from hybridsa.runs.validate import validate_config
 

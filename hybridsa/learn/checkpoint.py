@@ -4,7 +4,13 @@ A checkpoint file is ``MAGIC + sha256(payload) hex + "\\n" + payload`` where the
 ``torch.save`` of a dict.  Writing goes to a temporary file in the same folder, is fsynced and
 then ``os.replace``d over the target, so a kill at any point leaves either the old file or the
 new one, never half of one; a file damaged anyway (a full disk, a copy cut short) fails the
-checksum and is refused with the path and the reason.
+checksum and is refused with the path and the reason.  A write that fails (a full disk) removes
+its temporary file and raises :class:`CheckpointError`; the previous checkpoint stays as it was.
+
+Runs: every training run has a run id (``run-0001``, ...) recorded in its checkpoints' ``meta``
+(:func:`run_id_of`); :func:`prune` and :func:`latest_valid` take the id, so one run never deletes
+or resumes from another run's files.  Files written before run ids existed count as one run,
+:data:`LEGACY_RUN`.
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ import torch
 
 MAGIC = b"HYBRIDSA-CKPT-1\n"
 _ITER = re.compile(r"^iter_(\d+)\.pt$")
+LEGACY_RUN = "run-0000"  # the run id of checkpoints written before runs had ids
 
 
 class CheckpointError(RuntimeError):
@@ -27,7 +34,12 @@ class CheckpointError(RuntimeError):
 
 
 def save_checkpoint(path: str | os.PathLike, payload: dict) -> Path:
-    """Write ``payload`` to ``path`` atomically with its checksum; returns the path."""
+    """Write ``payload`` to ``path`` atomically with its checksum; returns the path.
+
+    Raises:
+        CheckpointError: the write failed (e.g. ``ENOSPC``, a full disk), naming the path and the
+            reason; the temporary file is removed and a previous file at ``path`` is untouched.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     buf = io.BytesIO()
@@ -35,11 +47,20 @@ def save_checkpoint(path: str | os.PathLike, payload: dict) -> Path:
     data = buf.getvalue()
     digest = hashlib.sha256(data).hexdigest().encode()
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    with open(tmp, "wb") as f:
-        f.write(MAGIC + digest + b"\n" + data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "wb") as f:
+            f.write(MAGIC + digest + b"\n" + data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException as err:
+        # Whatever failed (a full disk, a kill signal turned into an exception), leave no half-written
+        # temporary file behind; the target was never touched, since only os.replace writes it.
+        tmp.unlink(missing_ok=True)
+        if isinstance(err, OSError):
+            raise CheckpointError(f"could not write checkpoint {str(path)!r}: {err.strerror or err} "
+                                  f"(errno {err.errno}); the previous file there, if any, is intact") from err
+        raise
     return path
 
 
@@ -78,17 +99,44 @@ def list_iterations(folder: str | os.PathLike) -> list[Path]:
     return [p for _, p in sorted(found, reverse=True)]
 
 
-def latest_valid(folder: str | os.PathLike) -> tuple[Path, dict] | None:
-    """The newest checkpoint of ``folder`` that verifies; damaged newer ones are skipped with a warning."""
+def run_id_of(payload: dict) -> str:
+    """The run id a checkpoint payload records (:data:`LEGACY_RUN` for files from before run ids)."""
+    meta = payload.get("meta") if isinstance(payload, dict) else None
+    return str((meta or {}).get("run_id", LEGACY_RUN))
+
+
+def latest_valid(folder: str | os.PathLike, run_id: str | None = None) -> tuple[Path, dict] | None:
+    """The newest checkpoint of ``folder`` that verifies (and, given ``run_id``, belongs to that run).
+
+    Damaged newer files are skipped with a warning; other runs' files are skipped silently.
+    """
     for p in list_iterations(folder):
         try:
-            return p, load_checkpoint(p)
+            payload = load_checkpoint(p)
         except CheckpointError as err:
             warnings.warn(f"skipping {err}; falling back to an older checkpoint", stacklevel=2)
+            continue
+        if run_id is None or run_id_of(payload) == run_id:
+            return p, payload
     return None
 
 
-def prune(folder: str | os.PathLike, keep: int) -> None:
-    """Delete all but the ``keep`` newest iteration checkpoints (keep >= 2 leaves a fallback)."""
-    for p in list_iterations(folder)[max(keep, 1):]:
+def prune(folder: str | os.PathLike, keep: int, run_id: str | None = None) -> list[Path]:
+    """Delete all but the ``keep`` newest iteration checkpoints of run ``run_id``; returns the deleted.
+
+    Only files that verify and record ``run_id`` are counted or deleted: another run's files and
+    damaged files (whose run cannot be told) are left alone.  ``run_id=None`` counts every valid
+    file as one run (files of tests and tools that record no ids).  ``keep >= 2`` leaves a fallback.
+    """
+    mine = []
+    for p in list_iterations(folder):
+        try:
+            payload = load_checkpoint(p)
+        except CheckpointError:
+            continue
+        if run_id is None or run_id_of(payload) == run_id:
+            mine.append(p)
+    doomed = mine[max(keep, 1):]
+    for p in doomed:
         p.unlink(missing_ok=True)
+    return doomed

@@ -16,7 +16,9 @@ from hybridsa.learn.features import FeatureSpec
 from hybridsa.learn.nets import NetConfig
 from hybridsa.planners.mcts import MCTSSettings
 from hybridsa.runs.schema import DomainConfig, register_run_schemas
-from hybridsa.runs.validate import rule
+from hybridsa.runs.validate import ConfigError, rule, validate_config
+
+RESUME_CHOICES = (False, True, "force")
 
 
 def _search_default() -> MCTSSettings:
@@ -30,7 +32,11 @@ class TrainerConfig:
     Attributes:
         iterations: total iterations (a resumed run continues up to this number).
         seed: seeds the net's initialisation, minibatches, held-out split and every episode.
-        resume: continue from the newest valid checkpoint in the run directory.
+        resume: false (a fresh run: an older run in the run directory is moved to ``archive/``
+            first), true (continue the latest run of the run directory, refused where its config
+            differs in a key outside :data:`hybridsa.learn.train_dir.RESUME_FREE_KEYS`, such as
+            ``trainer.iterations``) or "force" (continue it with this config's values, the
+            differences logged).  See :mod:`hybridsa.learn.train_dir`.
         workers: self-play/eval worker processes (0: in the main process).
         targets: "exact" (exact solver tables, must fit), "selfplay" (search targets only) or
             "auto" (exact where the tree fits ``exact_max_entries``, plus self-play).
@@ -63,14 +69,14 @@ class TrainerConfig:
 
     iterations: int = field(default=6, metadata=rule(ge=1))
     seed: int = field(default=0, metadata=rule(ge=0))
-    resume: bool = False
+    resume: Any = field(default=False, metadata=rule(choices=RESUME_CHOICES))
     workers: int = field(default=0, metadata=rule(ge=0))
-    targets: str = "auto"
+    targets: str = field(default="auto", metadata=rule(choices=("exact", "selfplay", "auto")))
     exact_max_entries: int = field(default=200_000, metadata=rule(ge=1))
     heldout_fraction: float = field(default=0.2, metadata=rule(ge=0, lt=1))
     selfplay_episodes: int = field(default=8, metadata=rule(ge=0))
     selfplay_budget: Any = field(default=100, metadata=rule(budget=True))
-    value_target: str = "root"
+    value_target: str = field(default="root", metadata=rule(choices=("root", "return", "mix")))
     relabel_exact: bool = True
     exact_weight: float = field(default=1.0, metadata=rule(ge=0, le=1))
     buffer_capacity: int = field(default=20_000, metadata=rule(ge=1))
@@ -98,6 +104,21 @@ class TrainConfig:
     net: NetConfig = field(default_factory=NetConfig)
     features: FeatureSpec = field(default_factory=FeatureSpec)
     trainer: TrainerConfig = field(default_factory=TrainerConfig)
+
+
+def validate_train_config(cfg) -> None:
+    """:func:`~hybridsa.runs.validate.validate_config` plus the rules its metadata cannot say.
+
+    ``trainer.resume`` must be exactly false, true or "force": the ``choices`` rule compares with
+    ``==``, which lets 1 and 0 pass as true and false.
+
+    Raises:
+        ConfigError: the first broken rule, naming the key.
+    """
+    validate_config(cfg)
+    resume = cfg.trainer.resume
+    if not (isinstance(resume, bool) or resume == "force"):
+        raise ConfigError(f"trainer.resume: {resume!r} is not one of {list(RESUME_CHOICES)}")
 
 
 def register_train_configs() -> None:

@@ -11,8 +11,8 @@ Two sources:
   :mod:`hybridsa.learn.selfplay`): the root value (or the return that followed) and the root's
   visit distribution, as in AlphaZero/BetaZero policy iteration.
 
-The buffer is stored in checkpoints through ``state_dict`` (it writes the whole preallocated
-capacity, so capacities stay modest).
+The buffer is stored in checkpoints through :func:`buffer_state` (``state_dict`` with the unfilled
+rows zeroed; it writes the whole preallocated capacity, so capacities stay modest).
 """
 
 from __future__ import annotations
@@ -33,6 +33,30 @@ def make_buffer(capacity: int, batch_size: int) -> TensorDictReplayBuffer:
         raise ValueError(f"buffer capacity and batch_size must be >= 1, got {capacity}, {batch_size}")
     return TensorDictReplayBuffer(storage=LazyTensorStorage(capacity), sampler=RandomSampler(),
                                   batch_size=batch_size)
+
+
+def buffer_state(buffer: TensorDictReplayBuffer) -> dict:
+    """``buffer.state_dict()`` with the rows past the buffer's length set to zero.
+
+    The lazy storage preallocates its whole capacity with ``torch.empty_like`` at the first
+    ``extend``: the rows not yet written hold whatever memory was there, so two identical runs
+    wrote checkpoints with different bytes.  Those rows are never sampled (the sampler draws
+    below the length) and are overwritten by later ``extend`` calls, so zeroing them in place
+    changes nothing a run computes.
+    """
+    state = buffer.state_dict()
+    n = len(buffer)
+
+    def zero_tail(node) -> None:
+        if isinstance(node, torch.Tensor):
+            if node.ndim and node.shape[0] > n:
+                node[n:] = 0
+        elif isinstance(node, dict):
+            for child in node.values():
+                zero_tail(child)
+
+    zero_tail(state.get("_storage", {}).get("_storage", {}))
+    return state
 
 
 def targets(features: np.ndarray, values, policies: np.ndarray, masks: np.ndarray) -> TensorDict:

@@ -7,11 +7,13 @@ hidden MLP and D=21 on this machine; batches of 256 cost ~0.2 µs per row in eit
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import torch
 from torch import nn
+
+from hybridsa.runs.validate import rule
 
 NEG = -1e9  # masked logit: exp() underflows to 0 without the NaNs that -inf gives in softmax/CE
 
@@ -24,9 +26,9 @@ class NetConfig:
         activation: "relu" or "tanh".
     """
 
-    hidden: int = 64
-    layers: int = 2
-    activation: str = "relu"
+    hidden: int = field(default=64, metadata=rule(ge=1))
+    layers: int = field(default=2, metadata=rule(ge=1))
+    activation: str = field(default="relu", metadata=rule(choices=("relu", "tanh")))
 
     def __post_init__(self):
         if self.hidden < 1 or self.layers < 1:

@@ -16,6 +16,13 @@ Each iteration ends with an atomic, checksummed checkpoint (``checkpoints/iter_N
 numpy/random/torch RNG states, so ``trainer.resume=true`` after a kill continues to the same
 result as an uninterrupted run.  TensorBoard events go to ``<run dir>/tb``, and the same scalars,
 one JSON line per iteration, to ``<run dir>/metrics.jsonl``.
+
+Runs (see :mod:`hybridsa.learn.train_dir`): each run has an id in its checkpoints' meta; pruning and
+resume are keyed by it; a fresh run into a directory holding an older run moves that one to
+``archive/<id>/`` first; a resume with other hyperparameters is refused unless
+``trainer.resume=force``; a resume of a run that already has ``trainer.iterations`` iterations
+does nothing.  Identical runs write byte-identical checkpoints (no times or paths in the payload,
+the replay buffer's unfilled rows zeroed).
 """
 
 from __future__ import annotations
@@ -37,15 +44,23 @@ from scipy import stats
 from torch.utils.tensorboard import SummaryWriter
 from tqdm import tqdm
 
-from hybridsa.learn.checkpoint import CheckpointError, iteration_path, latest_valid, prune, save_checkpoint
-from hybridsa.learn.data import exact_targets, greedy_distribution, make_buffer, search_targets, split_heldout
+from hybridsa.learn import train_dir
+from hybridsa.learn.checkpoint import CheckpointError, iteration_path, latest_valid, prune, run_id_of, save_checkpoint
+from hybridsa.learn.config import validate_train_config
+from hybridsa.learn.data import (
+    buffer_state,
+    exact_targets,
+    greedy_distribution,
+    make_buffer,
+    search_targets,
+    split_heldout,
+)
 from hybridsa.learn.features import FeatureEncoder, FeatureSpec
 from hybridsa.learn.nets import BeliefNet, NetConfig
 from hybridsa.learn.selfplay import run_jobs, split_seeds
 from hybridsa.planners.exact import ExactPlanner, ExactTooLarge, NotExplicit
 from hybridsa.runs.episodes import run_episode
 from hybridsa.runs.seeds import training_episode_seed as episode_seed
-from hybridsa.runs.validate import validate_config
 
 log = logging.getLogger(__name__)
 EVAL_STREAM = 1_000_003  # the iteration slot of evaluation seeds: the same worlds every iteration
@@ -67,9 +82,17 @@ class Trainer:
     Args:
         cfg: a composed conf/train.yaml (TrainConfig).
         output_dir: the run directory (checkpoints/, tb/, checkpoint.pt).
+
+    Building one writes nothing: a bad config, or a resume refused for another config, fails here
+    (``ConfigError``) before :meth:`run` archives an older run or writes a file.
+
+    Attributes:
+        run_id: this run's id (a resumed run keeps its own).
+        already_done: a resumed run that already has ``trainer.iterations`` iterations (run() does nothing).
     """
 
     def __init__(self, cfg: DictConfig, output_dir: str | os.PathLike):
+        validate_train_config(cfg)
         self.cfg, self.tc = cfg, cfg.trainer
         self.out = Path(output_dir)
         self.ckdir = self.out / "checkpoints"
@@ -101,9 +124,15 @@ class Trainer:
         self.heldout = None
         self.table = None  # every exact entry (train and held-out): the table-wide value error
         self._exact_returns = None  # the exact policy's returns on the evaluation worlds (lazily)
+        self.run_id: str | None = None
+        self._archive: tuple[bool, str | None] = (False, None)  # (an older run to move away?, its id)
         self._fresh()
-        if self.tc.resume:
+        if self.tc.resume:  # True or "force"
             self._resume()
+        if self.run_id is None:  # a fresh run, or a resume that found no valid checkpoint
+            self._new_run()
+        self.meta["run_id"] = self.run_id
+        self.already_done = self.iteration >= int(self.tc.iterations)
 
     # ----- state -----
     def _fresh(self) -> None:
@@ -119,9 +148,7 @@ class Trainer:
 
     def _exact_tables(self) -> None:
         """Exact targets into the buffer (held-out split kept apart); sets self.solver."""
-        tc = self.tc
-        if tc.targets not in ("exact", "selfplay", "auto"):
-            raise ValueError(f"trainer.targets must be 'exact', 'selfplay' or 'auto', got {tc.targets!r}")
+        tc = self.tc  # trainer.targets was checked by validate_train_config (a choices rule)
         if tc.targets == "selfplay":
             return
         try:
@@ -143,33 +170,57 @@ class Trainer:
         log.info("exact targets: %d entries (%d held out), V*=%.4f", td.batch_size[0],
                  self.heldout.batch_size[0], self.solver.value)
 
+    def _new_run(self) -> None:
+        """Take the next run id; an older run found here is archived by :meth:`run` (not here: nothing is
+        written before the config and the problem have passed every check)."""
+        previous = train_dir.current_run_id(self.out)
+        self._archive = (train_dir.has_run_files(self.out), previous)
+        self.run_id = train_dir.next_run_id(self.out, previous)
+
     def payload(self) -> dict:
+        """Everything a resume needs.  No wall-clock times or paths: identical runs give identical bytes."""
         return {"meta": self.meta, "net": self.net.state_dict(), "optimizer": self.opt.state_dict(),
-                "buffer": self.buffer.state_dict(), "heldout": None if self.heldout is None else self.heldout.to_dict(),
+                "buffer": buffer_state(self.buffer), "heldout": None if self.heldout is None else self.heldout.to_dict(),
                 "iteration": self.iteration, "normalised": self.normalised, "trained": self.trained,
                 "rng": _rng_state(self.np_rng), "config": OmegaConf.to_container(self.cfg)}
 
     def _resume(self) -> None:
+        """Continue the latest run of the directory: the run of the newest valid iteration checkpoint
+        (see :mod:`hybridsa.learn.train_dir`), from that file, with its run id.
+
+        Raises:
+            ConfigError: its stored config differs in a key outside ``train_dir.RESUME_FREE_KEYS`` and
+                ``trainer.resume`` is not "force" (every differing key is named).
+            CheckpointError: it was trained on another domain or feature size.
+        """
         found = latest_valid(self.ckdir)
         if found is None:
-            log.warning("trainer.resume=true but no valid checkpoint in %s: starting fresh", self.ckdir)
+            log.warning("trainer.resume=%s but no valid checkpoint in %s: starting a fresh run", self.tc.resume,
+                        self.ckdir)
             return
         path, pl = found
+        rid = run_id_of(pl)
+        train_dir.check_resume_config(pl.get("config"), OmegaConf.to_container(self.cfg),
+                                   force=self.tc.resume == "force", rid=rid, where=str(path))
         if pl["meta"]["domain"] != self.meta["domain"] or pl["meta"]["feature_size"] != self.meta["feature_size"]:
             raise CheckpointError(f"cannot resume from {str(path)!r}: trained on domain {pl['meta']['domain']!r} "
                                   f"(feature size {pl['meta']['feature_size']}), this run is {self.meta['domain']!r} "
                                   f"(feature size {self.meta['feature_size']})")
         self.net.load_state_dict(pl["net"])
         self.opt.load_state_dict(pl["optimizer"])
+        for group in self.opt.param_groups:  # the saved groups hold the saved lr: trainer.resume=force changes it
+            group["lr"], group["weight_decay"] = self.tc.lr, self.tc.weight_decay
         self.buffer = make_buffer(self.tc.buffer_capacity, self.tc.batch_size)
-        self.buffer.load_state_dict(pl["buffer"])
+        # likewise the saved state holds the saved minibatch size
+        self.buffer.load_state_dict({**pl["buffer"], "_batch_size": int(self.tc.batch_size)})
         if pl["heldout"] is not None:
             from tensordict import TensorDict
             h = pl["heldout"]
             self.heldout = TensorDict(h, batch_size=[len(h["value"])])
         self.iteration, self.normalised, self.trained = pl["iteration"], pl["normalised"], pl["trained"]
         _set_rng_state(self.np_rng, pl["rng"])
-        log.info("resumed from %s at iteration %d", path, self.iteration)
+        self.run_id = rid
+        log.info("resumed run %s from %s at iteration %d", rid, path, self.iteration)
 
     def _net_payload(self) -> dict | None:
         return {"meta": self.meta, "net": {k: v.clone() for k, v in self.net.state_dict().items()}} \
@@ -295,7 +346,16 @@ class Trainer:
 
     # ----- the loop -----
     def run(self) -> dict:
+        """Iterate up to ``trainer.iterations``; returns the last iteration's metrics ({} when already done)."""
         tc = self.tc
+        if self.already_done:
+            log.info("run %s in %s already has %d iterations (trainer.iterations=%d): nothing to do",
+                     self.run_id, self.out, self.iteration, tc.iterations)
+            return {}
+        older, older_id = self._archive
+        if older:
+            train_dir.archive_run(self.out, older_id)
+            self._archive = (False, None)
         writer = SummaryWriter(str(self.out / "tb"), purge_step=self.iteration if self.iteration else None)
         metrics: dict = {}
         try:
@@ -341,15 +401,22 @@ class Trainer:
     def checkpoint(self) -> Path:
         pl = self.payload()
         save_checkpoint(iteration_path(self.ckdir, self.iteration), pl)
-        prune(self.ckdir, self.tc.keep_checkpoints)
+        prune(self.ckdir, self.tc.keep_checkpoints, self.run_id)
         return save_checkpoint(self.out / "checkpoint.pt", pl)
 
 
 def train(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
-    """Run (or resume) a training run into ``output_dir``; returns the last iteration's metrics."""
-    validate_config(cfg)
+    """Run (or resume) a training run into ``output_dir``.
+
+    Returns:
+        the last iteration's metrics, plus ``iteration`` (the run's iterations now), ``run_id`` and
+        ``already_done`` (True: a resumed run that already had ``trainer.iterations``; nothing ran).
+
+    Raises:
+        ConfigError: a bad config or a refused resume, before anything is written.
+    """
     logging.getLogger("torchrl").setLevel(logging.WARNING)
     tr = Trainer(cfg, output_dir)
     metrics = tr.run()
-    metrics["iteration"] = tr.iteration
+    metrics.update(iteration=tr.iteration, run_id=tr.run_id, already_done=tr.already_done)
     return metrics

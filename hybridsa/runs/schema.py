@@ -46,9 +46,10 @@ class PlannerConfig:
 
     name: str = MISSING
     budget: Any = field(default=None, metadata=rule(budget=True))
-    settings: MCTSSettings = field(default_factory=MCTSSettings)
-    factory: Any = MISSING
-    belief: Any = None
+    # finite: no inf/nan constant anywhere in them (exploration=inf would run, meaninglessly)
+    settings: MCTSSettings = field(default_factory=MCTSSettings, metadata=rule(finite=True))
+    factory: Any = field(default=MISSING, metadata=rule(finite=True))
+    belief: Any = field(default=None, metadata=rule(finite=True))
 
 
 #: the repository root (an editable install keeps conf/ and docs/ beside the package)

@@ -8,7 +8,11 @@ them right after composition in every entry point, before a problem or planner i
 * ``{"ge": x}``, ``{"gt": x}``, ``{"le": x}``, ``{"lt": x}``: numeric bounds;
 * ``{"choices": (...)}``: one of the listed values;
 * ``{"budget": True}``: a budget (see :func:`parse_budget`); None is allowed where the field's
-  default is None (a baseline that follows the main planner's budgets).
+  default is None (a baseline that follows the main planner's budgets);
+* ``{"finite": True}``: every float in the field's value (a whole subtree: a planner's settings,
+  factory and belief) is finite; ``exploration=inf`` or ``prior_mix=nan`` would run, meaninglessly.
+
+A numeric bound also refuses inf and nan (``inf >= 0`` holds, but no setting means it).
 
 Every error names the full key, e.g. ``planner.budget: -5 is not a budget ...``.
 """
@@ -26,6 +30,13 @@ class ConfigError(ValueError):
     """A composed config breaks a rule of its schema; the message names the key."""
 
 
+#: The largest budgets accepted: one hour per decision (a float budget is seconds: ``planner.budget=1e9``
+#: is 10^9 seconds, a run that never ends) and 10^9 simulations per decision (hours per decision at the
+#: engines' 10^5-10^6 simulations per second; the seed's largest protocol is 3 x 10^6).
+MAX_BUDGET_SECONDS = 3600.0
+MAX_BUDGET_SIMULATIONS = 10**9
+
+
 def parse_budget(value: Any, key: str) -> list[int | float]:
     """The budgets a config value stands for: an int (simulations), a float (seconds) or a list.
 
@@ -37,7 +48,8 @@ def parse_budget(value: Any, key: str) -> list[int | float]:
         the budgets as a non-empty list (a scalar gives a list of one).
 
     Raises:
-        ConfigError: a non-numeric, bool, zero, negative, non-finite or empty value, naming ``key``.
+        ConfigError: a non-numeric, bool, zero, negative, non-finite or empty value, or one above
+            :data:`MAX_BUDGET_SECONDS` / :data:`MAX_BUDGET_SIMULATIONS`, naming ``key``.
     """
     if isinstance(value, ListConfig | list | tuple):
         items = list(value)
@@ -51,6 +63,12 @@ def parse_budget(value: Any, key: str) -> list[int | float]:
         raise ConfigError(f"{key}: {value} simulations is not a budget; it must be >= 1")
     if isinstance(value, float) and not (math.isfinite(value) and value > 0):
         raise ConfigError(f"{key}: {value} seconds is not a budget; it must be > 0")
+    if isinstance(value, int) and value > MAX_BUDGET_SIMULATIONS:
+        raise ConfigError(f"{key}: {value} simulations per decision is above the ceiling of "
+                          f"{MAX_BUDGET_SIMULATIONS:.0e}")
+    if isinstance(value, float) and value > MAX_BUDGET_SECONDS:
+        raise ConfigError(f"{key}: {value} seconds per decision is above the ceiling of {MAX_BUDGET_SECONDS:.0f} s "
+                          "(1 hour); a float budget is seconds (an int is simulations)")
     return [value]
 
 
@@ -58,7 +76,22 @@ _BOUNDS = {"ge": (lambda v, b: v >= b, ">="), "gt": (lambda v, b: v > b, ">"),
            "le": (lambda v, b: v <= b, "<="), "lt": (lambda v, b: v < b, "<")}
 
 
+def _check_finite(value: Any, key: str) -> None:
+    """Refuse a non-finite float anywhere in ``value`` (a config subtree), naming its key."""
+    if isinstance(value, DictConfig):
+        for name in value:
+            if not OmegaConf.is_missing(value, name):
+                _check_finite(value[name], f"{key}.{name}")
+    elif isinstance(value, ListConfig):
+        for i, item in enumerate(value):
+            _check_finite(item, f"{key}[{i}]")
+    elif isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(f"{key}: {value!r} is not a finite number")
+
+
 def _check_field(value: Any, meta: dict, key: str, default: Any) -> None:
+    if meta.get("finite"):
+        _check_finite(value, key)
     if "choices" in meta and value not in meta["choices"]:
         raise ConfigError(f"{key}: {value!r} is not one of {list(meta['choices'])}")
     if meta.get("budget"):
@@ -66,6 +99,9 @@ def _check_field(value: Any, meta: dict, key: str, default: Any) -> None:
             return
         parse_budget(value, key)
         return
+    bounded = any(name in meta for name in _BOUNDS)
+    if bounded and isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(f"{key}: {value!r} is not a finite number")
     for name, (ok, sign) in _BOUNDS.items():
         if name in meta and value is not None and (
                 isinstance(value, bool) or not isinstance(value, int | float) or not ok(value, meta[name])):

@@ -8,8 +8,14 @@ from pathlib import Path
 import pytest
 from hydra import compose, initialize_config_dir
 
-from hybridsa.experiments.smoke import CONF_DIR, SmokeFailure, compose_experiment, experiment_names, needs_net, \
-    smoke_experiment
+from hybridsa.experiments.smoke import (
+    CONF_DIR,
+    SmokeFailure,
+    compose_experiment,
+    experiment_names,
+    needs_net,
+    smoke_experiment,
+)
 from hybridsa.learn.config import register_train_configs
 from hybridsa.learn.trainer import train
 

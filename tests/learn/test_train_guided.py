@@ -126,7 +126,7 @@ def test_resume_after_stop_equals_uninterrupted(trained, tmp_path):
     ra.load_state_dict(a["buffer"])
     rb.load_state_dict(b["buffer"])
     assert len(ra) == len(rb) > 0
-    for key in ("features", "value", "policy", "mask"):  # the filled rows (the tail is uninitialised memory)
+    for key in ("features", "value", "policy", "mask"):  # the filled rows (checkpoints zero the tail)
         assert torch.equal(ra[: len(ra)][key], rb[: len(rb)][key]), key
     assert a["rng"]["numpy"] == b["rng"]["numpy"] and torch.equal(a["rng"]["torch"], b["rng"]["torch"])
     acc = EventAccumulator(str(tmp_path / "tb"), size_guidance={"scalars": 0})

@@ -21,9 +21,9 @@ KEEP = [c for c in COLUMNS if c not in TIME_COLUMNS]
 
 
 def canonical(csv_path: Path) -> list[tuple]:
-    rows = EpisodesFile(csv_path).rows
-    keys = [(r["planner"], r["setting"], r["seed"]) for r in rows]
-    assert len(keys) == len(set(keys)), "duplicated episode rows"
+    f = EpisodesFile(csv_path)  # drops duplicated rows on load (and counts them): none may be on disk
+    assert f.duplicates == 0, "duplicated episode rows"
+    rows = f.rows
     return sorted(tuple(r[c] for c in KEEP) for r in rows)
 
 
