@@ -18,6 +18,7 @@ Conventions
 
 from __future__ import annotations
 
+import operator
 import random
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
@@ -245,3 +246,65 @@ def truncate_problem(problem: Problem, horizon: int) -> Problem:
         raise ValueError(f"horizon must be >= 1, got {horizon}")
     return replace(problem, max_steps=int(horizon), finite_horizon=True, timeout_is_failure=False,
                    name=f"{problem.name}-h{horizon}")
+
+
+# --- index range checks ------------------------------------------------------------------------------------------
+# Range checks for the indices a caller hands a model's ``step``/``likelihood`` or a belief's ``update``.
+# 
+# Python wraps negative list indices and a flat row index ``(s * X + x) * A + a`` with ``a >= A``
+# lands on another state's row, so an unchecked ``step(s=0, x=0, a=3)`` on Tiger silently returns
+# the tiger moving.  The models therefore look their rows up by the tuple ``(s, x, a)`` in a dict:
+# an out-of-range index simply misses, and only then are the indices examined, here, to say which
+# one is wrong.  On the hot path that costs a tuple and a hash instead of the flat-index arithmetic:
+# ~+25 ns a call of TabularPOMDP.step in isolation, within the noise (~1-4 %) of a 20,000-simulation
+# Python-engine Tiger search (measured on the shared 2-core test machine).
+
+
+class IndexRangeError(ValueError, IndexError):
+    """An action, state, hidden state or observation index outside its range (or not an integer).
+
+    Both a ValueError (a bad argument) and an IndexError (what an unchecked list lookup raised
+    for an index past the end), so existing handlers of either keep working.
+    """
+
+
+def check_index(value, n: int, what: str, where: str) -> int:
+    """``value`` as an int in ``[0, n)``.
+
+    Args:
+        value: the index given (an int, a numpy integer or a bool).
+        n: the size of its range.
+        what: its name in the message, e.g. "action a".
+        where: the caller, e.g. "TabularPOMDP.step".
+
+    Raises:
+        IndexRangeError: naming ``where``, ``what``, the value and the valid range.
+    """
+    try:
+        i = operator.index(value)
+    except TypeError:
+        raise IndexRangeError(f"{where}: {what} = {value!r} is not an integer index in 0..{n - 1}") from None
+    if not 0 <= i < n:
+        raise IndexRangeError(f"{where}: {what} = {value!r} is out of range 0..{n - 1}")
+    return i
+
+
+def check_indices(where: str, *checks: tuple) -> None:
+    """Run :func:`check_index` on each ``(value, n, what)``; the first bad one raises."""
+    for value, n, what in checks:
+        check_index(value, n, what, where)
+
+
+def bad_indices(where: str, *checks: tuple, missing: str = "no such row") -> IndexRangeError:
+    """The error for a lookup that missed: the first bad ``(value, n, what)``, or ``missing``.
+
+    For ``raise bad_indices(...)`` after a dict miss: the miss proves something is wrong even when
+    every index is in range (e.g. an action with no row in that state), so this always returns
+    an error, then worded ``missing`` followed by the values.
+    """
+    try:
+        check_indices(where, *checks)
+    except IndexRangeError as err:
+        return err
+    vals = ", ".join(f"{what} = {value!r}" for value, _n, what in checks)
+    return IndexRangeError(f"{where}: {missing} ({vals})")

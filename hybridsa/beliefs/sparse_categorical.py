@@ -9,7 +9,7 @@ this one gathers only the CSR rows of its support:
 
 It is bound to a model that exposes the CSR layout of
 :class:`~hybridsa.models.sparse_pomdp.SparsePOMDP`: ``T`` with rows ``x * A + a``,
-``observation_column(a, o)`` of shape (X,), ``num_actions`` and ``num_hidden``.
+``observation_column(a, o)`` of shape (X,), ``num_actions``, ``num_observations`` and ``num_hidden``.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from hybridsa.types import ImpossibleObservation
+from hybridsa.types import ImpossibleObservation, check_indices
 
 
 class SparseCategoricalBelief:
@@ -75,13 +75,19 @@ class SparseCategoricalBelief:
         return p
 
     def update(self, s, a: int, s2, o=None) -> SparseCategoricalBelief:
-        """Bayes update on action ``a`` and observation ``o``; raises ImpossibleObservation at prob. 0."""
+        """Bayes update on action ``a`` and observation ``o``; raises ImpossibleObservation at prob. 0.
+
+        Raises:
+            IndexRangeError: ``a`` or ``o`` out of range (``support * A + a`` would read other
+                states' rows, and a negative ``o`` would wrap).
+        """
         m = self.model
         if m is None:
             raise ValueError("this SparseCategoricalBelief has no model bound; cannot update")
         if o is None:
             raise ValueError("a POMDP belief update needs the observation o")
         T, A = m.T, m.num_actions
+        check_indices("SparseCategoricalBelief.update", (a, A, "action a"), (o, m.num_observations, "observation o"))
         rows = self.support * A + a
         starts, ends = T.indptr[rows], T.indptr[rows + 1]
         cnt = ends - starts

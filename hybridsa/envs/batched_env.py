@@ -19,7 +19,7 @@ from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from hybridsa.learn.features import FeatureEncoder, FeatureSpec
-from hybridsa.types import Problem, make_rngs
+from hybridsa.types import Problem, check_index, make_rngs
 
 
 class BatchedBeliefEnv(EnvBase):
@@ -85,12 +85,15 @@ class BatchedBeliefEnv(EnvBase):
                           batch_size=self.batch_size, device=self.device)
 
     def _step(self, tensordict: TensorDict) -> TensorDict:
-        actions = tensordict["action"].reshape(self.n).tolist()
+        A = self.model.num_actions
+        # every copy's action checked before any copy steps: a bad batch moves no world
+        actions = [check_index(int(a), A, f"action of copy {i}", "BatchedBeliefEnv.step")
+                   for i, a in enumerate(tensordict["action"].reshape(self.n).tolist())]
         rew, term, trunc = np.zeros(self.n, dtype=np.float32), np.zeros(self.n, bool), np.zeros(self.n, bool)
         for i, a in enumerate(actions):
             s = self._s[i]
-            s2, x2, r, done, o = self.problem.env.step(s, self._x[i], int(a), self._rng[i])
-            self._b[i] = self._b[i].update(s, int(a), s2, o)
+            s2, x2, r, done, o = self.problem.env.step(s, self._x[i], a, self._rng[i])
+            self._b[i] = self._b[i].update(s, a, s2, o)
             self._s[i], self._x[i], self._t[i] = s2, x2, self._t[i] + 1
             rew[i], term[i] = r, done
             trunc[i] = (not done) and self._t[i] >= self.problem.max_steps

@@ -9,7 +9,8 @@ Spec (torchrl 0.15 names, see /work/shared/LIBRARIES.md):
 * ``observation``: float32 (D,), D = ``encoder.size``;
 * ``action_mask``: bool (A,), the legal actions of the current state (for torchrl's ActionMask);
 * ``action``: Categorical(A) (an integer); an illegal action is taken as the model defines it
-  (RockSample: a no-op with reward 0);
+  (RockSample: a no-op with reward 0), but one outside ``0..A-1`` raises
+  :class:`~hybridsa.types.IndexRangeError` before the world or the belief moves;
 * ``reward``: float32 (1,); ``terminated`` when the domain says ``done``, ``truncated`` at
   ``problem.max_steps``.
 
@@ -25,7 +26,7 @@ from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from hybridsa.learn.features import FeatureEncoder, FeatureSpec
-from hybridsa.types import Problem, make_rngs
+from hybridsa.types import Problem, check_index, make_rngs
 
 
 class BeliefEnv(EnvBase):
@@ -73,7 +74,9 @@ class BeliefEnv(EnvBase):
                           batch_size=torch.Size([]), device=self.device)
 
     def _step(self, tensordict: TensorDict) -> TensorDict:
-        a = int(tensordict["action"])
+        # checked here: a model's step may not check (or may wrap a negative index), and the
+        # belief must not move on an action the world did not take
+        a = check_index(int(tensordict["action"]), self.model.num_actions, "action", "BeliefEnv.step")
         s, x = self._s, self._x
         s2, x2, r, done, o = self.problem.env.step(s, x, a, self._rng)
         self._belief = self._belief.update(s, a, s2, o)

@@ -8,10 +8,22 @@ A standard POMDP has a hidden state, an action and an observation.  In hybridsa'
 Two storage forms:
 
 * :class:`~hybridsa.models.pomdp.TabularPOMDP` (dense), which the exact solvers and every dense
-  code path understand; chosen by ``form="auto"`` while ``X * X * A <= 2**20`` (8 MB of T);
+  code path understand; chosen by ``form="auto"`` while ``X * X * A <= 2**20`` (8 MB of T) and
+  the joint (x', o) outcomes it prebuilds as Python tuples number at most 2**20 too (a uniform T
+  and O over 512 states and observations would be 5 * 10^8 tuples);
 * :class:`~hybridsa.models.sparse_pomdp.SparsePOMDP` (CSR) beyond that: the dense form's memory
   and construction time grow as X^2: a dense Tag (870 states) holds 3.8M T entries, while the
   842-state flat Tag of hybridsa.domains.tag has 10,359 non-zeros.
+
+Memory is bounded before it is spent (:mod:`hybridsa.io.cassandra_limits`): the declared counts,
+every wildcard / ``identity`` / ``uniform`` line (built as entries, never as a dense (S, S)
+array) and an explicit ``form="dense"`` are priced first, and a file whose estimated peak
+exceeds ``max_bytes`` (default :data:`~hybridsa.io.cassandra_limits.MAX_BYTES` = 4 GiB, a fixed
+number so that a file reads the same on every machine) is refused with the line, the estimate
+and the limit.  A 10^5-state file with a few entries per row stays well under it (~0.5 GiB).
+
+Numbers must be finite (``nan``, ``-nan``, ``+inf``, ``1e400`` are refused with their line), and a
+leading UTF-8 byte-order mark is ignored.
 
 Example::
 
@@ -27,12 +39,13 @@ from pathlib import Path
 
 import numpy as np
 
+from hybridsa.io.cassandra_limits import MAX_BYTES, dense_bytes, over
 from hybridsa.io.cassandra_parser import parse_pomdp_text
 from hybridsa.io.cassandra_resolve import DEFAULT_TOLERANCE, ResolvedPOMDP, resolve
 from hybridsa.io.cassandra_tokens import CassandraFormatError
 from hybridsa.types import Problem
 
-DENSE_LIMIT = 2**20  # X * X * A entries of a dense T; beyond this "auto" builds SparsePOMDP
+DENSE_LIMIT = 2**20  # X * X * A entries of a dense T (and its outcome tuples); beyond, "auto" builds SparsePOMDP
 FORMS = ("auto", "dense", "sparse")
 
 
@@ -67,7 +80,24 @@ class PomdpFile:
         return CategoricalBelief(self.start, self.model)
 
 
-def build_model(res: ResolvedPOMDP, form: str = "auto", terminal_states=None):
+def _outcomes(res: ResolvedPOMDP) -> int:
+    """Non-zero (x', o) step results over all (x, a) rows: the tuples TabularPOMDP prebuilds."""
+    X, A = res.R.shape
+    return int(np.diff(res.O.indptr)[(res.T.tocoo().row % A) * X + res.T.indices].sum())
+
+
+def _check_dense(res: ResolvedPOMDP, outcomes: int, max_bytes: int, source: str) -> None:
+    """Refuse ``form="dense"`` when the dense TabularPOMDP would exceed ``max_bytes``."""
+    X, A = res.R.shape
+    Z = res.O.shape[1]
+    msg = over(f"form='dense' ({X} states, {A} actions, {Z} observations: T has {X * X * A} cells)",
+               dense_bytes(X, A, Z, outcomes), max_bytes, "use form='sparse' (or 'auto')")
+    if msg:
+        raise CassandraFormatError(msg, source=source)
+
+
+def build_model(res: ResolvedPOMDP, form: str = "auto", terminal_states=None, max_bytes: int = MAX_BYTES,
+                source: str = ""):
     """A model from resolved arrays.
 
     Args:
@@ -75,6 +105,11 @@ def build_model(res: ResolvedPOMDP, form: str = "auto", terminal_states=None):
         form: "auto", "dense" (TabularPOMDP) or "sparse" (SparsePOMDP).
         terminal_states: optional state names or indices that end an episode (sparse form only;
             the file format itself has no terminal states).
+        max_bytes: the memory limit an explicit ``form="dense"`` is checked against ("auto" goes
+            dense only below :data:`DENSE_LIMIT`).
+
+    Raises:
+        CassandraFormatError: ``form="dense"`` would need more than ``max_bytes``.
     """
     from hybridsa.models.pomdp import TabularPOMDP
     from hybridsa.models.sparse_pomdp import SparsePOMDP
@@ -92,11 +127,13 @@ def build_model(res: ResolvedPOMDP, form: str = "auto", terminal_states=None):
             if not isinstance(j, int) or not 0 <= j < X:
                 raise ValueError(f"terminal state {t!r} is not a state of this file")
             term[j] = True
+    outcomes = _outcomes(res) if form != "sparse" else 0
     if form == "auto":
-        form = "dense" if X * X * A <= DENSE_LIMIT and term is None else "sparse"
+        form = "dense" if X * X * A <= DENSE_LIMIT and outcomes <= DENSE_LIMIT and term is None else "sparse"
     if form == "dense":
         if term is not None:
             raise ValueError("terminal_states needs form='sparse' (TabularPOMDP ends episodes on observable states)")
+        _check_dense(res, outcomes, max_bytes, source)
         T = res.T.toarray().reshape(1, X, A, 1, X)
         O = res.O.toarray().reshape(A, 1, X, Z)
         return TabularPOMDP(T, res.R.reshape(1, X, A), O, discount=res.discount, names=res.names)
@@ -104,7 +141,7 @@ def build_model(res: ResolvedPOMDP, form: str = "auto", terminal_states=None):
 
 
 def parse_pomdp(text: str, tolerance: float = DEFAULT_TOLERANCE, form: str = "auto", source: str = "",
-                terminal_states=None) -> PomdpFile:
+                terminal_states=None, max_bytes: int = MAX_BYTES) -> PomdpFile:
     """Parse ``.pomdp`` text.
 
     Args:
@@ -114,23 +151,25 @@ def parse_pomdp(text: str, tolerance: float = DEFAULT_TOLERANCE, form: str = "au
         form: "auto", "dense" or "sparse" (see the module docstring).
         source: a label for messages.
         terminal_states: see :func:`build_model`.
+        max_bytes: the limit of the reader's estimated peak memory (see the module docstring).
 
     Raises:
         CassandraFormatError: naming the line (and quoting it) of the first problem.
     """
-    res = resolve(parse_pomdp_text(text, source), tolerance)
-    model = build_model(res, form, terminal_states)
+    res = resolve(parse_pomdp_text(text, source, max_bytes), tolerance)
+    model = build_model(res, form, terminal_states, max_bytes, source)
     return PomdpFile(model, res.start, res.names, res.values, res)
 
 
-def read_pomdp(path, tolerance: float = DEFAULT_TOLERANCE, form: str = "auto", terminal_states=None) -> PomdpFile:
-    """Read a ``.pomdp`` file (see :func:`parse_pomdp`)."""
+def read_pomdp(path, tolerance: float = DEFAULT_TOLERANCE, form: str = "auto", terminal_states=None,
+               max_bytes: int = MAX_BYTES) -> PomdpFile:
+    """Read a ``.pomdp`` file as UTF-8 (see :func:`parse_pomdp`)."""
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except UnicodeDecodeError as err:
-        raise CassandraFormatError(f"not a text file ({err})", source=str(path)) from err
-    return parse_pomdp(text, tolerance, form, str(path), terminal_states)
+        raise CassandraFormatError(f"not a UTF-8 text file ({err})", source=str(path)) from err
+    return parse_pomdp(text, tolerance, form, str(path), terminal_states, max_bytes)
 
 
 def bundled(name: str) -> Path:

@@ -20,12 +20,15 @@ ever building a dense (A, S, S) array.
 
 from __future__ import annotations
 
+import functools
+import math
 import re
 from array import array
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from hybridsa.io.cassandra_limits import MAX_BYTES, PER_ENTRY, model_bytes, over
 from hybridsa.io.cassandra_tokens import CassandraFormatError, kind, tokenize_lines
 
 HEADER_KEYS = ("discount", "values", "states", "actions", "observations", "start")
@@ -33,6 +36,22 @@ BODY_KEYS = ("T", "O", "R")
 STATEMENT_KEYS = frozenset(HEADER_KEYS + BODY_KEYS)
 WILD = -1  # index of "*"
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")
+_MAX_DIGITS = 18  # a longer count or index is beyond any model's size (see _decimal)
+BOM = "\ufeff"
+_NON_FINITE = frozenset(("nan", "inf", "infinity"))  # float() takes them; a probability or reward cannot be one
+
+
+def _decimal(t: str) -> int | None:
+    """Token ``t`` as a non-negative integer if it is ASCII digits, else None.
+
+    Not ``t.isdigit()`` then ``int(t)``: ``"²".isdigit()`` is True but ``int("²")`` raises, and
+    ``int()`` refuses more than 4300 digits.  Beyond 18 digits the value is capped at 10**18,
+    more than any count or index can be (so it is refused as too large or out of range).
+    """
+    if not (t.isascii() and t.isdigit()):
+        return None
+    digits = t.lstrip("0")
+    return int(digits or "0") if len(digits) <= _MAX_DIGITS else 10**_MAX_DIGITS
 
 
 @dataclass
@@ -193,37 +212,57 @@ class _Cursor:
         return t == "start" and nxt in ("include", "exclude")
 
     def number(self, what: str) -> float:
+        """The next token as a finite float (``nan``, ``-nan``, ``inf``, ``1e400`` are refused)."""
         j = self.take(what)
         try:
-            return float(self.texts[j])
+            v = float(self.texts[j])
         except ValueError:
             raise self.error(f"expected {what} (a number), got {self.texts[j]!r}", j) from None
+        if not math.isfinite(v):
+            raise self.error(f"{what} {self.texts[j]!r} is not a finite number", j)
+        return v
 
     def numbers(self, n: int, what: str, first: int) -> np.ndarray:
-        """Exactly ``n`` numbers (a row or matrix, over any number of lines)."""
-        out = np.empty(n)
+        """Exactly ``n`` finite numbers (a row or matrix, over any number of lines), shape (n,).
+
+        Grown as they are read, not allocated up front: ``n`` comes from the declared sizes, so
+        a 100-byte file could otherwise ask for an (S, S) matrix it never spells out.
+        """
+        out = array("d")
         for k in range(n):
             j = self.i
             t = self.texts[j] if j < self.n else self.peek()
             if t is None or kind(t) != "num":
+                if t is not None and t.lower() in _NON_FINITE:
+                    raise self.error(f"{what}: {t!r} is not a finite number", j)
                 got = "the end of the file" if t is None else repr(t)
                 raise self.error(f"{what}: expected {n} numbers, found {k} before {got}",
                                  first if t is None else j)
             try:
-                out[k] = float(t)
+                v = float(t)
             except ValueError:
                 raise self.error(f"{what}: {t!r} is not a number", j) from None
+            if not math.isfinite(v):  # "-nan" and "+inf" start like numbers and float() takes them
+                raise self.error(f"{what}: {t!r} is not a finite number", j)
+            out.append(v)
             self.i = j + 1
-        return out
+        return np.array(out, dtype=float)
 
 
-def _names_or_count(cur: _Cursor, key: str) -> tuple[list, bool]:
+def _names_or_count(cur: _Cursor, key: str, check) -> tuple[list, bool]:
+    """The names of a ``states:``/``actions:``/``observations:`` declaration, and whether named.
+
+    ``check(n, j)`` prices ``n`` members declared at token ``j`` and raises if they are too
+    many; for a count it runs before the ``n`` generated names are built.
+    """
     t = cur.peek()
     if t is not None and kind(t) == "num":
         j = cur.take("a count")
-        if not t.isdigit() or int(t) < 1:
+        n = _decimal(t)
+        if n is None or n < 1:
             raise cur.error(f"'{key}:' needs a positive integer count or a list of names, got {t!r}", j)
-        return [str(k) for k in range(int(t))], False
+        check(n, j)
+        return [str(k) for k in range(n)], False
     names: list = []
     j = cur.i
     while not cur.at_statement():
@@ -235,15 +274,27 @@ def _names_or_count(cur: _Cursor, key: str) -> tuple[list, bool]:
     if not names:
         raise cur.error(f"'{key}:' is empty (give a count or names)", j)
     if len(set(names)) != len(names):
-        dup = next(n for n in names if names.count(n) > 1)
+        seen: set = set()
+        dup = next(n for n in names if n in seen or seen.add(n))
         raise cur.error(f"'{key}:' lists {dup!r} twice", j)
+    check(len(names), j)
     return names, True
 
 
+def _one_hot(n: int, i: int) -> np.ndarray:
+    """Shape (n,): 1 at ``i`` (not ``np.eye(n)[i]``, which builds n x n floats: 3.2 GB at 20,000 states)."""
+    v = np.zeros(n)
+    v[i] = 1.0
+    return v
+
+
 class _Parser:
-    def __init__(self, text: str, source: str):
+    def __init__(self, text: str, source: str, max_bytes: int = MAX_BYTES):
         self.cur = _Cursor(text.splitlines(), source)
         self.source = source
+        self.max_bytes = max_bytes
+        self.entries = 0  # T/O assignments made by wildcard, row and matrix lines (charged to max_bytes)
+        self.max_entries = 0  # set from the declared sizes at the first T/O/R line
         self.discount = None
         self.values = "reward"
         self.sets: dict = {}
@@ -267,10 +318,11 @@ class _Parser:
                 raise self.cur.error(f"'*' is not allowed here (a {kind_[:-1]} is needed)", j)
             return WILD
         n = len(self.sets[kind_])
-        if t.isdigit():
-            if int(t) >= n:
+        i = _decimal(t)
+        if i is not None:
+            if i >= n:
                 raise self.cur.error(f"{kind_[:-1]} index {t!r} is not in 0..{n - 1}", j)
-            return int(t)
+            return i
         if kind(t) == "name":
             raise self.cur.error(f"unknown {kind_[:-1]} {t!r}", j)
         raise self.cur.error(f"expected a {kind_[:-1]}, got {t!r}", j)
@@ -305,6 +357,7 @@ class _Parser:
                     self._need_sets(j)
                     S, A, Z = (len(self.sets[k]) for k in ("states", "actions", "observations"))
                     self.T, self.O = EntryTable(A, S, S), EntryTable(A, S, Z)
+                    self.max_entries = self._entry_budget()
                 self.seq += 1
                 if key == "R":
                     self._R(j)
@@ -325,7 +378,7 @@ class _Parser:
                     raise cur.error(f"'{key}:' is declared twice", j)
                 if self.T is not None:
                     raise cur.error(f"'{key}:' must come before the first T/O/R line", j)
-                names, named = _names_or_count(cur, key)
+                names, named = _names_or_count(cur, key, functools.partial(self._check_sizes, key))
                 self.sets[key], self.named[key] = names, named
                 # counted sets are indexed by their decimal strings too: one dict lookup per index
                 self.index[key] = {nm: k for k, nm in enumerate(names)}
@@ -336,9 +389,43 @@ class _Parser:
             raise CassandraFormatError("the file declares no 'discount:'", source=self.source)
         if self.T is None:
             raise CassandraFormatError("the file has no T:, O: or R: lines", source=self.source)
+        self._charge(0, cur.n - 1)  # the one-entry lines too, before resolve sorts them all
         return ParsedPOMDP(self.discount, self.values, self.sets["states"], self.sets["actions"],
                            self.sets["observations"], self.named, self.start, self.start_line,
                            self.T, self.O, self.R, cur.lines, self.source)
+
+    # ----- memory: priced before it is allocated (hybridsa/io/cassandra_limits.py) -----
+    def _sizes(self) -> tuple[int, int, int]:
+        """(S, A, Z) declared so far; an undeclared set counts as 1."""
+        return tuple(len(self.sets[k]) if k in self.sets else 1 for k in ("states", "actions", "observations"))
+
+    def _check_sizes(self, key: str, n: int, j: int) -> None:
+        """Refuse ``n`` members of ``key`` (at token ``j``) if the model they imply is too big."""
+        sizes = dict(zip(("states", "actions", "observations"), self._sizes()))
+        sizes[key] = n
+        S, A, Z = sizes.values()
+        msg = over(f"{S} states, {A} actions and {Z} observations", model_bytes(S, A, Z), self.max_bytes)
+        if msg:
+            raise self.cur.error(f"'{key}: {n}' is too large: {msg}", j)
+
+    def _entry_budget(self) -> int:
+        """The most T/O entries the declared sizes leave room for (fixed once T/O/R lines begin)."""
+        S, A, Z = self._sizes()
+        spare = self.max_bytes - model_bytes(S, A, Z)
+        return 2 * S * A + max(spare, 0) // PER_ENTRY
+
+    def _charge(self, n: int, j: int) -> None:
+        """Book ``n`` more T/O assignments (made by the statement at token ``j``), or refuse them."""
+        self.entries += n
+        total = self.entries + len(self.T.a) + len(self.O.a)
+        if total <= self.max_entries:  # the common case: one comparison per line
+            return
+        S, A, Z = self._sizes()
+        msg = over(f"{total} T/O entries over {S} states, {A} actions and {Z} observations",
+                   model_bytes(S, A, Z, total), self.max_bytes,
+                   "wildcard, 'uniform' and whole-matrix lines expand to one entry per cell")
+        if msg:
+            raise self.cur.error(msg, j)
 
     def _fast_entry(self, j: int, key: str) -> bool:
         """``T: a : s : s' p`` / ``O: a : s' : o p`` with no wildcard, parsed in one step.
@@ -398,6 +485,8 @@ class _Parser:
             v = float(t[j + 9])
         except ValueError:
             return False
+        if not math.isfinite(v):
+            return False  # the general path refuses it, naming the line
         self.seq += 1
         self.R.add(a, s, s2, o, v, self.seq, cur.nums[j])
         cur.i = j + 10
@@ -437,14 +526,14 @@ class _Parser:
             self.start = np.full(S, 1.0 / S)
             return
         if kind(first) == "name":
-            self.start = np.eye(S)[self._idx(cur.take("a state"), "states", allow_wild=False)]
+            self.start = _one_hot(S, self._idx(cur.take("a state"), "states", allow_wild=False))
             return
         # Numbers: a full vector, or (when only one integer follows and S > 1) a state index.
         k = 0
         while k < S and cur.peek(k) is not None and kind(cur.peek(k)) == "num":
             k += 1
-        if k == 1 and S > 1 and first.isdigit():
-            self.start = np.eye(S)[self._idx(cur.take("a state"), "states", allow_wild=False)]
+        if k == 1 and S > 1 and _decimal(first) is not None:
+            self.start = _one_hot(S, self._idx(cur.take("a state"), "states", allow_wild=False))
             return
         vec = cur.numbers(S, "'start:' vector", j0)
         if np.any(vec < 0) or np.any(vec > 1):
@@ -477,7 +566,7 @@ class _Parser:
             if cur.peek() == ":":  # entry form
                 cur.i += 1
                 c = self._idx(cur.take(f"a {col_kind[:-1]}"), col_kind)
-                self._entries(table, a, s, c, self._prob(f"{key} probability"), line)
+                self._entries(table, a, s, c, self._prob(f"{key} probability"), line, j0)
                 return
             # row form
             word = cur.peek()
@@ -491,29 +580,41 @@ class _Parser:
                     row = np.full(C, 1.0 / C)
             else:
                 row = self._probs(C, f"{key} row", j0)
-            self._rows(table, a, s, row[None, :], line)
+            self._row(table, a, s, row, line, j0)
             return
-        # matrix form
+        # matrix form: (S, C) for every row s of action a.  identity and uniform are generated
+        # as entries, never as a dense (S, C) array (np.eye(10^5) is 74.5 GiB).
         word = cur.peek()
         if word in ("uniform", "identity"):
             wj = cur.take(word)
             if word == "identity":
                 if C != S:
                     raise cur.error(f"'identity' needs a square matrix, but {key} is {S} x {C}", wj)
-                mat = np.eye(S)
+                self._charge(S * self._num_a(table, a), j0)
+                diag = np.arange(S)
+                self._block(table, a, WILD, diag, diag, np.ones(S), line)
             else:
-                mat = np.full((S, C), 1.0 / C)
-        else:
-            mat = self._probs(S * C, f"{key} matrix", j0).reshape(S, C)
-        self._rows(table, a, WILD, mat, line)
+                self._charge(S * C * self._num_a(table, a), j0)
+                self._block(table, a, WILD, np.repeat(np.arange(S), C), np.tile(np.arange(C), S),
+                            np.full(S * C, 1.0 / C), line)
+            return
+        mat = self._probs(S * C, f"{key} matrix", j0).reshape(S, C)  # spelled out in the file
+        r_idx, c_idx = np.nonzero(mat)
+        self._charge(len(r_idx) * self._num_a(table, a), j0)
+        self._block(table, a, WILD, r_idx, c_idx, mat[r_idx, c_idx], line)
 
-    def _entries(self, table: EntryTable, a: int, s: int, c: int, p: float, line: int) -> None:
+    @staticmethod
+    def _num_a(table: EntryTable, a: int) -> int:
+        """How many actions ``a`` covers (all of them for ``*``)."""
+        return table.num_rows_a if a == WILD else 1
+
+    def _entries(self, table: EntryTable, a: int, s: int, c: int, p: float, line: int, j0: int) -> None:
         """One ``key: a : s : c p`` line; a ``*`` column sets every column of the row(s)."""
         if c == WILD:
             table.wipes.append((self.seq, a, s))
             if p == 0.0:
                 return  # a zero wipe is the whole effect (``T: * : * : * 0.0`` is common)
-            self._rows(table, a, s, np.full((1, table.num_cols), p), line, wipe=False)
+            self._row(table, a, s, np.full(table.num_cols, p), line, j0, wipe=False)
             return
         if a != WILD and s != WILD:
             table.a.append(a)
@@ -525,25 +626,41 @@ class _Parser:
             return
         aa = np.arange(table.num_rows_a) if a == WILD else np.array([a])
         ss = np.arange(table.num_rows_s) if s == WILD else np.array([s])
-        ga, gs = np.meshgrid(aa, ss, indexing="ij")
-        n = ga.size
-        table.chunks.append((ga.ravel(), gs.ravel(), np.full(n, c), np.full(n, p), self.seq, line))
+        n = len(aa) * len(ss)
+        self._charge(n, j0)
+        table.chunks.append((np.repeat(aa, len(ss)), np.tile(ss, len(aa)), np.full(n, c), np.full(n, p),
+                             self.seq, line))
 
-    def _rows(self, table: EntryTable, a: int, s: int, mat: np.ndarray, line: int, wipe: bool = True) -> None:
-        """Set whole rows: ``mat`` is (1, C) for one row (broadcast over ``*``) or (S, C) for all s."""
+    def _row(self, table: EntryTable, a: int, s: int, row: np.ndarray, line: int, j0: int,
+             wipe: bool = True) -> None:
+        """Set row(s) ``(a, s)`` (``*`` for all) to ``row`` (C,); ``wipe`` first zeroes them."""
         if wipe:
             table.wipes.append((self.seq, a, s))
-        aa = np.arange(table.num_rows_a) if a == WILD else np.array([a])
-        if mat.shape[0] == 1:
-            ss = np.arange(table.num_rows_s) if s == WILD else np.array([s])
-            r_idx, c_idx = np.nonzero(np.broadcast_to(mat, (len(ss), mat.shape[1])))
-            rows_s, vals = ss[r_idx], mat[0, c_idx]
-        else:
-            r_idx, c_idx = np.nonzero(mat)
-            rows_s, vals = r_idx, mat[r_idx, c_idx]
+        nz = np.flatnonzero(row)
+        if s != WILD:  # the common case, one row: no repeat/tile
+            self._charge(len(nz) * self._num_a(table, a), j0)
+            self._block(table, a, None, np.full(len(nz), s), nz, row[nz], line)
+            return
+        S = table.num_rows_s
+        self._charge(len(nz) * S * self._num_a(table, a), j0)
+        self._block(table, a, None, np.repeat(np.arange(S), len(nz)), np.tile(nz, S), np.tile(row[nz], S), line)
+
+    def _block(self, table: EntryTable, a: int, wipe_s, rows_s: np.ndarray, cols: np.ndarray, vals: np.ndarray,
+               line: int) -> None:
+        """Add entries ``(rows_s, cols, vals)`` (each (k,)) of one action, repeated over every
+        action ``a`` covers; ``wipe_s`` (a row or ``WILD``) first zeroes those rows, None: no wipe.
+
+        The caller has charged the entries (:meth:`_charge`) before building ``rows_s`` etc.
+        """
+        if wipe_s is not None:
+            table.wipes.append((self.seq, a, wipe_s))
         k = len(vals)
-        table.chunks.append((np.repeat(aa, k), np.tile(rows_s, len(aa)), np.tile(c_idx, len(aa)),
-                             np.tile(vals, len(aa)), self.seq, line))
+        if a != WILD:
+            table.chunks.append((np.full(k, a), rows_s, cols, vals, self.seq, line))
+            return
+        A = table.num_rows_a
+        table.chunks.append((np.repeat(np.arange(A), k), np.tile(rows_s, A), np.tile(cols, A), np.tile(vals, A),
+                             self.seq, line))
 
     def _R(self, j0: int) -> None:
         cur = self.cur
@@ -570,10 +687,17 @@ class _Parser:
         self.R.add(a, s, s2, o, cur.number("the reward"), self.seq, line)
 
 
-def parse_pomdp_text(text: str, source: str = "") -> ParsedPOMDP:
+def parse_pomdp_text(text: str, source: str = "", max_bytes: int = MAX_BYTES) -> ParsedPOMDP:
     """Parse ``.pomdp`` text into raw assignments (see the module docstring for the forms).
 
+    Args:
+        text: the file contents (a leading UTF-8 byte-order mark is dropped).
+        source: a label for messages.
+        max_bytes: the limit of the estimated peak memory (hybridsa/io/cassandra_limits.py).
+
     Raises:
-        CassandraFormatError: naming the line of the first malformed statement.
+        CassandraFormatError: naming the line of the first malformed statement, or of the
+            declaration or line that would take more than ``max_bytes``.
     """
-    return _Parser(text, source).parse()
+    text = text.removeprefix(BOM)
+    return _Parser(text, source, max_bytes).parse()

@@ -100,7 +100,7 @@ def resolve_table(table: EntryTable, what: str, row_label, tolerance: float, sou
     row, c, v, line = row[last], c[last], v[last], line[last]
     sums = np.bincount(row, weights=v, minlength=A * S)
     off = np.abs(sums - 1.0)
-    bad = np.flatnonzero(off > tolerance)
+    bad = np.flatnonzero(~(off <= tolerance))  # not "off > tolerance": a NaN sum must fail too
     if len(bad):
         r = int(bad[0])
         ra, rs = divmod(r, S)
@@ -131,55 +131,100 @@ def _more(n: int) -> str:
     return f" ({n - 1} more such rows)" if n > 1 else ""
 
 
-def expected_reward(R: RewardTable, T: sp.csr_matrix, O: sp.csr_matrix, S: int, A: int, Z: int) -> np.ndarray:
-    """``R(s, a) = sum_{s', o} T O r`` with r from the newest matching ``R:`` pattern; shape (S, A)."""
-    if not len(R):
-        return np.zeros((S, A))
-    Tc = T.tocoo()
-    trow, s2, pt = Tc.row.astype(np.int64), Tc.col.astype(np.int64), Tc.data
-    s, a = np.divmod(trow, A)
-    orow = a * S + s2
-    cnt = np.diff(O.indptr)[orow]
-    # expand each (s, a, s') by its observations: positions into O.data
-    rep = np.repeat(np.arange(len(trow)), cnt)
-    starts = O.indptr[orow]
-    offs = np.arange(len(rep)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-    pos = np.repeat(starts, cnt) + offs
-    cs, ca, cs2, co = s[rep], a[rep], s2[rep], O.indices[pos].astype(np.int64)
-    p = pt[rep] * O.data[pos]
-    dims = np.array([A + 1, S + 1, S + 1, Z + 1], dtype=np.int64)
+CELL_CHUNK = 1 << 20  # outcome cells (s, a, s', o) expanded at once: ~30 MiB, whatever the model's size
 
-    def encode(a_, s_, s2_, o_):
-        return (((a_ + 1) * dims[1] + (s_ + 1)) * dims[2] + (s2_ + 1)) * dims[3] + (o_ + 1)
 
+def _pattern_tables(R: RewardTable, dims: np.ndarray) -> list:
+    """Per wildcard mask (which of a, s, s', o are ``*``): the newest value of each pattern.
+
+    Returns:
+        ``[(wild flags (4,), sorted keys, their sequence numbers, their values), ...]``.
+    """
     pats = np.stack([np.frombuffer(getattr(R, k), dtype=np.int64) for k in ("a", "s", "s2", "o")], axis=1)
     pseq, pval = np.frombuffer(R.seq, dtype=np.int64), np.frombuffer(R.v, dtype=float)
     pmask = (pats == WILD) @ np.array([8, 4, 2, 1])
-    best_seq = np.full(len(p), -1, dtype=np.int64)
-    best_val = np.zeros(len(p))
-    cells = (ca, cs, cs2, co)
+    tables = []
     for m in np.unique(pmask):
         sel = pmask == m
-        keys = encode(*(pats[sel, k] for k in range(4)))
+        keys = _encode(dims, *(pats[sel, k] for k in range(4)))
         order = np.lexsort((pseq[sel], keys))
         keys, sq, vl = keys[order], pseq[sel][order], pval[sel][order]
         last = np.ones(len(keys), dtype=bool)
         last[:-1] = keys[1:] != keys[:-1]  # the newest line of each pattern
-        keys, sq, vl = keys[last], sq[last], vl[last]
-        wild = [(m >> (3 - k)) & 1 for k in range(4)]
-        ck = encode(*(np.full(len(p), WILD) if wild[k] else cells[k] for k in range(4)))
-        j = np.searchsorted(keys, ck)
-        j = np.minimum(j, len(keys) - 1)
-        hit = keys[j] == ck
-        newer = hit & (sq[j] > best_seq)
+        tables.append(([(m >> (3 - k)) & 1 for k in range(4)], keys[last], sq[last], vl[last]))
+    return tables
+
+
+def _encode(dims, a_, s_, s2_, o_):
+    return (((a_ + 1) * dims[1] + (s_ + 1)) * dims[2] + (s2_ + 1)) * dims[3] + (o_ + 1)
+
+
+def _cell_rewards(tables: list, dims: np.ndarray, cells: tuple) -> np.ndarray:
+    """The reward of each outcome cell ``(a, s, s', o)`` (arrays (n,)): the newest matching pattern's."""
+    n = len(cells[0])
+    best_seq = np.full(n, -1, dtype=np.int64)
+    best_val = np.zeros(n)
+    for wild, keys, sq, vl in tables:
+        ck = _encode(dims, *(np.full(n, WILD) if wild[k] else cells[k] for k in range(4)))
+        j = np.minimum(np.searchsorted(keys, ck), len(keys) - 1)
+        newer = (keys[j] == ck) & (sq[j] > best_seq)
         best_seq[newer], best_val[newer] = sq[j][newer], vl[j][newer]
+    return best_val
+
+
+def expected_reward(R: RewardTable, T: sp.csr_matrix, O: sp.csr_matrix, S: int, A: int, Z: int) -> np.ndarray:
+    """``R(s, a) = sum_{s', o} T O r`` with r from the newest matching ``R:`` pattern; shape (S, A).
+
+    The outcome cells (one per non-zero T entry and non-zero O entry of its end state) are
+    expanded :data:`CELL_CHUNK` at a time: a dense T and O of a few thousand states have
+    billions of them, which must cost time, not memory.
+    """
+    if not len(R):
+        return np.zeros((S, A))
+    Tc = T.tocoo()  # CSR order: row by row, so a row's cells come in order across chunks
+    trow, s2, pt = Tc.row.astype(np.int64), Tc.col.astype(np.int64), Tc.data
+    s, a = np.divmod(trow, A)
+    orow = a * S + s2
+    cnt = np.diff(O.indptr)[orow]
+    dims = np.array([A + 1, S + 1, S + 1, Z + 1], dtype=np.int64)
+    if (A + 1) * (S + 1) * (S + 1) * (Z + 1) >= 2**63:  # Python ints: the product itself cannot wrap
+        raise CassandraFormatError(f"R lines over {S} states, {A} actions and {Z} observations: the (a, s, s', o) "
+                                   f"patterns exceed 64-bit keys (the reader supports S * S * A * Z < 2**63)")
+    tables = _pattern_tables(R, dims)
     # R = ref + sum p (r - ref) with ref = the row's first cell value: exact (no rounding from
     # sum p != 1) when a row's reward does not depend on (s', o), the usual case.
-    row = cs * A + ca
     ref = np.zeros(S * A)
-    ref[row[::-1]] = best_val[::-1]  # reversed: the first cell of each row writes last
-    out = ref + np.bincount(row, weights=p * (best_val - ref[row]), minlength=S * A)
-    return out.reshape(S, A)
+    has_ref = np.zeros(S * A, dtype=bool)
+    acc = np.zeros(S * A)
+    ends = np.cumsum(cnt)
+    lo = 0
+    while lo < len(trow):
+        # T entries [lo, hi) whose cells fit in one chunk (at least one entry, however many cells)
+        hi = max(int(np.searchsorted(ends, (ends[lo - 1] if lo else 0) + CELL_CHUNK, side="right")), lo + 1)
+        c = cnt[lo:hi]
+        rep = np.repeat(np.arange(lo, hi), c)
+        offs = np.arange(len(rep)) - np.repeat(np.cumsum(c) - c, c)
+        pos = np.repeat(O.indptr[orow[lo:hi]], c) + offs
+        cs, ca, cs2 = s[rep], a[rep], s2[rep]
+        val = _cell_rewards(tables, dims, (ca, cs, cs2, O.indices[pos].astype(np.int64)))
+        row = cs * A + ca
+        first = np.flatnonzero(~has_ref[row])
+        if len(first):  # rows that start in this chunk: reversed so that the first cell writes last
+            ref[row[first[::-1]]] = val[first[::-1]]
+            has_ref[row[first]] = True
+        acc += np.bincount(row, weights=pt[rep] * O.data[pos] * (val - ref[row]), minlength=S * A)
+        lo = hi
+    return (ref + acc).reshape(S, A)
+
+
+def _check_rewards(R: np.ndarray, parsed: ParsedPOMDP, st: list, ac: list) -> None:
+    """Refuse an expected reward that overflowed (each ``R:`` value is finite, their mix may not be)."""
+    bad = np.argwhere(~np.isfinite(R))
+    if len(bad):
+        x, a = (int(i) for i in bad[0])
+        raise CassandraFormatError(f"the expected reward of (action {ac[a]}, state {st[x]}) is not finite "
+                                   f"({float(R[x, a])!r}): its R values are too large to combine",
+                                   source=parsed.source)
 
 
 def resolve(parsed: ParsedPOMDP, tolerance: float = DEFAULT_TOLERANCE) -> ResolvedPOMDP:
@@ -203,7 +248,9 @@ def resolve(parsed: ParsedPOMDP, tolerance: float = DEFAULT_TOLERANCE) -> Resolv
     perm = (np.arange(S * A) % S) * A + np.arange(S * A) // S  # new row of old row a*S+s
     Tc = Tas.tocoo()
     T = sp.csr_matrix((Tc.data, (perm[Tc.row], Tc.col)), shape=(S * A, S))
-    R = expected_reward(parsed.R, T, O, S, A, Z)
+    with np.errstate(over="ignore", invalid="ignore"):  # overflow is reported below, by row
+        R = expected_reward(parsed.R, T, O, S, A, Z)
+    _check_rewards(R, parsed, st, ac)
     if parsed.values == "cost":
         R = -R
     start = np.full(S, 1.0 / S) if parsed.start is None else np.asarray(parsed.start, dtype=float)

@@ -3,16 +3,25 @@
 Only the entry forms are written (one non-zero per line), with ``repr`` floats, which round-trip
 a double exactly; names are kept when they are legal identifiers of the format, else indices.
 Rewards are written as ``R: a : s : * : * r`` (the model's R is already an expectation).
+
+The writer refuses what the reader would refuse (:func:`check_writable`: shapes, non-finite
+numbers, entries outside [0, 1], rows or a start vector that do not sum to 1 within the
+reader's tolerance), before any text is built; :func:`write_pomdp` then writes the file whole
+(a temporary file renamed over the target), so a failure never leaves half a file.
 """
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
 import numpy as np
+import scipy.sparse as sp
 
 from hybridsa.io.cassandra_parser import BODY_KEYS, HEADER_KEYS
+from hybridsa.io.cassandra_resolve import DEFAULT_TOLERANCE
+from hybridsa.types import ModelError
 
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")
 _RESERVED = set(HEADER_KEYS + BODY_KEYS) | {"uniform", "identity", "reset", "include", "exclude", "reward", "cost"}
@@ -42,6 +51,58 @@ def _sparse(model):
     raise TypeError(f"cannot write a {type(model).__name__} as a .pomdp file")
 
 
+def _check_table(M, shape: tuple, what: str, label) -> None:
+    """A probability table the reader accepts: ``shape``, entries finite in [0, 1], rows summing to 1."""
+    if M.shape != shape:
+        raise ModelError(f"cannot write: {what} has shape {M.shape}, expected {shape}")
+    M = sp.csr_matrix(M)
+    d = M.data
+    bad = np.flatnonzero(~np.isfinite(d) | (d < 0) | (d > 1))
+    if len(bad):
+        r = int(np.searchsorted(M.indptr, bad[0], side="right") - 1)
+        raise ModelError(f"cannot write: {what} row {label(r)} has entry {float(d[bad[0]])!r} "
+                         f"(outcome {int(M.indices[bad[0]])}), not a probability in [0, 1]")
+    sums = np.asarray(M.sum(axis=1)).ravel()
+    bad = np.flatnonzero(~(np.abs(sums - 1.0) <= DEFAULT_TOLERANCE))
+    if len(bad):
+        r = int(bad[0])
+        raise ModelError(f"cannot write: {what} row {label(r)} sums to {float(sums[r])!r}, not 1 within the "
+                         f"reader's tolerance {DEFAULT_TOLERANCE:g} ({len(bad)} such row(s))")
+
+
+def check_writable(m, start=None) -> None:
+    """Refuse a SparsePOMDP (and start vector) that :func:`~hybridsa.io.read_pomdp` would refuse.
+
+    Args:
+        m: a SparsePOMDP-like model: ``T`` (X*A, X), ``O`` (A*X, Z), ``R`` (X, A), ``discount``.
+        start: optional (X,) start distribution.
+
+    Raises:
+        ModelError: naming the table, the row (state and action) and the value.
+    """
+    X, A, Z = m.num_hidden, m.num_actions, m.num_observations
+    if not 0.0 <= m.discount <= 1.0:
+        raise ModelError(f"cannot write: discount {m.discount!r} is not in [0, 1]")
+    _check_table(m.T, (X * A, X), "T", lambda r: f"(state {r // A}, action {r % A})")
+    _check_table(m.O, (A * X, Z), "O", lambda r: f"(action {r // X}, end state {r % X})")
+    R = np.asarray(m.R, dtype=float)
+    if R.shape != (X, A):
+        raise ModelError(f"cannot write: R has shape {R.shape}, expected ({X}, {A})")
+    bad = np.argwhere(~np.isfinite(R))
+    if len(bad):
+        x, a = (int(i) for i in bad[0])
+        raise ModelError(f"cannot write: R(state {x}, action {a}) = {float(R[x, a])!r} is not finite")
+    if start is not None:
+        start = np.asarray(start, dtype=float)
+        if start.shape != (X,):
+            raise ValueError(f"start must have shape ({X},), got {start.shape}")
+        bad = np.flatnonzero(~np.isfinite(start) | (start < 0) | (start > 1))
+        if len(bad):
+            raise ModelError(f"cannot write: start[{int(bad[0])}] = {float(start[bad[0]])!r} is not a probability")
+        if not abs(start.sum() - 1.0) <= DEFAULT_TOLERANCE:
+            raise ModelError(f"cannot write: the start distribution sums to {float(start.sum())!r}, not 1")
+
+
 def format_pomdp(model, start=None, comment: str | None = None) -> str:
     """The ``.pomdp`` text of ``model``.
 
@@ -52,8 +113,12 @@ def format_pomdp(model, start=None, comment: str | None = None) -> str:
 
     Returns:
         the file text.
+
+    Raises:
+        ModelError: the model or ``start`` would not read back (see :func:`check_writable`).
     """
     m = _sparse(model)
+    check_writable(m, start)
     X, A, Z = m.num_hidden, m.num_actions, m.num_observations
     names = getattr(m, "names", {}) or {}
     hs, acts, obs = (_labels(names.get(k), n) for k, n in (("hidden", X), ("actions", A), ("observations", Z)))
@@ -71,9 +136,7 @@ def format_pomdp(model, start=None, comment: str | None = None) -> str:
     if start is None:
         out.append("start: uniform")
     else:
-        start = np.asarray(start, dtype=float)
-        if start.shape != (X,):
-            raise ValueError(f"start must have shape ({X},), got {start.shape}")
+        start = np.asarray(start, dtype=float)  # shape and values checked by check_writable
         out.append("start: " + " ".join(repr(float(p)) for p in start))
     T = m.T.tocoo()
     x, a = np.divmod(T.row, A)
@@ -91,7 +154,17 @@ def format_pomdp(model, start=None, comment: str | None = None) -> str:
 
 
 def write_pomdp(path, model, start=None, comment: str | None = None) -> Path:
-    """Write :func:`format_pomdp`'s text to ``path`` and return the path."""
+    """Write :func:`format_pomdp`'s text to ``path`` and return the path.
+
+    The text is built (and the model checked) first, then written to a temporary file beside
+    ``path`` and renamed over it: a refused model or a failed write leaves ``path`` untouched.
+    """
     path = Path(path)
-    path.write_text(format_pomdp(model, start, comment))
+    text = format_pomdp(model, start, comment)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
     return path

@@ -24,7 +24,7 @@ import numpy as np
 
 from hybridsa.beliefs.dirichlet import BAMOMDPBelief
 from hybridsa.models.cont_momdp import ContMOMDP, check_simplex
-from hybridsa.types import FastRNG, ModelError
+from hybridsa.types import FastRNG, ModelError, bad_indices
 
 SEED_LEVELS = (0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0)  # seed §6.2: four tiredness points
 
@@ -99,6 +99,8 @@ class BAMOMDP:
 
         The observable step uses the current level θ̃; then θ̃' ~ φ[a, θ̃] (human actions only).
         """
+        if not (0 <= a < self.num_actions and 0 <= s < self.num_states):  # a < 0 would index _hrows[-1]
+            raise bad_indices("BAMOMDP.step", (s, self.num_states, "state s"), (a, self.num_actions, "action a"))
         if self._term[s]:
             return s, x, 0.0, True, s
         u = rng.random()

@@ -35,7 +35,7 @@ import numpy as np
 
 from hybridsa.beliefs.particles import ParticleFilter
 from hybridsa.models.mdp import validate_stochastic
-from hybridsa.types import FastRNG, ModelError
+from hybridsa.types import FastRNG, ModelError, bad_indices
 
 
 def _check_stochastic(P: np.ndarray, what: str, axes: tuple[str, ...]) -> None:
@@ -181,6 +181,8 @@ class ContMOMDP:
             s: observable state; x: θ, a sequence of K floats on the simplex; a: action id.
             rng: the scalar stream.
         """
+        if not (0 <= a < self.num_actions and 0 <= s < self.num_states):  # a < 0 would index _hrows[-1]
+            raise bad_indices("ContMOMDP.step", (s, self.num_states, "state s"), (a, self.num_actions, "action a"))
         if self._term[s]:
             return s, x, 0.0, True, s
         u = rng.random()

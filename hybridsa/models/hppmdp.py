@@ -29,7 +29,7 @@ from hybridsa.beliefs.bernstein import BernsteinPoly, FactoredPoly
 from hybridsa.beliefs.bernstein_ops import validate_transition_polys
 from hybridsa.beliefs.particles import ParticleFilter, WeightedParticles
 from hybridsa.beliefs.polynomial import PolynomialBelief
-from hybridsa.types import FastRNG, ModelError
+from hybridsa.types import FastRNG, ModelError, bad_indices
 
 Poly = BernsteinPoly | FactoredPoly
 
@@ -151,8 +151,16 @@ class HPPMDP:
         return bool(self.terminal[s])
 
     def step(self, s: int, theta, a: int, rng: FastRNG):
-        """Sample ``s2 ~ T(s, a, ·)(θ)``; θ is carried unchanged (static parameters)."""
-        outs, cum = self._fast[(s, a)]
+        """Sample ``s2 ~ T(s, a, ·)(θ)``; θ is carried unchanged (static parameters).
+
+        Raises:
+            IndexRangeError: ``s`` / ``a`` out of range, or ``a`` has no row in ``s`` (illegal or terminal).
+        """
+        row = self._fast.get((s, a))
+        if row is None:
+            raise bad_indices("HPPMDP.step", (s, self.num_states, "state s"), (a, self.num_actions, "action a"),
+                              missing="the action is not available in this state")
+        outs, cum = row
         if cum is not None:  # a row that does not depend on θ: one bisect
             s2, r, done = outs[bisect_right(cum, rng.random())]
             return s2, theta, r, done, s2

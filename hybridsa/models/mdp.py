@@ -13,7 +13,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from hybridsa.types import FastRNG, ModelError
+from hybridsa.types import FastRNG, ModelError, bad_indices
 
 ROW_TOL = 1e-9
 
@@ -145,6 +145,10 @@ class TabularMDP:
         self._sampler = CumulativeSampler(T.reshape(S * A, S))
         self._R = R.tolist()
         self._term = term.tolist()
+        # (outcomes, cumulative, reward) by (s, a): a bad index misses instead of wrapping (bounds.py)
+        smp = self._sampler
+        self._row_of = {(s, a): (smp._outcomes[s * A + a], smp._cum[s * A + a], self._R[s][a])
+                        for s in range(S) for a in range(A)}
 
     def actions(self, s: int) -> tuple[int, ...]:
         """Legal actions in ``s``."""
@@ -154,12 +158,21 @@ class TabularMDP:
         return self._term[s]
 
     def step(self, s: int, x, a: int, rng: FastRNG):
-        """Sample ``(s', x, r, done, s')``; the hidden part ``x`` is carried unchanged."""
-        s2 = self._sampler.sample(s * self.num_actions + a, rng)
-        return s2, x, self._R[s][a], self._term[s2], s2
+        """Sample ``(s', x, r, done, s')``; the hidden part ``x`` is carried unchanged.
+
+        Raises:
+            IndexRangeError: ``s`` or ``a`` outside ``[0, S)`` / ``[0, A)``.
+        """
+        try:
+            outs, cum, r = self._row_of[s, a]
+        except KeyError:
+            raise bad_indices("TabularMDP.step", (s, self.num_states, "state s"),
+                              (a, self.num_actions, "action a")) from None
+        s2 = outs[0] if len(outs) == 1 else outs[bisect_right(cum, rng.random())]
+        return s2, x, r, self._term[s2], s2
 
     def step_batch(self, s: np.ndarray, x: np.ndarray, a: np.ndarray, rng: np.random.Generator):
-        """Vectorised step over arrays of equal shape: returns ``(s', x, r, done)``."""
+        """Vectorised step over arrays of equal shape: returns ``(s', x, r, done)`` (unchecked indices)."""
         s2 = self._sampler.sample_batch(s * self.num_actions + a, rng)
         return s2, x, self.R[s, a], self.terminal[s2]
 

@@ -31,7 +31,7 @@ from hybridsa.beliefs.bernstein import BernsteinPoly
 from hybridsa.beliefs.polynomial import PolynomialBelief
 from hybridsa.models.hppmdp import HPPMDP
 from hybridsa.models.mdp import TabularMDP
-from hybridsa.types import FastRNG, ModelError
+from hybridsa.types import FastRNG, ModelError, check_indices
 
 
 class RobotSA:
@@ -311,6 +311,8 @@ class JointSAModel:
         """Eq. 5: every unfinished robot steps; robot ``a|_h`` with the human's row at θ."""
         la = self._local_cache.get(a)
         if la is None:  # decoding costs a quarter of a joint step: do it once per joint action
+            # checked here, once per action: decode(-1) would name robot -2 as the human's
+            check_indices("JointSAModel.step", (a, self.num_actions, "joint action a"))
             la = self._local_cache[a] = self.local_actions(a)[1]
         out, total, done = [], 0.0, True
         for i, si in enumerate(s):

@@ -22,7 +22,7 @@ from itertools import accumulate
 import numpy as np
 import scipy.sparse as sp
 
-from hybridsa.types import FastRNG, ModelError
+from hybridsa.types import FastRNG, ModelError, check_indices
 
 
 class OutcomeModel:
@@ -47,7 +47,11 @@ class OutcomeModel:
         """All ``(p, (s', x', r, done, o))`` with p > 0 (summing to 1)."""
         raise NotImplementedError
 
-    def _row(self, k: int, s: int, x: int, a: int):
+    def _row(self, s: int, x: int, a: int):
+        # The only path to a row step has not seen: rows are cached by (s, x, a), so this check
+        # covers every step for free (a flat index (s * X + x) * A + a could land on another row).
+        check_indices(f"{type(self).__name__}.step", (s, self.num_states, "state s"),
+                      (x, self.num_hidden, "hidden x"), (a, self.num_actions, "action a"))
         outs = self.outcomes(s, x, a)
         probs = [p for p, _ in outs]
         cum = list(accumulate(probs))  # plain Python: rows are short and built in the search loop
@@ -56,15 +60,19 @@ class OutcomeModel:
                              f"(sum {cum[-1]!r}, min {min(probs)!r})")
         cum[-1] = 1.0
         row = ([o for _, o in outs], cum)
-        self._rows[k] = row
+        self._rows[(s, x, a)] = row
         return row
 
     def step(self, s: int, x: int, a: int, rng: FastRNG):
-        """Sample ``(s', x', r, done, o)``."""
-        k = (s * self.num_hidden + x) * self.num_actions + a
-        row = self._rows.get(k)
-        if row is None:
-            row = self._row(k, s, x, a)
+        """Sample ``(s', x', r, done, o)``.
+
+        Raises:
+            IndexRangeError: ``s``, ``x`` or ``a`` outside ``[0, S)``, ``[0, X)``, ``[0, A)``.
+        """
+        try:
+            row = self._rows[s, x, a]
+        except KeyError:
+            row = self._row(s, x, a)
         outs = row[0]
         if len(outs) == 1:
             return outs[0]
@@ -98,7 +106,11 @@ class OutcomeModel:
         """``L[x, x'] = P(s2, x', o | s, x, a)`` as CSR (X, X); cached per argument tuple."""
         key = (s, a, s2, o)
         L = self._lik.get(key)
-        if L is None:
+        if L is None:  # only valid keys are cached
+            check_indices(f"{type(self).__name__}.likelihood", (s, self.num_states, "state s"),
+                          (a, self.num_actions, "action a"), (s2, self.num_states, "next state s2"))
+            if o is not None:
+                check_indices(f"{type(self).__name__}.likelihood", (o, self.num_observations, "observation o"))
             rows, cols, vals = [], [], []
             for x in range(self.num_hidden):
                 for p, (t2, x2, _r, _d, oo) in self.outcomes(s, x, a):

@@ -15,7 +15,7 @@ from bisect import bisect_right
 import numpy as np
 
 from hybridsa.models.mdp import CumulativeSampler, legal_table, validate_stochastic
-from hybridsa.types import FastRNG, ModelError
+from hybridsa.types import FastRNG, ModelError, bad_indices, check_indices
 
 
 class TabularPOMDP:
@@ -64,6 +64,10 @@ class TabularPOMDP:
         self._actions = [tuple(int(a) for a in np.flatnonzero(legal[s])) or (0,) for s in range(S)]
         self._trans = CumulativeSampler(T.reshape(S * X * A, S * X))
         self._rows = self._outcome_rows()
+        # step looks rows up by (s, x, a): an index out of range misses (a flat index would
+        # wrap or land on another state's row) at no cost to the hot path (hybridsa/types.py, "index range checks")
+        self._row_of = {(s, x, a): self._rows[(s * X + x) * A + a]
+                        for s in range(S) for x in range(X) for a in range(A)}
         self._lik_cache: dict = {}
 
     def _outcome_rows(self) -> list:
@@ -99,14 +103,29 @@ class TabularPOMDP:
         return self._actions[s]
 
     def step(self, s: int, x: int, a: int, rng: FastRNG):
-        """Sample ``(s', x', r, done, o)``."""
-        outs, cum = self._rows[(s * self.num_hidden + x) * self.num_actions + a]
+        """Sample ``(s', x', r, done, o)``.
+
+        Raises:
+            IndexRangeError: ``s``, ``x`` or ``a`` outside ``[0, S)``, ``[0, X)``, ``[0, A)``.
+        """
+        try:  # a subscript in try costs less than .get() and a None test (Python 3.11)
+            outs, cum = self._row_of[s, x, a]
+        except KeyError:
+            raise self._bad(s, x, a) from None
         if len(outs) == 1:
             return outs[0]
         return outs[bisect_right(cum, rng.random())]
 
+    def _bad(self, s, x, a):
+        return bad_indices("TabularPOMDP.step", (s, self.num_states, "state s"), (x, self.num_hidden, "hidden x"),
+                           (a, self.num_actions, "action a"))
+
     def step_batch(self, s: np.ndarray, x: np.ndarray, a: np.ndarray, rng: np.random.Generator):
-        """Vectorised step without observations: returns ``(s', x', r, done)`` arrays."""
+        """Vectorised step without observations: returns ``(s', x', r, done)`` arrays.
+
+        Unchecked (the engine's batched rollouts draw legal actions from :meth:`legal_table`);
+        indices must be in range.
+        """
         X, A = self.num_hidden, self.num_actions
         j = self._trans.sample_batch((s * X + x) * A + a, rng)
         s2, x2 = np.divmod(j, X)
@@ -134,11 +153,13 @@ class TabularPOMDP:
         """``L[x, x'] = P(s2, x', o | s, x, a)``, shape (X, X); cached per argument tuple."""
         key = (s, a, s2, o)
         L = self._lik_cache.get(key)
-        if L is None:
+        if L is None:  # only valid keys are cached, so checking here checks every call
+            self._check(s, a, "likelihood", s2)
             L = self.T[s, :, a, s2, :].copy()
             if self.O is not None:
                 if o is None:
                     raise ModelError("this model has an observation model: pass the observation o")
+                check_indices("TabularPOMDP.likelihood", (o, self.num_observations, "observation o"))
                 L *= self.O[a, s2, :, o][None, :]
             L.setflags(write=False)
             self._lik_cache[key] = L
@@ -149,6 +170,7 @@ class TabularPOMDP:
 
         This and :meth:`expected_reward` make the model *explicit* for the exact solver.
         """
+        self._check(s, a, "predictive")
         b = belief.probs
         joint = np.einsum("x,xsy->sy", b, self.T[s, :, a, :, :])  # (S', X')
         out = []
@@ -162,7 +184,19 @@ class TabularPOMDP:
 
     def expected_reward(self, s: int, a: int, belief) -> float:
         """``sum_x b(x) R[s, x, a]``."""
+        self._check(s, a, "expected_reward")
         return float(belief.probs @ self.R[s, :, a])
+
+    def _check(self, s, a, where: str, s2=0) -> None:
+        """Range checks of the explicit-model calls (numpy would wrap a negative index).
+
+        Chained comparisons first (~50 ns: the exact solver calls these in its loops); the
+        message is built only on failure.
+        """
+        S = self.num_states
+        if not (0 <= s < S and 0 <= a < self.num_actions and 0 <= s2 < S):
+            raise bad_indices(f"TabularPOMDP.{where}", (s, S, "state s"), (a, self.num_actions, "action a"),
+                              (s2, S, "next state s2"))
 
     def is_terminal(self, s: int) -> bool:
         return bool(self.terminal[s])

@@ -28,7 +28,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from hybridsa.models.mdp import ROW_TOL, legal_table
-from hybridsa.types import FastRNG, ModelError
+from hybridsa.types import FastRNG, ModelError, check_indices
 
 
 def _csr(M, shape: tuple[int, int], what: str) -> sp.csr_matrix:
@@ -130,6 +130,17 @@ class SparsePOMDP:
         """All actions (a Cassandra POMDP has no action masks)."""
         return self._actions[0]
 
+    def _new_row(self, s, x, a):
+        """Check ``(s, x, a)`` and cache its outcome row: step's only path to a row it has not seen.
+
+        Rows are cached by the tuple (s, x, a), so this check, on a miss, covers every step at
+        no cost to the hot path (a flat index x * A + a would land on another row).
+        """
+        check_indices("SparsePOMDP.step", (s, 1, "state s"), (x, self.num_hidden, "hidden x"),
+                      (a, self.num_actions, "action a"))
+        entry = self._rows[(s, x, a)] = self._build_row(int(x) * self.num_actions + int(a))
+        return entry
+
     def _build_row(self, k: int):
         # Built inside the search loop, so plain Python (accumulate, list slices) rather than
         # numpy calls per row: ~3x faster for rows of one to six outcomes.
@@ -147,23 +158,28 @@ class SparsePOMDP:
                 probs.append(p * q)
         cum = list(accumulate(probs))
         cum[-1] = 1.0
-        entry = (outs, cum)
-        self._rows[k] = entry
-        return entry
+        return outs, cum
 
     def step(self, s: int, x: int, a: int, rng: FastRNG):
-        """Sample ``(s', x', r, done, o)`` with ``s' = 0``."""
-        k = x * self.num_actions + a
-        entry = self._rows.get(k)
-        if entry is None:
-            entry = self._build_row(k)
+        """Sample ``(s', x', r, done, o)`` with ``s' = 0``.
+
+        Raises:
+            IndexRangeError: ``s != 0``, or ``x`` / ``a`` outside ``[0, X)`` / ``[0, A)``.
+        """
+        try:
+            entry = self._rows[s, x, a]
+        except KeyError:
+            entry = self._new_row(s, x, a)
         outs = entry[0]
         if len(outs) == 1:
             return outs[0]
         return outs[bisect_right(entry[1], rng.random())]
 
     def step_batch(self, s: np.ndarray, x: np.ndarray, a: np.ndarray, rng: np.random.Generator):
-        """Vectorised step without observations: ``(s', x', r, done)`` arrays shaped like ``x``."""
+        """Vectorised step without observations: ``(s', x', r, done)`` arrays shaped like ``x``.
+
+        Unchecked (the engine's batched rollouts draw legal actions); indices must be in range.
+        """
         if self._flat is None:
             # Row r's cumulative shifted by r: one searchsorted serves every row.
             T = self.T
@@ -190,7 +206,8 @@ class SparsePOMDP:
     def transition_block(self, a: int) -> sp.csr_matrix:
         """P(x' | x, a) as CSR (X, X) (cached)."""
         M = self._blocks.get(a)
-        if M is None:
+        if M is None:  # only valid actions are cached (T[-1::A] would be one wrong row)
+            check_indices("SparsePOMDP.transition_block", (a, self.num_actions, "action a"))
             M = self._blocks[a] = self.T[a::self.num_actions].tocsr()
         return M
 
@@ -198,6 +215,8 @@ class SparsePOMDP:
         """P(o | a, x') for every x', shape (X,) (cached per (a, o); read-only)."""
         col = self._ocol.get((a, o))
         if col is None:
+            check_indices("SparsePOMDP.observation_column", (a, self.num_actions, "action a"),
+                          (o, self.num_observations, "observation o"))
             X = self.num_hidden
             col = self.O[a * X:(a + 1) * X, [o]].toarray().ravel()
             col.setflags(write=False)
@@ -205,12 +224,13 @@ class SparsePOMDP:
         return col
 
     def likelihood(self, s: int, a: int, s2: int, o=None) -> sp.csr_matrix:
-        """``L[x, x'] = P(x', o | x, a)`` as CSR (X, X); cached per (a, o)."""
+        """``L[x, x'] = P(x', o | x, a)`` as CSR (X, X); cached per argument tuple."""
         if o is None:
             raise ModelError("a POMDP likelihood needs the observation o")
-        key = (a, o)
+        key = (s, a, s2, o)
         L = self._lik_cache.get(key)
-        if L is None:
+        if L is None:  # valid keys only are cached: a miss checks the call
+            check_indices("SparsePOMDP.likelihood", (s, 1, "state s"), (s2, 1, "next state s2"))
             L = (self.transition_block(a) @ sp.diags(self.observation_column(a, o))).tocsr()
             L.eliminate_zeros()
             self._lik_cache[key] = L
@@ -225,6 +245,8 @@ class SparsePOMDP:
 
     def expected_reward(self, s: int, a: int, belief) -> float:
         """``sum_x b(x) R[x, a]``."""
+        if not 0 <= a < self.num_actions:  # R[:, -1] would be the last action's column
+            check_indices("SparsePOMDP.expected_reward", (a, self.num_actions, "action a"))
         return float(np.asarray(belief.probs) @ self.R[:, a])
 
     def is_terminal(self, s: int) -> bool:
