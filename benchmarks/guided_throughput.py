@@ -3,7 +3,7 @@
 Guided search is the engine with the network's value head at new leaves and its policy head as
 PUCT prior (hybridsa/learn/guided.py); ``backend="python"`` runs it on the Python engine with
 NetValue / NetPrior (NumpyNet forwards, a memo of equal beliefs, node beliefs updated in Python),
-``backend="compiled"`` on the numba kernel of hybridsa/planners/compiled/guided_kernel.py (node
+``backend="compiled"`` on the numba kernel with hybridsa/planners/compiled/guided_leaf.py (node
 beliefs, features, MLP forward and prior in the kernel).  For each domain it reports the median
 sims/s over ``--reps`` fresh searches from the start state (a fresh Guide each, as eval builds one
 per episode), the ratio, the network forward passes per simulation of each back end, and the

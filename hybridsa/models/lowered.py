@@ -59,6 +59,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -68,6 +69,57 @@ from hybridsa.types import ModelError
 #: (float vectors of length D), "ignored" (a tabular MDP carries x unchanged and never reads it) or
 #: "custom" (the model's own ``encoder``, e.g. the BA-MOMDP's ``(θ̃ index, λ)`` samples).
 HIDDEN_KINDS = ("categorical", "theta", "ignored", "custom")
+
+
+class RowBonus(NamedTuple):
+    """Rewards of a row beyond its outcome's (a robot's bid search, hybridsa/planners/compiled/bid.py); empty
+    arrays for every other model.  R rows, K outcomes:
+
+    ``row_bonus (R,)`` added to every step of the row; ``row_horizon (R,)`` bool, the row collects the horizon value
+    ``out_v (K,)`` of its outcome when ``out_gate (K,)`` (bool) holds for the sampled one; ``expected``: the outcome
+    rewards (and horizon values) enter as their θ-expectation over the row, not the sampled outcome's.
+    """
+
+    row_bonus: np.ndarray
+    row_horizon: np.ndarray
+    out_v: np.ndarray
+    out_gate: np.ndarray
+    expected: bool
+
+
+#: the RowBonus of a model without one
+NO_BONUS = RowBonus(np.zeros(0), np.zeros(0, dtype=bool), np.zeros(0), np.zeros(0, dtype=bool), False)
+
+
+class ModelArrays(NamedTuple):
+    """What the compiled search reads of a :class:`LoweredModel` (the module docstring gives each field's shape).
+
+    A NamedTuple so that numba passes it as one typed argument and the kernel reads fields by name
+    (``m.row_start``); ``X`` and ``A`` are the numbers of hidden indices and actions.
+    """
+
+    X: int
+    A: int
+    legal: np.ndarray
+    legal_count: np.ndarray
+    row_start: np.ndarray
+    row_const: np.ndarray
+    out_s2: np.ndarray
+    out_x2: np.ndarray
+    out_o: np.ndarray
+    out_reward: np.ndarray
+    out_done: np.ndarray
+    out_cum: np.ndarray
+    out_term_start: np.ndarray
+    term_coef: np.ndarray
+    term_fac_start: np.ndarray
+    fac_var: np.ndarray
+    fac_pow: np.ndarray
+    drift_act: np.ndarray
+    drift_mu: np.ndarray
+    drift_noise: float
+    level_group: np.ndarray
+    bonus: RowBonus = NO_BONUS
 
 
 @dataclass(frozen=True)
@@ -150,12 +202,12 @@ class LoweredModel:
                   or self.out_x2.max() >= X or self.out_o.min() < 0 or self.out_o.max() >= self.num_observations):
             raise ModelError("LoweredModel outcome ids out of range (s' in [0, S), x' in [0, X), o in [0, Z))")
 
-    def arrays(self) -> tuple:
-        """The tuple the kernel unpacks (order fixed by hybridsa/planners/compiled/kernel.py)."""
-        return (self.num_hidden, self.num_actions, self.legal, self.legal_count, self.row_start, self.row_const,
-                self.out_s2, self.out_x2, self.out_o, self.out_reward, self.out_done, self.out_cum,
-                self.out_term_start, self.term_coef, self.term_fac_start, self.fac_var, self.fac_pow,
-                self.drift_act, self.drift_mu, float(self.drift_noise), self.level_group)
+    def arrays(self) -> ModelArrays:
+        """The fields the compiled search reads, by name (:class:`ModelArrays`)."""
+        return ModelArrays(self.num_hidden, self.num_actions, self.legal, self.legal_count, self.row_start,
+                           self.row_const, self.out_s2, self.out_x2, self.out_o, self.out_reward, self.out_done,
+                           self.out_cum, self.out_term_start, self.term_coef, self.term_fac_start, self.fac_var,
+                           self.fac_pow, self.drift_act, self.drift_mu, float(self.drift_noise), self.level_group)
 
     def sample_root(self, belief, rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
         """``n`` root samples of ``belief`` as kernel arrays ``(x (n,) int64, θ (n, D) float64)``.

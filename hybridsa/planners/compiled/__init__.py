@@ -7,11 +7,12 @@ Modules, one concept each:
 * ``rng``: the kernel's explicit random stream (uniform and normal draws);
 * ``hidden``: hidden dynamics beyond a row (seed Ch.6: a drifting θ, a level drawn from θ);
 * ``evaluators``: compiled twins of the leaf evaluators and their lowering;
-* ``kernel``: the simulation loop (select, expand, evaluate, back up);
+* ``kernel``: the one simulation loop of every compiled search (select, step, expand, evaluate, back up);
 * ``planner``: :class:`CompiledMCTS`, the planner with the Python engine's API, and
   :func:`can_compile`;
-* ``net``, ``belief``, ``guided_kernel``, ``guided``: guided search (the MLP's forward pass and
-  features, categorical node beliefs, their loop, :class:`CompiledGuidedMCTS`).
+* ``net``, ``belief``, ``guided_leaf``, ``guided``: guided search (the MLP's forward pass and features, categorical
+  node beliefs, the network leaf of the loop, :class:`CompiledGuidedMCTS`);
+* ``bid``: a robot's bid search (its lowered states and :class:`CompiledBidSearch`).
 """
 
 from hybridsa.planners.compiled.planner import CompiledMCTS, can_compile

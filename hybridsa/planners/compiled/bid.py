@@ -12,7 +12,7 @@ each bid: at most ``1 + B + B^2`` states for B outcomes per step (21 for the seq
 * per outcome the weight ``(1 - α) r(s, a, s')`` and at the horizon ``V_i(s')``, per row the bonus
   ``α · bonus(hist, s, a)`` (human rows; 0 otherwise), both computed here in Python with the
   BonusModel's own cached posteriors, so the numbers are the Python search's;
-* the kernel (hybridsa/planners/compiled/bid_kernel.py) adds the bonus to the θ-expected sum of
+* the kernel's bid step (:func:`~hybridsa.planners.compiled.kernel.bonus_step`) adds the bonus to the θ-expected sum of
   the weights (``expected_rewards``) or to the sampled outcome's weight.
 
 The autonomy rollout becomes a policy table over the enumerated states.  A horizon whose tree
@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from hybridsa.models.lowered import build_lowered
-from hybridsa.planners.compiled.bid_kernel import simulate_bid
+from hybridsa.models.lowered import RowBonus
 from hybridsa.planners.compiled.planner import CompiledMCTS
 from hybridsa.planners.policy_table import PolicyTableRollout
 
@@ -43,7 +43,7 @@ class BidSearch:
         route: (n,) int64 autonomy-rollout actions per id.
         row_horizon: (S * A,) bool, the row's step is the horizon's (it collects V_i).
         out_v / out_gate: (K,) float64 ``V_i(s')`` and bool "s' is not final" per outcome of a
-            horizon row (bid_kernel.py says how they enter the reward).
+            horizon row (kernel.bonus_step says how they enter the reward).
     """
 
     def __init__(self, lowered, keys, row_bonus, route, row_horizon, out_v, out_gate):
@@ -132,7 +132,7 @@ def lower_bid_search(bm, s0: int, route=None, max_states: int = MAX_STATES) -> B
 
 
 class CompiledBidSearch(CompiledMCTS):
-    """CompiledMCTS over a :class:`BidSearch`, with the θ-expected-reward kernel.
+    """CompiledMCTS over a :class:`BidSearch`: the one kernel with the rows' bonus (θ-expected rewards).
 
     Args:
         search: the lowered bid search.
@@ -141,10 +141,9 @@ class CompiledBidSearch(CompiledMCTS):
         autonomy_rollout: roll out ``search.route`` (else uniformly random actions).
     """
 
-    _kernel = staticmethod(simulate_bid)
-
     def __init__(self, search: BidSearch, settings, expected_rewards: bool = True, autonomy_rollout: bool = True):
         ev = PolicyTableRollout(search.route) if autonomy_rollout else None
         super().__init__(search, settings, evaluator=ev, capacity=256)
-        self._m = self.lowered.arrays() + (search.row_bonus, search.row_horizon, search.out_v, search.out_gate,
-                                           bool(expected_rewards))
+        # the kernel's bid step (kernel.bonus_step) reads the rows' bonus and horizon values from the model arrays
+        self._m = self._m._replace(bonus=RowBonus(search.row_bonus, search.row_horizon, search.out_v, search.out_gate,
+                                                  bool(expected_rewards)))

@@ -2,8 +2,9 @@
 
 The Python reference is ``hybridsa.learn.guided.guided_mcts``: the engine (planners/mcts.py) with
 ``NetValue`` (the value head at a new node's belief) as leaf evaluator and, under PUCT,
-``NetPrior`` (the policy head's masked softmax, mixed with uniform) as prior.  Here the loop is
-:func:`~hybridsa.planners.compiled.guided_kernel.simulate_guided`, which tracks each node's
+``NetPrior`` (the policy head's masked softmax, mixed with uniform) as prior.  Here the loop is the
+one kernel (hybridsa/planners/compiled/kernel.py) with a GUIDED evaluator
+(:mod:`~hybridsa.planners.compiled.guided_leaf`), which tracks each node's
 categorical belief in a ``(N, X)`` array and runs the MLP at every expansion; the network comes
 as arrays (:class:`~hybridsa.planners.compiled.net.LoweredNet`,
 :class:`~hybridsa.planners.compiled.net.LoweredFeatures`), which ``hybridsa.learn.guided``
@@ -25,7 +26,8 @@ import numpy as np
 
 from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.planners.compiled.belief import outcome_probs
-from hybridsa.planners.compiled.guided_kernel import simulate_guided
+from hybridsa.planners.compiled.evaluators import GUIDED, LoweredEvaluator
+from hybridsa.planners.compiled.guided_leaf import LoweredGuide
 from hybridsa.planners.compiled.net import LoweredFeatures, LoweredNet, build_features, masked_prior, net_forward
 from hybridsa.planners.compiled.net_memo import grown, new_memo
 from hybridsa.planners.compiled.planner import CompiledMCTS, lowered_of
@@ -77,6 +79,9 @@ class GuidedTree(CompiledTree):
     def new_root(self, s: int) -> None:
         super().new_root(s)
         self.fresh_root = True
+
+    def _node_tables(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.node_belief, self.edge_prior
 
     def grow(self) -> None:
         b, p, n = self.node_belief, self.edge_prior, self.capacity
@@ -182,10 +187,10 @@ class CompiledGuidedMCTS(CompiledMCTS):
         L = self.lowered
         masked_prior(out, L.legal[s], L.legal_count[s], self.prior_mix, self.tree.edge_prior[0])
 
-    def _batch(self, s: int, xs: np.ndarray, th: np.ndarray, want: int, depth: int, gamma: float, c: float,
-               puct: bool) -> int:
-        t = self.tree
+    def _kernel_evaluator(self) -> LoweredEvaluator:
+        """The GUIDED evaluator of the next kernel call: the network, its memo (grown when half full, so it is
+        rebuilt per call) and counters (hybridsa/planners/compiled/guided_leaf.py)."""
         self._memo = grown(self._memo, self._memo_max)
-        return simulate_guided(self._m, self._out_p, t.arrays(), t.node_belief, t.edge_prior, self._net, self._feats,
-                               s, xs, want, depth, gamma, c, puct, self.prior_mix, self._max_nodes, self._rng,
-                               self._memo, self._counts, self.rollout_steps)
+        guide = LoweredGuide(self._net, self._feats, self._memo, self._counts, self._out_p, self.prior_mix,
+                            self.rollout_steps)
+        return self._ev._replace(kind=GUIDED, guide=guide)

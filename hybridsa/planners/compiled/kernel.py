@@ -1,4 +1,4 @@
-"""The compiled simulation loop: select, expand, evaluate, back up (the Python engine's loop).
+"""The one compiled search loop: select, step, expand, evaluate, back up (the Python engine's loop).
 
 One call runs up to ``n_sims`` simulations from root node 0, one per root sample
 ``(root_x[i], root_theta[i])``, and returns how many it ran.  It stops early only when the
@@ -7,14 +7,41 @@ the arrays and calls again, so no simulation is ever truncated.  Past ``max_node
 simulation that leaves the tree evaluates at the frontier without expanding, as in
 ``hybridsa.planners.mcts``.
 
-Why one loop.  A simulation is a walk of steps: in the tree the action comes from UCB1/PUCT,
-after the leaf from the rollout policy (random or a table).  Both phases share one step site
-written out here, as do the child lookup and the expansion (hybridsa/planners/compiled/tree.py
-documents the layout; its helpers serve the Python side).  Calling the same code as an
-``inline="always"`` helper measured 4-5x slower per step (a Tiger step: 70 ns inline against
-290-380 ns through the helper, numba 0.68), so the hot path has no calls but ``uniform`` and
-the θ-polynomial of HP²-MDP rows, the first read of a lazy net-table entry, and the hidden dynamics of seed Ch.6's models (a drifting θ, a
-level drawn from θ; hybridsa/planners/compiled/hidden.py; other models never reach them).
+Every compiled search runs this loop: plain search (any leaf evaluator), guided search (the network at each node's
+belief) and a robot's bid search (θ-expected rewards).  What differs is data, read at three places:
+
+==============  ============================================  ==================================================
+place           how often                                     the choice
+==============  ============================================  ==================================================
+selection       every tree step                               UCB1; PUCT with the uniform prior, the evaluator's
+                                                              per-search table ``ev.prior`` (a lazy net table
+                                                              fills its entry on first read) or the node's own
+                                                              ``t.edge_prior`` (GUIDED)
+the step        every step (tree and rollout)                 the sampled outcome's reward, or with a row bonus
+                                                              (``m.bonus``, a robot's bid search) the bonus and
+                                                              the θ-expected reward of the row
+the leaf        once per simulation that leaves the tree      ``ev.kind`` (evaluators.py): a table value, the
+                                                              network (:func:`~.guided_leaf.guided_leaf`), or a
+                                                              rollout with the evaluator's policy
+==============  ============================================  ==================================================
+
+Each of selection, the step and the backup is written once, here, for all three searches; only work off the
+per-step path is a call (the network leaf :func:`~.guided_leaf.guided_leaf`, a lazy table entry
+:func:`~.net.fill_entry`, the seed Ch.6 hidden dynamics).  Why data and not a plug-in type per search, and why no
+per-step helpers (docs/compiled.md, "One loop"; measured on this loop against the three loops it replaced, Tiger at
+depth 1 and 20, one process, ``benchmarks/kernel_ab.py`` for the domains):
+
+* numba specialises on argument types, so a "site" NamedTuple whose class picks its hooks through
+  ``numba.extending.overload`` gives one loop per site without copies; but hooks that received the model, tree or
+  evaluator NamedTuple ran 2-5x slower, and even ``inline="always"`` helpers that receive plain arrays ran at
+  0.7-0.75x: numba increments and decrements the reference count of every array argument of an inlined call, and
+  in this loop's control flow its pruning pass does not remove them;
+* a jitted function passed as an argument is not cached by numba (every process would compile the loop anew);
+* with data, the three searches share one compiled loop (one compile, one cache entry); a plain search pays two
+  predictable branches per step for the bid bonus and one per tree step for the guided prior.
+
+numba's cache keys the compiled loop on this file alone: after editing a helper in another file, clear
+``__pycache__`` (or touch this file) so that the loop is compiled again.
 
 Randomness is the explicit stream of hybridsa/planners/compiled/rng.py, whose state array the
 planner seeds from its numpy stream at each plan call.
@@ -27,7 +54,8 @@ import math
 import numpy as np
 from numba import njit
 
-from hybridsa.planners.compiled.evaluators import GOAL, NET_TOGO, RANDOM, VALUE, VALUE_TOGO
+from hybridsa.planners.compiled.evaluators import GOAL, GUIDED, NET_TOGO, POLICY, RANDOM, VALUE, VALUE_TOGO
+from hybridsa.planners.compiled.guided_leaf import guide_scratch, guided_leaf
 from hybridsa.planners.compiled.hidden import draw_level, drift_theta
 from hybridsa.planners.compiled.net import fill_entry
 from hybridsa.planners.compiled.poly import poly_at
@@ -39,30 +67,38 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
     """Run simulations; see the module docstring.
 
     Args:
-        m: LoweredModel.arrays(); t: CompiledTree.arrays(); ev: a LoweredEvaluator tuple.
+        m: :class:`~hybridsa.models.lowered.ModelArrays`; t: :class:`~hybridsa.planners.compiled.tree.TreeArrays`;
+        ev: a :class:`~hybridsa.planners.compiled.evaluators.LoweredEvaluator`.
         s0: the root's observable state.
         root_x: (n,) int64 hidden indices; root_theta: (n, D) float64 parameters; n >= n_sims.
         n_sims: simulations to run at most.
         max_depth: steps per simulation (tree + leaf evaluation).
-        gamma: discount; c: exploration constant; puct: PUCT with a uniform prior instead of UCB1.
+        gamma: discount; c: exploration constant; puct: PUCT instead of UCB1.
         max_nodes: the node cap (a huge number for none).
         rng: the random state, (1,) uint64 (advanced in place).
 
     Returns:
         the number of simulations run (< n_sims only when the tree must grow).
     """
+    # Fields are read into locals once: helpers take arrays (a NamedTuple handed to a helper at every step measured
+    # 2-5x slower here: numba's reference counts of its arrays are not pruned in this loop).
     (X, A, legal, legal_count, row_start, row_const, out_s2, out_x2, out_o, out_reward, out_done, out_cum,
-     out_term_start, term_coef, term_fac_start, fac_var, fac_pow, drift_act, drift_mu, drift_noise,
-     level_group) = m
-    node_visits, node_state, node_obs, node_next, edge_n, edge_q, child_head, child_dense, dense, count = t
-    kind, values, policy, cost, prior, net = ev
-    has_prior = prior.shape[0] > 1  # a per-search PUCT prior (S, K, A) instead of the uniform one
+     out_term_start, term_coef, term_fac_start, fac_var, fac_pow, drift_act, drift_mu, drift_noise, level_group,
+     bonus) = m
+    (node_visits, node_state, node_obs, node_next, edge_n, edge_q, child_head, child_dense, dense, count,
+     node_belief, edge_prior) = t
+    kind, values, policy, cost, prior, net, guide = ev
+    guided = kind == GUIDED  # the node's own prior (t.edge_prior) and the network at the leaf
+    has_prior = prior.shape[0] > 1  # a per-search PUCT prior table (S, K, A) instead of the uniform one
     lazy = kind == NET_TOGO  # values (and prior) computed on first read: NaN until then
+    row_bonus, row_horizon, out_v, out_gate, expected = bonus  # empty arrays and False but in a bid search
+    with_bonus = row_bonus.shape[0] > 0
     wide_values, wide_policy = values.shape[1] > 1, policy.shape[1] > 1
     capacity = node_visits.shape[0]
     path_node = np.empty(max_depth, dtype=np.int64)
     path_slot = np.empty(max_depth, dtype=np.int64)
     path_r = np.empty(max_depth, dtype=np.float64)
+    scratch = guide_scratch(guide, X)
     # --- hidden dynamics (seed Ch.6): a drifting θ lives in a per-simulation copy of the root sample
     drifts, leveled = drift_act.shape[0] > 0, level_group.shape[0] > 0
     theta_buf = np.empty(root_theta.shape[1], dtype=np.float64)
@@ -80,29 +116,29 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
         in_tree = True
         leaf, disc = 0.0, 1.0  # in the rollout phase: its discounted return so far, and the discount
         while True:
-            # --- the action: tree policy, or the rollout policy past the leaf
+            # --- the action: the tree policy, or the evaluator's rollout policy past the leaf
             i = 0
             if in_tree:
                 st = node_state[node]
                 k = legal_count[st]
                 if puct:
-                    best = -np.inf
-                    if has_prior:
-                        sq = c * math.sqrt(node_visits[node] + 1.0)
+                    # PUCT: q + c sqrt(N + 1) p / (1 + n), p the node's prior (guided), the evaluator's table or
+                    # uniform; the uniform 1/k is folded into sq (sq / k, then p = 1: as the Python engine rounds)
+                    sq = c * math.sqrt(node_visits[node] + 1.0)
+                    col = 0
+                    if has_prior and not guided:
                         col = min(max_depth - depth, prior.shape[1] - 1)
                         if lazy and math.isnan(values[st, col]):
                             fill_entry(net, values, prior, legal, legal_count, st, col)
-                        for j in range(k):
-                            v = edge_q[node, j] + sq * prior[st, col, j] / (1.0 + edge_n[node, j])
-                            if v > best:
-                                i, best = j, v
-                    else:
-                        sq = c * math.sqrt(node_visits[node] + 1.0) / k  # uniform prior 1/k
-                        for j in range(k):
-                            v = edge_q[node, j] + sq / (1.0 + edge_n[node, j])
-                            if v > best:
-                                i, best = j, v
-                else:
+                    elif not guided:
+                        sq /= k
+                    best = -np.inf
+                    for j in range(k):
+                        pj = edge_prior[node, j] if guided else (prior[st, col, j] if has_prior else 1.0)
+                        v = edge_q[node, j] + sq * pj / (1.0 + edge_n[node, j])
+                        if v > best:
+                            i, best = j, v
+                else:  # UCB1: an unvisited slot first, else q + c sqrt(ln N / n)
                     i = -1
                     for j in range(k):
                         if edge_n[node, j] == 0:
@@ -120,7 +156,7 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                 a = legal[s, int(uniform(rng) * legal_count[s])]
             else:
                 a = policy[s, x if wide_policy else 0]
-            # --- the step: sample an outcome of row (s, x, a), as the Python models do
+            # --- the step: an outcome of row (s, x, a) and its reward
             r = (s * X + x) * A + a
             lo, hi = row_start[r], row_start[r + 1]
             if lo == hi:  # no row: a terminal state; nothing happens and nothing follows
@@ -128,20 +164,47 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                     path_node[plen], path_slot[plen], path_r[plen] = node, i, 0.0
                     plen += 1
                 break
+            # The outcome: the first cumulative above u (bisect_right) of a constant row, else of the running sum
+            # of the θ-polynomials; the last outcome absorbs round-off.  A row bonus (a robot's bid search,
+            # module docstring) also sums the θ-expected reward and horizon value over the row in the same loops.
             u = uniform(rng)
-            o_k = hi - 1  # the last outcome absorbs round-off
+            o_k = hi - 1
+            rew = row_bonus[r] if with_bonus else 0.0
+            ev_v = 0.0  # the horizon value: Σ_k P_θ(k) out_v[k] (expected) or out_v of the sampled k
             if row_const[r]:
                 for j in range(lo, hi - 1):
-                    if u < out_cum[j]:  # the first cumulative above u (bisect_right)
+                    if u < out_cum[j]:
                         o_k = j
                         break
+                if expected:
+                    prev = 0.0
+                    for j in range(lo, hi):
+                        pj = out_cum[j] - prev
+                        rew += pj * out_reward[j]
+                        ev_v += pj * out_v[j]
+                        prev = out_cum[j]
             else:
                 acc = 0.0
-                for j in range(lo, hi - 1):
-                    acc += poly_at(out_term_start, term_coef, term_fac_start, fac_var, fac_pow, j, theta)
-                    if u < acc:
-                        o_k = j
-                        break
+                found = False
+                for j in range(lo, hi if expected else hi - 1):
+                    p = poly_at(out_term_start, term_coef, term_fac_start, fac_var, fac_pow, j, theta)
+                    if not found:
+                        acc += p
+                        if j < hi - 1 and u < acc:
+                            o_k, found = j, True
+                            if not expected:
+                                break
+                    if expected:
+                        rew += p * out_reward[j]
+                        ev_v += p * out_v[j]
+            if not with_bonus:
+                rew = out_reward[o_k]
+            else:
+                if not expected:
+                    rew += out_reward[o_k]
+                    ev_v = out_v[o_k]
+                if row_horizon[r] and out_gate[o_k]:  # BonusModel adds V only when the sampled s' is not final
+                    rew += ev_v
             depth += 1
             s2, x2 = out_s2[o_k], out_x2[o_k]
             # --- hidden dynamics after the step (skipped when nothing follows it)
@@ -151,13 +214,13 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                 if leveled and level_group[a] >= 0:
                     x2 = draw_level(theta, (level_group[a] * X + x) * X, X, rng)
             if not in_tree:  # rollout phase
-                leaf += disc * out_reward[o_k]
+                leaf += disc * rew
                 if out_done[o_k] or depth >= max_depth:
                     break
                 disc *= gamma
                 s, x = s2, x2
                 continue
-            path_node[plen], path_slot[plen], path_r[plen] = node, i, out_reward[o_k]
+            path_node[plen], path_slot[plen], path_r[plen] = node, i, rew
             plen += 1
             if out_done[o_k] or depth >= max_depth:
                 break
@@ -172,14 +235,20 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
             if child >= 0:
                 node, s, x = child, s2, x2
                 continue
-            if count[0] < max_nodes:
-                n_new = count[0]
+            expanded = count[0] < max_nodes
+            n_new = count[0]
+            if expanded:
                 count[0] = n_new + 1
                 node_state[n_new], node_obs[n_new] = s2, o
                 node_next[n_new] = child_head[node, i]
                 child_head[node, i] = n_new
                 if dense:
                     child_dense[node, i, o] = n_new
+            # --- the leaf: a rollout (RANDOM, POLICY: the commonest, tested first), a table value or the network's
+            if kind <= POLICY:
+                in_tree = False  # roll out from (s2, x2) for the steps left
+                s, x = s2, x2
+                continue
             left = max_depth - depth
             if kind == VALUE:
                 leaf = values[s2, x2 if wide_values else 0]
@@ -193,9 +262,10 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                     fill_entry(net, values, prior, legal, legal_count, s2, col)
                 leaf = values[s2, col]
                 break
-            in_tree = False  # RANDOM / POLICY: roll out from (s2, x2) for the steps left
-            s, x = s2, x2
-        g = leaf
+            leaf = guided_leaf(guide, scratch, m, node_belief, edge_prior, node, n_new, expanded, s, a, s2, x2, o,
+                               depth, max_depth, gamma, puct, rng)  # GUIDED
+            break
+        g = leaf  # --- the backup: g = r + γ g from the leaf; visit counts and running means of every edge
         for d in range(plen - 1, -1, -1):
             nd, j = path_node[d], path_slot[d]
             g = path_r[d] + gamma * g

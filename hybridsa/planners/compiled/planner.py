@@ -27,7 +27,7 @@ from collections.abc import Hashable
 
 import numpy as np
 
-from hybridsa.planners.compiled.evaluators import lower_evaluator, lower_net_table
+from hybridsa.planners.compiled.evaluators import LoweredEvaluator, lower_evaluator, lower_net_table
 from hybridsa.planners.compiled.kernel import simulate
 from hybridsa.planners.compiled.rng import new_state
 from hybridsa.planners.compiled.tree import CompiledTree, root_summary
@@ -111,9 +111,6 @@ class CompiledMCTS:
         TypeError: a model without ``lower()``, an evaluator or prior without a compiled twin.
     """
 
-    #: The simulation loop; a subclass with extra model arrays swaps it (compiled/bid.py).
-    _kernel = staticmethod(simulate)
-
     def __init__(self, model, settings: MCTSSettings | None = None, evaluator=None, prior=None,
                  capacity: int | None = None, **overrides):
         if settings is None:
@@ -135,7 +132,7 @@ class CompiledMCTS:
             raise TypeError(f"evaluator {type(self.evaluator).__name__} has no compiled twin for "
                             f"{type(model).__name__}")
         self.prior = prior
-        self._ev = tuple(ev)
+        self._ev = ev
         self._lazy = None  # the lazy net table self._ev lowers, if any (_lower_search_table)
         self._m = self.lowered.arrays()
         cap = settings.max_nodes
@@ -209,10 +206,10 @@ class CompiledMCTS:
             lazy = net_fn(self.lowered)
             if lazy is not None:
                 if lazy is not self._lazy:
-                    self._ev, self._lazy = tuple(lower_net_table(lazy)), lazy
+                    self._ev, self._lazy = lower_net_table(lazy), lazy
                 return
         if net_fn is not None or hasattr(ev, "compiled_values"):
-            self._ev, self._lazy = tuple(lower_evaluator(ev, self.model, self.lowered)), None
+            self._ev, self._lazy = lower_evaluator(ev, self.model, self.lowered), None
 
     def _run(self, s: int, belief, budget: Budget, t0: float, depth: int) -> int:
         st, tree = self.settings, self.tree
@@ -267,8 +264,12 @@ class CompiledMCTS:
     def _batch(self, s: int, xs: np.ndarray, th: np.ndarray, want: int, depth: int, gamma: float, c: float,
                puct: bool) -> int:
         """One kernel call: up to ``want`` simulations on root samples ``xs``, ``th``; returns how many ran."""
-        return self._kernel(self._m, self.tree.arrays(), self._ev, s, xs, th, want, depth, gamma, c, puct,
-                            self._max_nodes, self._rng)
+        return simulate(self._m, self.tree.arrays(), self._kernel_evaluator(), s, xs, th, want, depth, gamma, c, puct,
+                        self._max_nodes, self._rng)
+
+    def _kernel_evaluator(self) -> LoweredEvaluator:
+        """The evaluator of the next kernel call: the lowered one (guided search builds its own per call)."""
+        return self._ev
 
     def advance(self, a: int, o: Hashable) -> None:
         """Re-root the tree on the real step ``(a, o)``, keeping that subtree (if reuse_tree)."""

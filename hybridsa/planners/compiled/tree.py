@@ -28,6 +28,7 @@ have at most 4 outcomes, so a list is at most 4 long, needs no hashing and grows
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -41,6 +42,30 @@ _INITIAL = {"node_visits": (0, np.int64), "node_state": (0, np.int64), "node_obs
             "node_next": (-1, np.int32), "edge_n": (0, np.int64), "edge_q": (0.0, np.float64),
             "child_head": (-1, np.int32), "child_dense": (-1, np.int32)}
 
+
+
+class TreeArrays(NamedTuple):
+    """The tree as the kernel reads it, by name (the module docstring gives the shapes); ``dense`` says whether
+    children are found through ``child_dense``.  ``node_belief (N, X)`` and ``edge_prior (N, A)`` are guided
+    search's (each node's categorical belief and its edges' PUCT prior, hybridsa/planners/compiled/guided.py);
+    (1, 1) placeholders in a plain tree."""
+
+    node_visits: np.ndarray
+    node_state: np.ndarray
+    node_obs: np.ndarray
+    node_next: np.ndarray
+    edge_n: np.ndarray
+    edge_q: np.ndarray
+    child_head: np.ndarray
+    child_dense: np.ndarray
+    dense: bool
+    count: np.ndarray
+    node_belief: np.ndarray
+    edge_prior: np.ndarray
+
+
+#: the node_belief / edge_prior of a tree without them (never read: the kernel reads them for guided search only)
+NO_NODE_TABLE = np.zeros((1, 1))
 
 class CompiledTree:
     """Owns the tree arrays; the kernel works on :meth:`arrays`.
@@ -108,11 +133,14 @@ class CompiledTree:
             getattr(self, f)[:n] = arr
         self.count[0] = count
 
-    def arrays(self) -> tuple:
-        """``(node_visits, node_state, node_obs, node_next, edge_n, edge_q, child_head, child_dense, dense,
-        count)`` — the order :mod:`hybridsa.planners.compiled.kernel` unpacks."""
-        return (self.node_visits, self.node_state, self.node_obs, self.node_next, self.edge_n, self.edge_q,
-                self.child_head, self.child_dense, self.dense, self.count)
+    def arrays(self) -> TreeArrays:
+        """The tree's arrays by name (:class:`TreeArrays`), as the kernel reads them."""
+        return TreeArrays(self.node_visits, self.node_state, self.node_obs, self.node_next, self.edge_n, self.edge_q,
+                          self.child_head, self.child_dense, self.dense, self.count, *self._node_tables())
+
+    def _node_tables(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(node_belief, edge_prior)``: placeholders here; GuidedTree's real ones."""
+        return NO_NODE_TABLE, NO_NODE_TABLE
 
     def child(self, node: int, slot: int, o: int) -> int:
         """The child of ``(node, slot)`` reached by observation ``o``, or -1."""
@@ -149,7 +177,7 @@ def find_child(node_obs, node_next, child_head, child_dense, dense, node, slot, 
 
 @njit(cache=True)
 def _find_child(t, node, slot, o):
-    return find_child(t[2], t[3], t[6], t[7], t[8], node, slot, o)
+    return find_child(t.node_obs, t.node_next, t.child_head, t.child_dense, t.dense, node, slot, o)
 
 
 @njit(cache=True)
