@@ -31,7 +31,8 @@ import torch
 
 from hybridsa.experiments.config import register_configs
 from hybridsa.learn.features import FeatureEncoder, FeatureSpec
-from hybridsa.learn.guided import Guide, guided_mcts, load_guide
+from hybridsa.learn.guide import Guide, load_guide
+from hybridsa.learn.guided import guided_mcts
 from hybridsa.learn.nets import BeliefNet, NetConfig, NumpyNet
 from hybridsa.planners.mcts import MCTSSettings
 

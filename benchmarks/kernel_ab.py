@@ -63,7 +63,8 @@ def _guided(domain: str, sims: int, reps: int) -> float:
     import torch
 
     from hybridsa.learn.features import FeatureEncoder, FeatureSpec
-    from hybridsa.learn.guided import Guide, guided_mcts
+    from hybridsa.learn.guide import Guide
+    from hybridsa.learn.guided import guided_mcts
     from hybridsa.learn.nets import BeliefNet, NetConfig, NumpyNet
     from hybridsa.planners.mcts import MCTSSettings
 

@@ -29,7 +29,7 @@ import time
 
 import numpy as np
 
-from hybridsa.learn.guided import Guide
+from hybridsa.learn.guide import Guide
 from hybridsa.planners.exact import check_explicit
 from hybridsa.planners.factory import budgetless
 from hybridsa.types import PlanResult

@@ -28,8 +28,8 @@ import weakref
 import numpy as np
 
 from hybridsa.beliefs.particles import ParticleBelief, quantile_levels
-from hybridsa.learn.guided import Guide
-from hybridsa.planners.evaluators import LeafEvaluator
+from hybridsa.learn.guide import Guide
+from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
 
 
 class RootNetValue(LeafEvaluator):
@@ -58,6 +58,7 @@ class RootNetValue(LeafEvaluator):
         self.tables = 0  # tables built (one per search)
         self._value_buf, self._prior_buf = _TableBuffer(), _TableBuffer()
         self._lazy = None  # (lowered, net, LazyNetTable) of the last search (_table)
+        self._lowered_lazy = (None, None)  # (LazyNetTable, its LoweredEvaluator): lower_search's last
 
     def prepare(self, lowered, max_depth: int) -> None:
         """Engine hook at ``reset`` (before an episode): load the net and, for the compiled engine (``lowered`` not
@@ -69,7 +70,7 @@ class RootNetValue(LeafEvaluator):
 
     def _table(self, lowered, depth: int):
         """The lazy table for ``lowered`` and this net with more than ``depth`` columns: this evaluator's last one
-        while it fits (a dict lookup and key build per decision cost more than the rest of compiled_net)."""
+        while it fits (a dict lookup and key build per decision cost more than the rest of lazy_table)."""
         net, got = self.guide.net, self._lazy
         if got is None or got[0] is not lowered or got[1] is not net or got[2].shape[1] <= depth:
             got = self._lazy = (lowered, net, _lazy_table(self.model, lowered, self.guide.encoder, net, self.prior,
@@ -139,7 +140,36 @@ class RootNetValue(LeafEvaluator):
         """
         return self._prior_table if self.prior and self.root_belief is not None else None
 
-    def compiled_net(self, lowered):
+    def lower(self, lowered):
+        """Engine hook, at construction: before any search the twin is an ``(S, 1)`` table of NaN (VALUE_TOGO; a
+        search never reads it, :meth:`lower_search` replaces it at every ``plan``)."""
+        from hybridsa.planners.compiled.evaluators import togo_twin  # numba: compiled use only
+
+        return togo_twin(self.compiled_values(lowered), lowered)
+
+    def lower_search(self, lowered):
+        """Engine hook, at each ``plan`` after :meth:`start_search`: the lazy table of this search (NET_TOGO).
+
+        The LoweredEvaluator of the last table is kept while the table is the same object: the table updates its
+        arrays in place, and lowering it anew cost ~8 µs of a ~0.2 ms guided decision.
+        """
+        from hybridsa.planners.compiled.evaluators import lower_net_table
+
+        lazy = self.lazy_table(lowered)
+        if lazy is None:
+            return None
+        if self._lowered_lazy[0] is not lazy:
+            self._lowered_lazy = (lazy, lower_net_table(lazy))
+        return self._lowered_lazy[1]
+
+    def lower_eager(self, lowered):
+        """The eager twin of this search: every reachable entry computed up front (:meth:`compiled_values` and
+        :meth:`compiled_prior`, VALUE_TOGO); tests compare it with the lazy one of :meth:`lower_search`."""
+        from hybridsa.planners.compiled.evaluators import togo_twin
+
+        return togo_twin(self.compiled_values(lowered), lowered, self.compiled_prior(lowered))
+
+    def lazy_table(self, lowered):
         """The lazy table the compiled kernel fills as it reads it (kind NET_TOGO), or None before the first search.
 
         Returns:
@@ -317,14 +347,12 @@ def _state_table(model, lowered, encoder) -> np.ndarray:
 _BLAS = None
 
 
-class RootNetPrior:
+class RootNetPrior(ActionPrior):
     """The Python engine's twin of :meth:`RootNetValue.compiled_prior`: the policy head at the root's belief.
 
     It reads the root belief and steps to go from the :class:`RootNetValue` it serves (whose
     ``start_search`` the engine calls first), so both plug-ins see the same search.
     """
-
-    needs_belief = False
 
     def __init__(self, leaf: RootNetValue):
         self.leaf = leaf

@@ -41,7 +41,7 @@ def build_search(problem, settings: dict, payload: dict | None, rollout_steps: i
                  backend: str = "auto", belief_at: str = "node"):
     """The self-play planner of ``settings`` (MCTSSettings fields, with ``seed``) and net ``payload``."""
     from hybridsa.learn.features import FeatureEncoder, FeatureSpec
-    from hybridsa.learn.guided import Guide, net_from_payload
+    from hybridsa.learn.guide import Guide, net_from_payload
     from hybridsa.learn.nets import NumpyNet
 
     pcfg = search_config(settings, payload, rollout_steps, prior_mix, backend, belief_at)

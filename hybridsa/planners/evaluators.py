@@ -1,12 +1,9 @@
-"""Leaf evaluators and action priors: the plug points of the MCTS engine.
+"""The built-in leaf evaluators and the uniform prior (the contract they follow: hybridsa/planners/plugins.py).
 
 A leaf evaluator estimates the return from a newly expanded node.  The engine calls
 ``evaluate(s, x, depth_left, rng)``, where ``x`` is the hidden state of the current simulation
-(root-sampled, as POMCP/BAMCP do).  Evaluators that need the node's belief (the learned value
-net) set ``needs_belief = True`` and receive it as a fifth argument.
-
-A prior gives PUCT probabilities over the legal actions of a new node:
-``probabilities(s, actions, belief, depth) -> sequence of floats``.
+(root-sampled, as POMCP/BAMCP do).  Those that compile say so through ``lower``: RandomRollout and ValueTable here,
+PolicyTableRollout (policy_table.py) and GoalDistance (goal_distance.py).
 """
 
 from __future__ import annotations
@@ -16,19 +13,11 @@ from typing import Any
 
 import numpy as np
 
+from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
 from hybridsa.types import FastRNG
 
-
-class LeafEvaluator:
-    """Base class: ``bind`` is called once by the engine with the model and its streams."""
-
-    needs_belief = False
-
-    def bind(self, model, discount: float, np_rng: np.random.Generator) -> None:
-        self.model, self.discount, self.np_rng = model, discount, np_rng
-
-    def evaluate(self, s: Hashable, x: Any, depth_left: int, rng: FastRNG) -> float:
-        raise NotImplementedError
+__all__ = ["ActionPrior", "LeafEvaluator", "PolicyRollout", "RandomRollout", "UniformPrior", "ValueFunction",
+           "ValueTable"]
 
 
 class RandomRollout(LeafEvaluator):
@@ -72,6 +61,14 @@ class RandomRollout(LeafEvaluator):
                 buf = self._buffers[key] = self._batch(s, x, depth_left, size)
             return buf.pop()
         return self._sequential(s, x, depth_left, rng)
+
+    def lower(self, lowered):
+        """The kernel's uniformly random rollout (RANDOM)."""
+        if not self.evaluates_as(RandomRollout):
+            return None
+        from hybridsa.planners.compiled.evaluators import random_twin  # numba: compiled use only
+
+        return random_twin()
 
     def _sequential(self, s, x, depth_left, rng):
         actions, step, gamma = self.model.actions, self.model.step, self.discount
@@ -146,11 +143,20 @@ class ValueTable(LeafEvaluator):
         row = self._rows[s]
         return row[x] if self.V.ndim == 2 else row
 
+    def lower(self, lowered):
+        """The same table in the kernel (VALUE); None when its shape does not fit ``lowered``."""
+        if not self.evaluates_as(ValueTable):
+            return None
+        from hybridsa.planners.compiled.evaluators import value_twin
 
-class UniformPrior:
-    """Equal prior mass on every legal action (PUCT with no knowledge)."""
+        return value_twin(self.V, lowered)
 
-    needs_belief = False
+
+class UniformPrior(ActionPrior):
+    """Equal prior mass on every legal action (PUCT with no knowledge); the kernel's uniform PUCT prior."""
 
     def probabilities(self, s, actions: Sequence[int], belief, depth: int) -> list[float]:
         return [1.0 / len(actions)] * len(actions)
+
+    def lower(self) -> str | None:
+        return "uniform" if type(self).probabilities is UniformPrior.probabilities else None

@@ -91,3 +91,11 @@ class GoalDistance(LeafEvaluator):
                             f"got {type(self.model).__name__}")
         d = self._dist[s]
         return -self.cost * min(d, depth_left)
+
+    def lower(self, lowered):
+        """``-cost * min(dist[s], depth_left)`` in the kernel (GOAL); None without distances for ``lowered``."""
+        if not self.evaluates_as(GoalDistance) or self.distances is None:
+            return None
+        from hybridsa.planners.compiled.evaluators import goal_twin  # numba: compiled use only
+
+        return goal_twin(self.distances, self.cost, lowered)

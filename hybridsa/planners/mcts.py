@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hybridsa.planners.evaluators import LeafEvaluator, RandomRollout, UniformPrior
+from hybridsa.planners.plugins import check_plugins
 from hybridsa.planners.selection import SELECTIONS
 from hybridsa.planners.tree import Tree
 from hybridsa.types import Belief, Budget, ImpossibleObservation, PlanResult, make_rngs
@@ -78,8 +79,9 @@ class MCTS:
     Args:
         model: a :class:`hybridsa.types.Model`.
         settings: an :class:`MCTSSettings` (or keyword overrides of it).
-        evaluator: a :class:`LeafEvaluator` (default: random rollout).
-        prior: an object with ``probabilities(s, actions, belief, depth)`` for PUCT (default uniform).
+        evaluator: a :class:`~hybridsa.planners.plugins.LeafEvaluator` (default: random rollout).
+        prior: an :class:`~hybridsa.planners.plugins.ActionPrior` for PUCT (default uniform); the hooks of both
+            are documented in hybridsa/planners/plugins.py.
     """
 
     def __init__(self, model, settings: MCTSSettings | None = None, evaluator: LeafEvaluator | None = None,
@@ -92,6 +94,7 @@ class MCTS:
         self.discount = model.discount if settings.discount is None else settings.discount
         self.np_rng, self.rng = make_rngs(settings.seed)
         self.evaluator = evaluator if evaluator is not None else RandomRollout()
+        check_plugins(self.evaluator, prior)
         self.evaluator.bind(model, self.discount, self.np_rng)
         self.prior = prior
         if prior is None and settings.selection == "puct":
@@ -101,12 +104,10 @@ class MCTS:
         self._drop_tree()  # not reset(): the evaluator's prepare hook may load a checkpoint, which waits for use
 
     def reset(self) -> None:
-        """Drop the tree (the random streams continue), and let the evaluator prepare an episode (its optional
+        """Drop the tree (the random streams continue), and let the evaluator prepare an episode (its
         ``prepare(lowered=None, max_depth)`` hook: what its first search would otherwise load)."""
         self._drop_tree()
-        prepare = getattr(self.evaluator, "prepare", None)
-        if prepare is not None:
-            prepare(None, self.settings.max_depth)
+        self.evaluator.prepare(None, self.settings.max_depth)
 
     def _drop_tree(self) -> None:
         self.tree.clear()
@@ -123,7 +124,7 @@ class MCTS:
         acts = tuple(self.model.actions(s))
         node = self.tree.add(s, acts, (parent, a, s, o), belief)
         if self.prior is not None:
-            b = self._node_belief(node) if getattr(self.prior, "needs_belief", False) else None
+            b = self._node_belief(node) if self.prior.needs_belief else None
             self.tree.prior[node] = list(self.prior.probabilities(s, acts, b, depth))
         return node
 
@@ -165,11 +166,9 @@ class MCTS:
         budget = Budget.of(budget)
         t0 = time.perf_counter()
         depth = self.settings.max_depth if steps_left is None else min(steps_left, self.settings.max_depth)
-        plugins = (self.evaluator, self.prior)
+        plugins = (self.evaluator,) if self.prior is None else (self.evaluator, self.prior)
         for plug in plugins:  # before the root is made: the prior is asked about it
-            start = getattr(plug, "start_search", None)
-            if start is not None:
-                start(s, belief, depth)
+            plug.start_search(s, belief, depth)
         tree = self.tree
         if tree.root is None or not self.settings.reuse_tree or tree.state[tree.root] != s:
             self.reset()
@@ -178,9 +177,7 @@ class MCTS:
         sims = self._simulate(s, belief, budget, t0, depth)
         res = self._result(sims, time.perf_counter() - t0)
         for plug in plugins:
-            info = getattr(plug, "search_info", None)
-            if info is not None:
-                res.info.update(info())
+            res.info.update(plug.search_info())
         return res
 
     def advance(self, a: int, o: Hashable) -> None:
@@ -202,7 +199,7 @@ class MCTS:
                                                      tree.children, tree.prior)
         step, rng, np_rng, select = self.model.step, self.rng, self.np_rng, self.select
         evaluate, gamma, c = self.evaluator.evaluate, self.discount, st.exploration
-        needs_b = getattr(self.evaluator, "needs_belief", False)
+        needs_b = self.evaluator.needs_belief
         cap = st.max_nodes if st.max_nodes is not None else _inf
         nsims = budget.simulations if budget.simulations is not None else 1 << 62
         deadline = t0 + budget.seconds if budget.seconds is not None else None

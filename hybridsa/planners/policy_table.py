@@ -58,3 +58,11 @@ class PolicyTableRollout(LeafEvaluator):
                 break
             disc *= gamma
         return ret
+
+    def lower(self, lowered):
+        """The same table in the kernel (POLICY); None when its shape does not fit ``lowered``."""
+        if not self.evaluates_as(PolicyTableRollout):
+            return None
+        from hybridsa.planners.compiled.evaluators import policy_twin  # numba: compiled use only
+
+        return policy_twin(self.table, lowered)

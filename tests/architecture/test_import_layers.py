@@ -1,4 +1,5 @@
-"""Every import inside the package points down the layer order, and no private name crosses modules.
+"""Every import inside the package points down the layer order, no private name crosses modules, and no modules
+import each other in a circle.
 
 The order, low to high (a module may import its own folder and any folder below it):
 
@@ -77,6 +78,64 @@ def violations() -> list[str]:
                 if n.startswith("_") and mod != me and not n.startswith("__"):
                     bad.append(f"{where}: private name {n} imported from {mod}")
     return bad
+
+
+def import_graph() -> dict[str, set[str]]:
+    """``{module: the package modules it imports}``: ``from P import name`` counts as an import of ``P.name`` when
+    that is a module (``from hybridsa.learn import guide``), else of ``P``."""
+    modules = {module_name(p) for p in PACKAGE.rglob("*.py")}
+    graph = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        me = module_name(path)
+        targets = set()
+        for _, mod, names in imports(path):
+            subs = {f"{mod}.{n}" for n in names} & modules
+            targets |= subs if subs else ({mod} & modules)
+        graph[me] = targets - {me}
+    return graph
+
+
+def circles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan's algorithm), each sorted."""
+    index, low, on_stack, stack, found = {}, {}, set(), [], []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                found.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return found
+
+
+def test_no_import_circles():
+    """Two modules that import each other (even lazily, inside a function) are one concept split in two, or a
+    dependency pointing the wrong way: each circle is named."""
+    found = circles(import_graph())
+    assert not found, "modules importing each other in a circle:\n" + "\n".join(" <-> ".join(c) for c in found)
+
+
+def test_circle_checker_can_fail():
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
+    assert circles(graph) == [["a", "b", "c"]] and circles({"a": {"b"}, "b": set()}) == []
 
 
 def test_no_upward_imports():

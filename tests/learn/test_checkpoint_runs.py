@@ -29,7 +29,7 @@ from hybridsa.learn.checkpoint import (
 )
 from hybridsa.learn.config import validate_train_config
 from hybridsa.learn.data import buffer_state, make_buffer, targets
-from hybridsa.learn.guided import load_guide
+from hybridsa.learn.guide import load_guide
 from hybridsa.learn.trainer import train
 from hybridsa.runs.validate import ConfigError
 from tests.learn.test_train_guided import TINY, compose_train

@@ -17,7 +17,8 @@ import torch
 
 from hybridsa.domains.tiger import make_tiger_problem
 from hybridsa.learn.features import FeatureEncoder, FeatureSpec
-from hybridsa.learn.guided import Guide, guided_mcts, lower_guide
+from hybridsa.learn.guide import Guide
+from hybridsa.learn.guided import guided_mcts, lower_guide
 from hybridsa.learn.nets import BeliefNet, NetConfig, NumpyNet, masked_softmax
 from hybridsa.planners.compiled.belief import categorical_update, outcome_probs
 from hybridsa.planners.compiled.guided import CompiledGuidedMCTS

@@ -71,9 +71,9 @@ def test_a_reused_table_equals_a_fresh_one_after_searches_from_other_roots():
 
 
 class _Eager(RootNetValue):
-    """The frozen-belief leaf with its lazy table hidden: the kernel gets the eager ``compiled_values`` table."""
+    """The frozen-belief leaf with its lazy table replaced: the kernel gets the eager table at every search."""
 
-    compiled_net = None
+    lower_search = RootNetValue.lower_eager
 
 
 def test_the_lazy_table_computes_only_what_searches_read_and_equals_the_eager_one():
@@ -162,7 +162,7 @@ def test_reset_loads_the_net_before_the_first_decision(engine):
     """The evaluator's prepare hook: a planner's reset (before an episode) loads the net once and, on the compiled
     engine, takes its lazy table, so the first decision times its search alone; a load that fails fails there."""
     from hybridsa.learn.checkpoint import CheckpointError
-    from hybridsa.learn.guided import Guide
+    from hybridsa.learn.guide import Guide
 
     g, loads = _guide(), []
 
@@ -340,5 +340,5 @@ def test_bad_input_is_refused_naming_the_problem():
         def compiled_values(self, lowered):
             return np.zeros((3, 2))
 
-    with pytest.raises(ValueError, match="compiled_values must have shape"):
-        lower_evaluator(BadShape(g), GRID.model, L)
+    with pytest.raises(ValueError, match="VALUE_TOGO table must have shape"):
+        lower_evaluator(BadShape(g), L)

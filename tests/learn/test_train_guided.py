@@ -14,7 +14,8 @@ from tensorboard.backend.event_processing.event_accumulator import EventAccumula
 from hybridsa.domains.tiger import make_tiger_problem
 from hybridsa.learn.checkpoint import CheckpointError, latest_valid, load_checkpoint, save_checkpoint
 from hybridsa.learn.config import register_train_configs
-from hybridsa.learn.guided import NetGreedyPolicy, guided_mcts, load_guide
+from hybridsa.learn.guide import load_guide
+from hybridsa.learn.guided import NetGreedyPolicy, guided_mcts
 from hybridsa.learn.trainer import train
 from hybridsa.planners.mcts import MCTSSettings
 from tests.contracts import check_planner

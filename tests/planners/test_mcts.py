@@ -6,6 +6,7 @@ from hybridsa.domains.tiger import LISTEN, OPEN_LEFT, make_tiger, tiger_prior
 from hybridsa.models.mdp import TabularMDP
 from hybridsa.planners.evaluators import PolicyRollout, RandomRollout, ValueTable
 from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.plugins import ActionPrior
 from hybridsa.planners.value_iteration import finite_horizon
 from hybridsa.types import Budget
 from tests.contracts import check_planner
@@ -148,7 +149,7 @@ def test_bad_settings_rejected():
 def test_prior_that_needs_the_belief_gets_the_root_belief():
     seen = []
 
-    class BeliefPrior:
+    class BeliefPrior(ActionPrior):
         needs_belief = True
 
         def probabilities(self, s, actions, belief, depth):
@@ -159,6 +160,39 @@ def test_prior_that_needs_the_belief_gets_the_root_belief():
     b = tiger_prior(tiger)
     MCTS(tiger, max_depth=3, selection="puct", prior=BeliefPrior()).plan(0, b, 50)
     assert seen[0] is b and all(x is not None for x in seen)
+
+
+def test_plug_ins_outside_the_contract_are_refused_by_name():
+    """The engines call every hook directly (hybridsa/planners/plugins.py): an object that does not subclass the
+    contract is refused at construction, naming the class to subclass, not in the middle of a search."""
+
+    class DuckPrior:
+        def probabilities(self, s, actions, belief, depth):
+            return [1.0 / len(actions)] * len(actions)
+
+    class DuckLeaf:
+        def evaluate(self, s, x, depth_left, rng):
+            return 0.0
+
+    tiger = make_tiger()
+    with pytest.raises(TypeError, match="DuckPrior must subclass hybridsa.planners.plugins.ActionPrior"):
+        MCTS(tiger, max_depth=3, selection="puct", prior=DuckPrior())
+    with pytest.raises(TypeError, match="DuckLeaf must subclass hybridsa.planners.plugins.LeafEvaluator"):
+        MCTS(tiger, max_depth=3, evaluator=DuckLeaf())
+
+
+def test_a_subclass_that_changes_evaluate_does_not_inherit_the_compiled_twin():
+    """The compiled twin is what a plug-in declares (``lower``): a subclass of ValueTable with its own ``evaluate``
+    does not lower as a ValueTable, so backend=auto runs it on the Python engine."""
+    from hybridsa.planners.compiled import can_compile
+
+    class Shifted(ValueTable):
+        def evaluate(self, s, x, depth_left, rng):
+            return super().evaluate(s, x, depth_left, rng) + 1.0
+
+    tiger = make_tiger()
+    V = np.zeros((tiger.num_states, tiger.num_hidden))
+    assert can_compile(tiger, ValueTable(V)) and not can_compile(tiger, Shifted(V))
 
 
 def test_tree_keep_subtree_renumbers_and_drops_the_rest():

@@ -24,8 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hybridsa.models.lowered import build_lowered
-from hybridsa.models.lowered import RowBonus
+from hybridsa.models.lowered import RowBonus, build_lowered
 from hybridsa.planners.compiled.planner import CompiledMCTS
 from hybridsa.planners.policy_table import PolicyTableRollout
 

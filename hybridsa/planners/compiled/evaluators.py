@@ -11,8 +11,8 @@ RANDOM         RandomRollout                    uniformly random legal actions, 
 POLICY         PolicyTableRollout               ``policy[s, x]`` actions, depth_left steps
 VALUE          ValueTable                       ``values[s, x]`` (0 when depth_left <= 0)
 GOAL           GoalDistance                     ``-cost * min(dist[s], depth_left)``
-VALUE_TOGO     any with ``compiled_values``     ``values[s, min(depth_left, V - 1)]``
-NET_TOGO       any with ``compiled_net``        the same, each entry computed on first read
+VALUE_TOGO     a per-search table               ``values[s, min(depth_left, V - 1)]``
+NET_TOGO       a lazy per-search table          the same, each entry computed on first read
 GUIDED         (guided search, guided.py)       the network at the new node's belief (guided_leaf.py)
 =============  ===============================  ===============================================
 
@@ -48,7 +48,8 @@ from hybridsa.planners.compiled.net import NO_NET
 
 #: the kinds; the kernel tests ``kind <= POLICY`` for the rollout evaluators, so RANDOM and POLICY stay 0 and 1
 RANDOM, POLICY, VALUE, GOAL, VALUE_TOGO, NET_TOGO, GUIDED = 0, 1, 2, 3, 4, 5, 6
-_NO_POLICY = np.zeros((1, 1), dtype=np.int64)  # the policy placeholder of a NET_TOGO evaluator (never read)
+#: the unused tables of a kind (never read)
+_ONES_F, _ONES_I = np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
 
 
 class LoweredEvaluator(NamedTuple):
@@ -79,62 +80,66 @@ def kernel_array(a, dtype=np.float64) -> np.ndarray:
 def lower_net_table(lazy) -> LoweredEvaluator:
     """The NET_TOGO evaluator of a :class:`~hybridsa.planners.compiled.net.LazyNetTable` (its arrays, not copies:
     the table updates them in place between searches, so the result stays valid for the table's life)."""
-    return LoweredEvaluator(NET_TOGO, lazy.values, _NO_POLICY, 0.0, lazy.prior, lazy.arrays())
+    return LoweredEvaluator(NET_TOGO, lazy.values, _ONES_I, 0.0, lazy.prior, lazy.arrays())
 
 
-def lower_evaluator(evaluator, model, lowered) -> LoweredEvaluator | None:
-    """The compiled form of a *bound* Python evaluator, or None when it has none.
+def lower_evaluator(evaluator, lowered) -> LoweredEvaluator | None:
+    """The compiled twin a *bound* evaluator declares (``evaluator.lower``, hybridsa/planners/plugins.py), or None.
 
     Args:
-        evaluator: a LeafEvaluator already bound to ``model`` (None: random rollout).
-        lowered: ``model.lower()``.
+        evaluator: a LeafEvaluator already bound to the model (None: random rollout).
+        lowered: the model's LoweredModel.
     """
-    from hybridsa.planners.evaluators import RandomRollout, ValueTable
-    from hybridsa.planners.goal_distance import GoalDistance
-    from hybridsa.planners.policy_table import PolicyTableRollout
+    return random_twin() if evaluator is None else evaluator.lower(lowered)
 
-    if getattr(evaluator, "needs_belief", False):
-        return None
-    lazy_fn = getattr(evaluator, "compiled_net", None)
-    if lazy_fn is not None:  # first: it is re-lowered at every search
-        lazy = lazy_fn(lowered)
-        if lazy is not None:
-            return lower_net_table(lazy)
+
+def random_twin() -> LoweredEvaluator:
+    """RandomRollout's: uniformly random legal actions for the steps left."""
+    return LoweredEvaluator(RANDOM, _ONES_F, _ONES_I, 0.0)
+
+
+def _fits(table: np.ndarray, lowered) -> bool:
+    """Whether an ``(S,)`` or ``(S, X)`` table indexes ``lowered``'s states (and categorical hidden indices)."""
     S, X = lowered.num_states, lowered.num_hidden
-    ones_f, ones_i = np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
-    table_fn = getattr(evaluator, "compiled_values", None)
-    if table_fn is not None:
-        V = table_fn(lowered)
-        if V is None:
-            return None
-        V = kernel_array(V)
-        if V.ndim != 2 or V.shape[0] != S or V.shape[1] < 1:
-            raise ValueError(f"compiled_values must have shape ({S}, V >= 1), got {V.shape}")
-        prior_fn = getattr(evaluator, "compiled_prior", None)
-        P = prior_fn(lowered) if prior_fn is not None else None
-        if P is None:
-            return LoweredEvaluator(VALUE_TOGO, V, ones_i, 0.0)
-        P = kernel_array(P)
-        if P.ndim != 3 or P.shape[0] != S or P.shape[2] != lowered.num_actions:
-            raise ValueError(f"compiled_prior must have shape ({S}, K, {lowered.num_actions}), got {P.shape}")
-        return LoweredEvaluator(VALUE_TOGO, V, ones_i, 0.0, P)
-    # Exact types only: a subclass may override evaluate() with anything.
-    kind = type(evaluator)
-    if evaluator is None or kind is RandomRollout:
-        return LoweredEvaluator(RANDOM, ones_f, ones_i, 0.0)
-    if kind is PolicyTableRollout:
-        table = evaluator.table
-        if table.shape[0] != S or (table.ndim == 2 and (table.shape[1] != X or lowered.hidden != "categorical")):
-            return None
-        return LoweredEvaluator(POLICY, ones_f, kernel_array(table.reshape(S, -1), np.int64), 0.0)
-    if kind is ValueTable:
-        V = evaluator.V
-        if V.shape[0] != S or (V.ndim == 2 and (V.shape[1] != X or lowered.hidden != "categorical")):
-            return None
-        return LoweredEvaluator(VALUE, kernel_array(V.reshape(S, -1)), ones_i, 0.0)
-    if kind is GoalDistance:
-        dist = evaluator.distances
-        if dist is None or len(dist) != S:
-            return None
-        return LoweredEvaluator(GOAL, kernel_array(np.reshape(dist, (S, 1))), ones_i, evaluator.cost)
-    return None
+    return table.shape[0] == S and (table.ndim == 1 or (table.shape[1] == X and lowered.hidden == "categorical"))
+
+
+def policy_twin(table: np.ndarray, lowered) -> LoweredEvaluator | None:
+    """PolicyTableRollout's: the actions ``table (S,) | (S, X)`` for the steps left (None: it does not fit)."""
+    if not _fits(table, lowered):
+        return None
+    return LoweredEvaluator(POLICY, _ONES_F, kernel_array(table.reshape(lowered.num_states, -1), np.int64), 0.0)
+
+
+def value_twin(V: np.ndarray, lowered) -> LoweredEvaluator | None:
+    """ValueTable's: ``V (S,) | (S, X)`` at the leaf (None: it does not fit)."""
+    if not _fits(V, lowered):
+        return None
+    return LoweredEvaluator(VALUE, kernel_array(V.reshape(lowered.num_states, -1)), _ONES_I, 0.0)
+
+
+def goal_twin(distances, cost: float, lowered) -> LoweredEvaluator | None:
+    """GoalDistance's: ``-cost * min(dist[s], steps left)`` (None: the distances are not ``lowered``'s states)."""
+    S = lowered.num_states
+    if len(distances) != S:
+        return None
+    return LoweredEvaluator(GOAL, kernel_array(np.reshape(distances, (S, 1))), _ONES_I, float(cost))
+
+
+def togo_twin(V: np.ndarray, lowered, P: np.ndarray | None = None) -> LoweredEvaluator:
+    """A per-search table by steps left (VALUE_TOGO): ``V (S, K)`` at the leaf, ``V[s, min(steps left, K - 1)]``, and
+    optionally the PUCT prior ``P (S, K, A)`` by state, steps left and legal slot (None: uniform).
+
+    Raises:
+        ValueError: a table of another shape (naming it).
+    """
+    S = lowered.num_states
+    V = kernel_array(V)
+    if V.ndim != 2 or V.shape[0] != S or V.shape[1] < 1:
+        raise ValueError(f"a VALUE_TOGO table must have shape ({S}, K >= 1), got {V.shape}")
+    if P is None:
+        return LoweredEvaluator(VALUE_TOGO, V, _ONES_I, 0.0)
+    P = kernel_array(P)
+    if P.ndim != 3 or P.shape[0] != S or P.shape[2] != lowered.num_actions:
+        raise ValueError(f"a VALUE_TOGO prior must have shape ({S}, K, {lowered.num_actions}), got {P.shape}")
+    return LoweredEvaluator(VALUE_TOGO, V, _ONES_I, 0.0, P)

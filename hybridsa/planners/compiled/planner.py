@@ -27,11 +27,12 @@ from collections.abc import Hashable
 
 import numpy as np
 
-from hybridsa.planners.compiled.evaluators import LoweredEvaluator, lower_evaluator, lower_net_table
+from hybridsa.planners.compiled.evaluators import LoweredEvaluator, lower_evaluator
 from hybridsa.planners.compiled.kernel import simulate
 from hybridsa.planners.compiled.rng import new_state
 from hybridsa.planners.compiled.tree import CompiledTree, root_summary
-from hybridsa.planners.evaluators import RandomRollout, UniformPrior
+from hybridsa.planners.evaluators import RandomRollout
+from hybridsa.planners.plugins import check_plugins
 from hybridsa.planners.mcts import MCTSSettings
 from hybridsa.types import Belief, Budget, PlanResult, make_rngs
 
@@ -73,14 +74,13 @@ lowered_of = _lowered
 def can_compile(model, evaluator=None, prior=None) -> bool:
     """Whether ``CompiledMCTS(model, evaluator=evaluator, prior=prior)`` would lower.
 
-    True when the model has ``lower()``, the evaluator is None or one with a compiled twin
-    (RandomRollout, PolicyTableRollout, ValueTable, GoalDistance) that fits the model, and the
-    prior is None or UniformPrior.  Lowering the evaluator needs it bound; a copy is bound here so
-    that the caller's object is untouched.
+    True when the model has ``lower()``, the evaluator is None or declares a compiled twin for the model (its
+    ``lower`` hook, hybridsa/planners/plugins.py), and the prior is None or lowers to the kernel's uniform prior.
+    Lowering the evaluator needs it bound; a copy is bound here so that the caller's object is untouched.
     """
     import copy
 
-    if prior is not None and type(prior) is not UniformPrior:
+    if prior is not None and prior.lower() != "uniform":
         return False
     try:
         lowered = _lowered(model)
@@ -93,7 +93,7 @@ def can_compile(model, evaluator=None, prior=None) -> bool:
         ev.bind(model, lowered.discount, np.random.default_rng(0))
     except (ValueError, TypeError, KeyError, AttributeError):
         return False
-    return lower_evaluator(ev, model, lowered) is not None
+    return lower_evaluator(ev, lowered) is not None
 
 
 class CompiledMCTS:
@@ -102,8 +102,8 @@ class CompiledMCTS:
     Args:
         model: a model with ``lower()`` (TabularPOMDP, CompiledSOSAS, TabularMDP, HPPMDP).
         settings: an :class:`~hybridsa.planners.mcts.MCTSSettings` (or keyword overrides of it).
-        evaluator: a LeafEvaluator with a compiled twin (default: random rollout).
-        prior: None or UniformPrior (PUCT with a uniform prior).
+        evaluator: a LeafEvaluator that declares a compiled twin (its ``lower`` hook; default: random rollout).
+        prior: None or a prior that lowers to the uniform one (UniformPrior: PUCT with a uniform prior).
         capacity: initial tree capacity in nodes (default INITIAL_CAPACITY, at most max_nodes);
             it only changes memory and speed, never results (the tree doubles when full).
 
@@ -120,20 +120,20 @@ class CompiledMCTS:
         self.model, self.settings = model, settings
         if not hasattr(model, "lower"):
             raise TypeError(f"{type(model).__name__} has no lower(): it runs on the Python engine only")
-        if prior is not None and type(prior) is not UniformPrior:
-            raise TypeError(f"prior {type(prior).__name__} has no compiled twin (only UniformPrior)")
+        if prior is not None and prior.lower() != "uniform":
+            raise TypeError(f"prior {type(prior).__name__} has no compiled twin (only the uniform prior lowers)")
         self.lowered = _lowered(model)
         self.discount = self.lowered.discount if settings.discount is None else float(settings.discount)
         self.np_rng, self.rng = make_rngs(settings.seed)
         self.evaluator = evaluator if evaluator is not None else RandomRollout()
+        check_plugins(self.evaluator, prior)
         self.evaluator.bind(model, self.discount, self.np_rng)
-        ev = lower_evaluator(self.evaluator, model, self.lowered)
+        ev = lower_evaluator(self.evaluator, self.lowered)
         if ev is None:
             raise TypeError(f"evaluator {type(self.evaluator).__name__} has no compiled twin for "
                             f"{type(model).__name__}")
         self.prior = prior
         self._ev = ev
-        self._lazy = None  # the lazy net table self._ev lowers, if any (_lower_search_table)
         self._m = self.lowered.arrays()
         cap = settings.max_nodes
         if cap is not None and cap < 1:
@@ -150,12 +150,10 @@ class CompiledMCTS:
 
     def reset(self) -> None:
         """Drop the tree (the random streams continue), and let the evaluator prepare an episode (its ``prepare``
-        hook, if it has one: what its first search would otherwise load)."""
+        hook: what its first search would otherwise load)."""
         self._root_state = None
         self.tree.clear()
-        prepare = getattr(self.evaluator, "prepare", None)
-        if prepare is not None:
-            prepare(self.lowered, self.settings.max_depth)
+        self.evaluator.prepare(self.lowered, self.settings.max_depth)
 
     def plan(self, s: Hashable, belief: Belief, budget: Budget | float,
              steps_left: int | None = None) -> PlanResult:
@@ -184,32 +182,15 @@ class CompiledMCTS:
         depth = self.settings.max_depth if steps_left is None else min(steps_left, self.settings.max_depth)
         if depth < 1:
             raise ValueError(f"the search depth must be >= 1, got {depth} (steps_left {steps_left})")
-        start = getattr(self.evaluator, "start_search", None)
-        if start is not None:  # the engine's plug-in hook; a per-search table is lowered again after it
-            start(s_model, belief, depth)
-            self._lower_search_table()
+        self.evaluator.start_search(s_model, belief, depth)
+        searched = self.evaluator.lower_search(self.lowered)  # a per-search table (hybridsa/planners/plugins.py)
+        if searched is not None:
+            self._ev = searched
         self._rng = new_state(int(self.np_rng.integers(0, 2**63 - 1)))
         sims = self._run(s, belief, budget, t0, depth)
         res = self._result(sims, time.perf_counter() - t0)
         res.info["sampling_seconds"] = self._sampling_seconds
         return res
-
-    def _lower_search_table(self) -> None:
-        """Lower the evaluator's table for the search that ``start_search`` just began.
-
-        A lazy net table (``compiled_net``) that is the object of the last search keeps its lowered tuple:
-        it updates its arrays in place, and lowering it anew cost ~8 µs of a ~0.2 ms guided decision.
-        """
-        ev = self.evaluator
-        net_fn = getattr(ev, "compiled_net", None)
-        if net_fn is not None:
-            lazy = net_fn(self.lowered)
-            if lazy is not None:
-                if lazy is not self._lazy:
-                    self._ev, self._lazy = lower_net_table(lazy), lazy
-                return
-        if net_fn is not None or hasattr(ev, "compiled_values"):
-            self._ev, self._lazy = lower_evaluator(ev, self.model, self.lowered), None
 
     def _run(self, s: int, belief, budget: Budget, t0: float, depth: int) -> int:
         st, tree = self.settings, self.tree

@@ -1,0 +1,126 @@
+"""The plug-in contract of both search engines, in one place: leaf evaluators and action priors.
+
+The Python engine (hybridsa/planners/mcts.py) and the compiled one (hybridsa/planners/compiled/planner.py) are
+configured by three plug-ins: a **root sampler** (any belief's ``sample``; ``sample_arrays`` is its compiled fast
+path, documented with the Belief contract in hybridsa/types.py), a **leaf evaluator** and an **action prior**
+(PUCT).  The last two subclass :class:`LeafEvaluator` and :class:`ActionPrior` below, whose methods are every hook
+the engines call, each documented here once, with a default that does nothing.  The engines call the hooks
+directly: a plug-in overrides what it needs.
+
+When each hook runs:
+
+==================  =====================  ===========================================================
+hook                who calls it           when
+==================  =====================  ===========================================================
+``bind``            both engines           once, at the planner's construction
+``prepare``         both engines           at ``reset`` (before an episode): load what the first search
+                                           would otherwise load (a checkpoint), so its time is search
+``start_search``    both engines           at each ``plan``, before the root is made
+``evaluate``        the Python engine      at each new leaf
+``probabilities``   the Python engine      at each new node (PUCT)
+``search_info``     the Python engine      after each ``plan``; merged into ``PlanResult.info``
+``lower``           the compiled engine    once, at construction: the compiled twin, or None (then
+                                           ``backend=auto`` runs the Python engine)
+``lower_search``    the compiled engine    at each ``plan``, after ``start_search``: a twin for this
+                                           search only (a per-search table), or None to keep ``lower``'s
+==================  =====================  ===========================================================
+
+The compiled twin is what the plug-in declares through ``lower``, not a lookup by its type, so a subclass that
+changes ``evaluate`` must also say what it lowers to (the built-in evaluators refuse to lower a subclass that
+overrides ``evaluate`` without overriding ``lower``: :meth:`LeafEvaluator.evaluates_as`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Sequence
+from typing import Any
+
+import numpy as np
+
+from hybridsa.types import FastRNG
+
+
+class LeafEvaluator:
+    """A leaf evaluator: the return estimated from a newly expanded node (the module docstring lists the hooks).
+
+    Attributes:
+        needs_belief: ``evaluate`` receives the node's belief as a fifth argument (the Python engine then tracks
+            node beliefs; such an evaluator lowers only through its own ``lower``).
+    """
+
+    needs_belief = False
+
+    def bind(self, model, discount: float, np_rng: np.random.Generator) -> None:
+        """Once, at construction: the planning model, its discount and the planner's numpy stream."""
+        self.model, self.discount, self.np_rng = model, discount, np_rng
+
+    def evaluate(self, s: Hashable, x: Any, depth_left: int, rng: FastRNG, belief=None) -> float:
+        """The estimated return from ``(s, x)`` with ``depth_left`` steps left (0 when none are)."""
+        raise NotImplementedError
+
+    def prepare(self, lowered, max_depth: int) -> None:
+        """At ``reset``: ``lowered`` is the compiled engine's LoweredModel, None on the Python engine."""
+
+    def start_search(self, s: Hashable, belief, depth: int) -> None:
+        """At each ``plan``: the root's state and belief and the search depth (steps to go)."""
+
+    def search_info(self) -> dict:
+        """After each Python-engine ``plan``: entries for ``PlanResult.info``."""
+        return {}
+
+    def lower(self, lowered):
+        """The compiled twin for the planner's life, a ``LoweredEvaluator`` (hybridsa/planners/compiled/
+        evaluators.py) for ``lowered`` (this evaluator is bound), or None: it does not compile."""
+        return None
+
+    def lower_search(self, lowered):
+        """The compiled twin for the coming search only (after :meth:`start_search`), or None to keep ``lower``'s."""
+        return None
+
+    def evaluates_as(self, cls: type) -> bool:
+        """Whether ``evaluate`` is ``cls``'s own: a built-in evaluator's ``lower`` describes ``cls.evaluate``, so a
+        subclass that replaces ``evaluate`` (and not ``lower``) must not inherit that twin."""
+        return type(self).evaluate is cls.evaluate
+
+
+class ActionPrior:
+    """A PUCT prior over the legal actions of a new node (the module docstring lists the hooks).
+
+    Attributes:
+        needs_belief: ``probabilities`` receives the node's belief (else None).
+    """
+
+    needs_belief = False
+
+    def probabilities(self, s: Hashable, actions: Sequence[int], belief, depth: int) -> list[float]:
+        """Prior mass on each of ``actions`` (legal, in the model's order) at a node ``depth`` steps below the root."""
+        raise NotImplementedError
+
+    def start_search(self, s: Hashable, belief, depth: int) -> None:
+        """At each ``plan``, before the root is made (the prior is asked about it)."""
+
+    def search_info(self) -> dict:
+        """After each Python-engine ``plan``: entries for ``PlanResult.info``."""
+        return {}
+
+    def lower(self) -> str | None:
+        """``"uniform"`` when the compiled kernel's uniform PUCT prior is this prior, else None (it does not
+        compile; a per-search prior table comes with the leaf evaluator's ``lower_search`` instead)."""
+        return None
+
+
+def check_plugins(evaluator, prior=None) -> None:
+    """Refuse plug-ins that do not subclass the contract's classes, naming the class to subclass.
+
+    Why: the engines call every hook directly (no ``getattr`` discovery), so an object missing one would fail in
+    the middle of a search; subclassing gives it the defaults.
+
+    Raises:
+        TypeError: ``evaluator`` is not a LeafEvaluator, or ``prior`` (when not None) not an ActionPrior.
+    """
+    if not isinstance(evaluator, LeafEvaluator):
+        raise TypeError(f"leaf evaluator {type(evaluator).__name__} must subclass "
+                        "hybridsa.planners.plugins.LeafEvaluator (its hooks and their defaults are documented there)")
+    if prior is not None and not isinstance(prior, ActionPrior):
+        raise TypeError(f"prior {type(prior).__name__} must subclass hybridsa.planners.plugins.ActionPrior "
+                        "(its hooks and their defaults are documented there)")
