@@ -96,7 +96,13 @@ class Model(Protocol):
 
 @runtime_checkable
 class Belief(Protocol):
-    """An immutable distribution over the hidden part ``x``."""
+    """An immutable distribution over the hidden part ``x``; the engines' root sampler.
+
+    Root sampling (both engines) calls ``sample(rng, n)``.  A belief may also offer the compiled engine's fast path
+    ``sample_arrays(rng, n)``: the same draws as kernel arrays, for a model lowered with an ``array_encoder``
+    (hybridsa/models/lowered.py ``sample_root``; the BA-MOMDP belief), so no Python object is built per sample.
+    The leaf evaluator and prior plug-ins are in hybridsa/planners/plugins.py.
+    """
 
     log_evidence: float
 
