@@ -1,7 +1,9 @@
 """hybridsa: planning in shared-autonomy systems with stochastic, partially observable operators.
 
-The small public API: the contracts, the one MCTS engine and its plug points, the beliefs, the
-model builders, the exact and value-iteration solvers and the episode runner.  The learned layer
+The small public API.  The one obvious path: ``read_pomdp`` (a ``.pomdp`` file) or a domain's Problem,
+``make_planner`` (the compiled engine where the model lowers, else the Python one), ``run_episode``.  Beside them:
+the contracts, both engines (``MCTS``; ``CompiledMCTS``, imported on first use since it loads numba) and their
+plug-ins, the beliefs, the model builders, and the exact and value-iteration solvers.  The learned layer
 (``hybridsa.learn``, which imports torch) and the domains are imported from their modules.
 """
 
@@ -15,11 +17,14 @@ from hybridsa.beliefs import (
                               PolynomialBelief,
                               WeightedParticles,
 )
+from hybridsa.io.cassandra import read_pomdp
 from hybridsa.models.hppmdp import HPPMDP
 from hybridsa.models.mdp import TabularMDP
 from hybridsa.models.pomdp import TabularPOMDP
 from hybridsa.planners.evaluators import PolicyRollout, RandomRollout, UniformPrior, ValueFunction, ValueTable
+from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
 from hybridsa.planners.exact import ExactPlanner, ExactSolver, ExactTooLarge
+from hybridsa.planners.factory import make_planner
 from hybridsa.planners.mcts import MCTS, MCTSSettings
 from hybridsa.planners.value_iteration import finite_horizon, value_iteration
 from hybridsa.runs.episodes import EpisodeResult, run_episode
@@ -39,8 +44,22 @@ from hybridsa.types import (
 
 __version__ = "0.1.0"
 
+def __getattr__(name: str):
+    """``hybridsa.CompiledMCTS``, imported on first use (it loads numba, which ``import hybridsa`` does not need)."""
+    if name == "CompiledMCTS":
+        from hybridsa.planners.compiled import CompiledMCTS
+
+        return CompiledMCTS
+    raise AttributeError(f"module 'hybridsa' has no attribute {name!r}")
+
+
 __all__ = [
                               "HPPMDP",
+                              "ActionPrior",
+                              "CompiledMCTS",
+                              "LeafEvaluator",
+                              "make_planner",
+                              "read_pomdp",
                               "MCTS",
                               "BAMOMDPBelief",
                               "Belief",

@@ -38,32 +38,67 @@ def mcts(problem: Problem, seed: int, settings: MCTSSettings, evaluator=None, pr
         prior: a PUCT prior (default: uniform when ``settings.selection == "puct"``).
         model: ``problem -> planning model`` when the planner plans with a model other than the
             problem's (Ch.6's cont-MOMDP with its own n_m); default ``problem.model``.
-        backend: "python" (the reference engine), "compiled" (the numba kernel; refuses a
-            configuration that does not lower) or "auto" (compiled where the model, evaluator
-            and prior lower, else Python). ``PlanResult.info["engine"]`` says which ran.
+        backend: see :func:`engine`.
 
     Returns:
         an :class:`~hybridsa.planners.mcts.MCTS` or a
         :class:`~hybridsa.planners.compiled.CompiledMCTS` (the same public API).
     """
+    m = problem.model if model is None else model(problem)
+    return engine(m, replace(settings, seed=seed), evaluator, prior, backend)
+
+
+def engine(model, settings: MCTSSettings, evaluator=None, prior=None, backend: str = "auto"):
+    """The search engine on ``model``.
+
+    Args:
+        backend: "python" (the reference engine), "compiled" (the numba kernel; refuses a
+            configuration that does not lower) or "auto" (compiled where the model, evaluator
+            and prior lower, else Python). ``PlanResult.info["engine"]`` says which ran.
+    """
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
-    m = problem.model if model is None else model(problem)
-    st = replace(settings, seed=seed)
     if backend != "python":
         try:
             from hybridsa.planners.compiled import CompiledMCTS, can_compile  # numba: imported only here
         except ImportError as err:  # no numba: the Python engine runs everything
             if backend == "compiled":
                 raise ValueError(f"backend 'compiled' needs numba ({err})") from err
-            return MCTS(m, st, evaluator=evaluator, prior=prior)
-        if can_compile(m, evaluator, prior):
-            return CompiledMCTS(m, st, evaluator=evaluator, prior=prior)
+            return MCTS(model, settings, evaluator=evaluator, prior=prior)
+        if can_compile(model, evaluator, prior):
+            return CompiledMCTS(model, settings, evaluator=evaluator, prior=prior)
         if backend == "compiled":
-            raise ValueError(f"backend 'compiled': {type(m).__name__} with evaluator "
+            raise ValueError(f"backend 'compiled': {type(model).__name__} with evaluator "
                              f"{type(evaluator).__name__} and prior {type(prior).__name__} does not lower; "
                              "use backend=auto or python")
-    return MCTS(m, st, evaluator=evaluator, prior=prior)
+    return MCTS(model, settings, evaluator=evaluator, prior=prior)
+
+
+def make_planner(target, backend: str = "auto", seed: int = 0, evaluator=None, prior=None, **settings):
+    """The search engine for a problem, a ``.pomdp`` file or a model: the one-call API (``hybridsa.make_planner``).
+
+    Args:
+        target: a :class:`~hybridsa.types.Problem`, what :func:`hybridsa.io.read_pomdp` returns (both have a
+            ``model``), or a model itself.
+        backend: "auto" (the compiled kernel where the model, evaluator and prior lower, else the Python engine),
+            "compiled" (refuses what does not lower, naming it) or "python".
+        seed: the planner's seed (its randomness is this seed's alone).
+        evaluator, prior: plug-ins (hybridsa/planners/plugins.py); default a random rollout and, under PUCT, uniform.
+        settings: :class:`~hybridsa.planners.mcts.MCTSSettings` fields (``max_depth``, ``exploration``, ...).
+
+    Returns:
+        a planner with ``plan(s, belief, budget)``, ``advance`` and ``reset``; ``plan(...).info["engine"]`` says
+        which engine ran.
+
+    Raises:
+        ValueError: an unknown backend or setting, or ``backend="compiled"`` on what does not lower.
+    """
+    fields = set(MCTSSettings.__dataclass_fields__) - {"seed"}
+    unknown = set(settings) - fields
+    if unknown:
+        raise ValueError(f"unknown settings {sorted(unknown)}; the settings are {sorted(fields)}")
+    model = getattr(target, "model", target)
+    return engine(model, MCTSSettings(seed=seed, **settings), evaluator, prior, backend)
 
 
 @budgetless
