@@ -7,7 +7,7 @@ deliberately small so that any chapter's model, belief or planner can be written
 Conventions
 -----------
 * Actions are integers ``0 .. model.num_actions - 1``; ``model.actions(s)`` lists the legal ones.
-* ``model.step`` draws scalars from a :class:`random.Random` (``FastRNG``).  DESIGN.md asks for an
+* ``model.step`` draws scalars from a :class:`random.Random` (``FastRNG``).  docs/design.md asks for an
   ``np.random.Generator`` everywhere, but a scalar ``Generator.random()`` costs ~290 ns here
   against ~23 ns for ``random.Random.random()`` (measured on this machine), and the search calls
   ``step`` millions of times.  Vectorised code (belief sampling, batched rollouts) keeps using

@@ -13,7 +13,7 @@ from hybridsa.types import Belief, Budget, ImpossibleObservation, PlanResult
 
 
 def check_belief(belief, transition, rng_seed: int = 0, n_samples: int = 2000) -> None:
-    """Check the Belief contract of DESIGN.md on one belief and one possible transition.
+    """Check the Belief contract of docs/design.md on one belief and one possible transition.
 
     Args:
         belief: the belief to check (must have a possible outcome ``transition``).

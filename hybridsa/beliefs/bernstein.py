@@ -2,7 +2,7 @@
 
 The seed (Ch.5) writes beliefs and transition probabilities as monomial sums
 ``sum_j beta_j prod_i theta_i^{a_ij}``.  Products of such sums cancel catastrophically after a few
-tens of updates, so every polynomial here is stored in the Bernstein basis (DESIGN.md, "Polynomial
+tens of updates, so every polynomial here is stored in the Bernstein basis (docs/design.md, "Polynomial
 beliefs"):
 
 * **box**, ``dim = N``: ``p(theta) = sum_k c_k prod_i B_{k_i, n_i}(theta_i)`` with

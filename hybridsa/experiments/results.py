@@ -218,9 +218,9 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
 
 
 def summarise(rows: Iterable[dict], experiment: str) -> dict:
-    """Group episodes by (domain, planner, setting) into the summary.json structure of DESIGN.md.
+    """Group episodes by (domain, planner, setting) into the summary.json structure of docs/design.md ("Runs and their files").
 
-    Rows carry ``domain`` besides DESIGN.md's keys, so that a sweep over domains merges cleanly.
+    Rows carry ``domain`` besides those keys, so that a sweep over domains merges cleanly.
 
     Raises:
         ValueError: two rows of the same episode (domain, planner, setting, seed): n would count it twice.

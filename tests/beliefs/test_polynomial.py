@@ -102,7 +102,7 @@ def test_monomial_roundtrip_product_and_integrals():
                       for a, b in t1.items())
         assert p.integral() == pytest.approx(lit, rel=1e-12)
     lin = BP.linear(0.4, [0.3], "box")
-    np.testing.assert_allclose(lin.coeffs, [0.4, 0.7])  # DESIGN.md: 0.4 + 0.3t = 0.4(1-t) + 0.7t
+    np.testing.assert_allclose(lin.coeffs, [0.4, 0.7])  # docs/design.md: 0.4 + 0.3t = 0.4(1-t) + 0.7t
 
 
 def test_large_degree_product_is_stable():
