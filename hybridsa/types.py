@@ -7,7 +7,7 @@ deliberately small so that any chapter's model, belief or planner can be written
 Conventions
 -----------
 * Actions are integers ``0 .. model.num_actions - 1``; ``model.actions(s)`` lists the legal ones.
-* ``model.step`` draws scalars from a :class:`random.Random` (``FastRNG``).  DESIGN.md asks for an
+* ``model.step`` draws scalars from a :class:`random.Random` (``FastRNG``).  docs/design.md asks for an
   ``np.random.Generator`` everywhere, but a scalar ``Generator.random()`` costs ~290 ns here
   against ~23 ns for ``random.Random.random()`` (measured on this machine), and the search calls
   ``step`` millions of times.  Vectorised code (belief sampling, batched rollouts) keeps using
@@ -97,7 +97,13 @@ class Model(Protocol):
 
 @runtime_checkable
 class Belief(Protocol):
-    """An immutable distribution over the hidden part ``x``."""
+    """An immutable distribution over the hidden part ``x``; the engines' root sampler.
+
+    Root sampling (both engines) calls ``sample(rng, n)``.  A belief may also offer the compiled engine's fast path
+    ``sample_arrays(rng, n)``: the same draws as kernel arrays, for a model lowered with an ``array_encoder``
+    (hybridsa/models/lowered.py ``sample_root``; the BA-MOMDP belief), so no Python object is built per sample.
+    The leaf evaluator and prior plug-ins are in hybridsa/planners/plugins.py.
+    """
 
     log_evidence: float
 
