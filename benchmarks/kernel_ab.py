@@ -63,7 +63,10 @@ def _guided(domain: str, sims: int, reps: int) -> float:
     import torch
 
     from hybridsa.learn.features import FeatureEncoder, FeatureSpec
-    from hybridsa.learn.guide import Guide
+    try:
+        from hybridsa.learn.guide import Guide
+    except ImportError:  # a baseline checkout from before hybridsa/learn/guide.py
+        from hybridsa.learn.guided import Guide
     from hybridsa.learn.guided import guided_mcts
     from hybridsa.learn.nets import BeliefNet, NetConfig, NumpyNet
     from hybridsa.planners.mcts import MCTSSettings
@@ -120,7 +123,9 @@ def _run_worker(checkout: Path, sims: int, reps: int, workloads: list[str]) -> d
     env = dict(os.environ, PYTHONPATH=str(checkout))
     cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", "--sims", str(sims), "--reps", str(reps),
            "--workloads", *workloads]
-    done = subprocess.run(cmd, cwd=checkout, env=env, capture_output=True, text=True, check=True)
+    done = subprocess.run(cmd, cwd=checkout, env=env, capture_output=True, text=True)
+    if done.returncode:
+        raise RuntimeError(f"the worker on {checkout} failed:\n{done.stderr[-3000:]}")
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 

@@ -398,7 +398,7 @@ rows:
 
   - id: learned_hundredth
     chapter: "learned ([docs](docs/learned/hundredth_beliefs.md))"
-    seed: "issue #20: guided search at 1/100 of the simulations is no worse than pure search by more than 2 %, and beats it at equal wall time"
+    seed: "(beyond the seed) guided search at 1/100 of the simulations is no worse than pure search by more than 2 %, and beats it at equal wall time"
     command: >-
       python eval/evaluate.py experiment=hundredth_DOMAIN checkpoint=docs/learned/hundredth/DOMAIN_net.pt
       hydra.run.dir=RUN && python benchmarks/hundredth.py --domain DOMAIN --out docs/learned/hundredth --arm ... &&

@@ -1,8 +1,8 @@
-"""Regenerate or check the README findings table from docs/findings.yaml and the files it cites.
+"""Regenerate or check the findings: the README's one-line table and docs/findings.md, from docs/findings.yaml.
 
-    python eval/findings_table.py            # print the section
-    python eval/findings_table.py --write    # rewrite README.md between the findings markers
-    python eval/findings_table.py --check    # exit 1 with a diff if README.md differs
+    python eval/findings_table.py            # print the README section
+    python eval/findings_table.py --write    # rewrite README.md between the findings markers, and docs/findings.md
+    python eval/findings_table.py --check    # exit 1 with a diff if either differs
 """
 
 from __future__ import annotations
@@ -14,11 +14,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from hybridsa.experiments.findings import readme_section, render, replace_section
+from hybridsa.experiments.findings import readme_section, render, render_details, render_summary, replace_section
 
 ROOT = Path(__file__).resolve().parents[1]
 
-__all__ = ["main", "render"]
+__all__ = ["main", "render", "render_details", "render_summary"]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -28,22 +28,27 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--root", default=str(ROOT), help="repository root (default: this checkout)")
     args = ap.parse_args(argv)
     root = Path(args.root)
-    section = render(root)
-    readme = root / "README.md"
+    section, details = render_summary(root), render_details(root)
+    readme, details_path = root / "README.md", root / "docs" / "findings.md"
     if args.write:
         readme.write_text(replace_section(readme.read_text(), section))
-        print(f"wrote the findings section of {readme}")
+        details_path.write_text(details)
+        print(f"wrote the findings section of {readme} and {details_path}")
         return 0
     if args.check:
-        current = readme_section(readme.read_text())
-        if current != section:
-            sys.stdout.writelines(difflib.unified_diff(current.splitlines(True), section.splitlines(True),
-                                                       "README.md (committed)", "README.md (regenerated)"))
-            print("\nREADME findings table differs from docs/findings.yaml: run python eval/findings_table.py --write",
-                  file=sys.stderr)
-            return 1
-        print("README findings table is up to date")
-        return 0
+        stale = 0
+        current_details = details_path.read_text() if details_path.exists() else ""
+        for name, current, fresh in (("README.md", readme_section(readme.read_text()), section),
+                                     ("docs/findings.md", current_details, details)):
+            if current != fresh:
+                sys.stdout.writelines(difflib.unified_diff(current.splitlines(True), fresh.splitlines(True),
+                                                           f"{name} (committed)", f"{name} (regenerated)"))
+                print(f"\n{name} differs from docs/findings.yaml: run python eval/findings_table.py --write",
+                      file=sys.stderr)
+                stale = 1
+        if not stale:
+            print("README findings table and docs/findings.md are up to date")
+        return stale
     sys.stdout.write(section)
     return 0
 

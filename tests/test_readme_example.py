@@ -1,17 +1,15 @@
-"""The README's worked example of a new domain must run as written."""
+"""The worked example of a new domain (docs/adding_a_domain.md, linked from the README) must run as written."""
 
 import re
 from pathlib import Path
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+PAGE = Path(__file__).resolve().parents[1] / "docs" / "adding_a_domain.md"
 
 
 def test_adding_a_domain_example_runs(capsys):
-    text = README.read_text()
-    section = text[text.index("## Adding a domain"):]
-    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    code = re.search(r"```python\n(.*?)```", PAGE.read_text(), re.S).group(1)
     namespace: dict = {}
-    exec(compile(code, "README.md:adding-a-domain", "exec"), namespace)
+    exec(compile(code, "docs/adding_a_domain.md", "exec"), namespace)
     out = capsys.readouterr().out
     assert "POMCP asks the" in out
     # Hand check: with 4 tries and p_expert = 1/2, asking the human first is worth it

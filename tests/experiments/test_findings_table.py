@@ -8,14 +8,31 @@ import pytest
 import yaml
 
 from hybridsa.experiments import findings
-from hybridsa.experiments.findings import Point, combine, point_verdict, readme_section, render
+from hybridsa.experiments.findings import (
+    Point,
+    combine,
+    point_verdict,
+    readme_section,
+    render,
+    render_details,
+    render_summary,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def test_readme_table_equals_the_rendered_one():
+def test_readme_table_and_details_page_equal_the_rendered_ones():
     current = readme_section((ROOT / "README.md").read_text())
-    assert current == render(ROOT), "README findings table is stale: run python eval/findings_table.py --write"
+    assert current == render_summary(ROOT), "README findings table is stale: run python eval/findings_table.py --write"
+    assert (ROOT / "docs/findings.md").read_text() == render_details(ROOT), "docs/findings.md is stale"
+
+
+def test_readme_rows_are_one_line_each_and_link_their_details():
+    rows = [line for line in render_summary(ROOT).splitlines() if line.startswith("| F")]
+    assert rows and all(len(r) <= 400 for r in rows)
+    details = render_details(ROOT)
+    for i, row in enumerate(rows, 1):
+        assert f"(docs/findings.md#f{i})" in row and f'<a id="f{i}"></a>F{i} |' in details
 
 
 def _copy_sources(tmp_path: Path) -> Path:
@@ -89,7 +106,11 @@ def test_check_cli_fails_on_a_stale_readme(tmp_path, capsys):
     root = _copy_sources(tmp_path)
     readme = (ROOT / "README.md").read_text()
     (root / "README.md").write_text(readme)
+    (root / "docs/findings.md").write_text((ROOT / "docs/findings.md").read_text())
     assert cli.main(["--check", "--root", str(root)]) == 0
+    (root / "docs/findings.md").write_text("edited by hand\n")
+    assert cli.main(["--check", "--root", str(root)]) == 1
+    (root / "docs/findings.md").write_text((ROOT / "docs/findings.md").read_text())
     (root / "README.md").write_text(readme.replace("| F1 |", "| F1 (edited) |"))
     assert cli.main(["--check", "--root", str(root)]) == 1
     assert "F1 (edited)" in capsys.readouterr().out
