@@ -71,26 +71,6 @@ from hybridsa.types import ModelError
 HIDDEN_KINDS = ("categorical", "theta", "ignored", "custom")
 
 
-class RowBonus(NamedTuple):
-    """Rewards of a row beyond its outcome's (a robot's bid search, hybridsa/planners/compiled/bid.py); empty
-    arrays for every other model.  R rows, K outcomes:
-
-    ``row_bonus (R,)`` added to every step of the row; ``row_horizon (R,)`` bool, the row collects the horizon value
-    ``out_v (K,)`` of its outcome when ``out_gate (K,)`` (bool) holds for the sampled one; ``expected``: the outcome
-    rewards (and horizon values) enter as their θ-expectation over the row, not the sampled outcome's.
-    """
-
-    row_bonus: np.ndarray
-    row_horizon: np.ndarray
-    out_v: np.ndarray
-    out_gate: np.ndarray
-    expected: bool
-
-
-#: the RowBonus of a model without one
-NO_BONUS = RowBonus(np.zeros(0), np.zeros(0, dtype=bool), np.zeros(0), np.zeros(0, dtype=bool), False)
-
-
 class ModelArrays(NamedTuple):
     """What the compiled search reads of a :class:`LoweredModel` (the module docstring gives each field's shape).
 
@@ -119,7 +99,6 @@ class ModelArrays(NamedTuple):
     drift_mu: np.ndarray
     drift_noise: float
     level_group: np.ndarray
-    bonus: RowBonus = NO_BONUS
 
 
 @dataclass(frozen=True)

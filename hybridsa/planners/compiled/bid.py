@@ -12,7 +12,7 @@ each bid: at most ``1 + B + B^2`` states for B outcomes per step (21 for the seq
 * per outcome the weight ``(1 - α) r(s, a, s')`` and at the horizon ``V_i(s')``, per row the bonus
   ``α · bonus(hist, s, a)`` (human rows; 0 otherwise), both computed here in Python with the
   BonusModel's own cached posteriors, so the numbers are the Python search's;
-* the kernel's bid step (:func:`~hybridsa.planners.compiled.kernel.bonus_step`) adds the bonus to the θ-expected sum of
+* the kernel's step, given a :class:`RowBonus`, adds the bonus to the θ-expected sum of
   the weights (``expected_rewards``) or to the sampled outcome's weight.
 
 The autonomy rollout becomes a policy table over the enumerated states.  A horizon whose tree
@@ -22,14 +22,38 @@ search runs.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
-from hybridsa.models.lowered import RowBonus, build_lowered
+from hybridsa.models.lowered import build_lowered
 from hybridsa.planners.compiled.planner import CompiledMCTS
 from hybridsa.planners.policy_table import PolicyTableRollout
 
 #: The largest enumerated search tree (states) that is lowered; beyond it the Python search runs.
 MAX_STATES = 20_000
+
+
+class RowBonus(NamedTuple):
+    """Rewards of a row beyond its outcome's, for the kernel's step (hybridsa/planners/compiled/kernel.py).
+
+    The bidding system's search model (:class:`hybridsa.planners.bidding.BonusModel`) rewards a step with
+    ``(1 - α) Σ_s' T_θ(s, a, s') r(s, a, s')`` (the θ-conditional expected reward), plus the variance bonus of a
+    human action, plus at the horizon ``Σ_s' T_θ(s, a, s') V_i(s')``.  With ``expected`` the reward of row ``r`` is
+    ``row_bonus[r] + Σ_k P_θ(k) out_reward[k]`` over the row's outcomes, else ``row_bonus[r] + out_reward[k]`` of
+    the sampled outcome; ``out_reward[k]`` holds the outcome's ``(1 - α) r``.  A horizon row (``row_horizon``) adds
+    ``Σ_k P_θ(k) out_v[k]`` (or ``out_v`` of the sampled k) only when the *sampled* outcome is not final
+    (``out_gate``), as BonusModel.step does, so that the two back ends agree (docs/compiled.md).
+
+    Shapes (R rows, K outcomes): row_bonus (R,) float64, row_horizon (R,) bool, out_v (K,) float64, out_gate (K,)
+    bool; expected: bool.
+    """
+
+    row_bonus: np.ndarray
+    row_horizon: np.ndarray
+    out_v: np.ndarray
+    out_gate: np.ndarray
+    expected: bool
 
 
 class BidSearch:
@@ -42,7 +66,7 @@ class BidSearch:
         route: (n,) int64 autonomy-rollout actions per id.
         row_horizon: (S * A,) bool, the row's step is the horizon's (it collects V_i).
         out_v / out_gate: (K,) float64 ``V_i(s')`` and bool "s' is not final" per outcome of a
-            horizon row (kernel.bonus_step says how they enter the reward).
+            horizon row (RowBonus says how they enter the reward).
     """
 
     def __init__(self, lowered, keys, row_bonus, route, row_horizon, out_v, out_gate):
@@ -143,6 +167,9 @@ class CompiledBidSearch(CompiledMCTS):
     def __init__(self, search: BidSearch, settings, expected_rewards: bool = True, autonomy_rollout: bool = True):
         ev = PolicyTableRollout(search.route) if autonomy_rollout else None
         super().__init__(search, settings, evaluator=ev, capacity=256)
-        # the kernel's bid step (kernel.bonus_step) reads the rows' bonus and horizon values from the model arrays
-        self._m = self._m._replace(bonus=RowBonus(search.row_bonus, search.row_horizon, search.out_v, search.out_gate,
-                                                  bool(expected_rewards)))
+        self._bonus = RowBonus(search.row_bonus, search.row_horizon, search.out_v, search.out_gate,
+                               bool(expected_rewards))
+
+    def _kernel_extras(self) -> tuple:
+        """``(bonus, None)``: the kernel's step adds the rows' bonus and θ-expected rewards (kernel.py)."""
+        return self._bonus, None

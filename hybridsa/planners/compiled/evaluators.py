@@ -13,7 +13,6 @@ VALUE          ValueTable                       ``values[s, x]`` (0 when depth_l
 GOAL           GoalDistance                     ``-cost * min(dist[s], depth_left)``
 VALUE_TOGO     a per-search table               ``values[s, min(depth_left, V - 1)]``
 NET_TOGO       a lazy per-search table          the same, each entry computed on first read
-GUIDED         (guided search, guided.py)       the network at the new node's belief (guided_leaf.py)
 =============  ===============================  ===============================================
 
 ``VALUE_TOGO`` is the protocol for evaluators whose table changes with each search (the frozen-belief
@@ -23,8 +22,8 @@ network leaf, hybridsa/learn/root_leaf.py): ``evaluator.compiled_values(lowered)
 the PUCT prior ``(S, K, A)`` by state, steps left (capped at K - 1) and legal slot, which the kernel
 uses in place of the uniform one (None: uniform).
 
-One evaluator type for all kinds (placeholders of the same types fill the unused fields) means one compiled loop
-for every search: the kernel branches on ``kind`` at the leaf, once per simulation.
+One evaluator type for all kinds (placeholders of the same types fill the unused fields): the kernel branches on
+``kind`` at the leaf, once per simulation.
 
 ``NET_TOGO`` is the lazy form of the frozen-belief table: ``evaluator.compiled_net(lowered)`` returns a
 :class:`~hybridsa.planners.compiled.net.LazyNetTable`, whose ``values`` are NaN until the kernel first reads
@@ -43,11 +42,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from hybridsa.planners.compiled.guided_leaf import NO_GUIDE, LoweredGuide
 from hybridsa.planners.compiled.net import NO_NET
 
-#: the kinds; the kernel tests ``kind <= POLICY`` for the rollout evaluators, so RANDOM and POLICY stay 0 and 1
-RANDOM, POLICY, VALUE, GOAL, VALUE_TOGO, NET_TOGO, GUIDED = 0, 1, 2, 3, 4, 5, 6
+RANDOM, POLICY, VALUE, GOAL, VALUE_TOGO, NET_TOGO = 0, 1, 2, 3, 4, 5
 #: the unused tables of a kind (never read)
 _ONES_F, _ONES_I = np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
 
@@ -61,8 +58,6 @@ class LoweredEvaluator(NamedTuple):
     prior: np.ndarray = np.zeros((1, 1, 1))
     #: NET_TOGO: LazyNetTable.arrays() (hybridsa/planners/compiled/net.py); placeholders of the same types otherwise
     net: tuple = NO_NET
-    #: GUIDED: the network, its memo and counters (guided_leaf.LoweredGuide); placeholders of the same types otherwise
-    guide: LoweredGuide = NO_GUIDE
 
 
 def kernel_array(a, dtype=np.float64) -> np.ndarray:

@@ -3,7 +3,7 @@
 The Python reference is ``hybridsa.learn.guided.guided_mcts``: the engine (planners/mcts.py) with
 ``NetValue`` (the value head at a new node's belief) as leaf evaluator and, under PUCT,
 ``NetPrior`` (the policy head's masked softmax, mixed with uniform) as prior.  Here the loop is the
-one kernel (hybridsa/planners/compiled/kernel.py) with a GUIDED evaluator
+one kernel (hybridsa/planners/compiled/kernel.py) with a guide
 (:mod:`~hybridsa.planners.compiled.guided_leaf`), which tracks each node's
 categorical belief in a ``(N, X)`` array and runs the MLP at every expansion; the network comes
 as arrays (:class:`~hybridsa.planners.compiled.net.LoweredNet`,
@@ -26,7 +26,6 @@ import numpy as np
 
 from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.planners.compiled.belief import outcome_probs
-from hybridsa.planners.compiled.evaluators import GUIDED, LoweredEvaluator
 from hybridsa.planners.compiled.guided_leaf import LoweredGuide
 from hybridsa.planners.compiled.net import LoweredFeatures, LoweredNet, build_features, masked_prior, net_forward
 from hybridsa.planners.compiled.net_memo import grown, new_memo
@@ -187,10 +186,9 @@ class CompiledGuidedMCTS(CompiledMCTS):
         L = self.lowered
         masked_prior(out, L.legal[s], L.legal_count[s], self.prior_mix, self.tree.edge_prior[0])
 
-    def _kernel_evaluator(self) -> LoweredEvaluator:
-        """The GUIDED evaluator of the next kernel call: the network, its memo (grown when half full, so it is
-        rebuilt per call) and counters (hybridsa/planners/compiled/guided_leaf.py)."""
+    def _kernel_extras(self) -> tuple:
+        """``(None, guide)``: the network, its memo (grown when half full, so it is rebuilt per call) and counters
+        (hybridsa/planners/compiled/guided_leaf.py)."""
         self._memo = grown(self._memo, self._memo_max)
-        guide = LoweredGuide(self._net, self._feats, self._memo, self._counts, self._out_p, self.prior_mix,
-                            self.rollout_steps)
-        return self._ev._replace(kind=GUIDED, guide=guide)
+        return None, LoweredGuide(self._net, self._feats, self._memo, self._counts, self._out_p, self.prior_mix,
+                                  self.rollout_steps)

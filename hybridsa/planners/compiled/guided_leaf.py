@@ -1,9 +1,9 @@
 """Guided search's leaf in the kernel: the node's belief, the network's value and prior, its policy-head rollout.
 
-Guided search runs the one loop of hybridsa/planners/compiled/kernel.py with a ``GUIDED`` evaluator
-(:class:`~hybridsa.planners.compiled.evaluators.LoweredEvaluator` whose ``guide`` is a :class:`LoweredGuide`).  The
-loop reads each node's PUCT prior from the tree's ``edge_prior`` and, when a simulation leaves the tree, calls
-:func:`guided_leaf`, which does what the Python engine's ``NetValue`` / ``NetPrior`` plug-ins do:
+Guided search runs the one loop of hybridsa/planners/compiled/kernel.py with a :class:`LoweredGuide` as its
+``guide`` argument.  The loop reads each node's PUCT prior from the tree's ``edge_prior``; when a simulation leaves
+the tree, its leaf code does what the Python engine's ``NetValue`` / ``NetPrior`` plug-ins do, with the helpers here
+(:func:`net_eval`, :func:`net_rollout`):
 
 * every node carries its categorical belief ``node_belief[n] (X,)``, computed at expansion from
   the parent's by :func:`~hybridsa.planners.compiled.belief.categorical_update` (the Python
@@ -43,8 +43,8 @@ import numpy as np
 from numba import njit
 
 from hybridsa.planners.compiled.belief import categorical_update
-from hybridsa.planners.compiled.net import build_features, masked_prior, net_forward
-from hybridsa.planners.compiled.net_memo import memo_find, memo_store, new_memo
+from hybridsa.planners.compiled.net import build_features, net_forward
+from hybridsa.planners.compiled.net_memo import memo_find, memo_store
 from hybridsa.planners.compiled.rng import uniform
 
 
@@ -56,16 +56,6 @@ class LoweredGuide(NamedTuple):
     out_p: np.ndarray
     mix: float
     rollout_steps: int
-
-
-def _no_guide() -> LoweredGuide:
-    net = (np.zeros((1, 1)), np.zeros((0, 1, 1)), np.zeros((1, 1)), np.zeros((1, 2)), np.zeros(2), True, 0.0, 1.0)
-    return LoweredGuide(net, (np.zeros((1, 1)), 1, False), new_memo(1, 1, 1), np.zeros(2, dtype=np.int64),
-                       np.zeros(1), 0.0, 0)
-
-
-#: the guide of every evaluator but GUIDED (the same types; never read)
-NO_GUIDE = _no_guide()
 
 
 @njit(cache=True)
@@ -95,34 +85,15 @@ def net_eval(net, feats, memo, counts, s, b, togo, feat, h, h2, out):
 
 
 @njit(cache=True)
-def guided_leaf(guide, scratch, m, node_belief, edge_prior, node, n_new, expanded, s, a, s2, x2, o, depth, max_depth,
-                gamma, puct, rng):
-    """The leaf value after the step ``(s, a) -> (s2, x2, o)`` left the tree at ``node`` (module docstring).
-
-    ``n_new`` is the node just expanded (``expanded``), whose belief and (under ``puct``) prior row this writes;
-    otherwise the node cap was reached and the value head runs at ``node``'s belief.  ``m`` is the ModelArrays,
-    ``scratch`` :func:`guide_scratch`'s arrays.
-    """
+def net_rollout(guide, scratch, legal, legal_count, row_start, out_s2, out_x2, out_o, out_cum, out_reward, out_done, X,
+                A, bel, s2, x2, togo, depth, max_depth, gamma, rng):
+    """``NetValue``'s leaf with ``rollout_steps > 0``: greedy policy-head steps from ``(s2, x2)`` with the belief
+    ``bel (X,)`` updated along, then the value head with the steps left (the kernel has just evaluated the net at
+    the new node into ``scratch``'s ``out``).  The model's arrays come one by one (ModelArrays' fields)."""
     feat, h, h2, out, rb, rb2 = scratch
     net, feats, memo, counts = guide.net, guide.feats, guide.memo, guide.counts
     loc, scale = net[6], net[7]
-    X, A, legal, legal_count, row_start = m.X, m.A, m.legal, m.legal_count, m.row_start
-    out_s2, out_x2, out_o, out_cum, out_reward, out_done = m.out_s2, m.out_x2, m.out_o, m.out_cum, m.out_reward, \
-        m.out_done
-    fixed = feats[2]  # a goal problem's net: the root's steps to go everywhere (Guide.togo)
-    togo = max_depth if fixed else max_depth - depth
-    if expanded:
-        categorical_update(X, A, row_start, out_s2, out_x2, out_o, guide.out_p, node_belief[node], s, a, s2, o,
-                           node_belief[n_new])
-        bel = node_belief[n_new]
-    else:  # the node cap: the value head at the frontier node's belief
-        bel = node_belief[node]
-    # --- the network at (s2, bel, togo): the prior of the new node and the leaf value
-    net_eval(net, feats, memo, counts, s2, bel, togo, feat, h, h2, out)
-    if expanded and puct:
-        masked_prior(out, legal[s2], legal_count[s2], guide.mix, edge_prior[n_new])
-    if guide.rollout_steps == 0:
-        return out[0] * scale + loc
+    fixed = feats[2]
     # --- NetValue's rollout: greedy policy-head actions, the belief updated along, then the value head
     for j in range(X):
         rb[j] = bel[j]

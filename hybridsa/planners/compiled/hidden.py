@@ -32,7 +32,7 @@ def drift_theta(theta, mu, noise, z, rng):
         t = theta[1] + mu[1]
         if noise > 0.0:
             t += noise * normal(rng)
-        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        t = 0.0 if t < 0.0 else (min(t, 1.0))
         theta[0] = 1.0 - t
         theta[1] = t
         return
@@ -44,7 +44,7 @@ def drift_theta(theta, mu, noise, z, rng):
     tot = 0.0
     for i in range(K):
         y = theta[i] + mu[i] + noise * (z[i] - zbar)
-        y = 0.0 if y < 0.0 else (1.0 if y > 1.0 else y)
+        y = 0.0 if y < 0.0 else (min(y, 1.0))
         theta[i] = y
         tot += y
     for i in range(K):

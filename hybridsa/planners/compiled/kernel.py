@@ -8,37 +8,35 @@ simulation that leaves the tree evaluates at the frontier without expanding, as 
 ``hybridsa.planners.mcts``.
 
 Every compiled search runs this loop: plain search (any leaf evaluator), guided search (the network at each node's
-belief) and a robot's bid search (θ-expected rewards).  What differs is data, read at three places:
+belief) and a robot's bid search (θ-expected rewards).  The last two pass one argument more, and numba's dispatch on
+its type does the rest: ``guide`` (guided search's :class:`~.guided_leaf.LoweredGuide`) and ``bonus`` (the bid
+search's :class:`~.bid.RowBonus`) are None for every other search, and numba drops the branches of a None argument
+(``if guide is not None:``) before it compiles, so the plain loop carries neither, and no loop is written twice:
 
-==============  ============================================  ==================================================
-place           how often                                     the choice
-==============  ============================================  ==================================================
-selection       every tree step                               UCB1; PUCT with the uniform prior, the evaluator's
-                                                              per-search table ``ev.prior`` (a lazy net table
-                                                              fills its entry on first read) or the node's own
-                                                              ``t.edge_prior`` (GUIDED)
-the step        every step (tree and rollout)                 the sampled outcome's reward, or with a row bonus
-                                                              (``m.bonus``, a robot's bid search) the bonus and
-                                                              the θ-expected reward of the row
-the leaf        once per simulation that leaves the tree      ``ev.kind`` (evaluators.py): a table value, the
-                                                              network (:func:`~.guided_leaf.guided_leaf`), or a
-                                                              rollout with the evaluator's policy
-==============  ============================================  ==================================================
+==============  ===========================  ==========================================================================
+place           how often                    the choice
+==============  ===========================  ==========================================================================
+selection       every tree step              UCB1; PUCT with the node's own prior ``t.edge_prior`` (``guide``), the
+                                             evaluator's per-search table ``ev.prior`` (a lazy net table fills its entry
+                                             on first read) or uniform
+the step        every step (tree, rollout)   the sampled outcome's reward; with ``bonus`` also the row's bonus and
+                                             θ-expected reward, in the same sums
+the leaf        once per simulation that     the network at the new node's belief (``guide``, guided_leaf.py), or
+                leaves the tree              ``ev.kind``'s (evaluators.py): a table value, or a rollout with the
+                                             evaluator's policy
+==============  ===========================  ==========================================================================
 
-Each of selection, the step and the backup is written once, here, for all three searches; only work off the
-per-step path is a call (the network leaf :func:`~.guided_leaf.guided_leaf`, a lazy table entry
-:func:`~.net.fill_entry`, the seed Ch.6 hidden dynamics).  Why data and not a plug-in type per search, and why no
-per-step helpers (docs/compiled.md, "One loop"; measured on this loop against the three loops it replaced, Tiger at
-depth 1 and 20, one process, ``benchmarks/kernel_ab.py`` for the domains):
+Selection, the step, the leaf and the backup are written out here once; what is called is the network's forward
+pass and memo, the belief update, a policy-head rollout, a lazy table entry :func:`~.net.fill_entry` and the seed
+Ch.6 hidden dynamics.  Why (docs/compiled.md,
+"One loop"; measured on this loop against the three loops it replaced, ``benchmarks/kernel_ab.py``):
 
-* numba specialises on argument types, so a "site" NamedTuple whose class picks its hooks through
-  ``numba.extending.overload`` gives one loop per site without copies; but hooks that received the model, tree or
-  evaluator NamedTuple ran 2-5x slower, and even ``inline="always"`` helpers that receive plain arrays ran at
-  0.7-0.75x: numba increments and decrements the reference count of every array argument of an inlined call, and
-  in this loop's control flow its pruning pass does not remove them;
+* a "site" NamedTuple whose class picks its hooks through ``numba.extending.overload`` gave one loop per site, but
+  hooks that received the model, tree or evaluator NamedTuple ran 2-5x slower, and even ``inline="always"`` helpers
+  that receive plain arrays ran at 0.7-0.75x (Tiger at depth 1 and 20): numba increments and decrements the
+  reference count of every array argument of an inlined call, and in this loop its pruning pass does not remove them;
 * a jitted function passed as an argument is not cached by numba (every process would compile the loop anew);
-* with data, the three searches share one compiled loop (one compile, one cache entry); a plain search pays two
-  predictable branches per step for the bid bonus and one per tree step for the guided prior.
+* data flags read at run time (a first version) cost the plain loop 5-9 % and guided search 16-24 %.
 
 numba's cache keys the compiled loop on this file alone: after editing a helper in another file, clear
 ``__pycache__`` (or touch this file) so that the loop is compiled again.
@@ -54,21 +52,26 @@ import math
 import numpy as np
 from numba import njit
 
-from hybridsa.planners.compiled.evaluators import GOAL, GUIDED, NET_TOGO, POLICY, RANDOM, VALUE, VALUE_TOGO
-from hybridsa.planners.compiled.guided_leaf import guide_scratch, guided_leaf
+from hybridsa.planners.compiled.belief import categorical_update
+from hybridsa.planners.compiled.evaluators import GOAL, NET_TOGO, RANDOM, VALUE, VALUE_TOGO
+from hybridsa.planners.compiled.guided_leaf import guide_scratch, net_eval, net_rollout
 from hybridsa.planners.compiled.hidden import draw_level, drift_theta
-from hybridsa.planners.compiled.net import fill_entry
+from hybridsa.planners.compiled.net import fill_entry, masked_prior
 from hybridsa.planners.compiled.poly import poly_at
 from hybridsa.planners.compiled.rng import uniform
 
 
 @njit(cache=True)
-def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct, max_nodes, rng):
+def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct, max_nodes, rng):
     """Run simulations; see the module docstring.
 
     Args:
         m: :class:`~hybridsa.models.lowered.ModelArrays`; t: :class:`~hybridsa.planners.compiled.tree.TreeArrays`;
         ev: a :class:`~hybridsa.planners.compiled.evaluators.LoweredEvaluator`.
+        bonus: a robot's bid search: its :class:`~hybridsa.planners.compiled.bid.RowBonus`; else None.
+        guide: guided search: its :class:`~hybridsa.planners.compiled.guided_leaf.LoweredGuide` (the node's prior
+            ``t.edge_prior`` and the network at the leaf); else None.  numba compiles one loop per combination and
+            drops the code of a None argument (module docstring).
         s0: the root's observable state.
         root_x: (n,) int64 hidden indices; root_theta: (n, D) float64 parameters; n >= n_sims.
         n_sims: simulations to run at most.
@@ -83,22 +86,19 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
     # Fields are read into locals once: helpers take arrays (a NamedTuple handed to a helper at every step measured
     # 2-5x slower here: numba's reference counts of its arrays are not pruned in this loop).
     (X, A, legal, legal_count, row_start, row_const, out_s2, out_x2, out_o, out_reward, out_done, out_cum,
-     out_term_start, term_coef, term_fac_start, fac_var, fac_pow, drift_act, drift_mu, drift_noise, level_group,
-     bonus) = m
+     out_term_start, term_coef, term_fac_start, fac_var, fac_pow, drift_act, drift_mu, drift_noise, level_group) = m
     (node_visits, node_state, node_obs, node_next, edge_n, edge_q, child_head, child_dense, dense, count,
      node_belief, edge_prior) = t
-    kind, values, policy, cost, prior, net, guide = ev
-    guided = kind == GUIDED  # the node's own prior (t.edge_prior) and the network at the leaf
+    kind, values, policy, cost, prior, net = ev
     has_prior = prior.shape[0] > 1  # a per-search PUCT prior table (S, K, A) instead of the uniform one
     lazy = kind == NET_TOGO  # values (and prior) computed on first read: NaN until then
-    row_bonus, row_horizon, out_v, out_gate, expected = bonus  # empty arrays and False but in a bid search
-    with_bonus = row_bonus.shape[0] > 0
     wide_values, wide_policy = values.shape[1] > 1, policy.shape[1] > 1
     capacity = node_visits.shape[0]
     path_node = np.empty(max_depth, dtype=np.int64)
     path_slot = np.empty(max_depth, dtype=np.int64)
     path_r = np.empty(max_depth, dtype=np.float64)
-    scratch = guide_scratch(guide, X)
+    if guide is not None:
+        scratch = guide_scratch(guide, X)
     # --- hidden dynamics (seed Ch.6): a drifting θ lives in a per-simulation copy of the root sample
     drifts, leveled = drift_act.shape[0] > 0, level_group.shape[0] > 0
     theta_buf = np.empty(root_theta.shape[1], dtype=np.float64)
@@ -122,22 +122,28 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                 st = node_state[node]
                 k = legal_count[st]
                 if puct:
-                    # PUCT: q + c sqrt(N + 1) p / (1 + n), p the node's prior (guided), the evaluator's table or
+                    # PUCT: q + c sqrt(N + 1) p / (1 + n), p the node's own prior (guided), the evaluator's table or
                     # uniform; the uniform 1/k is folded into sq (sq / k, then p = 1: as the Python engine rounds)
                     sq = c * math.sqrt(node_visits[node] + 1.0)
-                    col = 0
-                    if has_prior and not guided:
-                        col = min(max_depth - depth, prior.shape[1] - 1)
-                        if lazy and math.isnan(values[st, col]):
-                            fill_entry(net, values, prior, legal, legal_count, st, col)
-                    elif not guided:
-                        sq /= k
                     best = -np.inf
-                    for j in range(k):
-                        pj = edge_prior[node, j] if guided else (prior[st, col, j] if has_prior else 1.0)
-                        v = edge_q[node, j] + sq * pj / (1.0 + edge_n[node, j])
-                        if v > best:
-                            i, best = j, v
+                    if guide is not None:
+                        for j in range(k):
+                            v = edge_q[node, j] + sq * edge_prior[node, j] / (1.0 + edge_n[node, j])
+                            if v > best:
+                                i, best = j, v
+                    else:
+                        col = 0
+                        if has_prior:
+                            col = min(max_depth - depth, prior.shape[1] - 1)
+                            if lazy and math.isnan(values[st, col]):
+                                fill_entry(net, values, prior, legal, legal_count, st, col)
+                        else:
+                            sq /= k
+                        for j in range(k):
+                            pj = prior[st, col, j] if has_prior else 1.0
+                            v = edge_q[node, j] + sq * pj / (1.0 + edge_n[node, j])
+                            if v > best:
+                                i, best = j, v
                 else:  # UCB1: an unvisited slot first, else q + c sqrt(ln N / n)
                     i = -1
                     for j in range(k):
@@ -165,46 +171,60 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                     plen += 1
                 break
             # The outcome: the first cumulative above u (bisect_right) of a constant row, else of the running sum
-            # of the θ-polynomials; the last outcome absorbs round-off.  A row bonus (a robot's bid search,
-            # module docstring) also sums the θ-expected reward and horizon value over the row in the same loops.
+            # of the θ-polynomials; the last outcome absorbs round-off.
             u = uniform(rng)
             o_k = hi - 1
-            rew = row_bonus[r] if with_bonus else 0.0
-            ev_v = 0.0  # the horizon value: Σ_k P_θ(k) out_v[k] (expected) or out_v of the sampled k
-            if row_const[r]:
-                for j in range(lo, hi - 1):
-                    if u < out_cum[j]:
-                        o_k = j
-                        break
-                if expected:
-                    prev = 0.0
+            if bonus is not None:
+                # A robot's bid search (bid.py, RowBonus): the row's bonus, plus the θ-expected reward (or the
+                # sampled outcome's, without ``expected``) and at the horizon the expected value, summed in the
+                # sampling loops; BonusModel adds the horizon value only when the sampled s' is not final.
+                row_bonus, row_horizon, out_v, out_gate, expected = bonus
+                rew = row_bonus[r]
+                ev_v = 0.0
+                if row_const[r]:
+                    for j in range(lo, hi - 1):
+                        if u < out_cum[j]:
+                            o_k = j
+                            break
+                    if expected:
+                        prev = 0.0
+                        for j in range(lo, hi):
+                            pj = out_cum[j] - prev
+                            rew += pj * out_reward[j]
+                            ev_v += pj * out_v[j]
+                            prev = out_cum[j]
+                else:
+                    acc = 0.0
+                    found = False
                     for j in range(lo, hi):
-                        pj = out_cum[j] - prev
-                        rew += pj * out_reward[j]
-                        ev_v += pj * out_v[j]
-                        prev = out_cum[j]
-            else:
-                acc = 0.0
-                found = False
-                for j in range(lo, hi if expected else hi - 1):
-                    p = poly_at(out_term_start, term_coef, term_fac_start, fac_var, fac_pow, j, theta)
-                    if not found:
+                        p = poly_at(out_term_start, term_coef, term_fac_start, fac_var, fac_pow, j, theta)
                         acc += p
-                        if j < hi - 1 and u < acc:
+                        if not found and (j == hi - 1 or u < acc):
                             o_k, found = j, True
                             if not expected:
                                 break
-                    if expected:
-                        rew += p * out_reward[j]
-                        ev_v += p * out_v[j]
-            if not with_bonus:
-                rew = out_reward[o_k]
-            else:
+                        if expected:
+                            rew += p * out_reward[j]
+                            ev_v += p * out_v[j]
                 if not expected:
                     rew += out_reward[o_k]
                     ev_v = out_v[o_k]
-                if row_horizon[r] and out_gate[o_k]:  # BonusModel adds V only when the sampled s' is not final
+                if row_horizon[r] and out_gate[o_k]:
                     rew += ev_v
+            else:
+                if row_const[r]:
+                    for j in range(lo, hi - 1):
+                        if u < out_cum[j]:
+                            o_k = j
+                            break
+                else:
+                    acc = 0.0
+                    for j in range(lo, hi - 1):
+                        acc += poly_at(out_term_start, term_coef, term_fac_start, fac_var, fac_pow, j, theta)
+                        if u < acc:
+                            o_k = j
+                            break
+                rew = out_reward[o_k]
             depth += 1
             s2, x2 = out_s2[o_k], out_x2[o_k]
             # --- hidden dynamics after the step (skipped when nothing follows it)
@@ -244,11 +264,25 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                 child_head[node, i] = n_new
                 if dense:
                     child_dense[node, i, o] = n_new
-            # --- the leaf: a rollout (RANDOM, POLICY: the commonest, tested first), a table value or the network's
-            if kind <= POLICY:
-                in_tree = False  # roll out from (s2, x2) for the steps left
-                s, x = s2, x2
-                continue
+            # --- the leaf: the network's (guided), a rollout (RANDOM, POLICY), or a table value
+            if guide is not None:  # guided search (guided_leaf.py): the new node's belief, the net's prior and value
+                togo = max_depth if guide.feats[2] else max_depth - depth  # fixed: a goal problem's net (Guide.togo)
+                bel = node_belief[node]  # at the node cap: the value head at the frontier node's belief
+                if expanded:
+                    categorical_update(X, A, row_start, out_s2, out_x2, out_o, guide.out_p, node_belief[node], s, a, s2,
+                                       o, node_belief[n_new])
+                    bel = node_belief[n_new]
+                out = scratch[3]
+                net_eval(guide.net, guide.feats, guide.memo, guide.counts, s2, bel, togo, scratch[0], scratch[1],
+                         scratch[2], out)
+                if expanded and puct:
+                    masked_prior(out, legal[s2], legal_count[s2], guide.mix, edge_prior[n_new])
+                if guide.rollout_steps == 0:
+                    leaf = out[0] * guide.net[7] + guide.net[6]
+                else:
+                    leaf = net_rollout(guide, scratch, legal, legal_count, row_start, out_s2, out_x2, out_o, out_cum,
+                                       out_reward, out_done, X, A, bel, s2, x2, togo, depth, max_depth, gamma, rng)
+                break
             left = max_depth - depth
             if kind == VALUE:
                 leaf = values[s2, x2 if wide_values else 0]
@@ -262,9 +296,8 @@ def simulate(m, t, ev, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct
                     fill_entry(net, values, prior, legal, legal_count, s2, col)
                 leaf = values[s2, col]
                 break
-            leaf = guided_leaf(guide, scratch, m, node_belief, edge_prior, node, n_new, expanded, s, a, s2, x2, o,
-                               depth, max_depth, gamma, puct, rng)  # GUIDED
-            break
+            in_tree = False  # RANDOM / POLICY: roll out from (s2, x2) for the steps left
+            s, x = s2, x2
         g = leaf  # --- the backup: g = r + γ g from the leaf; visit counts and running means of every edge
         for d in range(plen - 1, -1, -1):
             nd, j = path_node[d], path_slot[d]

@@ -27,13 +27,13 @@ from collections.abc import Hashable
 
 import numpy as np
 
-from hybridsa.planners.compiled.evaluators import LoweredEvaluator, lower_evaluator
+from hybridsa.planners.compiled.evaluators import lower_evaluator
 from hybridsa.planners.compiled.kernel import simulate
 from hybridsa.planners.compiled.rng import new_state
 from hybridsa.planners.compiled.tree import CompiledTree, root_summary
 from hybridsa.planners.evaluators import RandomRollout
-from hybridsa.planners.plugins import check_plugins
 from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.plugins import check_plugins
 from hybridsa.types import Belief, Budget, PlanResult, make_rngs
 
 #: Target seconds per kernel batch under a time budget (the deadline overshoot is about this).
@@ -245,12 +245,14 @@ class CompiledMCTS:
     def _batch(self, s: int, xs: np.ndarray, th: np.ndarray, want: int, depth: int, gamma: float, c: float,
                puct: bool) -> int:
         """One kernel call: up to ``want`` simulations on root samples ``xs``, ``th``; returns how many ran."""
-        return simulate(self._m, self.tree.arrays(), self._kernel_evaluator(), s, xs, th, want, depth, gamma, c, puct,
+        bonus, guide = self._kernel_extras()
+        return simulate(self._m, self.tree.arrays(), self._ev, bonus, guide, s, xs, th, want, depth, gamma, c, puct,
                         self._max_nodes, self._rng)
 
-    def _kernel_evaluator(self) -> LoweredEvaluator:
-        """The evaluator of the next kernel call: the lowered one (guided search builds its own per call)."""
-        return self._ev
+    def _kernel_extras(self) -> tuple:
+        """``(bonus, guide)`` of the next kernel call: None, None here; a bid search's RowBonus (bid.py) and guided
+        search's LoweredGuide (guided.py) replace them (kernel.py: numba drops the code of a None argument)."""
+        return None, None
 
     def advance(self, a: int, o: Hashable) -> None:
         """Re-root the tree on the real step ``(a, o)``, keeping that subtree (if reuse_tree)."""
