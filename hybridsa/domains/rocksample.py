@@ -37,7 +37,7 @@ import numpy as np
 
 from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.models.outcome_model import OutcomeModel
-from hybridsa.types import Problem
+from hybridsa.types import Problem, check_index
 
 NORTH, EAST, SOUTH, WEST, SAMPLE = 0, 1, 2, 3, 4
 NONE, GOOD, BAD = 0, 1, 2
@@ -167,7 +167,13 @@ class RockSample(OutcomeModel):
             self._move.append(row)
 
     def step(self, s: int, x: int, a: int, rng):
-        """Sample ``(s', x', r, done, o)``; draws as :meth:`outcomes` orders them (same stream use)."""
+        """Sample ``(s', x', r, done, o)``; draws as :meth:`outcomes` orders them (same stream use).
+
+        Raises:
+            IndexRangeError: an action outside ``0 .. num_actions - 1`` (a negative one would wrap into a move).
+        """
+        if not 0 <= a < self.num_actions:
+            check_index(a, self.num_actions, "action a", "RockSample.step")
         if a >= 5:
             i = a - 5
             if s == self.exit:

@@ -33,7 +33,7 @@ from functools import lru_cache
 import numpy as np
 
 from hybridsa.models.momdp import SOSAS, CompiledSOSAS, Operator, Recording, StateSpace, frequency_model
-from hybridsa.types import Problem
+from hybridsa.types import Problem, check_index
 
 BIRDS, PIGS, BONUS = 5, 6, 10.0
 SHIELDS = (0, 0, 1, 1, 2, 2)
@@ -175,6 +175,8 @@ class SkillGameWorld:
         return (HUMAN, AUTO)
 
     def step(self, s, x, a, rng):
+        if not 0 <= a < self.num_actions:  # any other action would silently shoot as the autonomous player
+            check_index(a, self.num_actions, "action a", "SkillGame.step")
         player, shields = x
         birds, _ = self.space.decode(s)
         shields = shoot(player if a == HUMAN else "auto", shields, rng)

@@ -205,3 +205,26 @@ def test_belief_env_refuses_an_out_of_range_action_before_anything_moves():
     with pytest.raises(IndexRangeError, match=r"action of copy 1 = -1 is out of range 0\.\.5"):
         benv.step(td)
     assert benv._t == [0, 0]  # copy 0 did not step either
+
+
+@pytest.mark.parametrize("a", [-1, -5, 13, 10**6])
+def test_rocksample_step_refuses_an_out_of_range_action(a):
+    """A negative action indexed the move table from the end: ``step(s, x, -1)`` moved the robot."""
+    from hybridsa.domains.rocksample import make_rocksample_problem
+
+    p = make_rocksample_problem(7, 8)
+    with pytest.raises(IndexRangeError, match=rf"RockSample.step: action a = {a} is out of range 0\.\.12"):
+        p.model.step(p.initial_state, 0, a, RNG)
+    assert len(p.model.step(p.initial_state, 0, 0, RNG)) == 5
+
+
+@pytest.mark.parametrize("a", [-1, 2, 7])
+def test_skill_game_world_refuses_an_out_of_range_action(a):
+    """Any action but the human's shot as the autonomous player."""
+    from hybridsa.domains.skill_game import make_skill_game_problem
+
+    p = make_skill_game_problem(games=10)
+    x = p.sample_hidden(np.random.default_rng(0))
+    with pytest.raises(IndexRangeError, match=rf"SkillGame.step: action a = {a} is out of range 0\.\.1"):
+        p.env.step(p.initial_state, x, a, RNG)
+    assert len(p.env.step(p.initial_state, x, 0, RNG)) == 5

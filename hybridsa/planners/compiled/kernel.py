@@ -36,7 +36,8 @@ Ch.6 hidden dynamics.  Why (docs/compiled.md,
   that receive plain arrays ran at 0.7-0.75x (Tiger at depth 1 and 20): numba increments and decrements the
   reference count of every array argument of an inlined call, and in this loop its pruning pass does not remove them;
 * a jitted function passed as an argument is not cached by numba (every process would compile the loop anew);
-* data flags read at run time (a first version) cost the plain loop 5-9 % and guided search 16-24 %.
+* data flags read at run time (the second version) cost the plain loop 5-9 % and guided search 16-24 % (a noisy
+  cross-process A/B).  ``benchmarks/kernel_ab.py`` times this loop against the three it replaced in one process.
 
 numba's cache keys the compiled loop on this file alone: after editing a helper in another file, clear
 ``__pycache__`` (or touch this file) so that the loop is compiled again.
@@ -97,8 +98,14 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
     path_node = np.empty(max_depth, dtype=np.int64)
     path_slot = np.empty(max_depth, dtype=np.int64)
     path_r = np.empty(max_depth, dtype=np.float64)
+    # The optional arguments' fields are read once too (numba drops these lines for a None argument).
+    if bonus is not None:
+        row_bonus, row_horizon, out_v, out_gate, expected = bonus
     if guide is not None:
+        g_net, g_feats, g_memo, g_counts, g_out_p, g_mix, g_rollout = guide
+        g_loc, g_scale, g_fixed = g_net[6], g_net[7], g_feats[2]
         scratch = guide_scratch(guide, X)
+        g_feat, g_h, g_h2, g_out = scratch[0], scratch[1], scratch[2], scratch[3]
     # --- hidden dynamics (seed Ch.6): a drifting θ lives in a per-simulation copy of the root sample
     drifts, leveled = drift_act.shape[0] > 0, level_group.shape[0] > 0
     theta_buf = np.empty(root_theta.shape[1], dtype=np.float64)
@@ -178,7 +185,6 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
                 # A robot's bid search (bid.py, RowBonus): the row's bonus, plus the θ-expected reward (or the
                 # sampled outcome's, without ``expected``) and at the horizon the expected value, summed in the
                 # sampling loops; BonusModel adds the horizon value only when the sampled s' is not final.
-                row_bonus, row_horizon, out_v, out_gate, expected = bonus
                 rew = row_bonus[r]
                 ev_v = 0.0
                 if row_const[r]:
@@ -266,19 +272,18 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
                     child_dense[node, i, o] = n_new
             # --- the leaf: the network's (guided), a rollout (RANDOM, POLICY), or a table value
             if guide is not None:  # guided search (guided_leaf.py): the new node's belief, the net's prior and value
-                togo = max_depth if guide.feats[2] else max_depth - depth  # fixed: a goal problem's net (Guide.togo)
-                bel = node_belief[node]  # at the node cap: the value head at the frontier node's belief
+                togo = max_depth if g_fixed else max_depth - depth  # fixed: a goal problem's net (Guide.togo)
                 if expanded:
-                    categorical_update(X, A, row_start, out_s2, out_x2, out_o, guide.out_p, node_belief[node], s, a, s2,
-                                       o, node_belief[n_new])
+                    categorical_update(X, A, row_start, out_s2, out_x2, out_o, g_out_p, node_belief[node], s, a, s2, o,
+                                       node_belief[n_new])
                     bel = node_belief[n_new]
-                out = scratch[3]
-                net_eval(guide.net, guide.feats, guide.memo, guide.counts, s2, bel, togo, scratch[0], scratch[1],
-                         scratch[2], out)
+                else:  # the node cap: the value head at the frontier node's belief
+                    bel = node_belief[node]
+                net_eval(g_net, g_feats, g_memo, g_counts, s2, bel, togo, g_feat, g_h, g_h2, g_out)
                 if expanded and puct:
-                    masked_prior(out, legal[s2], legal_count[s2], guide.mix, edge_prior[n_new])
-                if guide.rollout_steps == 0:
-                    leaf = out[0] * guide.net[7] + guide.net[6]
+                    masked_prior(g_out, legal[s2], legal_count[s2], g_mix, edge_prior[n_new])
+                if g_rollout == 0:
+                    leaf = g_out[0] * g_scale + g_loc
                 else:
                     leaf = net_rollout(guide, scratch, legal, legal_count, row_start, out_s2, out_x2, out_o, out_cum,
                                        out_reward, out_done, X, A, bel, s2, x2, togo, depth, max_depth, gamma, rng)
