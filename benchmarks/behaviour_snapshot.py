@@ -31,22 +31,52 @@ CASES: dict[str, list[str]] = {
     "tiger": ["experiment=tiger", "eval.episodes=8", "planner.budget=[10,100]"],
     "uav_h12": ["experiment=regret_uav_h12", "eval.episodes=3", "planner.budget=[50]"],
     "seq_2x3": ["experiment=regret_seq_2x3", "eval.episodes=6", "planner.budget=[50]"],
-    "seq_2x3_bidding": ["experiment=ch7_seq_alpha", "domain=seq_2x3", "eval.episodes=3", "planner.budget=60",
-                        "experiment.sweep={planner.factory.alpha:[0.5]}"],
-    "grid5": ["experiment=ch5_grid5", "eval.episodes=2", "planner.budget=60",
-              "experiment.sweep={baselines.bamcp_g.belief.num_particles:[20]}"],
-    "nav_fixed": ["experiment=ch7_nav_fixed", "eval.episodes=1", "planner.budget=40",
-                  "experiment.sweep={domain.factory.map_seed:[0,1]}"],
-    "uav_continuous": ["experiment=ch6_uav", "eval.episodes=1", "planner.budget=40",
-                       "experiment.sweep={domain.factory.n_t:[3]}"],
+    "seq_2x3_bidding": [
+        "experiment=ch7_seq_alpha",
+        "domain=seq_2x3",
+        "eval.episodes=3",
+        "planner.budget=60",
+        "experiment.sweep={planner.factory.alpha:[0.5]}",
+    ],
+    "grid5": [
+        "experiment=ch5_grid5",
+        "eval.episodes=2",
+        "planner.budget=60",
+        "experiment.sweep={baselines.bamcp_g.belief.num_particles:[20]}",
+    ],
+    "nav_fixed": [
+        "experiment=ch7_nav_fixed",
+        "eval.episodes=1",
+        "planner.budget=40",
+        "experiment.sweep={domain.factory.map_seed:[0,1]}",
+    ],
+    "uav_continuous": [
+        "experiment=ch6_uav",
+        "eval.episodes=1",
+        "planner.budget=40",
+        "experiment.sweep={domain.factory.n_t:[3]}",
+    ],
 }
 
 # cases that first train a small net: (train overrides, eval overrides); "{ckpt}" is its checkpoint.
 TRAINED_CASES: dict[str, tuple[list[str], list[str]]] = {
-    "tiger_guided": (["trainer.iterations=2", "trainer.updates_per_iteration=40", "trainer.eval_episodes=2",
-                      "trainer.selfplay_episodes=4", "features.max_togo=16", "trainer.backend=python"],
-                     ["experiment=guided_vs_pure", "eval.episodes=4", "planner.budget=[10,30]",
-                      "baselines.pomcp.budget=[30]", "checkpoint={ckpt}"]),
+    "tiger_guided": (
+        [
+            "trainer.iterations=2",
+            "trainer.updates_per_iteration=40",
+            "trainer.eval_episodes=2",
+            "trainer.selfplay_episodes=4",
+            "features.max_togo=16",
+            "trainer.backend=python",
+        ],
+        [
+            "experiment=guided_vs_pure",
+            "eval.episodes=4",
+            "planner.budget=[10,30]",
+            "baselines.pomcp.budget=[30]",
+            "checkpoint={ckpt}",
+        ],
+    ),
 }
 
 
@@ -60,13 +90,29 @@ def run_case(name: str) -> list[dict]:
         if name in TRAINED_CASES:
             train, overrides = TRAINED_CASES[name]
             ckpt = Path(tmp) / "train" / "checkpoint.pt"
-            subprocess.run([sys.executable, str(ROOT / "train" / "train.py"), *train, "trainer.progress=false",
-                            f"hydra.run.dir={ckpt.parent}"], check=True, cwd=tmp, stdout=subprocess.DEVNULL)
+            subprocess.run(
+                [
+                    sys.executable,
+                    str(ROOT / "train" / "train.py"),
+                    *train,
+                    "trainer.progress=false",
+                    f"hydra.run.dir={ckpt.parent}",
+                ],
+                check=True,
+                cwd=tmp,
+                stdout=subprocess.DEVNULL,
+            )
             overrides = [o.format(ckpt=ckpt) for o in overrides]
         else:
             overrides = CASES[name]
-        cmd = [sys.executable, str(ROOT / "eval" / "evaluate.py"), *overrides, "eval.progress=false", "backend=python",
-               f"hydra.run.dir={tmp}"]
+        cmd = [
+            sys.executable,
+            str(ROOT / "eval" / "evaluate.py"),
+            *overrides,
+            "eval.progress=false",
+            "backend=python",
+            f"hydra.run.dir={tmp}",
+        ]
         subprocess.run(cmd, check=True, cwd=tmp, stdout=subprocess.DEVNULL)
         with open(Path(tmp) / "episodes.csv", newline="") as f:
             rows = [{k: v for k, v in r.items() if k not in TIME_COLUMNS} for r in csv.DictReader(f)]
@@ -101,7 +147,8 @@ def first_difference(expected: list[dict], got: list[dict]) -> str | None:
         keys = [k for k in e if e.get(k) != g.get(k)]
         if keys:
             return f"row {e['planner']} {e['setting']} seed {e['seed']}: " + ", ".join(
-                f"{k} {g.get(k)!r} != recorded {e[k]!r}" for k in keys)
+                f"{k} {g.get(k)!r} != recorded {e[k]!r}" for k in keys
+            )
     return None
 
 

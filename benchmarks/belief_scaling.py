@@ -95,12 +95,14 @@ def particle_likelihood(family: str, data: dict):
 
         def lik(s, a, t, o, th):
             return np.prod(th * v_all[t] + u_all[t], axis=1)  # f_i = u_i + v_i theta_i
+
         return lik
     al, be = data["k"][:, 0] / DEN, data["k"][:, 1] / DEN
 
     def lik(s, a, t, o, th):
         p = al[t] * th[:, data["a"][t]] + be[t] * th[:, data["b"][t]]
         return p if data["y"][t] else 1.0 - p
+
     return lik
 
 
@@ -114,6 +116,7 @@ def poly_likelihood(family: str, n: int, data: dict):
         return cache[key]
 
     if family == "separable":
+
         def lik(s, a, t, o):
             fs = []
             for i in range(n):
@@ -121,17 +124,21 @@ def poly_likelihood(family: str, n: int, data: dict):
                 c = k / DEN
                 fs.append(((i,), factor((k, y), lambda c=c, y=y: BernsteinPoly([0.0, c] if y else [1.0, 1.0 - c]))))
             return FactoredPoly(fs, n)
+
         return lik
 
     def lik(s, a, t, o):
         ka, kb, y = int(data["k"][t, 0]), int(data["k"][t, 1]), bool(data["y"][t])
         if n == 1:
             c = (ka + kb) / DEN
-            return FactoredPoly([((0,), factor((ka + kb, y), lambda: BernsteinPoly([0.0, c] if y else [1.0, 1.0 - c])))], 1)
+            return FactoredPoly(
+                [((0,), factor((ka + kb, y), lambda: BernsteinPoly([0.0, c] if y else [1.0, 1.0 - c])))], 1
+            )
         lin = factor((ka, kb, True), lambda: BernsteinPoly.linear(0.0, [ka / DEN, kb / DEN]))
         poly = lin if y else factor((ka, kb, False), lambda: 1.0 - lin)
         e = int(data["a"][t])
         return FactoredPoly([((e, e + 1), poly)], n)
+
     return lik
 
 
@@ -220,16 +227,22 @@ def track(belief, t_run: int, checkpoints, ref: np.ndarray, rng, sample_ok=lambd
         cum += time.perf_counter() - start
         if t + 1 not in checkpoints:
             continue
-        row = {"err": float(np.max(np.abs(belief.mean() - ref[checkpoints.index(t + 1)]))), "update_s": cum,
-               "sample_s": None}
+        row = {
+            "err": float(np.max(np.abs(belief.mean() - ref[checkpoints.index(t + 1)]))),
+            "update_s": cum,
+            "sample_s": None,
+        }
         if sample_ok(belief):
             start = time.perf_counter()
             belief.sample(rng, 1000)
             row["sample_s"] = time.perf_counter() - start
         if isinstance(belief, PolynomialBelief):
-            row.update(degree=list(belief.degree), min_coeff=min(p.min_coeff() for _, p in belief.factors),
-                       coeffs=int(sum(p.coeffs.size for _, p in belief.factors)),
-                       sampling=belief.last_sampling_method)
+            row.update(
+                degree=list(belief.degree),
+                min_coeff=min(p.min_coeff() for _, p in belief.factors),
+                coeffs=int(sum(p.coeffs.size for _, p in belief.factors)),
+                sampling=belief.last_sampling_method,
+            )
         out[t + 1] = row
     return out
 
@@ -252,11 +265,23 @@ def polynomial_belief(family: str, n: int, data: dict, t_max: int, dense_limit: 
     # Elevation cannot make OLS-reduced coefficients non-negative within memory (they oscillate at
     # ~1e8 for N = 4), so a capped belief goes straight to MCMC instead of elevating to degree 103.
     from hybridsa.beliefs import SamplerSettings
+
     settings = SamplerSettings(max_elevation_steps=0) if capped else None
-    b = PolynomialBelief("box", n, groups=[(i,) for i in range(n)], likelihood=poly_likelihood(family, n, data),
-                         degree_cap=CAP if capped else None, reduce_method="ols", sampler_settings=settings)
-    return b, {"capped": capped, "dense_size_uncapped": size, "degree_cap": CAP if capped else None,
-               "reduce_method": "ols" if capped else None}
+    b = PolynomialBelief(
+        "box",
+        n,
+        groups=[(i,) for i in range(n)],
+        likelihood=poly_likelihood(family, n, data),
+        degree_cap=CAP if capped else None,
+        reduce_method="ols",
+        sampler_settings=settings,
+    )
+    return b, {
+        "capped": capped,
+        "dense_size_uncapped": size,
+        "degree_cap": CAP if capped else None,
+        "reduce_method": "ols" if capped else None,
+    }
 
 
 def poly_sample_ok(b: PolynomialBelief) -> bool:
@@ -268,15 +293,21 @@ def run_polynomial(family, n, datas, refs, checkpoints, seeds, dense_limit) -> d
     per_seed, info = [], None
     for seed in seeds:
         b, info = polynomial_belief(family, n, datas[seed], checkpoints[-1], dense_limit)
-        per_seed.append(track(b, checkpoints[-1], checkpoints, refs[seed], np.random.default_rng(seed),
-                              poly_sample_ok))
+        per_seed.append(track(b, checkpoints[-1], checkpoints, refs[seed], np.random.default_rng(seed), poly_sample_ok))
     out = {}
     for t in checkpoints:
         rows = [r[t] for r in per_seed]
-        out[t] = {"err": _median(rows, "err"), "update_s": _median(rows, "update_s"),
-                  "sample_s": _median(rows, "sample_s"), "degree": rows[0]["degree"], "coeffs": rows[0]["coeffs"],
-                  "min_coeff": min(r["min_coeff"] for r in rows), "sampling": rows[0]["sampling"],
-                  "seeds": len(rows), **info}
+        out[t] = {
+            "err": _median(rows, "err"),
+            "update_s": _median(rows, "update_s"),
+            "sample_s": _median(rows, "sample_s"),
+            "degree": rows[0]["degree"],
+            "coeffs": rows[0]["coeffs"],
+            "min_coeff": min(r["min_coeff"] for r in rows),
+            "sampling": rows[0]["sampling"],
+            "seeds": len(rows),
+            **info,
+        }
     return out
 
 
@@ -288,8 +319,14 @@ def particle_belief(kind: str, family: str, data: dict, m: int, seed: int, args)
     prior = lambda rng, k: rng.random((k, n))
     if kind == "WeightedParticles":
         return WeightedParticles(lik, prior_sampler=prior, num_particles=m, seed=ent)
-    return ParticleFilter(lik, prior_sampler=prior, num_particles=m, seed=ent, jitter_var=args.pf_jitter,
-                          resample_threshold=args.pf_threshold)
+    return ParticleFilter(
+        lik,
+        prior_sampler=prior,
+        num_particles=m,
+        seed=ent,
+        jitter_var=args.pf_jitter,
+        resample_threshold=args.pf_threshold,
+    )
 
 
 def search_particles(kind, family, n, datas, refs, checkpoints, targets, args) -> tuple[dict, list]:
@@ -312,21 +349,37 @@ def search_particles(kind, family, n, datas, refs, checkpoints, targets, args) -
             break
         t_run, runs = max(open_t), []
         for seed in seeds:
-            runs.append(track(particle_belief(kind, family, datas[seed], m, seed, args), t_run, checkpoints,
-                              refs[seed], np.random.default_rng(seed)))
+            runs.append(
+                track(
+                    particle_belief(kind, family, datas[seed], m, seed, args),
+                    t_run,
+                    checkpoints,
+                    refs[seed],
+                    np.random.default_rng(seed),
+                )
+            )
             # More than half the seeds miss every open target: the median cannot reach it at this M.
             if all(sum(r[t]["err"] > targets[t] for r in runs) >= half for t in open_t):
                 break
         for t in open_t:
             rows = [r[t] for r in runs]
-            row = {"M": m, "err": _median(rows, "err"), "update_s": _median(rows, "update_s"),
-                   "sample_s": _median(rows, "sample_s"), "seeds": len(rows), "target": targets[t]}
+            row = {
+                "M": m,
+                "err": _median(rows, "err"),
+                "update_s": _median(rows, "update_s"),
+                "sample_s": _median(rows, "sample_s"),
+                "seeds": len(rows),
+                "target": targets[t],
+            }
             curve.append({"M": m, "t": t, "err": row["err"], "update_s": row["update_s"], "seeds": len(rows)})
             last[t] = row
             if len(rows) == len(seeds) and row["err"] <= targets[t]:
                 result[t] = {**row, "reached": True, "budget": False}
-        print(f"  {family:9s} N={n} {kind:17s} M={m:>8d}: " + ", ".join(
-            f"t={t} err={last[t]['err']:.4f}{'*' if t in result else ''}" for t in open_t), flush=True)
+        print(
+            f"  {family:9s} N={n} {kind:17s} M={m:>8d}: "
+            + ", ".join(f"t={t} err={last[t]['err']:.4f}{'*' if t in result else ''}" for t in open_t),
+            flush=True,
+        )
     for t in checkpoints:
         if t not in result:
             result[t] = {**last[t], "reached": False, "budget": False}
@@ -342,24 +395,32 @@ def _fmt(x, spec=".2g", none="-"):
 
 
 def table(rows: list[dict]) -> str:
-    head = (f"{'family':9s} {'N':>2s} {'t':>4s} | {'poly size':>9s} {'err':>8s} {'ms/upd':>8s} {'sum s':>8s} "
-            f"{'smp1k ms':>8s} | " + " | ".join(f"{k[:2]}: {'M*':>8s} {'err':>7s} {'ms/upd':>8s} {'sum s':>8s} "
-                                                 f"{'smp1k ms':>8s}" for k in KINDS))
+    head = (
+        f"{'family':9s} {'N':>2s} {'t':>4s} | {'poly size':>9s} {'err':>8s} {'ms/upd':>8s} {'sum s':>8s} "
+        f"{'smp1k ms':>8s} | "
+        + " | ".join(f"{k[:2]}: {'M*':>8s} {'err':>7s} {'ms/upd':>8s} {'sum s':>8s} {'smp1k ms':>8s}" for k in KINDS)
+    )
     lines = [head, "-" * len(head)]
     for r in rows:
         p = r["polynomial"]
         size = f"{p['coeffs']}{'c' if p['capped'] else ''}"
-        cells = [(f"{r['family']:9s} {r['N']:>2d} {r['t']:>4d} | {size:>9s} {_fmt(p['err'], '.1e'):>8s} "
-                  f"{_fmt(1e3 * p['update_s'] / r['t'], '.3g'):>8s} {_fmt(p['update_s'], '.3g'):>8s} "
-                  f"{_fmt(None if p['sample_s'] is None else 1e3 * p['sample_s'], '.3g', 'n/m'):>8s}")]
+        cells = [
+            (
+                f"{r['family']:9s} {r['N']:>2d} {r['t']:>4d} | {size:>9s} {_fmt(p['err'], '.1e'):>8s} "
+                f"{_fmt(1e3 * p['update_s'] / r['t'], '.3g'):>8s} {_fmt(p['update_s'], '.3g'):>8s} "
+                f"{_fmt(None if p['sample_s'] is None else 1e3 * p['sample_s'], '.3g', 'n/m'):>8s}"
+            )
+        ]
         for k in KINDS:
             q = r.get(k)
             if q is None:
                 cells.append(f"{k[:2]}: {'-':>8s} {'':>7s} {'':>8s} {'':>8s} {'':>8s}")
                 continue
             mstar = f"{q['M']}" if q["reached"] else f"{'b' if q.get('budget') else ''}>{q['M']}"
-            cells.append(f"{k[:2]}: {mstar:>8s} {_fmt(q['err'], '.4f'):>7s} {_fmt(1e3 * q['update_s'] / r['t'], '.3g'):>8s} "
-                         f"{_fmt(q['update_s'], '.3g'):>8s} {_fmt(1e3 * q['sample_s'], '.3g'):>8s}")
+            cells.append(
+                f"{k[:2]}: {mstar:>8s} {_fmt(q['err'], '.4f'):>7s} {_fmt(1e3 * q['update_s'] / r['t'], '.3g'):>8s} "
+                f"{_fmt(q['update_s'], '.3g'):>8s} {_fmt(1e3 * q['sample_s'], '.3g'):>8s}"
+            )
         lines.append(" | ".join(cells))
     return "\n".join(lines)
 
@@ -372,9 +433,13 @@ def speedup(rows: list[dict], n: int = 3, t: int = 50) -> tuple[float, str]:
     reached = [c for c in cands if c[2]["reached"]]
     if reached:
         best = min(reached)
-        return best[0] / r["polynomial"]["update_s"], f"{best[1]} at M={best[2]['M']} reaches err<={best[2]['target']:.3g}"
+        return best[0] / r["polynomial"][
+            "update_s"
+        ], f"{best[1]} at M={best[2]['M']} reaches err<={best[2]['target']:.3g}"
     best = max(cands)  # neither reached: the time at the largest M run, a lower bound on the ratio
-    return best[0] / r["polynomial"]["update_s"], f"lower bound: no particle belief reached the target; {best[1]} at M={best[2]['M']}"
+    return best[0] / r["polynomial"][
+        "update_s"
+    ], f"lower bound: no particle belief reached the target; {best[1]} at M={best[2]['M']}"
 
 
 def write_json(path: str, payload: dict) -> None:
@@ -401,22 +466,33 @@ def plot(rows: list[dict], checkpoints, path: str) -> None:
                 pts = [(r["N"], r[key]["update_s"], r[key].get("reached", True)) for r in sub if r.get(key)]
                 if not pts:
                     continue
-                ax.plot([p[0] for p in pts], [p[1] for p in pts], styles[key], color=colors[t],
-                        label=f"{key}, t={t}")
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], styles[key], color=colors[t], label=f"{key}, t={t}")
                 miss = [p for p in pts if not p[2]]
                 ax.plot([p[0] for p in miss], [p[1] for p in miss], "x", color=colors[t], ms=9)
-        ax.set(yscale="log", xlabel="N (latent parameters)", ylabel="update time summed over t [s]",
-               title=f"{fam}: time at equal error (x: particle target not reached)")
+        ax.set(
+            yscale="log",
+            xlabel="N (latent parameters)",
+            ylabel="update time summed over t [s]",
+            title=f"{fam}: time at equal error (x: particle target not reached)",
+        )
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6, ncol=2)
     ax = axes[1, 0]
     for fam, mk in zip(FAMILIES, "os"):
         for key in KINDS:
             for t in checkpoints:
-                sub = sorted((r for r in rows if r["family"] == fam and r["t"] == t and r.get(key)), key=lambda r: r["N"])
+                sub = sorted(
+                    (r for r in rows if r["family"] == fam and r["t"] == t and r.get(key)), key=lambda r: r["N"]
+                )
                 if sub:
-                    ax.plot([r["N"] for r in sub], [r[key]["M"] for r in sub], styles[key], marker=mk, color=colors[t],
-                            label=f"{fam} {key[:2]} t={t}")
+                    ax.plot(
+                        [r["N"] for r in sub],
+                        [r[key]["M"] for r in sub],
+                        styles[key],
+                        marker=mk,
+                        color=colors[t],
+                        label=f"{fam} {key[:2]} t={t}",
+                    )
     ax.set(yscale="log", xlabel="N", ylabel="M* (smallest M reaching the target)", title="particles needed")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=6, ncol=2)
@@ -424,10 +500,20 @@ def plot(rows: list[dict], checkpoints, path: str) -> None:
     for fam, mk in zip(FAMILIES, "os"):
         for t in checkpoints:
             sub = sorted((r for r in rows if r["family"] == fam and r["t"] == t), key=lambda r: r["N"])
-            ax.plot([r["N"] for r in sub], [max(r["polynomial"]["err"], 1e-17) for r in sub], "-", marker=mk,
-                    color=colors[t], label=f"{fam} t={t}")
-    ax.set(yscale="log", xlabel="N", ylabel="polynomial posterior-mean error (max over dims)",
-           title="polynomial error vs reference (coupled N>=4: degree cap 12, OLS)")
+            ax.plot(
+                [r["N"] for r in sub],
+                [max(r["polynomial"]["err"], 1e-17) for r in sub],
+                "-",
+                marker=mk,
+                color=colors[t],
+                label=f"{fam} t={t}",
+            )
+    ax.set(
+        yscale="log",
+        xlabel="N",
+        ylabel="polynomial posterior-mean error (max over dims)",
+        title="polynomial error vs reference (coupled N>=4: degree cap 12, OLS)",
+    )
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -445,19 +531,31 @@ def parse(argv=None) -> argparse.Namespace:
     ap.add_argument("--poly-dense-seeds", type=int, help="seeds for the capped dense polynomial runs (default 1)")
     ap.add_argument("--m-max", type=float, help="largest particle count (default 1e6)")
     ap.add_argument("--m-per-decade", type=int, help="grid points per decade from M=100 (default 2)")
-    ap.add_argument("--dense-limit", type=int, default=2_100_000,
-                    help="largest uncapped dense Bernstein tensor (coefficients) before the degree cap")
+    ap.add_argument(
+        "--dense-limit",
+        type=int,
+        default=2_100_000,
+        help="largest uncapped dense Bernstein tensor (coefficients) before the degree cap",
+    )
     ap.add_argument("--pf-jitter", type=float, default=1e-4, help="ParticleFilter jitter variance")
     ap.add_argument("--pf-threshold", type=float, default=0.5, help="ParticleFilter resampling ESS fraction")
-    ap.add_argument("--search-budget", type=float, help="seconds per particle M search before its next M starts (default 120)")
+    ap.add_argument(
+        "--search-budget", type=float, help="seconds per particle M search before its next M starts (default 120)"
+    )
     ap.add_argument("--out", help="results JSON (default benchmarks/results/belief_scaling[_quick].json)")
     ap.add_argument("--png", help="figure path (default: --out with .png)")
     ap.add_argument("--report", metavar="JSON", help="only re-print the table and redraw the figure of a results file")
     args = ap.parse_args(argv)
     q = args.quick
-    defaults = {"n": [1, 2, 3, 4] if q else [1, 2, 3, 4, 5, 6], "t": [10, 50] if q else [10, 50, 200],
-                "seeds": 5 if q else 20, "poly_dense_seeds": 1, "m_max": 1e5 if q else 1e6,
-                "m_per_decade": 1 if q else 2, "search_budget": 12.0 if q else 120.0}
+    defaults = {
+        "n": [1, 2, 3, 4] if q else [1, 2, 3, 4, 5, 6],
+        "t": [10, 50] if q else [10, 50, 200],
+        "seeds": 5 if q else 20,
+        "poly_dense_seeds": 1,
+        "m_max": 1e5 if q else 1e6,
+        "m_per_decade": 1 if q else 2,
+        "search_budget": 12.0 if q else 120.0,
+    }
     for k, v in defaults.items():
         if getattr(args, k) is None:
             setattr(args, k, v)
@@ -489,31 +587,52 @@ def main(argv=None) -> dict:
             refs = {s: reference(fam, datas[s], cps) for s in seeds}
             ref_s = time.perf_counter() - start
             size = int(np.prod(degrees(fam, n, datas[0], t_max) + 1))
-            poly_seeds = seeds[:args.poly_dense_seeds] if fam == "coupled" and size > args.dense_limit else seeds
+            poly_seeds = seeds[: args.poly_dense_seeds] if fam == "coupled" and size > args.dense_limit else seeds
             poly = run_polynomial(fam, n, datas, refs, cps, poly_seeds, args.dense_limit)
             targets = {t: max(poly[t]["err"], 0.01) for t in cps}
-            print(f"{fam} N={n}: reference {ref_s:.2f}s, polynomial err "
-                  + ", ".join(f"t={t}: {poly[t]['err']:.1e} ({poly[t]['update_s']:.3g}s)" for t in cps), flush=True)
+            print(
+                f"{fam} N={n}: reference {ref_s:.2f}s, polynomial err "
+                + ", ".join(f"t={t}: {poly[t]['err']:.1e} ({poly[t]['update_s']:.3g}s)" for t in cps),
+                flush=True,
+            )
             part = {}
             for kind in KINDS:
                 part[kind], curve = search_particles(kind, fam, n, datas, refs, cps, targets, args)
                 curves += [{"family": fam, "N": n, "kind": kind, **c} for c in curve]
             for t in cps:
-                rows.append({"family": fam, "N": n, "t": t, "target": targets[t], "polynomial": poly[t],
-                             **{k: part[k][t] for k in KINDS}})
+                rows.append(
+                    {
+                        "family": fam,
+                        "N": n,
+                        "t": t,
+                        "target": targets[t],
+                        "polynomial": poly[t],
+                        **{k: part[k][t] for k in KINDS},
+                    }
+                )
     ratio, note = speedup(rows)
-    payload = {"config": {k: v for k, v in vars(args).items()}, "rows": rows, "curves": curves,
-               "speedup_at_N3": ratio, "speedup_note": note, "wall_s": time.perf_counter() - wall,
-               "reference": {"separable": "exact rational arithmetic (Python integers / Fractions)",
-                             "coupled": "chain sum-product on Gauss-Legendre nodes, exact for the polynomial "
-                                        "posterior; float64 log-domain (~1e-13)"}}
+    payload = {
+        "config": {k: v for k, v in vars(args).items()},
+        "rows": rows,
+        "curves": curves,
+        "speedup_at_N3": ratio,
+        "speedup_note": note,
+        "wall_s": time.perf_counter() - wall,
+        "reference": {
+            "separable": "exact rational arithmetic (Python integers / Fractions)",
+            "coupled": "chain sum-product on Gauss-Legendre nodes, exact for the polynomial "
+            "posterior; float64 log-domain (~1e-13)",
+        },
+    }
     write_json(args.out, payload)
     plot(rows, cps, args.png)
     print()
     print(table(rows))
-    print(f"\n(poly size: Bernstein coefficients, 'c' = degree cap {CAP} with OLS; 'n/m': sampling not measured; "
-          f"M* '>M': target not reached up to M ('b>M': search time budget hit first); particle target = max(polynomial error, 0.01); "
-          f"wall {payload['wall_s']:.0f}s; {note})")
+    print(
+        f"\n(poly size: Bernstein coefficients, 'c' = degree cap {CAP} with OLS; 'n/m': sampling not measured; "
+        f"M* '>M': target not reached up to M ('b>M': search time budget hit first); particle target = max(polynomial error, 0.01); "
+        f"wall {payload['wall_s']:.0f}s; {note})"
+    )
     print(f"wrote {args.out} and {args.png}")
     print(f"speedup_at_N3={ratio:.4g}")
     return payload

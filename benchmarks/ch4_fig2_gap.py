@@ -82,8 +82,16 @@ def gap_episodes(problem, solver: ExactSolver, planner, budget, seeds) -> tuple[
 
 def saving_points(rows: list[dict]) -> list[dict]:
     """The saving over Feng's MDP per budget as findings points ``{x: budget, mean, lo, hi, n}`` (docs/findings.yaml)."""
-    return [{"x": r["budget"], "mean": r["saving_vs_det"][0], "lo": r["saving_vs_det"][1], "hi": r["saving_vs_det"][2],
-             "n": r["episodes"]} for r in rows]
+    return [
+        {
+            "x": r["budget"],
+            "mean": r["saving_vs_det"][0],
+            "lo": r["saving_vs_det"][1],
+            "hi": r["saving_vs_det"][2],
+            "n": r["episodes"],
+        }
+        for r in rows
+    ]
 
 
 def main(argv=None) -> None:
@@ -110,12 +118,18 @@ def main(argv=None) -> None:
     det = PolicyPlanner(problem.model, DeterministicHumanPolicy(problem.model))
     n_max = max(episodes)
     det_gap, det_ret, _ = gap_episodes(problem, solver, det, None, range(n_max))
-    print(f"exact solve: {solver.num_entries} entries, {time.perf_counter() - t0:.1f} s; V* = {solver.value:.3f}, "
-          f"V_det = {v_det:.3f}, V* - V_det = {possible:.3f}; Feng's MDP's E[sum gap] estimated by the same "
-          f"estimator over {n_max} episodes: {interval(det_gap)}", flush=True)
+    print(
+        f"exact solve: {solver.num_entries} entries, {time.perf_counter() - t0:.1f} s; V* = {solver.value:.3f}, "
+        f"V_det = {v_det:.3f}, V* - V_det = {possible:.3f}; Feng's MDP's E[sum gap] estimated by the same "
+        f"estimator over {n_max} episodes: {interval(det_gap)}",
+        flush=True,
+    )
     rows = []
-    print("budget    n    E[sum gap] (95%)          saving vs det (exact-gap)  found   paired return POMCP-det (95%)"
-          "       s/episode", flush=True)
+    print(
+        "budget    n    E[sum gap] (95%)          saving vs det (exact-gap)  found   paired return POMCP-det (95%)"
+        "       s/episode",
+        flush=True,
+    )
     for budget, n in zip(args.budgets, episodes):
         settings = MCTSSettings(max_depth=args.horizon, exploration=args.exploration)
         planner = mcts(problem, seed=0, settings=settings, backend=args.backend)
@@ -125,19 +139,37 @@ def main(argv=None) -> None:
         g = interval(gaps)
         saving = (possible - g[0], possible - g[2], possible - g[1])
         d = interval(rets - det_ret[:n])
-        row = {"n_f": args.n_f, "horizon": args.horizon, "budget": budget, "episodes": n,
-               "exploration": args.exploration, "backend": args.backend, "V_star": solver.value,
-               "V_det": v_det, "max_saving_vs_det": possible,
-               "det_sum_gap_estimate": interval(det_gap[:n]), "pomcp_sum_gap": g, "saving_vs_det": saving,
-               "found_fraction": 1.0 - g[0] / possible if possible > 0 else float("nan"),
-               "paired_return_vs_det": d, "return": interval(rets), "off_tree_decisions": missing,
-               "seconds": secs, "seconds_per_episode": secs / n}
+        row = {
+            "n_f": args.n_f,
+            "horizon": args.horizon,
+            "budget": budget,
+            "episodes": n,
+            "exploration": args.exploration,
+            "backend": args.backend,
+            "V_star": solver.value,
+            "V_det": v_det,
+            "max_saving_vs_det": possible,
+            "det_sum_gap_estimate": interval(det_gap[:n]),
+            "pomcp_sum_gap": g,
+            "saving_vs_det": saving,
+            "found_fraction": 1.0 - g[0] / possible if possible > 0 else float("nan"),
+            "paired_return_vs_det": d,
+            "return": interval(rets),
+            "off_tree_decisions": missing,
+            "seconds": secs,
+            "seconds_per_episode": secs / n,
+        }
         rows.append(row)
-        print(f"{budget:<9d} {n:<4d} {g[0]:6.3f} [{g[1]:6.3f}, {g[2]:6.3f}]   {saving[0]:+6.3f} [{saving[1]:+.3f}, "
-              f"{saving[2]:+.3f}]  {row['found_fraction']:5.0%}   {d[0]:+6.2f} [{d[1]:+6.2f}, {d[2]:+6.2f}]"
-              f"   {secs / n:8.2f}", flush=True)
+        print(
+            f"{budget:<9d} {n:<4d} {g[0]:6.3f} [{g[1]:6.3f}, {g[2]:6.3f}]   {saving[0]:+6.3f} [{saving[1]:+.3f}, "
+            f"{saving[2]:+.3f}]  {row['found_fraction']:5.0%}   {d[0]:+6.2f} [{d[1]:+6.2f}, {d[2]:+6.2f}]"
+            f"   {secs / n:8.2f}",
+            flush=True,
+        )
         args.out.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(args.out, json.dumps({"command": command, "rows": rows, "saving_points": saving_points(rows)}, indent=2))
+        atomic_write_text(
+            args.out, json.dumps({"command": command, "rows": rows, "saving_points": saving_points(rows)}, indent=2)
+        )
     print(f"wrote {args.out}")
 
 

@@ -34,13 +34,30 @@ def collect(paths: list[Path], budget: int) -> dict:
     out = []
     for n_f in sorted(rows):
         r = rows[n_f]
-        out.append({"n_f": n_f, "episodes": r["episodes"], "max_saving_vs_det": r["max_saving_vs_det"],
-                    "pomcp_sum_gap": r["pomcp_sum_gap"], "saving_vs_det": r["saving_vs_det"],
-                    "found_fraction": r["found_fraction"], "paired_return_vs_det": r["paired_return_vs_det"],
-                    "seconds_per_episode": r["seconds_per_episode"], "source": r["source"],
-                    "source_command": r["source_command"]})
-    points = [{"x": int(r["n_f"]) if float(r["n_f"]).is_integer() else r["n_f"], "mean": r["saving_vs_det"][0],
-               "lo": r["saving_vs_det"][1], "hi": r["saving_vs_det"][2], "n": r["episodes"]} for r in out]
+        out.append(
+            {
+                "n_f": n_f,
+                "episodes": r["episodes"],
+                "max_saving_vs_det": r["max_saving_vs_det"],
+                "pomcp_sum_gap": r["pomcp_sum_gap"],
+                "saving_vs_det": r["saving_vs_det"],
+                "found_fraction": r["found_fraction"],
+                "paired_return_vs_det": r["paired_return_vs_det"],
+                "seconds_per_episode": r["seconds_per_episode"],
+                "source": r["source"],
+                "source_command": r["source_command"],
+            }
+        )
+    points = [
+        {
+            "x": int(r["n_f"]) if float(r["n_f"]).is_integer() else r["n_f"],
+            "mean": r["saving_vs_det"][0],
+            "lo": r["saving_vs_det"][1],
+            "hi": r["saving_vs_det"][2],
+            "n": r["episodes"],
+        }
+        for r in out
+    ]
     return {"budget": budget, "points": points, "rows": out}
 
 
@@ -52,12 +69,15 @@ def main(argv=None) -> None:
     args = ap.parse_args(argv)
     doc = collect(args.inputs, args.budget)
     doc["command"] = "python benchmarks/ch4_fig2_gap_by_nf.py " + " ".join(
-        ["--budget", str(args.budget), "--out", str(args.out)] + [str(p) for p in args.inputs])
+        ["--budget", str(args.budget), "--out", str(args.out)] + [str(p) for p in args.inputs]
+    )
     args.out.write_text(json.dumps(doc, indent=1) + "\n")
     for r in doc["rows"]:
         s = r["saving_vs_det"]
-        print(f"n_f = {r['n_f']:>4}: bound {r['max_saving_vs_det']:.4f}, saving {s[0]:+.3f} [{s[1]:+.3f}, {s[2]:+.3f}]"
-              f" (n = {r['episodes']})")
+        print(
+            f"n_f = {r['n_f']:>4}: bound {r['max_saving_vs_det']:.4f}, saving {s[0]:+.3f} [{s[1]:+.3f}, {s[2]:+.3f}]"
+            f" (n = {r['episodes']})"
+        )
     print(f"wrote {args.out}")
 
 

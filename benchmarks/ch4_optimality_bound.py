@@ -84,8 +84,11 @@ def stochastic_value(model, s0: int, x0: int, horizon: int) -> tuple[float, floa
     def step(state):  # state: (s, true x, the policy's sampled x)
         s, x, y = state
         a = int(pol.policy[s, y])
-        return R[s, x, a], [((int(s2), int(x2), int(y2)), T[s, x, a, s2, x2] * dyn[s, y, a, y2])
-                            for s2, x2 in zip(*np.nonzero(T[s, x, a])) for y2 in np.flatnonzero(dyn[s, y, a])]
+        return R[s, x, a], [
+            ((int(s2), int(x2), int(y2)), T[s, x, a, s2, x2] * dyn[s, y, a, y2])
+            for s2, x2 in zip(*np.nonzero(T[s, x, a]))
+            for y2 in np.flatnonzero(dyn[s, y, a])
+        ]
 
     return chain_value((s0, x0, pol.start), horizon, step, model.terminal)
 
@@ -99,10 +102,19 @@ def bound_row(n_f: float, horizon: int, max_entries: int) -> dict:
     solver = ExactSolver(m, s0, prob.prior, horizon, max_entries=max_entries)
     v_det, left_det = deterministic_value(m, s0, x0, horizon)
     v_sto, left_sto = stochastic_value(m, s0, x0, horizon)
-    return {"n_f": n_f, "horizon": horizon, "V_star": solver.value, "V_det": v_det, "V_sto": v_sto,
-            "max_saving_vs_det": solver.value - v_det, "max_saving_vs_sto": solver.value - v_sto,
-            "unfinished_det": left_det, "unfinished_sto": left_sto, "entries": solver.num_entries,
-            "seconds": time.perf_counter() - t0}
+    return {
+        "n_f": n_f,
+        "horizon": horizon,
+        "V_star": solver.value,
+        "V_det": v_det,
+        "V_sto": v_sto,
+        "max_saving_vs_det": solver.value - v_det,
+        "max_saving_vs_sto": solver.value - v_sto,
+        "unfinished_det": left_det,
+        "unfinished_sto": left_sto,
+        "entries": solver.num_entries,
+        "seconds": time.perf_counter() - t0,
+    }
 
 
 def main(argv=None) -> None:
@@ -116,10 +128,12 @@ def main(argv=None) -> None:
     for n_f in args.n_f:
         r = bound_row(n_f, args.horizon, args.max_entries)
         rows.append(r)
-        print(f"{n_f:<4g} {r['horizon']:<3d} {r['V_star']:<9.3f} {r['V_det']:<9.3f} {r['V_sto']:<9.3f} "
-              f"{r['max_saving_vs_det']:<9.3f} {r['max_saving_vs_sto']:<9.3f} "
-              f"{r['unfinished_det']:.1e}/{r['unfinished_sto']:.1e}        {r['entries']:<8d} {r['seconds']:.1f}",
-              flush=True)
+        print(
+            f"{n_f:<4g} {r['horizon']:<3d} {r['V_star']:<9.3f} {r['V_det']:<9.3f} {r['V_sto']:<9.3f} "
+            f"{r['max_saving_vs_det']:<9.3f} {r['max_saving_vs_sto']:<9.3f} "
+            f"{r['unfinished_det']:.1e}/{r['unfinished_sto']:.1e}        {r['entries']:<8d} {r['seconds']:.1f}",
+            flush=True,
+        )
     OUT.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(OUT, json.dumps(rows, indent=2))
     print(f"wrote {OUT}")

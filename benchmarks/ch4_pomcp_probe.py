@@ -8,6 +8,7 @@ LEAF 0 = random rollouts (POMCP's default), 1 = the observable-profile MDP value
 
     python benchmarks/ch4_pomcp_probe.py 3 2000 10000:60:40:0 10000:60:12:0 1000:60:12:0 1000:60:12:1
 """
+
 import sys
 import time
 from multiprocessing import Pool
@@ -45,8 +46,11 @@ def main(argv: list[str]) -> None:
             t0 = time.time()
             jobs = [(nf, int(sims), float(c), int(depth), int(leaf), list(range(n))[i::2]) for i in range(2)]
             r = np.concatenate(pool.map(_returns, jobs))
-            print(f"n_f={nf:g} sims={sims} c={c} depth={depth} leaf={leaf}: {r.mean():.2f} ± "
-                  f"{1.96 * r.std(ddof=1) / np.sqrt(len(r)):.2f}  ({time.time() - t0:.0f} s)", flush=True)
+            print(
+                f"n_f={nf:g} sims={sims} c={c} depth={depth} leaf={leaf}: {r.mean():.2f} ± "
+                f"{1.96 * r.std(ddof=1) / np.sqrt(len(r)):.2f}  ({time.time() - t0:.0f} s)",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

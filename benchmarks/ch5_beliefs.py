@@ -49,10 +49,16 @@ def main() -> None:
     ap.add_argument("--json", default=None, help="also write the rows to this JSON file")
     args = ap.parse_args()
     # (name, factory of the configured problem, factory of the uncapped reference, particle sizes)
-    domains = [("grid5", make_grid5_problem, lambda: make_grid5_problem(degree_cap=None), (10, 100, 500)),
-               ("seagrid", make_seagrid_problem, lambda: make_seagrid_problem(degree_cap=None), (100, 300, 500)),
-               ("skill_chain N=6", lambda: make_skill_chain_problem(6),
-                lambda: make_skill_chain_problem(6, degree_cap=None), (10, 100, 1000))]
+    domains = [
+        ("grid5", make_grid5_problem, lambda: make_grid5_problem(degree_cap=None), (10, 100, 500)),
+        ("seagrid", make_seagrid_problem, lambda: make_seagrid_problem(degree_cap=None), (100, 300, 500)),
+        (
+            "skill_chain N=6",
+            lambda: make_skill_chain_problem(6),
+            lambda: make_skill_chain_problem(6, degree_cap=None),
+            (10, 100, 1000),
+        ),
+    ]
     rows = []
     print("| domain | belief | M | RMS error of posterior mean vs uncapped exact | mean ESS | ms / update |")
     print("|---|---|---|---|---|---|")
@@ -70,8 +76,7 @@ def main() -> None:
             for tr in traj:
                 hp2 = hp2.update(*tr)
             dt = (time.perf_counter() - t0) / len(traj)
-            stats.setdefault(("exact", None), []).append(
-                (float(np.sum((hp2.mean() - exact.mean()) ** 2)), np.nan, dt))
+            stats.setdefault(("exact", None), []).append((float(np.sum((hp2.mean() - exact.mean()) ** 2)), np.nan, dt))
             for kind in ("weighted", "filter"):
                 for m in ms:
                     b, t0 = particle_belief(p, kind, m, seed=run, on_deprivation="reinvigorate"), time.perf_counter()
@@ -86,13 +91,27 @@ def main() -> None:
             ess = "—" if kind == "exact" else f"{np.nanmean(v[:, 1]):.1f}"
             rms, ms_upd = float(np.sqrt(v[:, 0].mean())), float(1e3 * v[:, 2].mean())
             print(f"| {name} | {label} | {m or '—'} | {rms:.4f} | {ess} | {ms_upd:.3f} |")
-            rows.append({"domain": name, "belief": label, "M": m, "rms_error_vs_uncapped": rms,
-                         "mean_ess": None if kind == "exact" else float(np.nanmean(v[:, 1])),
-                         "ms_per_update": ms_upd})
+            rows.append(
+                {
+                    "domain": name,
+                    "belief": label,
+                    "M": m,
+                    "rms_error_vs_uncapped": rms,
+                    "mean_ess": None if kind == "exact" else float(np.nanmean(v[:, 1])),
+                    "ms_per_update": ms_upd,
+                }
+            )
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"command": f"python benchmarks/ch5_beliefs.py --runs {args.runs} --steps {args.steps}",
-                       "reference": "exact posterior with no degree cap", "rows": rows}, f, indent=1)
+            json.dump(
+                {
+                    "command": f"python benchmarks/ch5_beliefs.py --runs {args.runs} --steps {args.steps}",
+                    "reference": "exact posterior with no degree cap",
+                    "rows": rows,
+                },
+                f,
+                indent=1,
+            )
 
 
 if __name__ == "__main__":

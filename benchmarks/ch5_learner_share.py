@@ -20,9 +20,12 @@ from hybridsa.domains.seagrid import make_seagrid_field_problem
 from hybridsa.planners.theta_baselines import CertaintyEquivalentPlanner, ClairvoyantPlanner, ThetaBlindPlanner
 from hybridsa.runs.episodes import run_episode
 
-DOMAINS = {"seagrid_gyre": lambda: make_seagrid_field_problem("gyre"),
-           "seagrid_strait": lambda: make_seagrid_field_problem("strait"),
-           "grid5": make_grid5_problem, "grid5_hard": make_grid5_hard_problem}
+DOMAINS = {
+    "seagrid_gyre": lambda: make_seagrid_field_problem("gyre"),
+    "seagrid_strait": lambda: make_seagrid_field_problem("strait"),
+    "grid5": make_grid5_problem,
+    "grid5_hard": make_grid5_hard_problem,
+}
 
 
 def main(argv=None) -> None:
@@ -33,16 +36,21 @@ def main(argv=None) -> None:
     p = DOMAINS[args.domain]()
     cost = {}
     t0 = time.perf_counter()
-    for name, planner in (("clairvoyant", ClairvoyantPlanner(p)), ("theta_blind", ThetaBlindPlanner(p)),
-                          ("certainty_equivalent", CertaintyEquivalentPlanner(p))):
+    for name, planner in (
+        ("clairvoyant", ClairvoyantPlanner(p)),
+        ("theta_blind", ThetaBlindPlanner(p)),
+        ("certainty_equivalent", CertaintyEquivalentPlanner(p)),
+    ):
         cost[name] = np.array([-run_episode(p, planner, None, seed=k).ret for k in range(args.episodes)])
     print(f"{args.domain}: {args.episodes} episodes ({time.perf_counter() - t0:.0f} s)")
     for k, v in cost.items():
         print(f"  {k:<22s} cost {v.mean():6.2f} ± {v.std(ddof=1) / np.sqrt(len(v)):.2f}")
     gap = cost["theta_blind"] - cost["clairvoyant"]
     took = cost["theta_blind"] - cost["certainty_equivalent"]
-    print(f"  learner's share of the blind-clairvoyant gap: {took.mean() / gap.mean():.2f} "
-          f"(gap {gap.mean():.2f} ± {gap.std(ddof=1) / np.sqrt(len(gap)):.2f})")
+    print(
+        f"  learner's share of the blind-clairvoyant gap: {took.mean() / gap.mean():.2f} "
+        f"(gap {gap.mean():.2f} ± {gap.std(ddof=1) / np.sqrt(len(gap)):.2f})"
+    )
 
 
 if __name__ == "__main__":

@@ -44,7 +44,7 @@ def collapse_table(ns=(1, 2, 5, 10, 20, 50, 100)) -> list[dict]:
     for n in ns:
         e_b1 = p_coll = e_mean = e_err = e_sd = 0.0
         for k in range(n + 1):
-            w = math.comb(n, k) * p_true ** k * (1 - p_true) ** (n - k)
+            w = math.comb(n, k) * p_true**k * (1 - p_true) ** (n - k)
             # Order does not matter for static θ: condition on k failures then n - k successes.
             b, c = prob.prior, sosas.prior_belief()
             for i in range(n):
@@ -57,8 +57,16 @@ def collapse_table(ns=(1, 2, 5, 10, 20, 50, 100)) -> list[dict]:
             e_mean += w * m
             e_err += w * abs(m - LINCOMB_TRUE[0])
             e_sd += w * math.sqrt(float(b.var()[0]))
-        rows.append({"n": n, "sosas_E_B_MC1": e_b1, "sosas_P_collapsed": p_coll, "simplex_E_mean_theta1": e_mean,
-                     "simplex_E_abs_error": e_err, "simplex_E_sd": e_sd})
+        rows.append(
+            {
+                "n": n,
+                "sosas_E_B_MC1": e_b1,
+                "sosas_P_collapsed": p_coll,
+                "simplex_E_mean_theta1": e_mean,
+                "simplex_E_abs_error": e_err,
+                "simplex_E_sd": e_sd,
+            }
+        )
     return rows
 
 
@@ -81,6 +89,7 @@ def true_cost(model, belief0, s0, horizon: int, truth, max_entries: int = 2_000_
                     v += p * (r + value(s2, b.update(s, a, s2), togo - 1))
             memo[key] = v
         return memo[key]
+
     return -value(s0, belief0, horizon)
 
 
@@ -93,26 +102,35 @@ def main(argv=None) -> None:
     out = {"collapse": collapse_table()}
     print("n   SO-SAS E[B(MC1)]  P(collapsed)   simplex E[mean θ1]  E|err|   E[sd]")
     for r in out["collapse"]:
-        print(f"{r['n']:<4d}{r['sosas_E_B_MC1']:<18.3f}{r['sosas_P_collapsed']:<15.3f}{r['simplex_E_mean_theta1']:<20.3f}"
-              f"{r['simplex_E_abs_error']:<9.3f}{r['simplex_E_sd']:.3f}")
+        print(
+            f"{r['n']:<4d}{r['sosas_E_B_MC1']:<18.3f}{r['sosas_P_collapsed']:<15.3f}{r['simplex_E_mean_theta1']:<20.3f}"
+            f"{r['simplex_E_abs_error']:<9.3f}{r['simplex_E_sd']:.3f}"
+        )
     out["costs"] = []
-    print(f"\nexpected cost in the true world ({args.tasks} tasks, fail penalty {args.fail_penalty}; "
-          "true human: robot is better iff robot cost < 3.0):")
+    print(
+        f"\nexpected cost in the true world ({args.tasks} tasks, fail penalty {args.fail_penalty}; "
+        "true human: robot is better iff robot cost < 3.0):"
+    )
     print("robot cost  SO-SAS B-opt  simplex B-opt  clairvoyant  θ-blind(prior mean)")
     for rc in args.robot_cost:
         prob = make_lincomb_problem(args.tasks, rc, args.fail_penalty)
         sosas = lincomb_sosas(args.tasks, rc, args.fail_penalty)
         H, s0, truth = prob.max_steps, prob.initial_state, prob.model
         assert s0 == READY
-        costs = {"robot_cost": rc, "horizon": H,
-                 "sosas_bayes_optimal": true_cost(sosas, sosas.prior_belief(), s0, H, truth),
-                 "simplex_bayes_optimal": true_cost(truth, prob.prior, s0, H, truth)}
+        costs = {
+            "robot_cost": rc,
+            "horizon": H,
+            "sosas_bayes_optimal": true_cost(sosas, sosas.prior_belief(), s0, H, truth),
+            "simplex_bayes_optimal": true_cost(truth, prob.prior, s0, H, truth),
+        }
         mdp = truth.mdp_at(LINCOMB_TRUE)
         for name, th in (("clairvoyant", LINCOMB_TRUE), ("theta_blind_prior_mean", prob.prior.mean())):
             costs[name] = -evaluate_policy(mdp, optimal_table(truth, th, H), s0, H)["return"]
         out["costs"].append(costs)
-        print(f"{rc:<12.2f}{costs['sosas_bayes_optimal']:<14.3f}{costs['simplex_bayes_optimal']:<15.3f}"
-              f"{costs['clairvoyant']:<13.3f}{costs['theta_blind_prior_mean']:.3f}")
+        print(
+            f"{rc:<12.2f}{costs['sosas_bayes_optimal']:<14.3f}{costs['simplex_bayes_optimal']:<15.3f}"
+            f"{costs['clairvoyant']:<13.3f}{costs['theta_blind_prior_mean']:.3f}"
+        )
     out["settings"] = vars(args)
     OUT.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(OUT, json.dumps(out, indent=2))

@@ -62,16 +62,19 @@ def beliefs(model, seed: int) -> dict:
 
     def poly(**kw):
         return PolynomialBelief(model.domain, model.dim, likelihood=lik, groups=groups, **kw)
+
     return {
         "nnls_cap12": poly(degree_cap=12, reduce_method="positive"),
         "ols_cap12": poly(degree_cap=12, reduce_method="ols"),
         "ols_every5": poly(reduce_every=5, reduce_to=12, reduce_method="ols"),
         "nnls_every5": poly(reduce_every=5, reduce_to=12, reduce_method="positive"),
         "g100": model.particle_belief("weighted", 100, seed=seed, on_deprivation="keep"),
-        "pf100_var": model.particle_belief("filter", 100, seed=seed, jitter=0.01, jitter_scale="var",
-                                           on_deprivation="keep"),
-        "pf100_std": model.particle_belief("filter", 100, seed=seed, jitter=0.01, jitter_scale="std",
-                                           on_deprivation="keep"),
+        "pf100_var": model.particle_belief(
+            "filter", 100, seed=seed, jitter=0.01, jitter_scale="var", on_deprivation="keep"
+        ),
+        "pf100_std": model.particle_belief(
+            "filter", 100, seed=seed, jitter=0.01, jitter_scale="std", on_deprivation="keep"
+        ),
     }
 
 
@@ -91,29 +94,37 @@ def main(argv=None) -> None:
         theta = rng.random(2)
         hist = history(problem, theta, rng, args.stress)
         lengths.append(len(hist))
-        exact = PolynomialBelief(problem.model.domain, problem.model.dim, likelihood=problem.model.likelihood,
-                                 groups=problem.model.groups)
+        exact = PolynomialBelief(
+            problem.model.domain, problem.model.dim, likelihood=problem.model.likelihood, groups=problem.model.groups
+        )
         for name, b in beliefs(problem.model, seed=1000 * args.seed + h).items():
             rows = errors_along(hist, b, exact, every=len(hist))
             finals.setdefault(name, []).append(rows[-1])
     summary = {}
-    print(f"SeaGrid {args.field}: {args.histories} histories, lengths {min(lengths)}-{max(lengths)} "
-          f"(mean {np.mean(lengths):.1f}){' [stress: restarts]' if args.stress else ''}, "
-          f"{time.perf_counter() - t0:.0f} s")
+    print(
+        f"SeaGrid {args.field}: {args.histories} histories, lengths {min(lengths)}-{max(lengths)} "
+        f"(mean {np.mean(lengths):.1f}){' [stress: restarts]' if args.stress else ''}, "
+        f"{time.perf_counter() - t0:.0f} s"
+    )
     print("belief        mean|Δmean|  max|Δmean|   mean TV    max TV     mean KL    final degree")
     for name, rows in finals.items():
         me = np.array([r["mean_error"] for r in rows])
         tv = np.array([r["tv"] for r in rows])
         kl = np.array([r["kl"] for r in rows])
         deg = rows[-1]["degree"]
-        summary[name] = {"mean_error": float(me.mean()), "max_mean_error": float(me.max()),
-                         "tv": float(np.nanmean(tv)) if np.isfinite(tv).any() else math.nan,
-                         "max_tv": float(np.nanmax(tv)) if np.isfinite(tv).any() else math.nan,
-                         "kl": float(np.nanmean(kl)) if np.isfinite(kl).any() else math.nan,
-                         "last_degree": list(deg) if isinstance(deg, tuple) else deg}
+        summary[name] = {
+            "mean_error": float(me.mean()),
+            "max_mean_error": float(me.max()),
+            "tv": float(np.nanmean(tv)) if np.isfinite(tv).any() else math.nan,
+            "max_tv": float(np.nanmax(tv)) if np.isfinite(tv).any() else math.nan,
+            "kl": float(np.nanmean(kl)) if np.isfinite(kl).any() else math.nan,
+            "last_degree": list(deg) if isinstance(deg, tuple) else deg,
+        }
         s = summary[name]
-        print(f"{name:<13s} {s['mean_error']:<12.2e} {s['max_mean_error']:<12.2e} {s['tv']:<10.2e} "
-              f"{s['max_tv']:<10.2e} {s['kl']:<10.2e} {s['last_degree']}")
+        print(
+            f"{name:<13s} {s['mean_error']:<12.2e} {s['max_mean_error']:<12.2e} {s['tv']:<10.2e} "
+            f"{s['max_tv']:<10.2e} {s['kl']:<10.2e} {s['last_degree']}"
+        )
     OUT.parent.mkdir(parents=True, exist_ok=True)
     key = f"{args.field}{'_stress' if args.stress else ''}"
     old = json.loads(OUT.read_text()) if OUT.exists() else {}

@@ -42,8 +42,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=8)
     ap.add_argument("--budget", type=float, default=0.05, help="seconds per decision")
-    ap.add_argument("--sims", type=int, default=None,
-                    help="simulations per decision instead of seconds (load-independent; no time charged)")
+    ap.add_argument(
+        "--sims",
+        type=int,
+        default=None,
+        help="simulations per decision instead of seconds (load-independent; no time charged)",
+    )
     ap.add_argument("--leaves", default="goal,value,rollout")
     ap.add_argument("--c", default="2,5,10,20", help="UCB1 constants")
     ap.add_argument("--depth", type=int, default=40)
@@ -57,41 +61,76 @@ def main() -> None:
         if name in a.leaves.split(","):
             t0 = time.perf_counter()
             V = theta_free_values(p, kind)
-            print(f"{name} leaf ({kind}): value at the start {V[p.initial_state]:.2f} ({time.perf_counter() - t0:.1f} s)")
+            print(
+                f"{name} leaf ({kind}): value at the start {V[p.initial_state]:.2f} ({time.perf_counter() - t0:.1f} s)"
+            )
             leaves[name] = lambda V=V: ValueTable(V)
     cells = []
     for leaf in a.leaves.split(","):
         for c in (float(v) for v in a.c.split(",")):
             t0 = time.perf_counter()
-            runs = [run_episode(p, mcts(p, seed, MCTSSettings(max_depth=a.depth, exploration=c),
-                                        evaluator=leaves[leaf](), backend="compiled"),
-                                a.sims if a.sims else a.budget, seed, charge_belief_update=not a.sims)
-                    for seed in range(a.seed0, a.seed0 + a.episodes)]
+            runs = [
+                run_episode(
+                    p,
+                    mcts(
+                        p,
+                        seed,
+                        MCTSSettings(max_depth=a.depth, exploration=c),
+                        evaluator=leaves[leaf](),
+                        backend="compiled",
+                    ),
+                    a.sims if a.sims else a.budget,
+                    seed,
+                    charge_belief_update=not a.sims,
+                )
+                for seed in range(a.seed0, a.seed0 + a.episodes)
+            ]
             cost = np.array([-r.ret for r in runs])
             # Reached the goal: neither grounded nor timed out (run_episode marks both failed).
-            cell = {"leaf": leaf, "c": c, "episodes": a.episodes, "budget": a.sims or a.budget,
-                    "budget_unit": "simulations" if a.sims else "seconds",
-                    "mean_cost": float(cost.mean()), "sem": float(cost.std(ddof=1) / np.sqrt(len(cost))),
-                    "goal_rate": float(np.mean([not r.failed for r in runs])),
-                    "failure_rate": float(np.mean([r.failed for r in runs])),
-                    "sims_per_decision": float(np.mean([r.simulations for r in runs])),
-                    "costs": cost.tolist(), "wall_s": time.perf_counter() - t0}
+            cell = {
+                "leaf": leaf,
+                "c": c,
+                "episodes": a.episodes,
+                "budget": a.sims or a.budget,
+                "budget_unit": "simulations" if a.sims else "seconds",
+                "mean_cost": float(cost.mean()),
+                "sem": float(cost.std(ddof=1) / np.sqrt(len(cost))),
+                "goal_rate": float(np.mean([not r.failed for r in runs])),
+                "failure_rate": float(np.mean([r.failed for r in runs])),
+                "sims_per_decision": float(np.mean([r.simulations for r in runs])),
+                "costs": cost.tolist(),
+                "wall_s": time.perf_counter() - t0,
+            }
             cells.append(cell)
-            print(f"{leaf:>8} c={c:<5g} cost {cell['mean_cost']:5.1f} ± {cell['sem']:4.1f}  goal "
-                  f"{cell['goal_rate']:.2f}  sims/dec {cell['sims_per_decision']:6.0f}  ({cell['wall_s']:.0f} s)",
-                  flush=True)
+            print(
+                f"{leaf:>8} c={c:<5g} cost {cell['mean_cost']:5.1f} ± {cell['sem']:4.1f}  goal "
+                f"{cell['goal_rate']:.2f}  sims/dec {cell['sims_per_decision']:6.0f}  ({cell['wall_s']:.0f} s)",
+                flush=True,
+            )
     if a.json:
         old = []
         try:
             with open(a.json) as f:
-                old = [c for c in json.load(f)["cells"]
-                       if (c["leaf"], c["c"], c["budget"]) not in {(n["leaf"], n["c"], n["budget"]) for n in cells}]
+                old = [
+                    c
+                    for c in json.load(f)["cells"]
+                    if (c["leaf"], c["c"], c["budget"]) not in {(n["leaf"], n["c"], n["budget"]) for n in cells}
+                ]
         except FileNotFoundError:
             pass
         cells = old + cells  # several invocations (leaf groups) append to one file
         with open(a.json, "w") as f:
-            json.dump({"domain": "seagrid_strait", "planner": "BAMCP, exact HP² belief, compiled",
-                       "depth": a.depth, "equal_total_time": True, "cells": cells}, f, indent=1)
+            json.dump(
+                {
+                    "domain": "seagrid_strait",
+                    "planner": "BAMCP, exact HP² belief, compiled",
+                    "depth": a.depth,
+                    "equal_total_time": True,
+                    "cells": cells,
+                },
+                f,
+                indent=1,
+            )
 
 
 if __name__ == "__main__":

@@ -71,9 +71,16 @@ def losses(problem, thetas: np.ndarray, deltas, rng: np.random.Generator) -> lis
             v, left = evaluate(mdp, value_iteration(model.mdp_at(th_hat)).policy, s0, steps)
             loss.append(v_best - v)
             fail.append(left)
-        rows.append({"domain": problem.name, "delta": float(delta), "mean_loss": float(np.mean(loss)),
-                     "max_loss": float(np.max(loss)), "mean_unfinished": float(np.mean(fail)),
-                     "worlds": len(thetas)})
+        rows.append(
+            {
+                "domain": problem.name,
+                "delta": float(delta),
+                "mean_loss": float(np.mean(loss)),
+                "max_loss": float(np.max(loss)),
+                "mean_unfinished": float(np.mean(fail)),
+                "worlds": len(thetas),
+            }
+        )
     return rows
 
 
@@ -90,8 +97,11 @@ def main(argv=None) -> None:
     for problem in (make_grid5_problem(), make_seagrid_problem()):
         for r in losses(problem, thetas, args.deltas, rng):
             rows.append(r)
-            print(f"{r['domain']:<8s} {r['delta']:<6.2f} {r['mean_loss']:<10.3f} {r['max_loss']:<9.3f} "
-                  f"{r['mean_unfinished']:.3f}", flush=True)
+            print(
+                f"{r['domain']:<8s} {r['delta']:<6.2f} {r['mean_loss']:<10.3f} {r['max_loss']:<9.3f} "
+                f"{r['mean_unfinished']:.3f}",
+                flush=True,
+            )
     OUT.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(OUT, json.dumps(rows, indent=2))
     print(f"wrote {OUT}")

@@ -39,8 +39,10 @@ def settings_of(planner: str, seed: int) -> MCTSSettings:
 
 def planners(n_t: float):
     p = make_uav_continuous_problem(n_t=n_t)
-    return {"cont_momdp (POMCP, particle filter)": ("cont_momdp", cont_momdp_model(p), cont_momdp_belief(p, seed=0)),
-            "ba_momdp (BAMCP, (θ̃, λ) belief)": ("ba_momdp", make_uav_ba_momdp(p), ba_momdp_belief(p))}, p
+    return {
+        "cont_momdp (POMCP, particle filter)": ("cont_momdp", cont_momdp_model(p), cont_momdp_belief(p, seed=0)),
+        "ba_momdp (BAMCP, (θ̃, λ) belief)": ("ba_momdp", make_uav_ba_momdp(p), ba_momdp_belief(p)),
+    }, p
 
 
 def timed(engine, model, cfg, s0, belief, budget, reps):
@@ -62,15 +64,29 @@ def main(argv=None) -> list[dict]:
         CompiledMCTS(model, settings_of(cfg, 0)).plan(p.initial_state, belief, 10)  # load the kernel
         c_sec, c_rate, nodes = timed(CompiledMCTS, model, cfg, p.initial_state, belief, args.budget, args.reps)
         _p_sec, p_rate, _ = timed(MCTS, model, cfg, p.initial_state, belief, args.python_budget, args.reps)
-        rows.append({"planner": name, "compiled_s": c_sec, "compiled_rate": c_rate, "nodes": nodes,
-                     "python_rate": p_rate, "python_s_at_budget": args.budget / p_rate})
-    print(f"{'planner':<36} {'compiled s/decision':>19} {'sims/s':>9} {'nodes':>8} {'Python sims/s':>13} "
-          f"{'ratio':>6} {'Python s (est.)':>15}")
+        rows.append(
+            {
+                "planner": name,
+                "compiled_s": c_sec,
+                "compiled_rate": c_rate,
+                "nodes": nodes,
+                "python_rate": p_rate,
+                "python_s_at_budget": args.budget / p_rate,
+            }
+        )
+    print(
+        f"{'planner':<36} {'compiled s/decision':>19} {'sims/s':>9} {'nodes':>8} {'Python sims/s':>13} "
+        f"{'ratio':>6} {'Python s (est.)':>15}"
+    )
     for r in rows:
-        print(f"{r['planner']:<36} {r['compiled_s']:19.2f} {r['compiled_rate']:9.0f} {r['nodes']:8.0f} "
-              f"{r['python_rate']:13.0f} {r['compiled_rate'] / r['python_rate']:6.1f} {r['python_s_at_budget']:15.1f}")
-    print(f"budget {args.budget} simulations compiled, {args.python_budget} Python (its seconds at the full "
-          "budget are extrapolated from its rate)")
+        print(
+            f"{r['planner']:<36} {r['compiled_s']:19.2f} {r['compiled_rate']:9.0f} {r['nodes']:8.0f} "
+            f"{r['python_rate']:13.0f} {r['compiled_rate'] / r['python_rate']:6.1f} {r['python_s_at_budget']:15.1f}"
+        )
+    print(
+        f"budget {args.budget} simulations compiled, {args.python_budget} Python (its seconds at the full "
+        "budget are extrapolated from its rate)"
+    )
     return rows
 
 

@@ -40,17 +40,25 @@ DOMAINS = {
 }
 # conf/planner/joint_bamcp.yaml and bidding_{seq,nav}.yaml
 JOINT = {"max_depth": 10, "exploration": 1.0}
-BID = {"seq": {"alpha": 0.5, "horizon": 2, "search": MCTSSettings(max_depth=50, exploration=0.5, reuse_tree=False)},
-       "nav": {"alpha": 0.99, "horizon": 1, "rescue_value": "posterior",
-                   "search": MCTSSettings(max_depth=50, exploration=5.0, reuse_tree=False)}}
+BID = {
+    "seq": {"alpha": 0.5, "horizon": 2, "search": MCTSSettings(max_depth=50, exploration=0.5, reuse_tree=False)},
+    "nav": {
+        "alpha": 0.99,
+        "horizon": 1,
+        "rescue_value": "posterior",
+        "search": MCTSSettings(max_depth=50, exploration=5.0, reuse_tree=False),
+    },
+}
 
 
 def make(name):
     kind, kw = DOMAINS[name]
     if kind == "seq":
         from hybridsa.domains.sequential_tasks import make_sequential_problem
+
         return kind, make_sequential_problem(**kw)
     from hybridsa.domains.navigation import make_navigation_problem
+
     return kind, make_navigation_problem(**kw)
 
 
@@ -69,8 +77,14 @@ def lowering(p) -> dict:
     from hybridsa.planners.compiled.planner import _LOWERED
 
     _LOWERED[p.model] = L  # the planners below reuse this lowering
-    return {"states": est.states, "outcomes": len(L.out_s2), "mib": est.bytes / 2**20, "peak_mib": peak / 2**20,
-            "seconds": secs, "refused": False}
+    return {
+        "states": est.states,
+        "outcomes": len(L.out_s2),
+        "mib": est.bytes / 2**20,
+        "peak_mib": peak / 2**20,
+        "seconds": secs,
+        "refused": False,
+    }
 
 
 def joint_decision(p, compiled: bool, sims: int, reps: int) -> float:
@@ -111,28 +125,37 @@ def main(argv=None):
         print(s, flush=True)
         lines.append(s)
 
-    out(f"{'domain':<12} {'joint states':>13} {'outcomes':>11} {'MiB':>7} {'peak MiB':>8} {'lower s':>7} "
-        f"{'py s/dec@1.5e5*':>15} {'co s/dec@1.5e5':>14} {'ratio':>6}")
+    out(
+        f"{'domain':<12} {'joint states':>13} {'outcomes':>11} {'MiB':>7} {'peak MiB':>8} {'lower s':>7} "
+        f"{'py s/dec@1.5e5*':>15} {'co s/dec@1.5e5':>14} {'ratio':>6}"
+    )
     bids = []
     for name in args.domains:
         kind, p = make(name)
         lw = lowering(p)
         if lw["refused"]:
-            out(f"{name:<12} {lw['states']:>13,} {lw['outcomes']:>11,} {lw['mib']:>7.0f} {'refused: runs on Python':>40}")
+            out(
+                f"{name:<12} {lw['states']:>13,} {lw['outcomes']:>11,} {lw['mib']:>7.0f} {'refused: runs on Python':>40}"
+            )
         else:
             CompiledMCTS(p.model, MCTSSettings(**JOINT)).plan(p.initial_state, p.prior, 10)  # load the kernel
             py = joint_decision(p, False, args.python_sims, 1) * SEED_BUDGET / args.python_sims
             co = joint_decision(p, True, SEED_BUDGET, args.reps)
-            out(f"{name:<12} {lw['states']:>13,} {lw['outcomes']:>11,} {lw['mib']:>7.1f} {lw['peak_mib']:>8.1f} "
-                f"{lw['seconds']:>7.2f} {py:>15.2f} {co:>14.3f} {py / co:>6.1f}")
+            out(
+                f"{name:<12} {lw['states']:>13,} {lw['outcomes']:>11,} {lw['mib']:>7.1f} {lw['peak_mib']:>8.1f} "
+                f"{lw['seconds']:>7.2f} {py:>15.2f} {co:>14.3f} {py / co:>6.1f}"
+            )
         bid_speed(p, kind, "compiled", 10, 1)  # load the bid kernel
         speeds = []
         for n in args.bid_sims:
-            speeds.append((n, *bid_speed(p, kind, "python", n, args.reps), *bid_speed(p, kind, "compiled", n, args.reps)))
+            speeds.append(
+                (n, *bid_speed(p, kind, "python", n, args.reps), *bid_speed(p, kind, "compiled", n, args.reps))
+            )
         planner = BiddingPlanner(p.model, BiddingSettings(backend="compiled", **BID[kind]))
         bm = planner.bonus_models[0]
         from hybridsa.planners.autonomy import autonomy_policy
         from hybridsa.planners.compiled.bid import lower_bid_search
+
         t = time.perf_counter()
         bm.set_root(p.prior)
         search = lower_bid_search(bm, p.initial_state[0], autonomy_policy(p.model.robots[0]))
@@ -142,12 +165,16 @@ def main(argv=None):
     out()
     out("bid search of robot 0 from the start (BonusModel, conf/planner/bidding_*.yaml settings); compiled sims/s")
     out("and s/bid include the per-bid enumeration of the search states; 'enum ms' is one with cold bonus caches")
-    out(f"{'domain':<12} {'sims':>6} {'py sims/s':>10} {'co sims/s':>10} {'ratio':>6} {'py s/bid':>9} {'co s/bid':>9} "
-        f"{'states':>6} {'enum ms':>8}")
+    out(
+        f"{'domain':<12} {'sims':>6} {'py sims/s':>10} {'co sims/s':>10} {'ratio':>6} {'py s/bid':>9} {'co s/bid':>9} "
+        f"{'states':>6} {'enum ms':>8}"
+    )
     for name, speeds, n, enum in bids:
         for sims, py_r, py_s, co_r, co_s in speeds:
-            out(f"{name:<12} {sims:>6} {py_r:>10.0f} {co_r:>10.0f} {co_r / py_r:>6.1f} {py_s:>9.4f} {co_s:>9.4f} "
-                f"{n:>6} {enum * 1e3:>8.2f}")
+            out(
+                f"{name:<12} {sims:>6} {py_r:>10.0f} {co_r:>10.0f} {co_r / py_r:>6.1f} {py_s:>9.4f} {co_s:>9.4f} "
+                f"{n:>6} {enum * 1e3:>8.2f}"
+            )
     return lines
 
 

@@ -65,8 +65,9 @@ def paired(run_dir: str | Path, a: str = "bidding", b: str = "dahiya_whittle", d
     return out
 
 
-def by_theta(run_dir: str | Path, a: str = "bidding", b: str = "dahiya_whittle",
-             kind: str = "fixed") -> list[tuple[str, float, float, tuple]]:
+def by_theta(
+    run_dir: str | Path, a: str = "bidding", b: str = "dahiya_whittle", kind: str = "fixed"
+) -> list[tuple[str, float, float, tuple]]:
     """The per-robot paired difference ``a - b`` split by quarter of each θ component.
 
     θ is recomputed from (map, seed) as the eval loop drew it (``sample_hidden`` on the episode's
@@ -108,11 +109,14 @@ def write_json(run_dir: str | Path, out: str | Path, command: str) -> dict:
     Returns:
         ``{"command", "pooled": [{planner, k, mean, lo, hi, n}], "points": [{x: k, mean, lo, hi, n}]}``.
     """
-    doc = {"command": command,
-           "pooled": [{"planner": p, "k": k, "mean": m, "lo": lo, "hi": hi, "n": n}
-                      for (p, k), (m, lo, hi, n) in pooled(run_dir).items()],
-           "points": [{"x": k, "mean": m, "lo": lo, "hi": hi, "n": n}
-                      for k, (m, lo, hi, n) in paired(run_dir).items()]}
+    doc = {
+        "command": command,
+        "pooled": [
+            {"planner": p, "k": k, "mean": m, "lo": lo, "hi": hi, "n": n}
+            for (p, k), (m, lo, hi, n) in pooled(run_dir).items()
+        ],
+        "points": [{"x": k, "mean": m, "lo": lo, "hi": hi, "n": n} for k, (m, lo, hi, n) in paired(run_dir).items()],
+    }
     Path(out).write_text(json.dumps(doc, indent=1) + "\n")
     return doc
 
@@ -125,14 +129,18 @@ def main(run_dir: str, split_by_theta: bool = False, json_out: str | None = None
         print(f"  paired bidding - dahiya_whittle k={k}: {m:+8.2f}  95% CI [{lo:.2f}, {hi:.2f}]  n={n}")
     diffs = paired(run_dir)
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, (ax, axd) = plt.subplots(1, 2, figsize=(10, 4))
     for planner in sorted({p for p, _ in res}):
         ks = sorted(k for p, k in res if p == planner)
         ms = [res[(planner, k)][0] for k in ks]
-        err = [[res[(planner, k)][0] - res[(planner, k)][1] for k in ks],
-               [res[(planner, k)][2] - res[(planner, k)][0] for k in ks]]
+        err = [
+            [res[(planner, k)][0] - res[(planner, k)][1] for k in ks],
+            [res[(planner, k)][2] - res[(planner, k)][0] for k in ks],
+        ]
         ax.errorbar(ks, ms, yerr=err, marker="o", capsize=3, label=planner)
     ax.set_xlabel("robots k")
     ax.set_ylabel("average reward per robot (95% CI)")
@@ -140,9 +148,14 @@ def main(run_dir: str, split_by_theta: bool = False, json_out: str | None = None
     ax.legend()
     # The paired difference is the comparison that matters: same map, same hidden θ, same world.
     ks = sorted(diffs)
-    axd.errorbar(ks, [diffs[k][0] for k in ks], yerr=[[diffs[k][0] - diffs[k][1] for k in ks],
-                                                      [diffs[k][2] - diffs[k][0] for k in ks]],
-                 marker="o", capsize=3, color="k")
+    axd.errorbar(
+        ks,
+        [diffs[k][0] for k in ks],
+        yerr=[[diffs[k][0] - diffs[k][1] for k in ks], [diffs[k][2] - diffs[k][0] for k in ks]],
+        marker="o",
+        capsize=3,
+        color="k",
+    )
     axd.axhline(0.0, color="grey", lw=1, ls="--")
     axd.set_xlabel("robots k")
     axd.set_ylabel("bidding − Dahiya per robot (paired, 95% CI)")
@@ -153,8 +166,9 @@ def main(run_dir: str, split_by_theta: bool = False, json_out: str | None = None
     print(f"figure: {Path(run_dir) / 'per_robot.png'}")
     if split_by_theta:
         for name, lo, hi, (m, clo, chi, n) in by_theta(run_dir):
-            print(f"  {name} in [{lo:.2f}, {hi:.2f}): bidding - dahiya_whittle {m:+8.2f}  95% CI [{clo:.2f}, {chi:.2f}]  n={n}")
-
+            print(
+                f"  {name} in [{lo:.2f}, {hi:.2f}): bidding - dahiya_whittle {m:+8.2f}  95% CI [{clo:.2f}, {chi:.2f}]  n={n}"
+            )
 
     if json_out:
         write_json(run_dir, json_out, "python benchmarks/ch7_pooled.py " + " ".join(sys.argv[1:]))

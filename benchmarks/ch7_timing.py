@@ -28,8 +28,15 @@ def joint_rate(K: int, sims: int) -> float:
 
 
 def bidding_wall(problem, sims: int, parallel: bool, reps: int = 5) -> float:
-    pl = make_bidding_planner(problem, 0, MCTSSettings(exploration=0.5), alpha=0.5,
-                              horizon=2 if problem.name.startswith("seq") else 1, parallel=parallel, workers=2)
+    pl = make_bidding_planner(
+        problem,
+        0,
+        MCTSSettings(exploration=0.5),
+        alpha=0.5,
+        horizon=2 if problem.name.startswith("seq") else 1,
+        parallel=parallel,
+        workers=2,
+    )
     pl.plan(problem.initial_state, problem.prior, Budget(simulations=sims))  # warm the pool
     t0 = time.perf_counter()
     for _ in range(reps):
@@ -45,15 +52,19 @@ def main() -> None:
     for K in (2, 3):
         rate = joint_rate(K, args.sims)
         print(f"joint BAMCP K={K}: {rate:,.0f} sims/s -> 150,000 trials per decision = {150000 / rate:.1f} s")
-    for name, p in (("seq 2x10", make_sequential_problem(2, 10)),
-                    ("nav fixed K=4", make_navigation_problem("fixed", 4, map_seed=0))):
+    for name, p in (
+        ("seq 2x10", make_sequential_problem(2, 10)),
+        ("nav fixed K=4", make_navigation_problem("fixed", 4, map_seed=0)),
+    ):
         for sims in (400, 4000, 40000):
             # serial: each robot gets sims / K; parallel (2 workers): each gets 2 sims / K -> same wall
             # time ideally, twice the search per robot.  Compare wall time at equal per-robot search:
             ser = bidding_wall(p, sims, parallel=False)
             par = bidding_wall(p, sims // 2, parallel=True)
-            print(f"bidding {name}: {sims // p.model.K} sims per robot: serial {ser * 1e3:.1f} ms, "
-                  f"2 processes {par * 1e3:.1f} ms per decision (speed-up {ser / par:.2f}x)")
+            print(
+                f"bidding {name}: {sims // p.model.K} sims per robot: serial {ser * 1e3:.1f} ms, "
+                f"2 processes {par * 1e3:.1f} ms per decision (speed-up {ser / par:.2f}x)"
+            )
 
 
 if __name__ == "__main__":

@@ -34,11 +34,21 @@ def first_calls() -> dict:
     """``{"compile_s", "cache_load_s", "warm_call_s"}`` measured in two fresh processes."""
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache, PYTHONPATH=str(ROOT))
-        runs = [json.loads(subprocess.run([sys.executable, "-c", PROBE], env=env, cwd=ROOT, check=True,
-                                          capture_output=True, text=True).stdout.strip().splitlines()[-1])
-                for _ in range(2)]
-    return {"compile_s": runs[0]["first_call_s"], "cache_load_s": runs[1]["first_call_s"],
-            "warm_call_s": runs[1]["second_call_s"]}
+        runs = [
+            json.loads(
+                subprocess.run(
+                    [sys.executable, "-c", PROBE], env=env, cwd=ROOT, check=True, capture_output=True, text=True
+                )
+                .stdout.strip()
+                .splitlines()[-1]
+            )
+            for _ in range(2)
+        ]
+    return {
+        "compile_s": runs[0]["first_call_s"],
+        "cache_load_s": runs[1]["first_call_s"],
+        "warm_call_s": runs[1]["second_call_s"],
+    }
 
 
 if __name__ == "__main__":

@@ -26,10 +26,25 @@ def main(argv=None):
     if not pl.get("trained"):
         raise SystemExit(f"{args.run_checkpoint}: the run finished no training iteration (trained=False)")
     tc = pl["config"]["trainer"]
-    train = {"iterations": pl["iteration"], "seconds": args.seconds,
-             "trainer": {k: tc[k] for k in ("targets", "selfplay_episodes", "selfplay_budget", "updates_per_iteration",
-                                            "batch_size", "lr", "search", "backend") if k in tc},
-             "net": pl["config"]["net"]}
+    train = {
+        "iterations": pl["iteration"],
+        "seconds": args.seconds,
+        "trainer": {
+            k: tc[k]
+            for k in (
+                "targets",
+                "selfplay_episodes",
+                "selfplay_budget",
+                "updates_per_iteration",
+                "batch_size",
+                "lr",
+                "search",
+                "backend",
+            )
+            if k in tc
+        },
+        "net": pl["config"]["net"],
+    }
     save_checkpoint(args.out, {"meta": pl["meta"], "net": pl["net"], "train": train})
     print(f"wrote {args.out}: {train}")
 

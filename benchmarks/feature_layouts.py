@@ -16,15 +16,29 @@ from omegaconf import OmegaConf
 
 from hybridsa.learn.features import FeatureEncoder, FeatureSpec
 
-DEFAULT = {"tiger": 10, "uav_h12": 12, "grid5": 40, "seagrid_strait": 40, "sa_simplex": 18, "seq_3x10": 10,
-           "uav_continuous": 40, "uav_continuous_ba": 40}
+DEFAULT = {
+    "tiger": 10,
+    "uav_h12": 12,
+    "grid5": 40,
+    "seagrid_strait": 40,
+    "sa_simplex": 18,
+    "seq_3x10": 10,
+    "uav_continuous": 40,
+    "uav_continuous_ba": 40,
+}
 
 
 def layout(domain: str, togo: int) -> dict:
     prob = instantiate(OmegaConf.load(f"conf/domain/{domain}.yaml").factory)
     enc = FeatureEncoder(prob.model, prob.prior, FeatureSpec(max_togo=togo), prob.initial_state)
-    return {"domain": domain, "belief": type(prob.prior).__name__, "state": enc.state_size,
-            "belief_width": enc.belief_size, "togo": 2 + togo, "total": enc.size}
+    return {
+        "domain": domain,
+        "belief": type(prob.prior).__name__,
+        "state": enc.state_size,
+        "belief_width": enc.belief_size,
+        "togo": 2 + togo,
+        "total": enc.size,
+    }
 
 
 def main(argv: list[str]) -> int:

@@ -53,8 +53,15 @@ def time_domain(domain: str, sims: int, reps: int, per_planner: int) -> dict:
             if i >= per_planner:
                 times[name].append(time.perf_counter() - t)
     g, p = (1e3 * float(np.median(times[k])) for k in ("guided", "pure"))
-    return {"domain": domain, "sims": sims, "reps": reps, "guided_ms": g, "pure_ms": p, "ratio": g / p,
-            "overhead_ms": g - p}
+    return {
+        "domain": domain,
+        "sims": sims,
+        "reps": reps,
+        "guided_ms": g,
+        "pure_ms": p,
+        "ratio": g / p,
+        "overhead_ms": g - p,
+    }
 
 
 def time_episodes(domain: str, sims: int, episodes: int) -> dict:
@@ -69,8 +76,15 @@ def time_episodes(domain: str, sims: int, episodes: int) -> dict:
             if seed >= 5:
                 per[name] += [res.mean_decision_seconds] * res.steps
     g, p = (1e3 * float(np.mean(per[k])) for k in ("guided", "pure"))
-    return {"domain": domain, "sims": sims, "episodes": episodes, "guided_ms": g, "pure_ms": p, "ratio": g / p,
-            "overhead_ms": g - p}
+    return {
+        "domain": domain,
+        "sims": sims,
+        "episodes": episodes,
+        "guided_ms": g,
+        "pure_ms": p,
+        "ratio": g / p,
+        "overhead_ms": g - p,
+    }
 
 
 def _arms(domain: str) -> tuple:
@@ -83,7 +97,9 @@ def _arms(domain: str) -> tuple:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--domains", nargs="+", default=["seq_3x10", "sa_simplex", "uav_continuous_wide", "uav_continuous_wide6"])
+    ap.add_argument(
+        "--domains", nargs="+", default=["seq_3x10", "sa_simplex", "uav_continuous_wide", "uav_continuous_wide6"]
+    )
     ap.add_argument("--sims", type=int, default=100)
     ap.add_argument("--reps", type=int, default=200)
     ap.add_argument("--per-planner", type=int, default=10, help="decisions per planner (an episode's worth)")
@@ -93,11 +109,16 @@ def main(argv: list[str] | None = None) -> int:
     register_configs()
     rows = []
     for d in args.domains:
-        r = time_episodes(d, args.sims, args.episodes) if args.episodes else \
-            time_domain(d, args.sims, args.reps, args.per_planner)
+        r = (
+            time_episodes(d, args.sims, args.episodes)
+            if args.episodes
+            else time_domain(d, args.sims, args.reps, args.per_planner)
+        )
         rows.append(r)
-        print(f"{d}: guided {r['guided_ms']:.2f} ms, pure {r['pure_ms']:.2f} ms per decision at {args.sims} "
-              f"simulations: ratio {r['ratio']:.2f}, overhead {r['overhead_ms']:.2f} ms")
+        print(
+            f"{d}: guided {r['guided_ms']:.2f} ms, pure {r['pure_ms']:.2f} ms per decision at {args.sims} "
+            f"simulations: ratio {r['ratio']:.2f}, overhead {r['overhead_ms']:.2f} ms"
+        )
     out = {"command": " ".join(["python benchmarks/guided_overhead.py", *sys.argv[1:]]), "rows": rows}
     atomic_write_text(args.out, json.dumps(out, indent=1) + "\n")
     return 0

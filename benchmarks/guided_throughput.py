@@ -68,8 +68,13 @@ def speeds(problem, make_guide, settings: MCTSSettings, sims: int, reps: int, st
     from hybridsa.planners.compiled.planner import lowered_of
 
     def no_memo(seed, guide):
-        return CompiledGuidedMCTS(problem.model, replace(settings, seed=seed),
-                                  guide=lower_guide(guide, lowered_of(problem.model)), prior_mix=0.1, memo_slots=1)
+        return CompiledGuidedMCTS(
+            problem.model,
+            replace(settings, seed=seed),
+            guide=lower_guide(guide, lowered_of(problem.model)),
+            prior_mix=0.1,
+            memo_slots=1,
+        )
 
     got = {"python": ([], []), "compiled": ([], []), "no memo": ([], [])}
     for rep in range(reps):
@@ -96,12 +101,20 @@ def main() -> None:
     args = ap.parse_args()
     ckpts = dict(kv.split("=", 1) for kv in args.checkpoint)
     settings = MCTSSettings(max_depth=args.depth, exploration=20.0, selection="puct", final="visits")
-    lines = [(f"# python benchmarks/guided_throughput.py --domains {' '.join(args.domains)} --sims {args.sims} "
-              f"--reps {args.reps} --depth {args.depth}" + "".join(f" --checkpoint {kv}" for kv in args.checkpoint)),
-             (f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average "
-              f"{os.getloadavg()[0]:.1f} (2 shared cores); fresh tree per search; median of reps"),
-             (f"{'domain':<12} {'depth':>5} {'net':<24} {'python sims/s':>14} {'compiled sims/s':>16} {'ratio':>7} "
-              f"{'fwd/sim py':>10} {'fwd/sim co':>10} {'no-memo sims/s':>15}")]
+    lines = [
+        (
+            f"# python benchmarks/guided_throughput.py --domains {' '.join(args.domains)} --sims {args.sims} "
+            f"--reps {args.reps} --depth {args.depth}" + "".join(f" --checkpoint {kv}" for kv in args.checkpoint)
+        ),
+        (
+            f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average "
+            f"{os.getloadavg()[0]:.1f} (2 shared cores); fresh tree per search; median of reps"
+        ),
+        (
+            f"{'domain':<12} {'depth':>5} {'net':<24} {'python sims/s':>14} {'compiled sims/s':>16} {'ratio':>7} "
+            f"{'fwd/sim py':>10} {'fwd/sim co':>10} {'no-memo sims/s':>15}"
+        ),
+    ]
     print("\n".join(lines), flush=True)
     for domain in args.domains:
         problem = load_problem(domain)
@@ -109,19 +122,25 @@ def main() -> None:
             loaded = load_guide(ckpts[domain], problem)
             net, enc, label = loaded.net, loaded.encoder, "trained " + Path(ckpts[domain]).name
         else:
-            net, enc = random_guide(problem, min(args.depth, problem.max_steps if problem.finite_horizon
-                                                 else args.depth))
+            net, enc = random_guide(
+                problem, min(args.depth, problem.max_steps if problem.finite_horizon else args.depth)
+            )
             label = f"random 64x2 D={enc.size}"
+
         def make(net=net, enc=enc):
             return Guide(net, enc)  # a fresh memo per search, as eval has
+
         steps_left = problem.max_steps if problem.finite_horizon else None  # as eval passes it
         depth = min(args.depth, steps_left or args.depth)
         guided_mcts(problem, 0, settings, guide=make(), backend="compiled").plan(
-            problem.initial_state, problem.prior, 10, steps_left=steps_left)  # load the kernel
+            problem.initial_state, problem.prior, 10, steps_left=steps_left
+        )  # load the kernel
         got = speeds(problem, make, settings, args.sims, args.reps, steps_left)
         (py, fpy), (co, fco), (nm, _) = got["python"], got["compiled"], got["no memo"]
-        line = (f"{domain:<12} {depth:>5} {label:<24} {py:>14,.0f} {co:>16,.0f} {co / py:>7.1f} {fpy:>10.3f} "
-                f"{fco:>10.3f} {nm:>15,.0f}")
+        line = (
+            f"{domain:<12} {depth:>5} {label:<24} {py:>14,.0f} {co:>16,.0f} {co / py:>7.1f} {fpy:>10.3f} "
+            f"{fco:>10.3f} {nm:>15,.0f}"
+        )
         print(line, flush=True)
         lines.append(line)
     Path(args.out).write_text("\n".join(lines) + "\n")

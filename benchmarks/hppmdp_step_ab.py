@@ -41,14 +41,16 @@ def main(domains, reps: int = 9, sims: int = 1500) -> None:
     for dom in domains:
         p = load_problem(dom)
         mcts(p, 0, MCTSSettings(max_depth=20, exploration=1.0), backend="python").plan(
-            p.initial_state, p.prior, 300)  # warm caches
+            p.initial_state, p.prior, 300
+        )  # warm caches
         speed = {"baseline": [], "current": []}
         try:
             for rep in range(reps):
                 for name, fn in (("baseline", polynomial_step), ("current", current)):
                     hppmdp.HPPMDP.step = fn
                     r = mcts(p, rep, MCTSSettings(max_depth=20, exploration=1.0), backend="python").plan(
-                        p.initial_state, p.prior, sims)
+                        p.initial_state, p.prior, sims
+                    )
                     speed[name].append(r.simulations / r.seconds)
         finally:
             hppmdp.HPPMDP.step = current

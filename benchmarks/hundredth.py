@@ -59,12 +59,17 @@ def describe(rows: dict) -> dict:
     sims = np.array([float(r["simulations"]) for r in later])
     dec_s = float((sec * steps).sum() / steps.sum())
     sims_per_dec = float((sims * steps).sum() / steps.sum())
-    return {"n": n, "mean": float(ret.mean()), "ci95": [float(ret.mean() - half), float(ret.mean() + half)],
-            "mean_steps": float(np.mean([int(r["steps"]) for r in rows.values()])),
-            "decision_seconds": dec_s, "simulations_per_decision": sims_per_dec,
-            "simulations_per_second": sims_per_dec / dec_s if dec_s > 0 else None,
-            "failures": int(sum(r["failed"] == "True" for r in rows.values())),
-            "engines": sorted({r["engine"] for r in rows.values()})}
+    return {
+        "n": n,
+        "mean": float(ret.mean()),
+        "ci95": [float(ret.mean() - half), float(ret.mean() + half)],
+        "mean_steps": float(np.mean([int(r["steps"]) for r in rows.values()])),
+        "decision_seconds": dec_s,
+        "simulations_per_decision": sims_per_dec,
+        "simulations_per_second": sims_per_dec / dec_s if dec_s > 0 else None,
+        "failures": int(sum(r["failed"] == "True" for r in rows.values())),
+        "engines": sorted({r["engine"] for r in rows.values()}),
+    }
 
 
 def compare(a: dict, b: dict, margin_frac: float) -> dict:
@@ -79,14 +84,28 @@ def compare(a: dict, b: dict, margin_frac: float) -> dict:
     half = float(stats.t.ppf(0.975, n - 1)) * sem
     margin = margin_frac * abs(mean_b)
     t = tost(d, margin=margin, alpha=0.05)
-    return {"n": n, "mean": float(d.mean()), "ci95": [float(d.mean() - half), float(d.mean() + half)],
-            "sem": sem, "mean_b": mean_b, "identical_pairs": int((d == 0).sum()),
-            "margin": margin, "margin_rule": f"{margin_frac:g} x |mean return of B| = {margin_frac:g} x {abs(mean_b):.4f}",
-            "tost": {"p_lower": t.p_lower, "p_upper": t.p_upper, "p": t.p, "ci90": [t.ci_low, t.ci_high],
-                     "alpha": t.alpha, "equivalent": t.equivalent},
-            # H0: mu <= -margin (A worse than B by the margin or more): the one-sided half of the TOST
-            "non_inferior": bool(t.p_lower < 0.05),
-            "a_better": bool(d.mean() - half > 0), "b_better": bool(d.mean() + half < 0)}
+    return {
+        "n": n,
+        "mean": float(d.mean()),
+        "ci95": [float(d.mean() - half), float(d.mean() + half)],
+        "sem": sem,
+        "mean_b": mean_b,
+        "identical_pairs": int((d == 0).sum()),
+        "margin": margin,
+        "margin_rule": f"{margin_frac:g} x |mean return of B| = {margin_frac:g} x {abs(mean_b):.4f}",
+        "tost": {
+            "p_lower": t.p_lower,
+            "p_upper": t.p_upper,
+            "p": t.p,
+            "ci90": [t.ci_low, t.ci_high],
+            "alpha": t.alpha,
+            "equivalent": t.equivalent,
+        },
+        # H0: mu <= -margin (A worse than B by the margin or more): the one-sided half of the TOST
+        "non_inferior": bool(t.p_lower < 0.05),
+        "a_better": bool(d.mean() - half > 0),
+        "b_better": bool(d.mean() + half < 0),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -102,19 +121,27 @@ def main(argv: list[str] | None = None) -> int:
     for text in args.arm:
         name, _, spec = text.partition("=")
         arms[name], specs[name] = load_arm(spec), spec
-    summary = {"domain": args.domain, "command": " ".join(["python benchmarks/hundredth.py", *sys.argv[1:]]),
-               "notes": args.note, "arms": {k: dict(describe(v), source=specs[k]) for k, v in arms.items()}}
+    summary = {
+        "domain": args.domain,
+        "command": " ".join(["python benchmarks/hundredth.py", *sys.argv[1:]]),
+        "notes": args.note,
+        "arms": {k: dict(describe(v), source=specs[k]) for k, v in arms.items()},
+    }
     paired = {"domain": args.domain, "margin_frac": args.margin, "comparisons": []}
     for a, b, label in args.compare:
         c = dict(compare(arms[a], arms[b], args.margin), a=a, b=b, label=label)
         paired["comparisons"].append(c)
-        print(f"{label}: {a} - {b} = {c['mean']:+.3f} [{c['ci95'][0]:+.3f}, {c['ci95'][1]:+.3f}] n={c['n']}; "
-              f"margin {c['margin']:.3f}: TOST p={c['tost']['p']:.3g} ({'equivalent' if c['tost']['equivalent'] else 'not equivalent'}), "
-              f"non-inferiority p={c['tost']['p_lower']:.3g}")
+        print(
+            f"{label}: {a} - {b} = {c['mean']:+.3f} [{c['ci95'][0]:+.3f}, {c['ci95'][1]:+.3f}] n={c['n']}; "
+            f"margin {c['margin']:.3f}: TOST p={c['tost']['p']:.3g} ({'equivalent' if c['tost']['equivalent'] else 'not equivalent'}), "
+            f"non-inferiority p={c['tost']['p_lower']:.3g}"
+        )
     for k, s in summary["arms"].items():
-        print(f"{k}: {s['mean']:.3f} [{s['ci95'][0]:.3f}, {s['ci95'][1]:.3f}] n={s['n']}, "
-              f"{1e3 * s['decision_seconds']:.3f} ms/decision, {s['simulations_per_decision']:.0f} sims/decision, "
-              f"{s['simulations_per_second'] or 0:,.0f} sims/s")
+        print(
+            f"{k}: {s['mean']:.3f} [{s['ci95'][0]:.3f}, {s['ci95'][1]:.3f}] n={s['n']}, "
+            f"{1e3 * s['decision_seconds']:.3f} ms/decision, {s['simulations_per_decision']:.0f} sims/decision, "
+            f"{s['simulations_per_second'] or 0:,.0f} sims/s"
+        )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / f"{args.domain}_summary.json").write_text(json.dumps(summary, indent=1) + "\n")

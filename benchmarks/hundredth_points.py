@@ -20,33 +20,46 @@ from pathlib import Path
 
 #: (file stem, domain label) -> arm pairs (a, b) for hundredth / equal_time / headroom
 SELECT = {
-    ("uav_h12", "Ch.4 uav_h12"): {"hundredth": ("guided_100", "pure_10000"), "equal_time": ("guided_100_t", "pure_1000_t")},
+    ("uav_h12", "Ch.4 uav_h12"): {
+        "hundredth": ("guided_100", "pure_10000"),
+        "equal_time": ("guided_100_t", "pure_1000_t"),
+    },
     ("tag", "Tag"): {"hundredth": ("guided_100", "pure_10000"), "equal_time": ("guided_100_t", "pure_150_t")},
-    ("sa_simplex_prior", "Ch.5 sa_simplex"): {"hundredth": ("guided", "pure_100x"),
-                                             "equal_time": ("sa_simplex_2ms_confirm", "guided_time", "pure_time"),
-                                             "headroom": ("pure_100x", "pure_same")},
+    ("sa_simplex_prior", "Ch.5 sa_simplex"): {
+        "hundredth": ("guided", "pure_100x"),
+        "equal_time": ("sa_simplex_2ms_confirm", "guided_time", "pure_time"),
+        "headroom": ("pure_100x", "pure_same"),
+    },
     # Ch.7: the net's exact one-step lookahead (<= 64 net evaluations per decision); in that run pure search at 10^4
     # took as long per decision as the lookahead (29.3 vs 28.8 ms), so the one comparison is both parts
-    ("seq_3x10_prior", "Ch.7 seq_3x10"): {"hundredth": ("seq_3x10_lookahead_confirm", "lookahead", "pure_100x"),
-                                         "equal_time": ("seq_3x10_lookahead_confirm", "lookahead", "pure_100x"),
-                                         "headroom": ("pure_100x", "pure_same")},
-    ("uav_continuous", "Ch.6 uav_continuous"): {"hundredth": ("guided", "pure_100x"),
-                                                "equal_time": ("uav_continuous_time_curve", "guided_0.002", "pure_0.002"),
-                                                "headroom": ("pure_100x", "pure_same")},
-    ("uav_continuous_wide", "Ch.6 uav_continuous_wide"): {"hundredth": ("guided", "pure_100x"),
-                                                          "equal_time": ("uav_continuous_wide_confirm", "guided_time_2ms",
-                                                                         "pure_time_2ms"),
-                                                          "headroom": ("pure_100x", "pure_same")},
+    ("seq_3x10_prior", "Ch.7 seq_3x10"): {
+        "hundredth": ("seq_3x10_lookahead_confirm", "lookahead", "pure_100x"),
+        "equal_time": ("seq_3x10_lookahead_confirm", "lookahead", "pure_100x"),
+        "headroom": ("pure_100x", "pure_same"),
+    },
+    ("uav_continuous", "Ch.6 uav_continuous"): {
+        "hundredth": ("guided", "pure_100x"),
+        "equal_time": ("uav_continuous_time_curve", "guided_0.002", "pure_0.002"),
+        "headroom": ("pure_100x", "pure_same"),
+    },
+    ("uav_continuous_wide", "Ch.6 uav_continuous_wide"): {
+        "hundredth": ("guided", "pure_100x"),
+        "equal_time": ("uav_continuous_wide_confirm", "guided_time_2ms", "pure_time_2ms"),
+        "headroom": ("pure_100x", "pure_same"),
+    },
     # Ch.6 on 6 waypoints, where pure search is slow to reach its plateau: guided at 3 simulations against the pure
     # row with the smallest budget whose time per decision is at least guided's (pure at 40: 0.281 vs 0.266 ms),
     # the rule fixed before the 6000-seed run; the 1/100 row and the references on its first 2000 seeds
     ("uav_continuous_wide6_references", "Ch.6 uav_continuous_wide6"): {
         "hundredth": ("guided", "pure_100x"),
         "equal_time": ("uav_continuous_wide6_equal_time", "guided_3", "pure_40"),
-        "headroom": ("pure_100x", "pure_same")},
-    ("uav_continuous_ba_v2", "Ch.6 uav_continuous_ba"): {"hundredth": ("uav_continuous_ba_confirm", "guided", "pure_100x"),
-                                                                  "equal_time": ("guided_time", "pure_time"),
-                                                                  "headroom": ("pure_100x", "pure_same")},
+        "headroom": ("pure_100x", "pure_same"),
+    },
+    ("uav_continuous_ba_v2", "Ch.6 uav_continuous_ba"): {
+        "hundredth": ("uav_continuous_ba_confirm", "guided", "pure_100x"),
+        "equal_time": ("guided_time", "pure_time"),
+        "headroom": ("pure_100x", "pure_same"),
+    },
 }
 
 
@@ -54,8 +67,13 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dir", default="docs/learned/hundredth", type=Path)
     args = ap.parse_args(argv)
-    out: dict = {"command": "python benchmarks/hundredth_points.py", "hundredth": [], "equal_time": [],
-                 "headroom": [], "margins": {}}
+    out: dict = {
+        "command": "python benchmarks/hundredth_points.py",
+        "hundredth": [],
+        "equal_time": [],
+        "headroom": [],
+        "margins": {},
+    }
     for (stem, label), kinds in SELECT.items():
         path = args.dir / f"{stem}_paired.json"
         if not path.is_file():

@@ -43,8 +43,12 @@ def old_loops(commit: str, folder: Path) -> dict:
     """``{"plain": simulate, "guided": simulate_guided, "bid": simulate_bid}`` as they were at ``commit``."""
     loops = {}
     for kind, name in _OLD.items():
-        src = subprocess.run(["git", "-C", str(ROOT), "show", f"{commit}:hybridsa/planners/compiled/{name}"],
-                             capture_output=True, text=True, check=True).stdout
+        src = subprocess.run(
+            ["git", "-C", str(ROOT), "show", f"{commit}:hybridsa/planners/compiled/{name}"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
         path = folder / f"baseline_{name}"
         path.write_text(src)
         spec = importlib.util.spec_from_file_location(f"baseline_{kind}_loop", path)
@@ -86,13 +90,27 @@ def plain_case(domain: str, sims: int):
 
     def new(loop):
         t = _fresh(pl, s0)
-        return loop(pl._m, t.arrays(), pl._ev, None, None, s0, xs, th, sims, 20, gamma, 1.0, False, _NO_CAP,
-                    new_state(7))
+        return loop(
+            pl._m, t.arrays(), pl._ev, None, None, s0, xs, th, sims, 20, gamma, 1.0, False, _NO_CAP, new_state(7)
+        )
 
     def old(loop):
         t = _fresh(pl, s0)
-        return loop(tuple(pl._m), tuple(t.arrays())[:10], tuple(pl._ev), s0, xs, th, sims, 20, gamma, 1.0, False,
-                    _NO_CAP, new_state(7))
+        return loop(
+            tuple(pl._m),
+            tuple(t.arrays())[:10],
+            tuple(pl._ev),
+            s0,
+            xs,
+            th,
+            sims,
+            20,
+            gamma,
+            1.0,
+            False,
+            _NO_CAP,
+            new_state(7),
+        )
 
     return new, old
 
@@ -133,14 +151,34 @@ def guided_case(domain: str, sims: int):
     def new(loop):
         t = root()
         _, guide = pl._kernel_extras()
-        return loop(pl._m, t.arrays(), pl._ev, None, guide, s0, xs, th, sims, depth, gamma, 20.0, True, _NO_CAP,
-                    new_state(7))
+        return loop(
+            pl._m, t.arrays(), pl._ev, None, guide, s0, xs, th, sims, depth, gamma, 20.0, True, _NO_CAP, new_state(7)
+        )
 
     def old(loop):
         t = root()
-        return loop(tuple(pl._m), pl._out_p, tuple(t.arrays())[:10], t.node_belief, t.edge_prior, pl._net, pl._feats,
-                    s0, xs, sims, depth, gamma, 20.0, True, pl.prior_mix, _NO_CAP, new_state(7), pl._memo,
-                    pl._counts, pl.rollout_steps)
+        return loop(
+            tuple(pl._m),
+            pl._out_p,
+            tuple(t.arrays())[:10],
+            t.node_belief,
+            t.edge_prior,
+            pl._net,
+            pl._feats,
+            s0,
+            xs,
+            sims,
+            depth,
+            gamma,
+            20.0,
+            True,
+            pl.prior_mix,
+            _NO_CAP,
+            new_state(7),
+            pl._memo,
+            pl._counts,
+            pl.rollout_steps,
+        )
 
     return new, old
 
@@ -154,8 +192,9 @@ def bid_case(sims: int):
     from hybridsa.types import Budget
 
     p = make_sequential_problem(num_robots=3, num_tasks=10)
-    settings = BiddingSettings(backend="compiled", alpha=0.5, horizon=2,
-                               search=MCTSSettings(max_depth=50, exploration=0.5, reuse_tree=False))
+    settings = BiddingSettings(
+        backend="compiled", alpha=0.5, horizon=2, search=MCTSSettings(max_depth=50, exploration=0.5, reuse_tree=False)
+    )
     made = []
     real = bid.CompiledBidSearch
 
@@ -182,8 +221,9 @@ def bid_case(sims: int):
     def old(loop):
         t = _fresh(pl, 0)
         m = tuple(pl._m) + (b.row_bonus, b.row_horizon, b.out_v, b.out_gate, b.expected)
-        return loop(m, tuple(t.arrays())[:10], tuple(pl._ev), 0, xs, th, sims, 2, gamma, c, False, _NO_CAP,
-                    new_state(7))
+        return loop(
+            m, tuple(t.arrays())[:10], tuple(pl._ev), 0, xs, th, sims, 2, gamma, c, False, _NO_CAP, new_state(7)
+        )
 
     return new, old
 
@@ -207,14 +247,21 @@ def main(argv=None) -> None:
     args = ap.parse_args(argv)
     from hybridsa.planners.compiled.kernel import simulate
 
-    head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
-                          text=True).stdout.strip()
-    lines = [f"# python benchmarks/kernel_ab.py --baseline {args.baseline} --sims {args.sims} --reps {args.reps}",
-             f"# new: {head} (kernel.py's one loop); old: {args.baseline}'s kernel.py / guided_kernel.py / "
-             f"bid_kernel.py, alternated rep by rep in one process",
-             f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {os.getloadavg()[0]:.1f} "
-             f"({os.cpu_count()} cores); sims/s of the loop alone (median of reps); ratio: median of per-rep new/old",
-             f"{'workload':<16} {'old sims/s':>12} {'new sims/s':>12} {'new/old':>8}  range"]
+    head = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
+    ).stdout.strip()
+    lines = [
+        f"# python benchmarks/kernel_ab.py --baseline {args.baseline} --sims {args.sims} --reps {args.reps}",
+        (
+            f"# new: {head} (kernel.py's one loop); old: {args.baseline}'s kernel.py / guided_kernel.py / "
+            "bid_kernel.py, alternated rep by rep in one process"
+        ),
+        (
+            f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {os.getloadavg()[0]:.1f} "
+            f"({os.cpu_count()} cores); sims/s of the loop alone (median of reps); ratio: median of per-rep new/old"
+        ),
+        f"{'workload':<16} {'old sims/s':>12} {'new sims/s':>12} {'new/old':>8}  range",
+    ]
     print("\n".join(lines), flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         loops = old_loops(args.baseline, Path(tmp))
@@ -224,13 +271,15 @@ def main(argv=None) -> None:
             assert n_new == n_old == args.sims, (w, n_new, n_old)
             rates = {"new": [], "old": []}
             for rep in range(args.reps):
-                for name, call, loop in (("new", new, simulate), ("old", old, loops[kind]))[::1 if rep % 2 else -1]:
+                for name, call, loop in (("new", new, simulate), ("old", old, loops[kind]))[:: 1 if rep % 2 else -1]:
                     t0 = time.perf_counter()
                     call(loop)
                     rates[name].append(args.sims / (time.perf_counter() - t0))
             ratios = [a / b for a, b in zip(rates["new"], rates["old"])]
-            line = (f"{w:<16} {statistics.median(rates['old']):>12,.0f} {statistics.median(rates['new']):>12,.0f} "
-                    f"{statistics.median(ratios):>8.3f}  [{min(ratios):.3f}, {max(ratios):.3f}]")
+            line = (
+                f"{w:<16} {statistics.median(rates['old']):>12,.0f} {statistics.median(rates['new']):>12,.0f} "
+                f"{statistics.median(ratios):>8.3f}  [{min(ratios):.3f}, {max(ratios):.3f}]"
+            )
             print(line, flush=True)
             lines.append(line)
     if args.out:

@@ -51,8 +51,9 @@ def paired(rows: list[dict], a: str, b: str, x: str | None = None) -> list[dict]
             continue
         d = np.array([ra[s] - rb[s] for s in seeds])
         half = float(stats.t.ppf(0.975, len(d) - 1) * d.std(ddof=1) / np.sqrt(len(d)))
-        out.append({"x": xv, "mean": float(d.mean()), "lo": float(d.mean() - half), "hi": float(d.mean() + half),
-                    "n": len(d)})
+        out.append(
+            {"x": xv, "mean": float(d.mean()), "lo": float(d.mean() - half), "hi": float(d.mean() + half), "n": len(d)}
+        )
     return out
 
 
@@ -69,8 +70,9 @@ def main(argv: list[str] | None = None) -> int:
     for p in points:
         print(f"{args.x or 'x'} = {p['x']}: {p['mean']:+.3f} [{p['lo']:+.3f}, {p['hi']:+.3f}] (n = {p['n']})")
     if args.json:
-        Path(args.json).write_text(json.dumps({"a": args.a, "b": args.b, "x": args.x, "points": points}, indent=1)
-                                   + "\n")
+        Path(args.json).write_text(
+            json.dumps({"a": args.a, "b": args.b, "x": args.x, "points": points}, indent=1) + "\n"
+        )
     return 0
 
 

@@ -48,8 +48,14 @@ def pomdp_py_agent(sims: int, depth: int, gamma: float, c: float, particles: int
     init = pomdp_py.Histogram({TigerState("tiger-left"): 0.5, TigerState("tiger-right"): 0.5})
     problem = TigerProblem(0.15, TigerState("tiger-left"), init)
     problem.agent.set_belief(pomdp_py.Particles.from_histogram(init, num_particles=particles), prior=True)
-    planner = pomdp_py.POMCP(max_depth=depth, discount_factor=gamma, num_sims=sims, exploration_const=c,
-                             rollout_policy=problem.agent.policy_model, show_progress=False)
+    planner = pomdp_py.POMCP(
+        max_depth=depth,
+        discount_factor=gamma,
+        num_sims=sims,
+        exploration_const=c,
+        rollout_policy=problem.agent.policy_model,
+        show_progress=False,
+    )
     return problem, planner
 
 
@@ -76,8 +82,9 @@ def speed(args) -> tuple[float, float, float, float]:
         model, mcts = ours(args.sims, args.depth, args.gamma, args.c, seed=args.seed + rep)
         res = mcts.plan(0, tiger_prior(model), args.sims)
         mine.append(res.simulations / res.seconds)
-        model, mcts = ours(args.compiled_sims, args.depth, args.gamma, args.c, seed=args.seed + rep,
-                           engine=CompiledMCTS)
+        model, mcts = ours(
+            args.compiled_sims, args.depth, args.gamma, args.c, seed=args.seed + rep, engine=CompiledMCTS
+        )
         res = mcts.plan(0, tiger_prior(model), args.compiled_sims)
         compiled.append(res.simulations / res.seconds)
     return statistics.median(mine), statistics.median(theirs), statistics.median(compiled), first
@@ -106,8 +113,7 @@ def episode_ours(args, ep: int, engine=MCTS) -> float:
     world = make_tiger("reset")
     env_rng = random.Random(10_000 + ep)
     x = int(env_rng.random() < 0.5)
-    model, mcts = ours(args.ep_sims, args.depth, args.gamma, args.c, seed=30_000 + ep, final=args.final,
-                       engine=engine)
+    model, mcts = ours(args.ep_sims, args.depth, args.gamma, args.c, seed=30_000 + ep, final=args.final, engine=engine)
     belief = tiger_prior(model)
     ret, disc = 0.0, 1.0
     for _ in range(args.steps):
@@ -130,8 +136,12 @@ def main(argv=None) -> float:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sims", type=int, default=5000, help="simulations per timed search")
     ap.add_argument("--reps", type=int, default=7)
-    ap.add_argument("--compiled-sims", type=int, default=50_000,
-                    help="simulations per timed compiled search (5000 take ~10 ms: too short to time well)")
+    ap.add_argument(
+        "--compiled-sims",
+        type=int,
+        default=50_000,
+        help="simulations per timed compiled search (5000 take ~10 ms: too short to time well)",
+    )
     ap.add_argument("--depth", type=int, default=10)
     ap.add_argument("--gamma", type=float, default=0.95)
     ap.add_argument("--c", type=float, default=50.0, help="UCB1 exploration constant (pomdp_py's Tiger example)")
@@ -139,13 +149,16 @@ def main(argv=None) -> float:
     ap.add_argument("--steps", type=int, default=10)
     ap.add_argument("--ep-sims", type=int, default=1000, help="simulations per real step in the return study")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--final", choices=["q", "visits"], default="q",
-                    help="our final-action rule; 'q' is pomdp_py's (argmax value)")
+    ap.add_argument(
+        "--final", choices=["q", "visits"], default="q", help="our final-action rule; 'q' is pomdp_py's (argmax value)"
+    )
     args = ap.parse_args(argv)
 
     mine, theirs, compiled, first = speed(args)
-    print(f"speed: depth={args.depth} gamma={args.gamma} c={args.c} sims/search={args.sims} "
-          f"(compiled {args.compiled_sims}) reps={args.reps}")
+    print(
+        f"speed: depth={args.depth} gamma={args.gamma} c={args.c} sims/search={args.sims} "
+        f"(compiled {args.compiled_sims}) reps={args.reps}"
+    )
     print(f"  hybridsa MCTS (python)  : {mine:10.0f} sims/s")
     print(f"  hybridsa MCTS (compiled): {compiled:10.0f} sims/s   (first call {first:.2f} s)")
     print(f"  pomdp_py POMCP          : {theirs:10.0f} sims/s")

@@ -49,14 +49,30 @@ OUT = Path(__file__).resolve().parent.parent / "docs" / "standard_problems"
 
 DOMAINS = {
     # name: (factory, search settings, simulation budgets, time budget in seconds)
-    "tiger60": (lambda: make_tiger_problem("reset", 0.85, 0.95, max_steps=60),
-                {"max_depth": 20, "exploration": 50.0}, [100, 1000, 10000], 0.01),
-    "tag": (lambda: make_tag_problem(robot_start=0, max_steps=100),
-            {"max_depth": 30, "exploration": 10.0}, [100, 1000, 10000], 0.05),
-    "rocksample_7_8": (lambda: make_rocksample_problem(7, 8, max_steps=100),
-                       {"max_depth": 30, "exploration": 10.0}, [100, 1000, 10000], 0.05),
-    "rocksample_11_11": (lambda: make_rocksample_problem(11, 11, max_steps=100),
-                         {"max_depth": 30, "exploration": 10.0}, [100, 1000, 10000], 0.05),
+    "tiger60": (
+        lambda: make_tiger_problem("reset", 0.85, 0.95, max_steps=60),
+        {"max_depth": 20, "exploration": 50.0},
+        [100, 1000, 10000],
+        0.01,
+    ),
+    "tag": (
+        lambda: make_tag_problem(robot_start=0, max_steps=100),
+        {"max_depth": 30, "exploration": 10.0},
+        [100, 1000, 10000],
+        0.05,
+    ),
+    "rocksample_7_8": (
+        lambda: make_rocksample_problem(7, 8, max_steps=100),
+        {"max_depth": 30, "exploration": 10.0},
+        [100, 1000, 10000],
+        0.05,
+    ),
+    "rocksample_11_11": (
+        lambda: make_rocksample_problem(11, 11, max_steps=100),
+        {"max_depth": 30, "exploration": 10.0},
+        [100, 1000, 10000],
+        0.05,
+    ),
 }
 
 
@@ -67,11 +83,19 @@ def summarise(results, label: str, budget, wall: float) -> dict:
     dec = np.array([e.mean_decision_seconds * e.steps for e in results])
     sims = np.array([e.simulations * e.steps for e in results])
     half = 1.96 * r.std(ddof=1) / math.sqrt(len(r)) if len(r) > 1 else float("nan")
-    return {"planner": label, "budget": budget, "episodes": len(r), "mean": float(r.mean()),
-            "ci95": [float(r.mean() - half), float(r.mean() + half)], "sd": float(r.std(ddof=1)),
-            "mean_steps": float(steps.mean()), "seconds_per_decision": float(dec.sum() / steps.sum()),
-            "sims_per_decision": float(sims.sum() / steps.sum()), "engines": sorted({e.engine for e in results}),
-            "wall_seconds": wall}
+    return {
+        "planner": label,
+        "budget": budget,
+        "episodes": len(r),
+        "mean": float(r.mean()),
+        "ci95": [float(r.mean() - half), float(r.mean() + half)],
+        "sd": float(r.std(ddof=1)),
+        "mean_steps": float(steps.mean()),
+        "seconds_per_decision": float(dec.sum() / steps.sum()),
+        "sims_per_decision": float(sims.sum() / steps.sum()),
+        "engines": sorted({e.engine for e in results}),
+        "wall_seconds": wall,
+    }
 
 
 def play(problem, make_planner, budget, episodes: int, label: str) -> dict:
@@ -82,14 +106,16 @@ def play(problem, make_planner, budget, episodes: int, label: str) -> dict:
         planner.reset()
         out.append(run_episode(problem, planner, budget, seed=i))
     row = summarise(out, label, budget, time.perf_counter() - t0)
-    print(f"  {label:<28} budget {budget!s:>8}: {row['mean']:8.3f} [{row['ci95'][0]:.3f}, {row['ci95'][1]:.3f}] "
-          f"{1e3 * row['seconds_per_decision']:.2f} ms/decision, {row['sims_per_decision']:.0f} sims, "
-          f"{row['wall_seconds']:.0f} s", flush=True)
+    print(
+        f"  {label:<28} budget {budget!s:>8}: {row['mean']:8.3f} [{row['ci95'][0]:.3f}, {row['ci95'][1]:.3f}] "
+        f"{1e3 * row['seconds_per_decision']:.2f} ms/decision, {row['sims_per_decision']:.0f} sims, "
+        f"{row['wall_seconds']:.0f} s",
+        flush=True,
+    )
     return row
 
 
-def rows_for(domain: str, group: str, episodes: int, budgets=None, depth=None, c=None,
-             checkpoint=None) -> list[dict]:
+def rows_for(domain: str, group: str, episodes: int, budgets=None, depth=None, c=None, checkpoint=None) -> list[dict]:
     factory, settings, sim_budgets, seconds = DOMAINS[domain]
     settings = dict(settings, **({} if depth is None else {"max_depth": depth}))
     settings = dict(settings, **({} if c is None else {"exploration": c}))
@@ -101,20 +127,37 @@ def rows_for(domain: str, group: str, episodes: int, budgets=None, depth=None, c
         return lambda: mcts(problem, 0, st, evaluator=RandomRollout(batched=False), backend=backend)
 
     if group == "pomcp":
-        return [play(problem, search("compiled"), b, episodes, f"POMCP (compiled{tag})") for b in (budgets or sim_budgets)]
+        return [
+            play(problem, search("compiled"), b, episodes, f"POMCP (compiled{tag})") for b in (budgets or sim_budgets)
+        ]
     if group == "east":  # RockSample: rollouts that head for the exit (a domain heuristic, not pure POMCP)
         from hybridsa.domains.rocksample import EAST
         from hybridsa.planners.policy_table import PolicyTableRollout
 
         table = np.full(problem.model.num_states, EAST, dtype=np.int64)
         table[problem.model.exit] = problem.model.actions(problem.model.exit)[0]
-        return [play(problem, lambda: mcts(problem, 0, st, evaluator=PolicyTableRollout(table), backend="compiled"),
-                     b, episodes, f"POMCP, exit-east rollout{tag}") for b in (budgets or sim_budgets)]
+        return [
+            play(
+                problem,
+                lambda: mcts(problem, 0, st, evaluator=PolicyTableRollout(table), backend="compiled"),
+                b,
+                episodes,
+                f"POMCP, exit-east rollout{tag}",
+            )
+            for b in (budgets or sim_budgets)
+        ]
     if group == "time":
         return [play(problem, search(be), float(seconds), episodes, f"POMCP ({be})") for be in ("compiled", "python")]
     if group == "random":
-        return [play(problem, lambda: PolicyPlanner(problem.model, RandomPolicy(problem.model), seed=0), None,
-                     episodes, "random")]
+        return [
+            play(
+                problem,
+                lambda: PolicyPlanner(problem.model, RandomPolicy(problem.model), seed=0),
+                None,
+                episodes,
+                "random",
+            )
+        ]
     if group == "guided":
         from dataclasses import replace
 
@@ -124,8 +167,16 @@ def rows_for(domain: str, group: str, episodes: int, budgets=None, depth=None, c
         ckpt = Path(checkpoint) if checkpoint else OUT / f"guided_{domain}.pt"
         tag += "" if checkpoint is None else f", {ckpt.stem}"
         gst = replace(st, selection="puct", final="visits")
-        rows = [play(problem, lambda: guided_mcts(problem, 0, gst, checkpoint=str(ckpt), prior_mix=0.1, backend="auto"),
-                     b, episodes, f"guided (trained net{tag})") for b in (budgets or sim_budgets)]
+        rows = [
+            play(
+                problem,
+                lambda: guided_mcts(problem, 0, gst, checkpoint=str(ckpt), prior_mix=0.1, backend="auto"),
+                b,
+                episodes,
+                f"guided (trained net{tag})",
+            )
+            for b in (budgets or sim_budgets)
+        ]
         train = load_checkpoint(ckpt)["train"]
         for row in rows:
             row["train_iterations"], row["train_seconds"] = train["iterations"], train["seconds"]
@@ -151,23 +202,32 @@ def rows_for(domain: str, group: str, episodes: int, budgets=None, depth=None, c
 
 def table() -> str:
     """Markdown table of every summary under docs/standard_problems/."""
-    lines = ["| domain | planner | budget | episodes | discounted return [95 % CI] | ms / decision | sims / decision |",
-             "| --- | --- | ---: | ---: | --- | ---: | ---: |"]
+    lines = [
+        "| domain | planner | budget | episodes | discounted return [95 % CI] | ms / decision | sims / decision |",
+        "| --- | --- | ---: | ---: | --- | ---: | ---: |",
+    ]
     rank = {"exact": 0, "pomcp": 1, "time": 2, "east": 3, "guided": 4, "ppo": 5, "random": 6}
     rows = []
     for f in OUT.glob("scoreboard_*.json"):
         data = json.loads(f.read_text())
         for r in data["rows"]:
             b = r["budget"]
-            key = (list(DOMAINS).index(data["domain"]), rank.get(data["group"], 9), r["planner"] != "POMCP (compiled)",
-                   r["planner"], -1 if b is None else b)
+            key = (
+                list(DOMAINS).index(data["domain"]),
+                rank.get(data["group"], 9),
+                r["planner"] != "POMCP (compiled)",
+                r["planner"],
+                -1 if b is None else b,
+            )
             rows.append((key, data["domain"], r))
     for _key, domain, r in sorted(rows, key=lambda t: t[0]):
         b = r["budget"]
         bud = "-" if b is None else (f"{b:g} s" if isinstance(b, float) else f"{b:,}")
-        lines.append(f"| {domain} | {r['planner']} | {bud} | {r['episodes']} | {r['mean']:.2f} "
-                     f"[{r['ci95'][0]:.2f}, {r['ci95'][1]:.2f}] | {1e3 * r['seconds_per_decision']:.2f} | "
-                     f"{r['sims_per_decision']:,.0f} |")
+        lines.append(
+            f"| {domain} | {r['planner']} | {bud} | {r['episodes']} | {r['mean']:.2f} "
+            f"[{r['ci95'][0]:.2f}, {r['ci95'][1]:.2f}] | {1e3 * r['seconds_per_decision']:.2f} | "
+            f"{r['sims_per_decision']:,.0f} |"
+        )
     return "\n".join(lines)
 
 
@@ -176,7 +236,9 @@ def main(argv=None):
     ap.add_argument("--domain", choices=list(DOMAINS))
     ap.add_argument("--group", choices=["pomcp", "time", "ppo", "exact", "random", "east", "guided"])
     ap.add_argument("--episodes", type=int, default=100)
-    ap.add_argument("--budgets", type=int, nargs="*", help="simulation budgets (groups pomcp, east, guided; default per domain)")
+    ap.add_argument(
+        "--budgets", type=int, nargs="*", help="simulation budgets (groups pomcp, east, guided; default per domain)"
+    )
     ap.add_argument("--depth", type=int, help="override the domain's search depth (groups pomcp, east, guided)")
     ap.add_argument("--c", type=float, help="override the domain's exploration constant (groups pomcp, east, guided)")
     ap.add_argument("--checkpoint", help="group guided: another net than docs/standard_problems/guided_<domain>.pt")
@@ -194,10 +256,19 @@ def main(argv=None):
     suffix += ("" if args.depth is None else f"_depth{args.depth}") + ("" if args.c is None else f"_c{args.c:g}")
     suffix += "" if args.checkpoint is None else f"_{Path(args.checkpoint).stem}"
     path = OUT / f"scoreboard_{args.domain}_{suffix}.json"
-    meta = {"domain": args.domain, "group": args.group, "command": " ".join(["python"] + sys.argv),
-            "settings": dict(DOMAINS[args.domain][1], **({} if args.depth is None else {"max_depth": args.depth}),
-                                 **({} if args.c is None else {"exploration": args.c})), "python": platform.python_version(),
-            "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "rows": rows}
+    meta = {
+        "domain": args.domain,
+        "group": args.group,
+        "command": " ".join(["python"] + sys.argv),
+        "settings": dict(
+            DOMAINS[args.domain][1],
+            **({} if args.depth is None else {"max_depth": args.depth}),
+            **({} if args.c is None else {"exploration": args.c}),
+        ),
+        "python": platform.python_version(),
+        "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()),
+        "rows": rows,
+    }
     tmp = path.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(meta, indent=1))
     tmp.replace(path)

@@ -30,11 +30,16 @@ def main() -> None:
     pl = load_checkpoint(a.checkpoint)
     tc = pl["config"]["trainer"]
     H = a.max_steps
-    job = {"domain_factory": {"_target_": "hybridsa.domains.tiger.make_tiger_problem", "max_steps": H},
-           "settings": {k: v for k, v in tc["search"].items() if k != "seed"},
-           "payload": {"meta": pl["meta"], "net": pl["net"]}, "feature_spec": pl["meta"]["features"],
-           "budget": a.budget, "prior_mix": tc["prior_mix"], "backend": tc["backend"],
-           "seeds": [(1000 + k, 2000 + k) for k in range(a.episodes)]}
+    job = {
+        "domain_factory": {"_target_": "hybridsa.domains.tiger.make_tiger_problem", "max_steps": H},
+        "settings": {k: v for k, v in tc["search"].items() if k != "seed"},
+        "payload": {"meta": pl["meta"], "net": pl["net"]},
+        "feature_spec": pl["meta"]["features"],
+        "budget": a.budget,
+        "prior_mix": tc["prior_mix"],
+        "backend": tc["backend"],
+        "seeds": [(1000 + k, 2000 + k) for k in range(a.episodes)],
+    }
     res = play_episodes(job)
     p = make_tiger_problem(max_steps=H)
     sol = ExactSolver(p.model, p.initial_state, p.prior, H)
@@ -48,8 +53,8 @@ def main() -> None:
             ret.append(r["return_to_go"] - v)
     root, ret = np.array(root), np.array(ret)
     print(f"{len(root)} decisions of {a.episodes} episodes at {a.budget} simulations:")
-    print(f"  root value - V*: mean {root.mean():.2f}, RMSE {np.sqrt((root ** 2).mean()):.2f}")
-    print(f"  return that followed - V*: mean {ret.mean():.2f}, RMSE {np.sqrt((ret ** 2).mean()):.2f}")
+    print(f"  root value - V*: mean {root.mean():.2f}, RMSE {np.sqrt((root**2).mean()):.2f}")
+    print(f"  return that followed - V*: mean {ret.mean():.2f}, RMSE {np.sqrt((ret**2).mean()):.2f}")
 
 
 if __name__ == "__main__":

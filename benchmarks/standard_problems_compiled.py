@@ -21,8 +21,24 @@ from hybridsa.planners.compiled import CompiledMCTS
 from hybridsa.planners.evaluators import RandomRollout
 from hybridsa.planners.mcts import MCTS, MCTSSettings
 
-FIELDS = ("legal", "legal_count", "terminal", "row_start", "row_const", "out_s2", "out_x2", "out_o", "out_reward",
-          "out_done", "out_cum", "out_term_start", "term_coef", "term_fac_start", "fac_var", "fac_pow")
+FIELDS = (
+    "legal",
+    "legal_count",
+    "terminal",
+    "row_start",
+    "row_const",
+    "out_s2",
+    "out_x2",
+    "out_o",
+    "out_reward",
+    "out_done",
+    "out_cum",
+    "out_term_start",
+    "term_coef",
+    "term_fac_start",
+    "fac_var",
+    "fac_pow",
+)
 
 
 def main():
@@ -43,10 +59,17 @@ def main():
         t = time.perf_counter()
         py.plan(p.initial_state, p.prior, 1000)
         py_rate = 1000 / (time.perf_counter() - t)
-        row = {"problem": p.name, "rows": int(len(low.row_start) - 1), "outcomes": len(low.out_s2),
-               "lowered_MB": sum(getattr(low, f).nbytes for f in FIELDS) / 1e6, "lower_seconds": lower_s,
-               "compiled_sims_per_s": co_rate, "python_sims_per_s": py_rate, "ratio": co_rate / py_rate,
-               "peak_rss_MB_so_far": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3}
+        row = {
+            "problem": p.name,
+            "rows": int(len(low.row_start) - 1),
+            "outcomes": len(low.out_s2),
+            "lowered_MB": sum(getattr(low, f).nbytes for f in FIELDS) / 1e6,
+            "lower_seconds": lower_s,
+            "compiled_sims_per_s": co_rate,
+            "python_sims_per_s": py_rate,
+            "ratio": co_rate / py_rate,
+            "peak_rss_MB_so_far": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3,
+        }
         print(json.dumps(row), flush=True)
         rows.append(row)
     out = Path(__file__).resolve().parent / "results" / "standard_problems_compiled.json"

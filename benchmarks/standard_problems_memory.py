@@ -38,15 +38,17 @@ def read_peak_rss(path: str) -> int:
     (``VmHWM`` in /proc/self/status: per address space, so unlike ``ru_maxrss`` it does not
     inherit the parent's peak across fork + exec) after the imports and after the read.
     """
-    code = ("import sys\n"
-            "def hwm():\n"
-            "    for ln in open('/proc/self/status'):\n"
-            "        if ln.startswith('VmHWM:'):\n"
-            "            return int(ln.split()[1]) * 1024\n"
-            "from hybridsa.io import read_pomdp\n"
-            "a = hwm()\n"
-            "read_pomdp(sys.argv[1], form='sparse')\n"
-            "print(hwm() - a)\n")
+    code = (
+        "import sys\n"
+        "def hwm():\n"
+        "    for ln in open('/proc/self/status'):\n"
+        "        if ln.startswith('VmHWM:'):\n"
+        "            return int(ln.split()[1]) * 1024\n"
+        "from hybridsa.io import read_pomdp\n"
+        "a = hwm()\n"
+        "read_pomdp(sys.argv[1], form='sparse')\n"
+        "print(hwm() - a)\n"
+    )
     out = subprocess.run([sys.executable, "-c", code, path], capture_output=True, text=True, check=True)
     return int(out.stdout.strip())
 
@@ -68,9 +70,12 @@ def sims_per_second(model, s, belief, sims: int, depth: int, seed: int = 0) -> f
 def measure(problem, flatten, sims: int, depth: int) -> dict:
     out: dict = {"problem": problem.name}
     m, s0 = problem.model, problem.initial_state
-    out["generative"] = {"observable_states": m.num_states, "hidden_states": m.num_hidden,
-                         "actions": m.num_actions,
-                         "mcts_sims_per_s": round(sims_per_second(m, s0, problem.prior, sims, depth))}
+    out["generative"] = {
+        "observable_states": m.num_states,
+        "hidden_states": m.num_hidden,
+        "actions": m.num_actions,
+        "mcts_sims_per_s": round(sims_per_second(m, s0, problem.prior, sims, depth)),
+    }
     t = time.perf_counter()
     flat, index = flatten(m)
     t_flat = time.perf_counter() - t
@@ -89,15 +94,22 @@ def measure(problem, flatten, sims: int, depth: int) -> dict:
         t_read = time.perf_counter() - t
         peak = read_peak_rss(path)
     back = pf.model
-    same = (abs(back.T - flat.T).max() == 0 and abs(back.O - flat.O).max() == 0
-            and np.array_equal(back.R, flat.R))
+    same = abs(back.T - flat.T).max() == 0 and abs(back.O - flat.O).max() == 0 and np.array_equal(back.R, flat.R)
     belief = SparseCategoricalBelief.from_probs(pf.start, back)
     out["flat"] = {
-        "states": X, "actions": A, "observations": flat.num_observations,
-        "T_nonzeros": int(flat.T.nnz), "O_nonzeros": int(flat.O.nnz),
-        "sparse_bytes": flat.nbytes(), "dense_T_bytes": X * A * X * 8,
-        "flatten_s": round(t_flat, 3), "write_s": round(t_write, 3), "file_bytes": size,
-        "read_s": round(t_read, 3), "read_peak_rss_increase_bytes": int(peak), "round_trip_exact": bool(same),
+        "states": X,
+        "actions": A,
+        "observations": flat.num_observations,
+        "T_nonzeros": int(flat.T.nnz),
+        "O_nonzeros": int(flat.O.nnz),
+        "sparse_bytes": flat.nbytes(),
+        "dense_T_bytes": X * A * X * 8,
+        "flatten_s": round(t_flat, 3),
+        "write_s": round(t_write, 3),
+        "file_bytes": size,
+        "read_s": round(t_read, 3),
+        "read_peak_rss_increase_bytes": int(peak),
+        "round_trip_exact": bool(same),
         "mcts_sims_per_s": round(sims_per_second(back, 0, belief, sims, depth)),
     }
     return out

@@ -149,26 +149,44 @@ def main(argv=None) -> list[dict]:
             upd = update_cost(problem, belief, args.updates)
             over = overshoot(problem, belief, 0.05, args.depth)
             comp = compiled_speed(problem, belief, args.sims, args.reps, args.depth)
-            rows.append({"domain": domain, "belief": name, "sims_per_s": sps, "bytes_per_node": mem,
-                         "nodes": nodes, "update_us": upd * 1e6, "overshoot_ms": over * 1e3,
-                         "compiled_sims_per_s": comp[0] if comp else None,
-                         "compiled_overshoot_ms": comp[1] if comp else None})
+            rows.append(
+                {
+                    "domain": domain,
+                    "belief": name,
+                    "sims_per_s": sps,
+                    "bytes_per_node": mem,
+                    "nodes": nodes,
+                    "update_us": upd * 1e6,
+                    "overshoot_ms": over * 1e3,
+                    "compiled_sims_per_s": comp[0] if comp else None,
+                    "compiled_overshoot_ms": comp[1] if comp else None,
+                }
+            )
     base = next((r["sims_per_s"] for r in rows if r["domain"] == "tiger"), None)
-    print(f"{'domain':<14} {'belief':<26} {'sims/s':>9} {'vs tiger':>8} {'B/node':>8} {'update µs':>10} "
-          f"{'overshoot ms':>12} {'compiled/s':>11} {'ratio':>7} {'c.over ms':>9}")
+    print(
+        f"{'domain':<14} {'belief':<26} {'sims/s':>9} {'vs tiger':>8} {'B/node':>8} {'update µs':>10} "
+        f"{'overshoot ms':>12} {'compiled/s':>11} {'ratio':>7} {'c.over ms':>9}"
+    )
     for r in rows:
         rel = f"{r['sims_per_s'] / base:8.2f}" if base else "     n/a"
         c = r["compiled_sims_per_s"]
-        comp = (f"{c:11.0f} {c / r['sims_per_s']:7.1f} {r['compiled_overshoot_ms']:9.2f}" if c
-                else f"{'n/a':>11} {'n/a':>7} {'n/a':>9}")
-        print(f"{r['domain']:<14} {r['belief']:<26} {r['sims_per_s']:9.0f} {rel} {r['bytes_per_node']:8.0f} "
-              f"{r['update_us']:10.1f} {r['overshoot_ms']:12.2f} {comp}")
+        comp = (
+            f"{c:11.0f} {c / r['sims_per_s']:7.1f} {r['compiled_overshoot_ms']:9.2f}"
+            if c
+            else f"{'n/a':>11} {'n/a':>7} {'n/a':>9}"
+        )
+        print(
+            f"{r['domain']:<14} {r['belief']:<26} {r['sims_per_s']:9.0f} {rel} {r['bytes_per_node']:8.0f} "
+            f"{r['update_us']:10.1f} {r['overshoot_ms']:12.2f} {comp}"
+        )
     if not args.no_compile_time:
         from compile_time import first_calls
 
         fc = first_calls()
-        print(f"compiled first call: compile {fc['compile_s']:.2f} s (cold cache), load {fc['cache_load_s']:.2f} s "
-              f"(warm cache), then {fc['warm_call_s'] * 1e3:.1f} ms per 10-simulation call")
+        print(
+            f"compiled first call: compile {fc['compile_s']:.2f} s (cold cache), load {fc['cache_load_s']:.2f} s "
+            f"(warm cache), then {fc['warm_call_s'] * 1e3:.1f} ms per 10-simulation call"
+        )
     return rows
 
 

@@ -34,12 +34,23 @@ def main(argv=None):
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
     problem = DOMAINS[args.domain][0]()
-    cfg = PPOConfig(frames=args.frames, frames_per_batch=args.frames_per_batch, n_envs=args.n_envs,
-                    minibatch=256, entropy=args.entropy, lr=args.lr)
+    cfg = PPOConfig(
+        frames=args.frames,
+        frames_per_batch=args.frames_per_batch,
+        n_envs=args.n_envs,
+        minibatch=256,
+        entropy=args.entropy,
+        lr=args.lr,
+    )
     path = OUT / f"ppo_{args.domain}.pt"
     payload = train_ppo(problem, cfg, seed=args.seed, path=path)
-    rec = {"domain": args.domain, "command": " ".join(["python"] + sys.argv), "config": payload["config"],
-           "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), **payload["train"]}
+    rec = {
+        "domain": args.domain,
+        "command": " ".join(["python"] + sys.argv),
+        "config": payload["config"],
+        "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()),
+        **payload["train"],
+    }
     (OUT / f"ppo_{args.domain}_train.json").write_text(json.dumps(rec, indent=1))
     print(f"wrote {path}: {rec['frames']} frames in {rec['seconds']:.0f} s")
 

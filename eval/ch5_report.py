@@ -1,10 +1,10 @@
 """Ch.5 reports from an eval run directory (reads summary.json, writes Markdown beside it).
 
-    python eval/ch5_report.py seagrid RUN_DIR   -> RUN_DIR/table.md (ours vs seed Table 1)
-    python eval/ch5_report.py grid5 RUN_DIR     -> RUN_DIR/table.md
-    python eval/ch5_report.py scaling RUN_DIR   -> RUN_DIR/scaling.md, RUN_DIR/scaling.png
-    python eval/ch5_report.py field RUN_DIR     -> RUN_DIR/table.md, RUN_DIR/field.json (issue #17 fields:
-        ch5_seagrid_strait, ch5_grid5_hard, the simplex experiments: baselines, HP², particles per M, paired)
+python eval/ch5_report.py seagrid RUN_DIR   -> RUN_DIR/table.md (ours vs seed Table 1)
+python eval/ch5_report.py grid5 RUN_DIR     -> RUN_DIR/table.md
+python eval/ch5_report.py scaling RUN_DIR   -> RUN_DIR/scaling.md, RUN_DIR/scaling.png
+python eval/ch5_report.py field RUN_DIR     -> RUN_DIR/table.md, RUN_DIR/field.json (issue #17 fields:
+    ch5_seagrid_strait, ch5_grid5_hard, the simplex experiments: baselines, HP², particles per M, paired)
 """
 
 from __future__ import annotations
@@ -37,10 +37,14 @@ def main(argv: list[str]) -> None:
         points = {}
         for pt in sorted({ch5_report.point_of(r) for r in rows}):
             sub = [r for r in rows if ch5_report.point_of(r) == pt]
-            points[pt] = {"rows": ch5_report.field_rows(sub), "paired": ch5_report.field_paired(sub),
-                          "sosas_paired": ch5_report.field_paired(sub, against=lambda n: n == "sosas")}
-        (run_dir / "field.json").write_text(json.dumps({"experiment": summary.get("experiment"), "points": points},
-                                                       indent=1))
+            points[pt] = {
+                "rows": ch5_report.field_rows(sub),
+                "paired": ch5_report.field_paired(sub),
+                "sosas_paired": ch5_report.field_paired(sub, against=lambda n: n == "sosas"),
+            }
+        (run_dir / "field.json").write_text(
+            json.dumps({"experiment": summary.get("experiment"), "points": points}, indent=1)
+        )
     elif kind == "seagrid":
         out = run_dir / "table.md"
         out.write_text(ch5_report.seagrid_table(summary, rows) + "\n" + paired(run_dir))
@@ -52,9 +56,10 @@ def main(argv: list[str]) -> None:
         ms = sorted({r["setting"]["num_particles"] for r in summary["rows"] if r["planner"] != "hp2"})
         times = ch5_report.update_times(ns, ms)
         out = run_dir / "scaling.md"
-        out.write_text(ch5_report.scaling_table(summary, times, rows) + "\nRMS error of the posterior mean against "
-                       "the exact belief after 30 real updates (5 true θ per N):\n\n"
-                       + ch5_report.accuracy_table(times))
+        out.write_text(
+            ch5_report.scaling_table(summary, times, rows) + "\nRMS error of the posterior mean against "
+            "the exact belief after 30 real updates (5 true θ per N):\n\n" + ch5_report.accuracy_table(times)
+        )
         ch5_report.plot_scaling(summary, times, run_dir / "scaling.png", rows)
     print(out.read_text())
     print(f"written to {out}")

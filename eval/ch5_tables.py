@@ -18,10 +18,15 @@ import numpy as np
 # None: the seed printed "—" (every run failed, so no mean cost).
 SEED_TABLE1 = {
     ("hp2", None): (0.0, (17.6, 0.435)),
-    ("bamcp_g", 100): (1.0, None), ("bamcp_g", 200): (1.0, None), ("bamcp_g", 300): (0.85, (58.7, 3.64)),
-    ("bamcp_g", 400): (0.85, (50.3, 3.53)), ("bamcp_g", 500): (0.9, (37.5, 3.32)),
-    ("bamcp_pf", 100): (0.74, (49.6, 2.64)), ("bamcp_pf", 200): (0.8, (55.2, 2.85)),
-    ("bamcp_pf", 300): (0.64, (48.8, 2.52)), ("bamcp_pf", 400): (0.74, (44.1, 2.73)),
+    ("bamcp_g", 100): (1.0, None),
+    ("bamcp_g", 200): (1.0, None),
+    ("bamcp_g", 300): (0.85, (58.7, 3.64)),
+    ("bamcp_g", 400): (0.85, (50.3, 3.53)),
+    ("bamcp_g", 500): (0.9, (37.5, 3.32)),
+    ("bamcp_pf", 100): (0.74, (49.6, 2.64)),
+    ("bamcp_pf", 200): (0.8, (55.2, 2.85)),
+    ("bamcp_pf", 300): (0.64, (48.8, 2.52)),
+    ("bamcp_pf", 400): (0.74, (44.1, 2.73)),
     ("bamcp_pf", 500): (0.77, (41.8, 2.71)),
 }
 LABEL = {"hp2": "HP²-MDP", "bamcp_g": "BAMCP-G", "bamcp_pf": "BAMCP-PF"}
@@ -41,8 +46,16 @@ def _pooled(rows: list[dict]) -> dict:
     fail = sum(r["failure_rate"] * r["n"] for r in rows) / n
     secs = sum(r["mean_decision_seconds"] * r["n"] for r in rows) / n
     sims = sum(r["simulations_per_decision"] * r["n"] for r in rows) / n
-    return {"n": n, "mean": mean, "sem": sem, "ci95_low": mean - 1.96 * sem, "ci95_high": mean + 1.96 * sem,
-            "failure_rate": fail, "mean_decision_seconds": secs, "simulations_per_decision": sims}
+    return {
+        "n": n,
+        "mean": mean,
+        "sem": sem,
+        "ci95_low": mean - 1.96 * sem,
+        "ci95_high": mean + 1.96 * sem,
+        "failure_rate": fail,
+        "mean_decision_seconds": secs,
+        "simulations_per_decision": sims,
+    }
 
 
 def by_seed(episode_rows: list[dict], planner: str = "hp2", where=None) -> dict:
@@ -71,14 +84,22 @@ def by_seed(episode_rows: list[dict], planner: str = "hp2", where=None) -> dict:
     n = len(x)
     sem = float(x.std(ddof=1) / np.sqrt(n)) if n > 1 else float("nan")
     half = float(stats.t.ppf(0.975, n - 1) * sem) if n > 1 else float("nan")
-    return {"n": n, "mean": float(x.mean()), "sem": sem, "ci95_low": float(x.mean()) - half,
-            "ci95_high": float(x.mean()) + half, "failure_rate": float(np.mean(fails)),
-            "mean_decision_seconds": float(np.mean(secs)), "simulations_per_decision": float(np.mean(sims)),
-            "reruns": len(fails) / max(n, 1)}
+    return {
+        "n": n,
+        "mean": float(x.mean()),
+        "sem": sem,
+        "ci95_low": float(x.mean()) - half,
+        "ci95_high": float(x.mean()) + half,
+        "failure_rate": float(np.mean(fails)),
+        "mean_decision_seconds": float(np.mean(secs)),
+        "simulations_per_decision": float(np.mean(sims)),
+        "reruns": len(fails) / max(n, 1),
+    }
 
 
-def comparison_rows(summary: dict, key: str = "num_particles",
-                    episode_rows: list[dict] | None = None) -> list[tuple[str, int | None, dict]]:
+def comparison_rows(
+    summary: dict, key: str = "num_particles", episode_rows: list[dict] | None = None
+) -> list[tuple[str, int | None, dict]]:
     """``[(planner, M or None, row)]``: HP² once (its re-runs at every M averaged per seed when
     ``episode_rows`` are given, else pooled), the particle planners per M."""
     hp2 = [r for r in summary["rows"] if r["planner"] == "hp2"]
@@ -94,32 +115,44 @@ def comparison_rows(summary: dict, key: str = "num_particles",
 
 def seagrid_table(summary: dict, episode_rows: list[dict] | None = None) -> str:
     """Markdown: ours (failure rate, mean cost ± s.e., 95% CI, s/decision, sims/decision) vs the seed."""
-    lines = [("| algorithm | M | failure rate (ours) | mean cost ± s.e. (ours) | 95% CI of cost (ours) | "
-              "s / decision | sims / decision | failure rate (seed) | mean cost ± s.e. (seed) |"),
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        (
+            "| algorithm | M | failure rate (ours) | mean cost ± s.e. (ours) | 95% CI of cost (ours) | "
+            "s / decision | sims / decision | failure rate (seed) | mean cost ± s.e. (seed) |"
+        ),
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for name, m, r in comparison_rows(summary, episode_rows=episode_rows):
         seed = SEED_TABLE1.get((name, m))
         sf = f"{seed[0]:.2f}" if seed else "n/a"
         sc = (f"{seed[1][0]} ± {seed[1][1]}" if seed[1] else "—") if seed else "n/a"
-        lines.append(f"| {LABEL[name]} | {m if m is not None else '—'} | {r['failure_rate']:.2f} | {_cost_cell(r)} | "
-                     f"[{-r['ci95_high']:.1f}, {-r['ci95_low']:.1f}] | {r['mean_decision_seconds']:.3f} | "
-                     f"{r['simulations_per_decision']:.0f} | {sf} | {sc} |")
+        lines.append(
+            f"| {LABEL[name]} | {m if m is not None else '—'} | {r['failure_rate']:.2f} | {_cost_cell(r)} | "
+            f"[{-r['ci95_high']:.1f}, {-r['ci95_low']:.1f}] | {r['mean_decision_seconds']:.3f} | "
+            f"{r['simulations_per_decision']:.0f} | {sf} | {sc} |"
+        )
     n = summary["rows"][0]["n"] if summary["rows"] else 0
     lines.append("")
-    lines.append(f"Ours: {n} runs per row; HP² is re-run at every M on the same seeds, its row averages the "
-                 "re-runs per seed (s.e. over seeds); costs = -return; 95% CI from the t distribution. "
-                 "Seed: 100 runs, T = 90 s per decision.")
+    lines.append(
+        f"Ours: {n} runs per row; HP² is re-run at every M on the same seeds, its row averages the "
+        "re-runs per seed (s.e. over seeds); costs = -return; 95% CI from the t distribution. "
+        "Seed: 100 runs, T = 90 s per decision."
+    )
     return "\n".join(lines) + "\n"
 
 
 def grid5_table(summary: dict, episode_rows: list[dict] | None = None) -> str:
     """Markdown: mean cost ± s.e. and failure rate per planner and M (Grid5, seed Fig. 3)."""
-    lines = ["| algorithm | M | mean cost ± s.e. | 95% CI of cost | failure rate | s / decision | sims / decision |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| algorithm | M | mean cost ± s.e. | 95% CI of cost | failure rate | s / decision | sims / decision |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for name, m, r in comparison_rows(summary, episode_rows=episode_rows):
-        lines.append(f"| {LABEL[name]} | {m if m is not None else '—'} | {_cost_cell(r)} | "
-                     f"[{-r['ci95_high']:.1f}, {-r['ci95_low']:.1f}] | {r['failure_rate']:.2f} | "
-                     f"{r['mean_decision_seconds']:.3f} | {r['simulations_per_decision']:.0f} |")
+        lines.append(
+            f"| {LABEL[name]} | {m if m is not None else '—'} | {_cost_cell(r)} | "
+            f"[{-r['ci95_high']:.1f}, {-r['ci95_low']:.1f}] | {r['failure_rate']:.2f} | "
+            f"{r['mean_decision_seconds']:.3f} | {r['simulations_per_decision']:.0f} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -144,12 +177,16 @@ def paired_table(episode_rows: list[dict], key: str = "num_particles") -> str:
         d = np.asarray(d)
         sem = d.std(ddof=1) / np.sqrt(len(d)) if len(d) > 1 else float("nan")
         half = stats.t.ppf(0.975, len(d) - 1) * sem if len(d) > 1 else float("nan")
-        lines.append(f"| {LABEL[name]} | {m} | {len(d)} | {d.mean():+.2f} ± {sem:.2f} | "
-                     f"[{d.mean() - half:+.2f}, {d.mean() + half:+.2f}] |")
+        lines.append(
+            f"| {LABEL[name]} | {m} | {len(d)} | {d.mean():+.2f} ± {sem:.2f} | "
+            f"[{d.mean() - half:+.2f}, {d.mean() + half:+.2f}] |"
+        )
     return "\n".join(lines) + "\n"
 
 
-def scaling_rows(summary: dict, episode_rows: list[dict] | None = None) -> dict[int, dict[str, tuple[int | None, dict]]]:
+def scaling_rows(
+    summary: dict, episode_rows: list[dict] | None = None
+) -> dict[int, dict[str, tuple[int | None, dict]]]:
     """``{N: {planner: (best M or None, row)}}``: HP² (per-seed averaged over its re-runs when
     ``episode_rows`` are given, else pooled), each particle method at its best M."""
     by_n: dict[int, dict[str, list]] = defaultdict(lambda: defaultdict(list))
@@ -159,8 +196,12 @@ def scaling_rows(summary: dict, episode_rows: list[dict] | None = None) -> dict[
     for n, per in sorted(by_n.items()):
         out[n] = {}
         if "hp2" in per:
-            out[n]["hp2"] = (None, by_seed(episode_rows, where=lambda st, n=n: st["num_params"] == n)
-                             if episode_rows is not None else _pooled(per["hp2"]))
+            out[n]["hp2"] = (
+                None,
+                by_seed(episode_rows, where=lambda st, n=n: st["num_params"] == n)
+                if episode_rows is not None
+                else _pooled(per["hp2"]),
+            )
         for name in ("bamcp_g", "bamcp_pf"):
             if per.get(name):
                 best = max(per[name], key=lambda r: r["mean"])
@@ -168,8 +209,9 @@ def scaling_rows(summary: dict, episode_rows: list[dict] | None = None) -> dict[
     return out
 
 
-def update_times(num_params_list, particle_counts, steps: int = 30, repeats: int = 3,
-                 seed: int = 0, runs: int = 5) -> dict[tuple[int, str, int | None], tuple[float, float]]:
+def update_times(
+    num_params_list, particle_counts, steps: int = 30, repeats: int = 3, seed: int = 0, runs: int = 5
+) -> dict[tuple[int, str, int | None], tuple[float, float]]:
     """Belief-update cost and accuracy on the skill chain, per (N, belief, M).
 
     For each of ``runs`` true θ ~ U[0,1]^N a trajectory of ``steps`` human attempts is drawn
@@ -201,8 +243,15 @@ def update_times(num_params_list, particle_counts, steps: int = 30, repeats: int
             beliefs = [("hp2", None, lambda prob=prob: prob.prior)]
             for m in particle_counts:
                 for name, kind in (("bamcp_g", "weighted"), ("bamcp_pf", "filter")):
-                    beliefs.append((name, m, lambda kind=kind, m=m, prob=prob, run=run: particle_belief(
-                        prob, kind, m, seed=run, on_deprivation="reinvigorate")))
+                    beliefs.append(
+                        (
+                            name,
+                            m,
+                            lambda kind=kind, m=m, prob=prob, run=run: particle_belief(
+                                prob, kind, m, seed=run, on_deprivation="reinvigorate"
+                            ),
+                        )
+                    )
             exact_mean = None
             for name, m, make in beliefs:
                 for _ in range(repeats if run == 0 else 1):
@@ -222,9 +271,13 @@ def update_times(num_params_list, particle_counts, steps: int = 30, repeats: int
 
 def scaling_table(summary: dict, times: dict, episode_rows: list[dict] | None = None) -> str:
     """Markdown: per N, HP² vs the best M of BAMCP-G / -PF: cost ± s.e., update ms, s / decision."""
-    lines = [("| N | HP² cost ± s.e. | HP² update (ms) | BAMCP-G best M | cost ± s.e. | update (ms) | "
-              "BAMCP-PF best M | cost ± s.e. | update (ms) | s / decision (HP², G, PF) |"),
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        (
+            "| N | HP² cost ± s.e. | HP² update (ms) | BAMCP-G best M | cost ± s.e. | update (ms) | "
+            "BAMCP-PF best M | cost ± s.e. | update (ms) | s / decision (HP², G, PF) |"
+        ),
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     times = {k: (v[0] if isinstance(v, tuple) else v) for k, v in times.items()}
     for n, per in scaling_rows(summary, episode_rows).items():
         cells = [str(n)]
@@ -274,8 +327,14 @@ def plot_scaling(summary: dict, times: dict, path, episode_rows: list[dict] | No
         if not pts:
             continue
         lab = LABEL[name] + ("" if name == "hp2" else " (best M)")
-        a1.errorbar([n for n, _ in pts], [-r["mean"] for _, (m, r) in pts],
-                    yerr=[1.96 * r["sem"] for _, (m, r) in pts], marker="o", capsize=3, label=lab)
+        a1.errorbar(
+            [n for n, _ in pts],
+            [-r["mean"] for _, (m, r) in pts],
+            yerr=[1.96 * r["sem"] for _, (m, r) in pts],
+            marker="o",
+            capsize=3,
+            label=lab,
+        )
     a1.set_xlabel("latent parameters N")
     a1.set_ylabel("mean cost (95% CI)")
     a1.grid(alpha=0.3)
@@ -307,9 +366,15 @@ def plot_scaling(summary: dict, times: dict, path, episode_rows: list[dict] | No
 # Table 1 / Fig. 3 on the fields where θ matters (conf/experiment/ch5_seagrid_strait.yaml,
 # ch5_grid5_hard.yaml): every particle setting is its own planner name (``bamcp_g_seed_M300``), so HP²
 # runs once; every row shares the seeds (common random numbers).
-FIELD_LABEL = {"theta_blind": "θ-blind (prior-mean θ policy)", "theta_blind_best": "θ-blind (best stationary policy)",
-               "clairvoyant": "clairvoyant (true θ)", "hp2": "HP²-MDP", "bamcp_g_seed": "BAMCP-G (seed)",
-               "bamcp_pf_seed": "BAMCP-PF (seed)", "sosas": "SO-SAS (MC₁ or MC₂)"}
+FIELD_LABEL = {
+    "theta_blind": "θ-blind (prior-mean θ policy)",
+    "theta_blind_best": "θ-blind (best stationary policy)",
+    "clairvoyant": "clairvoyant (true θ)",
+    "hp2": "HP²-MDP",
+    "bamcp_g_seed": "BAMCP-G (seed)",
+    "bamcp_pf_seed": "BAMCP-PF (seed)",
+    "sosas": "SO-SAS (MC₁ or MC₂)",
+}
 _ORDER = ("theta_blind", "theta_blind_best", "clairvoyant", "hp2", "sosas", "bamcp_g_seed", "bamcp_pf_seed")
 
 
@@ -348,14 +413,24 @@ def field_rows(episode_rows: list[dict]) -> list[dict]:
         cost = np.array([-float(r["return"]) for r in rs])
         mean, sem, lo, hi = _t_interval(cost)
         base, m = split_name(name)
-        out.append({"planner": name, "base": base, "M": m, "n": len(rs), "cost": mean, "sem": sem,
-                    "ci95": [lo, hi], "failure_rate": float(np.mean([_truthy(r["failed"]) for r in rs])),
-                    "steps": float(np.mean([float(r["steps"]) for r in rs])),
-                    "decision_s": float(np.mean([float(r["mean_decision_seconds"]) for r in rs])),
-                    "update_s": float(np.mean([float(r["update_seconds"]) for r in rs])),
-                    "sampling_s": float(np.mean([float(r["sampling_seconds"]) for r in rs])),
-                    "sims": float(np.mean([float(r["simulations"]) for r in rs])),
-                    "deprivations": float(np.mean([float(r["deprivations"]) for r in rs]))})
+        out.append(
+            {
+                "planner": name,
+                "base": base,
+                "M": m,
+                "n": len(rs),
+                "cost": mean,
+                "sem": sem,
+                "ci95": [lo, hi],
+                "failure_rate": float(np.mean([_truthy(r["failed"]) for r in rs])),
+                "steps": float(np.mean([float(r["steps"]) for r in rs])),
+                "decision_s": float(np.mean([float(r["mean_decision_seconds"]) for r in rs])),
+                "update_s": float(np.mean([float(r["update_seconds"]) for r in rs])),
+                "sampling_s": float(np.mean([float(r["sampling_seconds"]) for r in rs])),
+                "sims": float(np.mean([float(r["simulations"]) for r in rs])),
+                "deprivations": float(np.mean([float(r["deprivations"]) for r in rs])),
+            }
+        )
     return out
 
 
@@ -376,14 +451,25 @@ def field_paired(episode_rows: list[dict], reference: str = "hp2", against=None)
     for r in episode_rows:
         if r["seed"] in ref and r["planner"] != reference and against(r["planner"]):
             h = ref[r["seed"]]
-            groups[r["planner"]].append((float(h["return"]) - float(r["return"]),
-                                         float(_truthy(r["failed"])) - float(_truthy(h["failed"]))))
+            groups[r["planner"]].append(
+                (float(h["return"]) - float(r["return"]), float(_truthy(r["failed"])) - float(_truthy(h["failed"])))
+            )
     out = []
     for name in sorted(groups, key=lambda n: (split_name(n)[0] != "hp2", split_name(n)[0], split_name(n)[1] or 0)):
         d = np.array(groups[name])
         mean, sem, lo, hi = _t_interval(d[:, 0])
-        out.append({"planner": name, "base": split_name(name)[0], "M": split_name(name)[1], "pairs": len(d),
-                    "mean": mean, "sem": sem, "ci95": [lo, hi], "failure_diff": float(d[:, 1].mean())})
+        out.append(
+            {
+                "planner": name,
+                "base": split_name(name)[0],
+                "M": split_name(name)[1],
+                "pairs": len(d),
+                "mean": mean,
+                "sem": sem,
+                "ci95": [lo, hi],
+                "failure_diff": float(d[:, 1].mean()),
+            }
+        )
     return out
 
 
@@ -411,43 +497,75 @@ def field_table(episode_rows: list[dict]) -> str:
 
 
 def _field_table(episode_rows: list[dict], point: str = "") -> str:
-    lines = [("| algorithm | M | runs | failure rate | mean cost ± s.e. | 95% CI of cost | s / decision | "
-             "update s / decision | sampling s / decision | sims / decision |"),
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        (
+            "| algorithm | M | runs | failure rate | mean cost ± s.e. | 95% CI of cost | s / decision | "
+            "update s / decision | sampling s / decision | sims / decision |"
+        ),
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in field_rows(episode_rows):
-        lines.append(f"| {FIELD_LABEL.get(r['base'], r['base'])} | {r['M'] if r['M'] is not None else '—'} | "
-                     f"{r['n']} | {r['failure_rate']:.2f} | {r['cost']:.1f} ± {r['sem']:.2f} | "
-                     f"[{r['ci95'][0]:.1f}, {r['ci95'][1]:.1f}] | {r['decision_s']:.3f} | {r['update_s']:.4f} | "
-                     f"{r['sampling_s']:.4f} | {r['sims']:.0f} |")
+        lines.append(
+            f"| {FIELD_LABEL.get(r['base'], r['base'])} | {r['M'] if r['M'] is not None else '—'} | "
+            f"{r['n']} | {r['failure_rate']:.2f} | {r['cost']:.1f} ± {r['sem']:.2f} | "
+            f"[{r['ci95'][0]:.1f}, {r['ci95'][1]:.1f}] | {r['decision_s']:.3f} | {r['update_s']:.4f} | "
+            f"{r['sampling_s']:.4f} | {r['sims']:.0f} |"
+        )
     paired = field_paired(episode_rows)
     if paired:  # particle planners in the run
-        lines += ["", "Paired on seeds (the same θ and world stream per seed):", "",
-                  ("| algorithm | M | pairs | particle cost − HP² cost (mean ± s.e.) | 95% CI | HP² − particle cost, 95% CI "
-                  "| failure rate, particle − HP² |"),
-                  "|---|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "Paired on seeds (the same θ and world stream per seed):",
+            "",
+            (
+                "| algorithm | M | pairs | particle cost − HP² cost (mean ± s.e.) | 95% CI | HP² − particle cost, 95% CI "
+                "| failure rate, particle − HP² |"
+            ),
+            "|---|---|---|---|---|---|---|",
+        ]
         for p in paired:
             lo, hi = p["ci95"]
-            lines.append(f"| {FIELD_LABEL.get(p['base'], p['base'])} | {p['M']} | {p['pairs']} | "
-                         f"{p['mean']:+.2f} ± {p['sem']:.2f} | [{lo:+.2f}, {hi:+.2f}] | [{-hi:+.2f}, {-lo:+.2f}] | "
-                         f"{p['failure_diff']:+.2f} |")
+            lines.append(
+                f"| {FIELD_LABEL.get(p['base'], p['base'])} | {p['M']} | {p['pairs']} | "
+                f"{p['mean']:+.2f} ± {p['sem']:.2f} | [{lo:+.2f}, {hi:+.2f}] | [{-hi:+.2f}, {-lo:+.2f}] | "
+                f"{p['failure_diff']:+.2f} |"
+            )
     names = {r["planner"] for r in episode_rows}
     if "sosas" in names and "hp2" in names:
-        lines += ["", "§4.1, paired on seeds: SO-SAS (belief over {MC₁, MC₂}) against the simplex HP²-MDP:", "",
-                  ("| algorithm | setting | pairs | SO-SAS cost − HP² cost (mean ± s.e.) | 95% CI | "
-                  "failure rate, SO-SAS − HP² |"), "|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "§4.1, paired on seeds: SO-SAS (belief over {MC₁, MC₂}) against the simplex HP²-MDP:",
+            "",
+            (
+                "| algorithm | setting | pairs | SO-SAS cost − HP² cost (mean ± s.e.) | 95% CI | "
+                "failure rate, SO-SAS − HP² |"
+            ),
+            "|---|---|---|---|---|---|",
+        ]
         for p in field_paired(episode_rows, against=lambda n: n == "sosas"):
             lo, hi = p["ci95"]
-            lines.append(f"| SO-SAS | {point or '—'} | {p['pairs']} | {p['mean']:+.2f} ± {p['sem']:.2f} | [{lo:+.2f}, {hi:+.2f}] | "
-                         f"{p['failure_diff']:+.2f} |")
+            lines.append(
+                f"| SO-SAS | {point or '—'} | {p['pairs']} | {p['mean']:+.2f} ± {p['sem']:.2f} | [{lo:+.2f}, {hi:+.2f}] | "
+                f"{p['failure_diff']:+.2f} |"
+            )
     blind = "theta_blind_best" if "theta_blind_best" in names else "theta_blind"
     if blind in names:
         searching = {r["planner"] for r in episode_rows if float(r["simulations"]) > 0}
-        lines += ["", (f"Learning θ, paired on seeds: θ-blind ({blind}) cost − planner cost (positive: the planner "
-                  "learned enough θ to beat the θ-blind policy):"), "",
-                  "| algorithm | M | pairs | θ-blind cost − cost (mean ± s.e.) | 95% CI |", "|---|---|---|---|---|"]
+        lines += [
+            "",
+            (
+                f"Learning θ, paired on seeds: θ-blind ({blind}) cost − planner cost (positive: the planner "
+                "learned enough θ to beat the θ-blind policy):"
+            ),
+            "",
+            "| algorithm | M | pairs | θ-blind cost − cost (mean ± s.e.) | 95% CI |",
+            "|---|---|---|---|---|",
+        ]
         for p in field_paired(episode_rows, reference=blind, against=lambda n: n in searching):
             lo, hi = p["ci95"]
             # field_paired gives cost(planner) - cost(θ-blind); the table states θ-blind - planner.
-            lines.append(f"| {FIELD_LABEL.get(p['base'], p['base'])} | {p['M'] if p['M'] is not None else '—'} | "
-                         f"{p['pairs']} | {-p['mean']:+.2f} ± {p['sem']:.2f} | [{-hi:+.2f}, {-lo:+.2f}] |")
+            lines.append(
+                f"| {FIELD_LABEL.get(p['base'], p['base'])} | {p['M'] if p['M'] is not None else '—'} | "
+                f"{p['pairs']} | {-p['mean']:+.2f} ± {p['sem']:.2f} | [{-hi:+.2f}, {-lo:+.2f}] |"
+            )
     return "\n".join(lines) + "\n"

@@ -107,8 +107,9 @@ def paired_differences(rows: list[dict], a: str, b: str) -> dict[float, tuple[fl
 EQUIVALENCE_MARGIN = 7.26
 
 
-def judge(relation: str, lo: float, hi: float, mean: float, n: int | None = None,
-          margin: float = EQUIVALENCE_MARGIN) -> str:
+def judge(
+    relation: str, lo: float, hi: float, mean: float, n: int | None = None, margin: float = EQUIVALENCE_MARGIN
+) -> str:
     """Verdict of one point (README rule).
 
     ``'>'``: reproduced if the 95 % interval is above 0.  ``'~'``: reproduced only if a TOST equivalence
@@ -140,8 +141,18 @@ def findings(rows: list[dict]) -> list[dict]:
                 m, lo, hi, n = diffs[float(nt)]
                 points.append({"n_t": nt, "diff": m, "ci95": (lo, hi), "pairs": n, "verdict": judge(rel, lo, hi, m, n)})
         ok = sum(p["verdict"] == "reproduced" for p in points)
-        out.append({"panel": panel, "a": a, "b": b, "relation": rel, "claim": words, "points": points,
-                    "reproduced_points": ok, "verdict": _claim_verdict(points)})
+        out.append(
+            {
+                "panel": panel,
+                "a": a,
+                "b": b,
+                "relation": rel,
+                "claim": words,
+                "points": points,
+                "reproduced_points": ok,
+                "verdict": _claim_verdict(points),
+            }
+        )
     return out
 
 
@@ -177,10 +188,12 @@ def rejudge_markdown(text: str) -> list[dict]:
         words, a, b, rel = re.match(r"^(.*) \(A = (\S+), B = (\S+), A (>|≈) B\)$", claim).groups()
         rel = ">" if rel == ">" else "~"
         mean, lo, hi = (float(x) for x in m.groups())
-        f = by_claim.setdefault((panel, words), {"panel": panel, "a": a, "b": b, "relation": rel, "claim": words,
-                                                 "points": []})
-        f["points"].append({"n_t": nt, "diff": mean, "ci95": (lo, hi), "pairs": pairs,
-                            "verdict": judge(rel, lo, hi, mean, pairs)})
+        f = by_claim.setdefault(
+            (panel, words), {"panel": panel, "a": a, "b": b, "relation": rel, "claim": words, "points": []}
+        )
+        f["points"].append(
+            {"n_t": nt, "diff": mean, "ci95": (lo, hi), "pairs": pairs, "verdict": judge(rel, lo, hi, mean, pairs)}
+        )
     out = []
     for f in by_claim.values():
         ok = sum(p["verdict"] == "reproduced" for p in f["points"])
@@ -192,16 +205,21 @@ def rejudge_markdown(text: str) -> list[dict]:
 
 def findings_markdown(found: list[dict]) -> str:
     """A Markdown table of :func:`findings` (one line per claim and n_t)."""
-    lines = ["| panel | seed claim | n_t | A − B (paired mean, 95% CI) | pairs | verdict |",
-             "| --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        "| panel | seed claim | n_t | A − B (paired mean, 95% CI) | pairs | verdict |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
     for f in found:
         rel = "A > B" if f["relation"] == ">" else "A ≈ B"
         for p in f["points"]:
             lo, hi = p["ci95"]
-            lines.append(f"| {f['panel']} | {f['claim']} (A = {f['a']}, B = {f['b']}, {rel}) | {p['n_t']} | "
-                         f"{p['diff']:+.1f} [{lo:+.1f}, {hi:+.1f}] | {p['pairs']} | {p['verdict']} |")
+            lines.append(
+                f"| {f['panel']} | {f['claim']} (A = {f['a']}, B = {f['b']}, {rel}) | {p['n_t']} | "
+                f"{p['diff']:+.1f} [{lo:+.1f}, {hi:+.1f}] | {p['pairs']} | {p['verdict']} |"
+            )
     lines.append("")
     for f in found:
-        lines.append(f"- ({f['panel']}) {f['claim']}: **{f['verdict']}** "
-                     f"({f['reproduced_points']}/{len(f['points'])} points)")
+        lines.append(
+            f"- ({f['panel']}) {f['claim']}: **{f['verdict']}** ({f['reproduced_points']}/{len(f['points'])} points)"
+        )
     return "\n".join(lines) + "\n"

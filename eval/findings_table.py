@@ -1,8 +1,8 @@
 """Regenerate or check the findings: the README's one-line table and docs/findings.md, from docs/findings.yaml.
 
-    python eval/findings_table.py            # print the README section
-    python eval/findings_table.py --write    # rewrite README.md between the findings markers, and docs/findings.md
-    python eval/findings_table.py --check    # exit 1 with a diff if either differs
+python eval/findings_table.py            # print the README section
+python eval/findings_table.py --write    # rewrite README.md between the findings markers, and docs/findings.md
+python eval/findings_table.py --check    # exit 1 with a diff if either differs
 """
 
 from __future__ import annotations
@@ -38,13 +38,20 @@ def main(argv: list[str] | None = None) -> int:
     if args.check:
         stale = 0
         current_details = details_path.read_text() if details_path.exists() else ""
-        for name, current, fresh in (("README.md", readme_section(readme.read_text()), section),
-                                     ("docs/findings.md", current_details, details)):
+        for name, current, fresh in (
+            ("README.md", readme_section(readme.read_text()), section),
+            ("docs/findings.md", current_details, details),
+        ):
             if current != fresh:
-                sys.stdout.writelines(difflib.unified_diff(current.splitlines(True), fresh.splitlines(True),
-                                                           f"{name} (committed)", f"{name} (regenerated)"))
-                print(f"\n{name} differs from docs/findings.yaml: run python eval/findings_table.py --write",
-                      file=sys.stderr)
+                sys.stdout.writelines(
+                    difflib.unified_diff(
+                        current.splitlines(True), fresh.splitlines(True), f"{name} (committed)", f"{name} (regenerated)"
+                    )
+                )
+                print(
+                    f"\n{name} differs from docs/findings.yaml: run python eval/findings_table.py --write",
+                    file=sys.stderr,
+                )
                 stale = 1
         if not stale:
             print("README findings table and docs/findings.md are up to date")

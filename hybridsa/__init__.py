@@ -8,41 +8,42 @@ plug-ins, the beliefs, the model builders, and the exact and value-iteration sol
 """
 
 from hybridsa.beliefs import (
-                              BAMOMDPBelief,
-                              BernsteinPoly,
-                              CategoricalBelief,
-                              DirichletCounts,
-                              FactoredPoly,
-                              ParticleFilter,
-                              PolynomialBelief,
-                              WeightedParticles,
+    BAMOMDPBelief,
+    BernsteinPoly,
+    CategoricalBelief,
+    DirichletCounts,
+    FactoredPoly,
+    ParticleFilter,
+    PolynomialBelief,
+    WeightedParticles,
 )
 from hybridsa.io.cassandra import read_pomdp
 from hybridsa.models.hppmdp import HPPMDP
 from hybridsa.models.mdp import TabularMDP
 from hybridsa.models.pomdp import TabularPOMDP
 from hybridsa.planners.evaluators import PolicyRollout, RandomRollout, UniformPrior, ValueFunction, ValueTable
-from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
 from hybridsa.planners.exact import ExactPlanner, ExactSolver, ExactTooLarge
 from hybridsa.planners.factory import make_planner
 from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
 from hybridsa.planners.value_iteration import finite_horizon, value_iteration
 from hybridsa.runs.episodes import EpisodeResult, run_episode
 from hybridsa.types import (
-                              Belief,
-                              Budget,
-                              ImpossibleObservation,
-                              Model,
-                              ModelError,
-                              Planner,
-                              PlanResult,
-                              Problem,
-                              StepResult,
-                              make_rngs,
-                              truncate_problem,
+    Belief,
+    Budget,
+    ImpossibleObservation,
+    Model,
+    ModelError,
+    Planner,
+    PlanResult,
+    Problem,
+    StepResult,
+    make_rngs,
+    truncate_problem,
 )
 
 __version__ = "0.1.0"
+
 
 def __getattr__(name: str):
     """``hybridsa.CompiledMCTS``, imported on first use (it loads numba, which ``import hybridsa`` does not need)."""
@@ -54,45 +55,45 @@ def __getattr__(name: str):
 
 
 __all__ = [
-                              "HPPMDP",
-                              "ActionPrior",
-                              "CompiledMCTS",
-                              "LeafEvaluator",
-                              "make_planner",
-                              "read_pomdp",
-                              "MCTS",
-                              "BAMOMDPBelief",
-                              "Belief",
-                              "BernsteinPoly",
-                              "Budget",
-                              "CategoricalBelief",
-                              "DirichletCounts",
-                              "EpisodeResult",
-                              "ExactPlanner",
-                              "ExactSolver",
-                              "ExactTooLarge",
-                              "FactoredPoly",
-                              "ImpossibleObservation",
-                              "MCTSSettings",
-                              "Model",
-                              "ModelError",
-                              "ParticleFilter",
-                              "PlanResult",
-                              "Planner",
-                              "PolicyRollout",
-                              "PolynomialBelief",
-                              "Problem",
-                              "RandomRollout",
-                              "StepResult",
-                              "TabularMDP",
-                              "TabularPOMDP",
-                              "UniformPrior",
-                              "ValueFunction",
-                              "ValueTable",
-                              "WeightedParticles",
-                              "finite_horizon",
-                              "make_rngs",
-                              "run_episode",
-                              "truncate_problem",
-                              "value_iteration",
+    "HPPMDP",
+    "MCTS",
+    "ActionPrior",
+    "BAMOMDPBelief",
+    "Belief",
+    "BernsteinPoly",
+    "Budget",
+    "CategoricalBelief",
+    "CompiledMCTS",
+    "DirichletCounts",
+    "EpisodeResult",
+    "ExactPlanner",
+    "ExactSolver",
+    "ExactTooLarge",
+    "FactoredPoly",
+    "ImpossibleObservation",
+    "LeafEvaluator",
+    "MCTSSettings",
+    "Model",
+    "ModelError",
+    "ParticleFilter",
+    "PlanResult",
+    "Planner",
+    "PolicyRollout",
+    "PolynomialBelief",
+    "Problem",
+    "RandomRollout",
+    "StepResult",
+    "TabularMDP",
+    "TabularPOMDP",
+    "UniformPrior",
+    "ValueFunction",
+    "ValueTable",
+    "WeightedParticles",
+    "finite_horizon",
+    "make_planner",
+    "make_rngs",
+    "read_pomdp",
+    "run_episode",
+    "truncate_problem",
+    "value_iteration",
 ]

@@ -58,8 +58,10 @@ class ImpossibleObservation(RuntimeError):
 
     def __init__(self, belief: Any, state: Any, action: Any, observation: Any, detail: str = ""):
         self.belief, self.state, self.action, self.observation = belief, state, action, observation
-        msg = (f"observation {observation!r} after action {action!r} in state {state!r} has zero "
-               f"probability under the current belief ({type(belief).__name__})")
+        msg = (
+            f"observation {observation!r} after action {action!r} in state {state!r} has zero "
+            f"probability under the current belief ({type(belief).__name__})"
+        )
         super().__init__(msg + (f": {detail}" if detail else ""))
 
 
@@ -188,8 +190,9 @@ class PlanResult:
 class Planner(Protocol):
     """Chooses actions; never updates the real belief itself."""
 
-    def plan(self, s: Hashable, belief: Belief, budget: Budget | float | None = None,
-             steps_left: int | None = None) -> PlanResult:
+    def plan(
+        self, s: Hashable, belief: Belief, budget: Budget | float | None = None, steps_left: int | None = None
+    ) -> PlanResult:
         """Choose an action; ``steps_left`` is the number of decisions left when that is known
         (not the search depth, which is a planner setting: ``MCTSSettings.max_depth``)."""
 
@@ -250,13 +253,18 @@ def truncate_problem(problem: Problem, horizon: int) -> Problem:
 
     if horizon < 1:
         raise ValueError(f"horizon must be >= 1, got {horizon}")
-    return replace(problem, max_steps=int(horizon), finite_horizon=True, timeout_is_failure=False,
-                   name=f"{problem.name}-h{horizon}")
+    return replace(
+        problem,
+        max_steps=int(horizon),
+        finite_horizon=True,
+        timeout_is_failure=False,
+        name=f"{problem.name}-h{horizon}",
+    )
 
 
 # --- index range checks ------------------------------------------------------------------------------------------
 # Range checks for the indices a caller hands a model's ``step``/``likelihood`` or a belief's ``update``.
-# 
+#
 # Python wraps negative list indices and a flat row index ``(s * X + x) * A + a`` with ``a >= A``
 # lands on another state's row, so an unchecked ``step(s=0, x=0, a=3)`` on Tiger silently returns
 # the tiger moving.  The models therefore look their rows up by the tuple ``(s, x, a)`` in a dict:

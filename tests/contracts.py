@@ -41,8 +41,9 @@ def check_belief(belief, transition, rng_seed: int = 0, n_samples: int = 2000) -
     rng1, rng2 = np.random.default_rng(rng_seed), np.random.default_rng(rng_seed)
     xs1, xs2 = post.sample(rng1, n_samples), post.sample(rng2, n_samples)
     assert len(xs1) == n_samples, f"sample(rng, n) returned {len(xs1)} items, expected {n_samples}"
-    np.testing.assert_array_equal(np.asarray(xs1, dtype=object), np.asarray(xs2, dtype=object),
-                                  err_msg="same seed must give the same samples")
+    np.testing.assert_array_equal(
+        np.asarray(xs1, dtype=object), np.asarray(xs2, dtype=object), err_msg="same seed must give the same samples"
+    )
     one = post.sample(np.random.default_rng(rng_seed))
     assert one is not None
     mean, var = np.asarray(post.mean(), dtype=float), np.asarray(post.var(), dtype=float)

@@ -21,7 +21,7 @@ def test_the_readme_five_line_example_plans_compiled_on_a_pomdp_file():
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    code = re.search(r"```python\n(.*?)```", (root / "README.md").read_text(), re.S).group(1)
+    code = re.search(r"```python\n(.*?)```", (root / "README.md").read_text(), re.DOTALL).group(1)
     assert len([line for line in code.splitlines() if line.strip()]) == 5
     out = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, check=True).stdout
     assert out.split() == ["listen", "compiled"]

@@ -7,9 +7,9 @@ PAGE = Path(__file__).resolve().parents[1] / "docs" / "adding_a_domain.md"
 
 
 def test_adding_a_domain_example_runs(capsys):
-    code = re.search(r"```python\n(.*?)```", PAGE.read_text(), re.S).group(1)
+    code = re.search(r"```python\n(.*?)```", PAGE.read_text(), re.DOTALL).group(1)
     namespace: dict = {}
-    exec(compile(code, "docs/adding_a_domain.md", "exec"), namespace)
+    exec(compile(code, "docs/adding_a_domain.md", "exec"), namespace)  # noqa: S102 (the page's own example)
     out = capsys.readouterr().out
     assert "POMCP asks the" in out
     # Hand check: with 4 tries and p_expert = 1/2, asking the human first is worth it

@@ -12,10 +12,23 @@ import argparse
 import json
 from pathlib import Path
 
-KEYS = ["eval/return_mean", "eval/return_sem", "eval/exact_return_mean", "eval/exact_value",
-        "eval/regret_paired", "eval/regret_paired_ci95", "eval/regret_vs_vstar",
-        "value_error/heldout_rmse", "value_error/table_rmse", "policy/heldout_greedy_optimal",
-        "selfplay/return_mean", "loss/value", "loss/policy", "search/simulations_per_s", "time/iteration_s"]
+KEYS = [
+    "eval/return_mean",
+    "eval/return_sem",
+    "eval/exact_return_mean",
+    "eval/exact_value",
+    "eval/regret_paired",
+    "eval/regret_paired_ci95",
+    "eval/regret_vs_vstar",
+    "value_error/heldout_rmse",
+    "value_error/table_rmse",
+    "policy/heldout_greedy_optimal",
+    "selfplay/return_mean",
+    "loss/value",
+    "loss/policy",
+    "search/simulations_per_s",
+    "time/iteration_s",
+]
 
 
 def load(run_dir: Path) -> list[dict]:
@@ -39,8 +52,10 @@ def main() -> None:
         return [r.get(k, float("nan")) for r in rows]
 
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(1, 3, figsize=(14, 4))
     ret, sem = col("eval/return_mean"), col("eval/return_sem")
     ax[0].errorbar(it, ret, yerr=[1.96 * s for s in sem], fmt="o-", ms=3, label="guided search")
@@ -49,6 +64,7 @@ def main() -> None:
         ax[0].plot(it, col("eval/exact_value"), "k:", label="V*")
     ax[0].set(xlabel="iteration", ylabel="mean discounted return", title="return")
     ax[0].legend(fontsize=8)
+
     def has(k):
         return any(k in r for r in rows)
 
@@ -77,8 +93,11 @@ def main() -> None:
     fig.tight_layout()
     a.out_stem.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(a.out_stem.with_suffix(".png"), dpi=110)
-    out = {"command": a.command, "run_dir": str(a.run_dir),
-           "iterations": [{"iteration": r["iteration"], **{k: r[k] for k in KEYS if k in r}} for r in rows]}
+    out = {
+        "command": a.command,
+        "run_dir": str(a.run_dir),
+        "iterations": [{"iteration": r["iteration"], **{k: r[k] for k in KEYS if k in r}} for r in rows],
+    }
     a.out_stem.with_suffix(".json").write_text(json.dumps(out, indent=1) + "\n")
     print(f"wrote {a.out_stem.with_suffix('.png')} and {a.out_stem.with_suffix('.json')}")
 

@@ -43,8 +43,13 @@ def belief_error(approx, exact: PolynomialBelief) -> dict:
     m_q, m_p = np.asarray(approx.mean(), dtype=float), exact.mean()
     if m_q.shape != m_p.shape:
         raise ValueError(f"beliefs over different dimensions: {m_q.shape} vs {m_p.shape}")
-    out = {"mean_error": float(np.linalg.norm(m_q - m_p)), "tv": math.nan, "kl": math.nan, "l2": math.nan,
-           "negative_mass": math.nan}
+    out = {
+        "mean_error": float(np.linalg.norm(m_q - m_p)),
+        "tv": math.nan,
+        "kl": math.nan,
+        "l2": math.nan,
+        "negative_mass": math.nan,
+    }
     if not isinstance(approx, PolynomialBelief):
         return out
     if approx.domain != exact.domain or approx.dim != exact.dim:
@@ -61,8 +66,12 @@ def belief_error(approx, exact: PolynomialBelief) -> dict:
     mask = pn > 0
     with np.errstate(divide="ignore"):
         kl = float(np.sum(w[mask] * pn[mask] * (np.log(pn[mask]) - np.log(np.maximum(qn[mask], 1e-300)))))
-    out.update(tv=0.5 * float(w @ np.abs(pn - qn)), kl=max(kl, 0.0), l2=l2_distance(p, q),
-               negative_mass=zneg / max(zq + zneg, 1e-300))
+    out.update(
+        tv=0.5 * float(w @ np.abs(pn - qn)),
+        kl=max(kl, 0.0),
+        l2=l2_distance(p, q),
+        negative_mass=zneg / max(zq + zneg, 1e-300),
+    )
     return out
 
 

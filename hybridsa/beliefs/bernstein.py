@@ -77,8 +77,7 @@ def _log_scale(domain: str, shape: tuple[int, ...]) -> np.ndarray:
 @functools.lru_cache(maxsize=256)
 def _index_sum(shape: tuple[int, ...]) -> np.ndarray:
     """Sum of the multi-index over a dense grid of ``shape`` (int array)."""
-    out = sum(np.arange(s).reshape([-1 if a == ax else 1 for a in range(len(shape))])
-              for ax, s in enumerate(shape))
+    out = sum(np.arange(s).reshape([-1 if a == ax else 1 for a in range(len(shape))]) for ax, s in enumerate(shape))
     out = np.broadcast_to(out, shape).copy()
     out.setflags(write=False)
     return out
@@ -115,8 +114,9 @@ class BernsteinPoly:
             raise ValueError(f"box dim {dim} needs a {dim}-D coefficient tensor, got shape {c.shape}")
         if domain == "simplex":
             if c.ndim != dim - 1 or len(set(c.shape)) > 1:
-                raise ValueError(f"simplex with {dim} components needs a cubic ({dim - 1})-D coefficient "
-                                 f"array, got shape {c.shape}")
+                raise ValueError(
+                    f"simplex with {dim} components needs a cubic ({dim - 1})-D coefficient array, got shape {c.shape}"
+                )
             c = np.where(valid_mask(domain, c.shape), c, 0.0)
         if not np.all(np.isfinite(c)):
             raise ValueError("Bernstein coefficients must be finite")
@@ -151,8 +151,9 @@ class BernsteinPoly:
         return cls(c, domain, dim)
 
     @classmethod
-    def from_monomials(cls, terms: Mapping[tuple[int, ...], float], domain: str, dim: int,
-                       degree: int | Sequence[int] | None = None) -> BernsteinPoly:
+    def from_monomials(
+        cls, terms: Mapping[tuple[int, ...], float], domain: str, dim: int, degree: int | Sequence[int] | None = None
+    ) -> BernsteinPoly:
         """Build from the seed's monomial form ``sum_j beta_j prod_i theta_i^{a_ij}``.
 
         Args:
@@ -269,7 +270,7 @@ class BernsteinPoly:
         th = np.clip(th, 0.0, 1.0)  # round-off just outside the domain would give NaN logs
         size = max(1, self._c.size)
         step = max(1, _EVAL_CHUNK // size)
-        out = np.concatenate([self._eval(th[i:i + step]) for i in range(0, len(th), step)])
+        out = np.concatenate([self._eval(th[i : i + step]) for i in range(0, len(th), step)])
         return float(out[0]) if single else out
 
     def _eval(self, th: np.ndarray) -> np.ndarray:
@@ -287,7 +288,7 @@ class BernsteinPoly:
         logb = np.zeros((len(th),) + shape)
         for ax, s in enumerate(shape):
             k = np.arange(s)
-            term = xlogy(k[None, :], th[:, ax:ax + 1])
+            term = xlogy(k[None, :], th[:, ax : ax + 1])
             logb = logb + term.reshape((len(th),) + tuple(-1 if a == ax else 1 for a in range(len(shape))))
         rest = np.maximum(n - tot, 0)
         logb = logb + xlogy(rest[None], th[:, -1].reshape((-1,) + (1,) * len(shape)))
@@ -375,8 +376,7 @@ class BernsteinPoly:
             a = self._c
             for ax, s in enumerate(a.shape):
                 a = np.moveaxis(np.tensordot(_bern_to_mono(s - 1), a, axes=([1], [ax])), 0, ax)
-            return {tuple(int(i) for i in idx): float(a[idx]) for idx in np.ndindex(a.shape)
-                    if abs(a[idx]) > tol}
+            return {tuple(int(i) for i in idx): float(a[idx]) for idx in np.ndindex(a.shape) if abs(a[idx]) > tol}
         ls = _log_scale("simplex", self._c.shape)
         return {k: v * math.exp(ls[k[:-1]]) for k, v in self.terms() if abs(v) > tol}
 
@@ -385,6 +385,7 @@ class BernsteinPoly:
 
 
 # ---------------------------------------------------------------------------- helpers
+
 
 def _box_basis(n: int, t: np.ndarray) -> np.ndarray:
     """``B_{k,n}(t)`` for k = 0..n, shape (M, n+1); stable for large n (log space)."""
@@ -398,8 +399,12 @@ def _mono_to_bern(n: int) -> np.ndarray:
     """M[k, j] = C(k,j)/C(n,j): Bernstein coefficients of t^j at degree n."""
     k, j = np.arange(n + 1)[:, None], np.arange(n + 1)[None, :]
     with np.errstate(invalid="ignore"):
-        m = np.exp(gammaln(k + 1) - gammaln(j + 1) - gammaln(np.maximum(k - j, 0) + 1)
-                   - (gammaln(n + 1) - gammaln(j + 1) - gammaln(n - j + 1)))
+        m = np.exp(
+            gammaln(k + 1)
+            - gammaln(j + 1)
+            - gammaln(np.maximum(k - j, 0) + 1)
+            - (gammaln(n + 1) - gammaln(j + 1) - gammaln(n - j + 1))
+        )
     return np.where(k >= j, m, 0.0)
 
 
@@ -447,6 +452,7 @@ def _product(a: np.ndarray, b: np.ndarray, domain: str) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------- factored products
+
 
 class FactoredPoly:
     """A product of box polynomials over disjoint subsets of the variables.

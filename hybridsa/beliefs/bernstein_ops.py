@@ -286,8 +286,9 @@ def _phi(u: np.ndarray) -> np.ndarray:
     return np.array(th + [rest])
 
 
-def certify_range(poly: BernsteinPoly, lo: float, hi: float, tol: float = 1e-9,
-                  max_pieces: int = 20_000) -> tuple[bool, float, np.ndarray | None]:
+def certify_range(
+    poly: BernsteinPoly, lo: float, hi: float, tol: float = 1e-9, max_pieces: int = 20_000
+) -> tuple[bool, float, np.ndarray | None]:
     """Prove ``lo - tol <= p <= hi + tol`` on the domain, or find where it fails.
 
     Bernstein coefficients bound the polynomial on each piece and corner coefficients are exact
@@ -336,8 +337,9 @@ def _dense(poly) -> BernsteinPoly:
     raise ModelError(f"transition probability must be a BernsteinPoly or FactoredPoly, got {type(poly).__name__}")
 
 
-def validate_transition_polys(rows: Mapping[tuple[Hashable, int], Mapping[Hashable, object]],
-                              tol: float = 1e-9) -> None:
+def validate_transition_polys(
+    rows: Mapping[tuple[Hashable, int], Mapping[Hashable, object]], tol: float = 1e-9
+) -> None:
     """Check HP^2-MDP well-formedness (seed eq. 3) of every transition row.
 
     For each ``(s, a)``: the outcome polynomials sum to 1 identically (Bernstein coefficients of
@@ -358,8 +360,9 @@ def validate_transition_polys(rows: Mapping[tuple[Hashable, int], Mapping[Hashab
         first = next(iter(polys.values()))
         for s2, p in polys.items():
             if (p.domain, p.dim) != (first.domain, first.dim):
-                raise ModelError(f"row {key!r}: outcome {s2!r} lives on {p.domain}/{p.dim}, "
-                                 f"others on {first.domain}/{first.dim}")
+                raise ModelError(
+                    f"row {key!r}: outcome {s2!r} lives on {p.domain}/{p.dim}, others on {first.domain}/{first.dim}"
+                )
         total = BernsteinPoly.constant(0.0, first.domain, first.dim)
         for p in polys.values():
             total = total + p
@@ -370,12 +373,15 @@ def validate_transition_polys(rows: Mapping[tuple[Hashable, int], Mapping[Hashab
             th, _ = quadrature(first.domain, first.dim, 2, max_points=4096)
             vals = np.abs(dev(th))
             i = int(np.argmax(vals))
-            raise ModelError(f"transition row {key!r}: outcome probabilities do not sum to 1; max |sum - 1| "
-                             f"over Bernstein coefficients is {err:.3g} (|sum - 1| = {vals[i]:.3g} at "
-                             f"theta={np.round(th[i], 4).tolist()})")
+            raise ModelError(
+                f"transition row {key!r}: outcome probabilities do not sum to 1; max |sum - 1| "
+                f"over Bernstein coefficients is {err:.3g} (|sum - 1| = {vals[i]:.3g} at "
+                f"theta={np.round(th[i], 4).tolist()})"
+            )
         for s2, p in polys.items():
             ok, amount, pt = certify_range(p, 0.0, 1.0, tol)
             if not ok:
                 where = f"at theta={np.round(pt, 6).tolist()}" if pt is not None else "(Bernstein bound, inconclusive)"
-                raise ModelError(f"transition row {key!r}, outcome {s2!r}: probability leaves [0, 1] by "
-                                 f"{amount:.3g} {where}")
+                raise ModelError(
+                    f"transition row {key!r}, outcome {s2!r}: probability leaves [0, 1] by {amount:.3g} {where}"
+                )

@@ -49,7 +49,9 @@ class SamplerSettings:
         if self.method not in SAMPLING_METHODS:
             raise ValueError(f"SamplerSettings.method must be one of {SAMPLING_METHODS}, got {self.method!r}")
         if self.mcmc_proposal not in ("envelope", "uniform"):
-            raise ValueError(f"SamplerSettings.mcmc_proposal must be 'envelope' or 'uniform', got {self.mcmc_proposal!r}")
+            raise ValueError(
+                f"SamplerSettings.mcmc_proposal must be 'envelope' or 'uniform', got {self.mcmc_proposal!r}"
+            )
 
 
 def _component_params(p: BernsteinPoly, flat_idx: np.ndarray) -> np.ndarray:
@@ -137,6 +139,10 @@ def mcmc_draw(p: BernsteinPoly, rng, n: int, st: SamplerSettings) -> np.ndarray:
         r = t - st.mcmc_burn_in - 1
         if r >= 0 and (r + 1) % st.mcmc_thin == 0:
             keep[(r + 1) // st.mcmc_thin - 1] = x
-    log.debug("PolynomialBelief MCMC: %d chains x %d steps, acceptance %.3f", chains, steps,
-              acc / max(1, (steps - 1) * chains))
+    log.debug(
+        "PolynomialBelief MCMC: %d chains x %d steps, acceptance %.3f",
+        chains,
+        steps,
+        acc / max(1, (steps - 1) * chains),
+    )
     return keep.reshape(-1, y.shape[-1])[:n]

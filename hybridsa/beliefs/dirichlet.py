@@ -48,8 +48,12 @@ class DirichletCounts:
 
     __slots__ = ("_alpha", "_cols", "log_evidence", "row_key", "rows", "supports")
 
-    def __init__(self, support: Mapping[Hashable, Sequence], prior: float | Mapping = 1.0,
-                 row_key: Callable[[Hashable, int], Hashable] | None = None):
+    def __init__(
+        self,
+        support: Mapping[Hashable, Sequence],
+        prior: float | Mapping = 1.0,
+        row_key: Callable[[Hashable, int], Hashable] | None = None,
+    ):
         if not support:
             raise ModelError("DirichletCounts needs at least one row in support")
         self.row_key = row_key or _default_row_key
@@ -75,16 +79,22 @@ class DirichletCounts:
         try:
             return self.rows[key]
         except KeyError:
-            raise ModelError(f"no Dirichlet row {key!r} for state {s!r}, action {a!r}; declared "
-                             f"rows: {list(self.rows)[:5]}...") from None
+            raise ModelError(
+                f"no Dirichlet row {key!r} for state {s!r}, action {a!r}; declared rows: {list(self.rows)[:5]}..."
+            ) from None
 
     def update(self, s, a: int, s2, o=None) -> DirichletCounts:
         """Add one count to ``alpha[(s, a)][s2]``; ``o`` is unused (s2 is the observation)."""
         r = self._row(s, a)
         c = self._cols[r].get(s2)
         if c is None:
-            raise ImpossibleObservation(self, s, a, s2, f"{s2!r} is not in the declared support "
-                                        f"{self.supports[r]!r} of row {self.row_key(s, a)!r}")
+            raise ImpossibleObservation(
+                self,
+                s,
+                a,
+                s2,
+                f"{s2!r} is not in the declared support {self.supports[r]!r} of row {self.row_key(s, a)!r}",
+            )
         alpha = self._alpha.copy()
         p = alpha[r, c] / alpha[r].sum()
         alpha[r, c] += 1.0
@@ -119,7 +129,7 @@ class DirichletCounts:
     def var(self) -> np.ndarray:
         """Dirichlet variances α_i (α₀ - α_i) / (α₀² (α₀ + 1)), same shape as mean()."""
         a0 = self._alpha.sum(axis=1, keepdims=True)
-        return self._flat(self._alpha * (a0 - self._alpha) / (a0 ** 2 * (a0 + 1.0)))
+        return self._flat(self._alpha * (a0 - self._alpha) / (a0**2 * (a0 + 1.0)))
 
     def sample(self, rng: np.random.Generator, n: int | None = None):
         """One :class:`TransitionSample` (all rows drawn), or a list of ``n`` of them."""
@@ -164,12 +174,34 @@ class BAMOMDPBelief:
     ``log_evidence`` accumulates ``log Σ_h b(h) P(s' | s, a, θ̃_h)`` under the truncated belief.
     """
 
-    __slots__ = ("_counts", "_cum", "_idx", "_w", "dropped_mass", "hidden_key", "log_evidence",
-                 "obs_likelihood", "prior", "thetas", "top_k", "total_dropped_mass", "vectorised")
+    __slots__ = (
+        "_counts",
+        "_cum",
+        "_idx",
+        "_w",
+        "dropped_mass",
+        "hidden_key",
+        "log_evidence",
+        "obs_likelihood",
+        "prior",
+        "thetas",
+        "top_k",
+        "total_dropped_mass",
+        "vectorised",
+    )
 
-    def __init__(self, obs_likelihood: Callable, thetas, b0=None, *, num_keys: int = 1,
-                 hidden_key: Callable[[int], int | None] | None = None, prior=1.0,
-                 top_k: int | None = None, vectorised: bool = False):
+    def __init__(
+        self,
+        obs_likelihood: Callable,
+        thetas,
+        b0=None,
+        *,
+        num_keys: int = 1,
+        hidden_key: Callable[[int], int | None] | None = None,
+        prior=1.0,
+        top_k: int | None = None,
+        vectorised: bool = False,
+    ):
         th = np.asarray(thetas, dtype=float)
         k = th.shape[0]
         p0 = np.full(k, 1.0 / k) if b0 is None else np.asarray(b0, dtype=float)
@@ -177,8 +209,10 @@ class BAMOMDPBelief:
             raise ValueError(f"b0 must be a probability vector of shape ({k},), got {p0}")
         pr = np.array(np.broadcast_to(np.asarray(prior, dtype=float), (num_keys, k, k)))
         if np.any(pr < 0) or not np.all(np.isfinite(pr)) or np.any(pr.sum(axis=2) <= 0):
-            raise ModelError("prior pseudo-counts must be finite, >= 0, with a positive entry in "
-                             f"every (group, θ̃) row; got row sums {pr.sum(axis=2).tolist()}")
+            raise ModelError(
+                "prior pseudo-counts must be finite, >= 0, with a positive entry in "
+                f"every (group, θ̃) row; got row sums {pr.sum(axis=2).tolist()}"
+            )
         if top_k is not None and top_k < 1:
             raise ValueError(f"top_k must be >= 1 or None, got {top_k}")
         th.setflags(write=False)
@@ -201,8 +235,9 @@ class BAMOMDPBelief:
         else:
             lik = np.array([self.obs_likelihood(s, a, s2, i) for i in range(k)], dtype=float)
         if lik.shape != (k,) or np.any(lik < 0) or np.any(lik > 1 + 1e-12) or not np.all(np.isfinite(lik)):
-            raise ModelError(f"obs_likelihood for s={s!r}, a={a!r}, s2={s2!r} gave {lik}; expected "
-                             f"{k} probabilities in [0, 1]")
+            raise ModelError(
+                f"obs_likelihood for s={s!r}, a={a!r}, s2={s2!r} gave {lik}; expected {k} probabilities in [0, 1]"
+            )
         return lik
 
     def update(self, s, a: int, s2, o=None) -> BAMOMDPBelief:
@@ -230,7 +265,7 @@ class BAMOMDPBelief:
         dropped = 0.0
         if self.top_k is not None and len(w) > self.top_k:
             order = np.argsort(-w, kind="stable")
-            dropped = float(w[order[self.top_k:]].sum())
+            dropped = float(w[order[self.top_k :]].sum())
             keep = order[: self.top_k]
             idx, counts, w = idx[keep], counts[keep], w[keep] / w[keep].sum()
         new = object.__new__(BAMOMDPBelief)
@@ -282,7 +317,7 @@ class BAMOMDPBelief:
         a = self._alpha()
         a0 = a.sum(axis=3, keepdims=True)
         mh = a / a0
-        second = np.einsum("h,hgij->gij", self._w, mh * (1 - mh) / (a0 + 1.0) + mh ** 2)
+        second = np.einsum("h,hgij->gij", self._w, mh * (1 - mh) / (a0 + 1.0) + mh**2)
         return np.concatenate([v, np.maximum(second - self.expected_phi() ** 2, 0.0).ravel()])
 
     def sample_arrays(self, rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -308,9 +343,12 @@ class BAMOMDPBelief:
     def features(self, spec=None) -> np.ndarray:
         """``[marginal (K), E[φ] (G·K·K), log1p(E[observed counts] per row) (G·K)]``, float32."""
         counts = np.einsum("h,hgij->gi", self._w, self._counts.astype(float))
-        return np.concatenate([self.marginal(), self.expected_phi().ravel(),
-                               np.log1p(counts).ravel()]).astype(np.float32)
+        return np.concatenate([self.marginal(), self.expected_phi().ravel(), np.log1p(counts).ravel()]).astype(
+            np.float32
+        )
 
     def __repr__(self) -> str:
-        return (f"BAMOMDPBelief(K={len(self.thetas)}, hypotheses={self.num_hypotheses}, "
-                f"marginal={np.array2string(self.marginal(), precision=3)})")
+        return (
+            f"BAMOMDPBelief(K={len(self.thetas)}, hypotheses={self.num_hypotheses}, "
+            f"marginal={np.array2string(self.marginal(), precision=3)})"
+        )

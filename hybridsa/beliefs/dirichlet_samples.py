@@ -103,8 +103,11 @@ class BAMOMDPSample:
         return BAMOMDPSample(j, None if thetas is None else thetas[j], self.phi, self.hidden_key)
 
     def __eq__(self, other) -> bool:
-        return (isinstance(other, BAMOMDPSample) and self.theta_index == other.theta_index
-                and np.array_equal(self.phi, other.phi))
+        return (
+            isinstance(other, BAMOMDPSample)
+            and self.theta_index == other.theta_index
+            and np.array_equal(self.phi, other.phi)
+        )
 
     __hash__ = None
 

@@ -173,10 +173,16 @@ class ParticleBelief:
         "reinvigorations",
     )
 
-    def __init__(self, likelihood: Likelihood, particles: np.ndarray | None = None, *,
-                 prior_sampler: PriorSampler | None = None, num_particles: int | None = None,
-                 seed: int | np.random.Generator | np.random.SeedSequence | None = None,
-                 on_deprivation: str = "raise"):
+    def __init__(
+        self,
+        likelihood: Likelihood,
+        particles: np.ndarray | None = None,
+        *,
+        prior_sampler: PriorSampler | None = None,
+        num_particles: int | None = None,
+        seed: int | np.random.Generator | np.random.SeedSequence | None = None,
+        on_deprivation: str = "raise",
+    ):
         if on_deprivation not in _DEPRIVATION:
             raise ValueError(f"on_deprivation must be one of {_DEPRIVATION}, got {on_deprivation!r}")
         if on_deprivation == "reinvigorate" and prior_sampler is None:
@@ -212,8 +218,9 @@ class ParticleBelief:
         w.setflags(write=False)
         self._logw, self._w, self._cum = logw, w, None
 
-    def _child(self, thetas: np.ndarray, logw: np.ndarray, d_evidence: float, reinvig: int,
-               deprived: int | None = None):
+    def _child(
+        self, thetas: np.ndarray, logw: np.ndarray, d_evidence: float, reinvig: int, deprived: int | None = None
+    ):
         new = object.__new__(type(self))
         for name in self._all_slots():
             setattr(new, name, getattr(self, name))
@@ -234,12 +241,14 @@ class ParticleBelief:
     def _likelihood(self, s, a, s2, o, thetas: np.ndarray) -> np.ndarray:
         lik = np.asarray(self.likelihood(s, a, s2, o, thetas), dtype=float)
         if lik.shape != (thetas.shape[0],):
-            raise ModelError(f"likelihood for s={s!r}, a={a!r}, s2={s2!r} returned shape "
-                             f"{lik.shape}, expected ({thetas.shape[0]},)")
+            raise ModelError(
+                f"likelihood for s={s!r}, a={a!r}, s2={s2!r} returned shape {lik.shape}, expected ({thetas.shape[0]},)"
+            )
         if np.any(lik < 0) or not np.all(np.isfinite(lik)):
             bad = lik[(lik < 0) | ~np.isfinite(lik)][0]
-            raise ModelError(f"likelihood for s={s!r}, a={a!r}, s2={s2!r} gave {bad!r}; "
-                             "probabilities must be finite and >= 0")
+            raise ModelError(
+                f"likelihood for s={s!r}, a={a!r}, s2={s2!r} gave {bad!r}; probabilities must be finite and >= 0"
+            )
         return lik
 
     def _weigh(self, s, a, s2, o, thetas, rng):
@@ -255,8 +264,9 @@ class ParticleBelief:
             return thetas, logw - z, float(z), 0
         obs = (s2, o) if o is not None else s2
         if self.on_deprivation == "raise":
-            raise ImpossibleObservation(self, s, a, obs, "every particle has zero likelihood "
-                                        "(particle deprivation; on_deprivation='raise')")
+            raise ImpossibleObservation(
+                self, s, a, obs, "every particle has zero likelihood (particle deprivation; on_deprivation='raise')"
+            )
         if self.on_deprivation == "keep":
             # The seed's BAMCP-G has no recovery: the M fixed samples stay, and an observation
             # none of them can explain is skipped (weights as before it), so planning goes on with
@@ -293,7 +303,7 @@ class ParticleBelief:
     @property
     def ess(self) -> float:
         """Effective sample size 1 / Σ w_m², in [1, M]."""
-        return float(1.0 / np.sum(self._w ** 2))
+        return float(1.0 / np.sum(self._w**2))
 
     @property
     def num_particles(self) -> int:
@@ -336,8 +346,7 @@ class ParticleBelief:
             shape ((2 + Q) * N,) float32: ``[mean (N), std (N), q_1 (N), ..., q_Q (N)]``; with ``ess``,
             shape ((2 + Q) * N + 1,) float64: those float32 values, then ``ess / M`` unrounded.
         """
-        qs = DEFAULT_QUANTILES if spec is None else (spec["quantiles"] if hasattr(spec, "keys")
-                                                     else spec)
+        qs = DEFAULT_QUANTILES if spec is None else (spec["quantiles"] if hasattr(spec, "keys") else spec)
         qa = quantile_levels(qs)
         x = self._thetas
         n = (2 + len(qa)) * x.shape[1]
@@ -347,8 +356,9 @@ class ParticleBelief:
 
     def __repr__(self) -> str:
         m, n = self._thetas.shape
-        return (f"{type(self).__name__}(M={m}, N={n}, ess={self.ess:.1f}, "
-                f"mean={np.array2string(self.mean(), precision=3)})")
+        return (
+            f"{type(self).__name__}(M={m}, N={n}, ess={self.ess:.1f}, mean={np.array2string(self.mean(), precision=3)})"
+        )
 
 
 class WeightedParticles(ParticleBelief):
@@ -410,13 +420,23 @@ class ParticleFilter(ParticleBelief):
 
     __slots__ = ("domain", "drift", "jitter_scale", "jitter_var", "resample_threshold", "transition_sampler")
 
-    def __init__(self, likelihood: Likelihood, particles: np.ndarray | None = None, *,
-                 prior_sampler: PriorSampler | None = None, num_particles: int | None = None,
-                 seed: int | np.random.Generator | np.random.SeedSequence | None = None,
-                 resample_threshold: float | None = None, jitter_var: float = 0.01,
-                 domain: str | None = "box", transition_sampler: TransitionSampler | None = None,
-                 drift: str = "before", on_deprivation: str = "raise", jitter: float | None = None,
-                 jitter_scale: str = "var"):
+    def __init__(
+        self,
+        likelihood: Likelihood,
+        particles: np.ndarray | None = None,
+        *,
+        prior_sampler: PriorSampler | None = None,
+        num_particles: int | None = None,
+        seed: int | np.random.Generator | np.random.SeedSequence | None = None,
+        resample_threshold: float | None = None,
+        jitter_var: float = 0.01,
+        domain: str | None = "box",
+        transition_sampler: TransitionSampler | None = None,
+        drift: str = "before",
+        on_deprivation: str = "raise",
+        jitter: float | None = None,
+        jitter_scale: str = "var",
+    ):
         if seed is None:
             raise ValueError("ParticleFilter needs a seed: its update resamples and jitters")
         if jitter_scale not in _JITTER_SCALES:
@@ -424,7 +444,7 @@ class ParticleFilter(ParticleBelief):
         if jitter is not None:
             if not (math.isfinite(jitter) and jitter >= 0):
                 raise ValueError(f"jitter must be finite and >= 0, got {jitter}")
-            jitter_var = jitter if jitter_scale == "var" else jitter ** 2
+            jitter_var = jitter if jitter_scale == "var" else jitter**2
         if domain not in ("box", "simplex", None):
             raise ValueError(f"domain must be 'box', 'simplex' or None, got {domain!r}")
         if drift not in ("before", "after"):
@@ -433,8 +453,14 @@ class ParticleFilter(ParticleBelief):
             raise ValueError(f"jitter_var must be >= 0, got {jitter_var}")
         if resample_threshold is not None and not 0 < resample_threshold <= 1:
             raise ValueError(f"resample_threshold must be in (0, 1] or None, got {resample_threshold}")
-        super().__init__(likelihood, particles, prior_sampler=prior_sampler,
-                         num_particles=num_particles, seed=seed, on_deprivation=on_deprivation)
+        super().__init__(
+            likelihood,
+            particles,
+            prior_sampler=prior_sampler,
+            num_particles=num_particles,
+            seed=seed,
+            on_deprivation=on_deprivation,
+        )
         self.resample_threshold, self.jitter_var, self.domain = resample_threshold, jitter_var, domain
         self.jitter_scale = jitter_scale
         self.transition_sampler, self.drift = transition_sampler, drift
@@ -448,8 +474,9 @@ class ParticleFilter(ParticleBelief):
         # A copy, so that freezing it below never freezes an array the caller still owns.
         out = np.array(self.transition_sampler(thetas, s, a, rng), dtype=float)
         if out.shape != thetas.shape:
-            raise ModelError(f"transition_sampler for s={s!r}, a={a!r} returned shape "
-                             f"{out.shape}, expected {thetas.shape}")
+            raise ModelError(
+                f"transition_sampler for s={s!r}, a={a!r} returned shape {out.shape}, expected {thetas.shape}"
+            )
         return out
 
     def project(self, thetas: np.ndarray) -> np.ndarray:
@@ -474,8 +501,7 @@ class ParticleFilter(ParticleBelief):
         if self.resample_threshold is None or ess < self.resample_threshold * m:
             thetas = thetas[systematic_resample(w, rng)]
             if self.jitter_var > 0:
-                thetas = self.project(thetas + rng.normal(0.0, math.sqrt(self.jitter_var),
-                                                          thetas.shape))
+                thetas = self.project(thetas + rng.normal(0.0, math.sqrt(self.jitter_var), thetas.shape))
             logw = np.full(m, -math.log(m))
         if self.transition_sampler is not None and self.drift == "after":
             thetas = self._drift(thetas, s, a, rng)  # the sampler keeps θ in its own domain

@@ -98,16 +98,28 @@ class PolynomialBelief:
             ``reduce_method='nnls'`` is accepted as a name for ``'positive'``.
     """
 
-    def __init__(self, domain: str = "box", dim: int = 1, density=None, likelihood: Callable | None = None,
-                 degree_cap=None, groups: Sequence[Sequence[int]] | None = None,
-                 sampler_settings: SamplerSettings | None = None, reduce_method: str = "positive",
-                 reduce_to=None, log_evidence: float = 0.0, reduce_every: int | None = None):
+    def __init__(
+        self,
+        domain: str = "box",
+        dim: int = 1,
+        density=None,
+        likelihood: Callable | None = None,
+        degree_cap=None,
+        groups: Sequence[Sequence[int]] | None = None,
+        sampler_settings: SamplerSettings | None = None,
+        reduce_method: str = "positive",
+        reduce_to=None,
+        log_evidence: float = 0.0,
+        reduce_every: int | None = None,
+    ):
         reduce_method = "positive" if reduce_method == "nnls" else reduce_method
         if reduce_method not in ("ols", "positive"):
             raise ValueError(f"reduce_method must be 'ols' or 'positive' ('nnls'), got {reduce_method!r}")
         if reduce_every is not None:
             if int(reduce_every) != reduce_every or reduce_every < 1:
-                raise ValueError(f"reduce_every must be a positive int (updates between reductions), got {reduce_every!r}")
+                raise ValueError(
+                    f"reduce_every must be a positive int (updates between reductions), got {reduce_every!r}"
+                )
             if reduce_to is None and degree_cap is None:
                 raise ValueError("reduce_every needs a target degree: give reduce_to (or degree_cap)")
         BernsteinPoly.constant(1.0, domain, dim)  # validates domain/dim
@@ -125,8 +137,14 @@ class PolynomialBelief:
         factors = []
         if density is None or (isinstance(density, BernsteinPoly) and len(groups) == 1):
             for g in groups:
-                factors.append((g, density if density is not None else BernsteinPoly.constant(1.0, domain, len(g)
-                                                                                            if domain == "box" else dim)))
+                factors.append(
+                    (
+                        g,
+                        density
+                        if density is not None
+                        else BernsteinPoly.constant(1.0, domain, len(g) if domain == "box" else dim),
+                    )
+                )
         elif isinstance(density, FactoredPoly):
             if domain != "box" or density.dim != dim:
                 raise ValueError("a FactoredPoly density needs domain 'box' of the same dim")
@@ -139,8 +157,9 @@ class PolynomialBelief:
                         raise ValueError(f"density factor over {vs} crosses group {g}")
                 factors.append((g, p))
         else:
-            raise ValueError("a dense BernsteinPoly density couples all variables; pass a FactoredPoly "
-                             "for a factored belief")
+            raise ValueError(
+                "a dense BernsteinPoly density couples all variables; pass a FactoredPoly for a factored belief"
+            )
         for g, p in factors:
             if p.domain != domain or (domain == "box" and p.dim != len(g)) or (domain == "simplex" and p.dim != dim):
                 raise ValueError(f"density lives on {p.domain}/{p.dim}, belief on {domain}/{dim}")
@@ -230,8 +249,9 @@ class PolynomialBelief:
     def _coerce_lik(self, poly):
         if self.domain == "simplex":
             if not isinstance(poly, BernsteinPoly) or poly.domain != "simplex" or poly.dim != self.dim:
-                raise ValueError(f"a simplex belief of dim {self.dim} needs a simplex BernsteinPoly likelihood, "
-                                 f"got {poly!r}")
+                raise ValueError(
+                    f"a simplex belief of dim {self.dim} needs a simplex BernsteinPoly likelihood, got {poly!r}"
+                )
             return [(tuple(range(self.dim)), poly)]
         if isinstance(poly, BernsteinPoly) and (poly.domain != "box" or poly.dim != self.dim):
             raise ValueError(f"likelihood lives on {poly.domain}/{poly.dim}, belief on box/{self.dim}")
@@ -274,15 +294,23 @@ class PolynomialBelief:
             target = self.reduce_to if self.reduce_to is not None else self.degree_cap
             if new._exceeds(target):
                 new, report = new.reduce_degree(target, self.reduce_method, diagnostics=False)
-                log.debug("PolynomialBelief: scheduled reduction after %d updates (%s): %s", new.num_updates,
-                          self.reduce_method, report)
+                log.debug(
+                    "PolynomialBelief: scheduled reduction after %d updates (%s): %s",
+                    new.num_updates,
+                    self.reduce_method,
+                    report,
+                )
         if reduce and self.degree_cap is not None and new._exceeds(self.degree_cap):
             target = self.reduce_to if self.reduce_to is not None else self.degree_cap
             # diagnostics=False: the report's KL quadrature and squared densities cost ~1000x the
             # update on dense N-D groups (benchmarks/belief_scaling.py), and only a DEBUG line reads them.
             new, report = new.reduce_degree(target, self.reduce_method, diagnostics=False)
-            log.debug("PolynomialBelief: degree cap %s exceeded, reduced (%s): %s", self.degree_cap,
-                      self.reduce_method, report)
+            log.debug(
+                "PolynomialBelief: degree cap %s exceeded, reduced (%s): %s",
+                self.degree_cap,
+                self.reduce_method,
+                report,
+            )
         return new
 
     def condition(self, poly) -> PolynomialBelief:
@@ -302,8 +330,10 @@ class PolynomialBelief:
     def update(self, s: Hashable, a: int, s2: Hashable, o: Hashable | None = None) -> PolynomialBelief:
         """Condition on the transition ``(s, a, s2)`` via the bound likelihood (keeps it bound)."""
         if self.likelihood is None:
-            raise ValueError("PolynomialBelief.update needs a likelihood: construct the belief with "
-                             "likelihood=lambda s, a, s2, o: <transition BernsteinPoly>, or call condition(poly)")
+            raise ValueError(
+                "PolynomialBelief.update needs a likelihood: construct the belief with "
+                "likelihood=lambda s, a, s2, o: <transition BernsteinPoly>, or call condition(poly)"
+            )
         poly = self.likelihood(s, a, s2, o)
         return self._condition(poly, transition=(s, a, s2 if o is None else (s2, o)))
 
@@ -364,7 +394,7 @@ class PolynomialBelief:
                 m2[:] = (full * wv[:, None]).T @ full / (a0 * (a0 + 1.0))
                 m2[np.diag_indices(self.dim)] += wv @ full / (a0 * (a0 + 1.0))
         for gi, (g, _) in enumerate(self._factors):  # independent groups: E[xy] = E[x]E[y]
-            for h, _ in self._factors[gi + 1:]:
+            for h, _ in self._factors[gi + 1 :]:
                 m2[np.ix_(g, h)] = np.outer(mean[list(g)], mean[list(h)])
                 m2[np.ix_(h, g)] = m2[np.ix_(g, h)].T
         self._cache["mom"] = (mean, m2)
@@ -416,8 +446,7 @@ class PolynomialBelief:
             ai = idx[:, i] if i < self.dim - 1 else n - idx.sum(1)
             c = np.zeros(big + 1)
             np.add.at(c, ai, p.weights()[p.valid_mask()] * (big + 1))
-        return PolynomialBelief("box", 1, density=BernsteinPoly(c, "box", 1),
-                                sampler_settings=self.sampler_settings)
+        return PolynomialBelief("box", 1, density=BernsteinPoly(c, "box", 1), sampler_settings=self.sampler_settings)
 
     def cdf(self, x) -> np.ndarray | float:
         """CDF of a 1-D box belief (exact: the antiderivative is Bernstein of degree n+1)."""
@@ -468,8 +497,9 @@ class PolynomialBelief:
         return out.copy()
 
     # ------------------------------------------------------------------ degree reduction
-    def reduce_degree(self, degree, method: str = "ols",
-                      diagnostics: bool = True) -> tuple[PolynomialBelief, ReductionReport]:
+    def reduce_degree(
+        self, degree, method: str = "ols", diagnostics: bool = True
+    ) -> tuple[PolynomialBelief, ReductionReport]:
         """Project the density onto a lower degree.
 
         Args:
@@ -518,8 +548,9 @@ class PolynomialBelief:
         else:
             l2 = rel = kl = neg = math.nan
         shift = new.mean() - self.mean() if diagnostics else np.full(self.dim, math.nan)
-        report = ReductionReport(method, self.degree, new.degree, l2, rel, kl, neg, shift,
-                                 min(p.min_coeff() for _, p in new_f))
+        report = ReductionReport(
+            method, self.degree, new.degree, l2, rel, kl, neg, shift, min(p.min_coeff() for _, p in new_f)
+        )
         new.last_reduction = report
         return new, report
 
@@ -581,5 +612,7 @@ class PolynomialBelief:
         return mcmc_draw(p, rng, n, st), "mcmc"
 
     def __repr__(self):
-        return (f"PolynomialBelief(domain={self.domain!r}, dim={self.dim}, degree={self.degree}, "
-                f"groups={self.groups}, log_evidence={self.log_evidence:.6g})")
+        return (
+            f"PolynomialBelief(domain={self.domain!r}, dim={self.dim}, degree={self.degree}, "
+            f"groups={self.groups}, log_evidence={self.log_evidence:.6g})"
+        )

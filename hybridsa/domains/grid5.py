@@ -86,15 +86,17 @@ def _bilinear(a: float, b: float, slip1: bool, slip2: bool) -> BernsteinPoly:
 
 def outcome_cells(x: int, y: int, a: int) -> dict[str, tuple[int, int]]:
     """The cells of the four outcomes of action ``a`` in (x, y), before any reset."""
+
     def go(d):
         nx, ny = x + d[0], y + d[1]
         return (nx, ny) if 0 <= nx < SIZE and 0 <= ny < SIZE else (x, y)
-    return {"intended": go(MOVES[a]), "cw": go(MOVES[(a + 1) % 4]), "ccw": go(MOVES[(a - 1) % 4]),
-            "stay": (x, y)}
+
+    return {"intended": go(MOVES[a]), "cw": go(MOVES[(a + 1) % 4]), "ccw": go(MOVES[(a - 1) % 4]), "stay": (x, y)}
 
 
-def make_grid5(alpha: Sequence[float] = DEFAULT_ALPHA, beta: Sequence[float] = DEFAULT_BETA,
-               start=START, goal=GOAL, reset=RESET) -> HPPMDP:
+def make_grid5(
+    alpha: Sequence[float] = DEFAULT_ALPHA, beta: Sequence[float] = DEFAULT_BETA, start=START, goal=GOAL, reset=RESET
+) -> HPPMDP:
     """Build the Grid5 HP²-MDP.
 
     Args:
@@ -112,8 +114,9 @@ def make_grid5(alpha: Sequence[float] = DEFAULT_ALPHA, beta: Sequence[float] = D
     alpha, beta = tuple(float(v) for v in alpha), tuple(float(v) for v in beta)
     for name, vals in (("alpha", alpha), ("beta", beta)):
         if len(vals) != SIZE:
-            raise ModelError(f"{name} needs {SIZE} values (one per {'column' if name == 'alpha' else 'row'}), "
-                             f"got {len(vals)}")
+            raise ModelError(
+                f"{name} needs {SIZE} values (one per {'column' if name == 'alpha' else 'row'}), got {len(vals)}"
+            )
         for i, v in enumerate(vals):
             if not 0.0 <= v <= 1.0:
                 raise ModelError(f"{name}[{i}] = {v} lies outside [0, 1]")
@@ -129,8 +132,12 @@ def make_grid5(alpha: Sequence[float] = DEFAULT_ALPHA, beta: Sequence[float] = D
             for a in range(4):
                 cells = outcome_cells(x, y, a)
                 row: dict[int, BernsteinPoly] = {}
-                for kind, (s1, s2) in (("intended", (False, False)), ("cw", (True, False)),
-                                       ("ccw", (False, True)), ("stay", (True, True))):
+                for kind, (s1, s2) in (
+                    ("intended", (False, False)),
+                    ("cw", (True, False)),
+                    ("ccw", (False, True)),
+                    ("stay", (True, True)),
+                ):
                     c = cells[kind]
                     target = cell_id(*(start if c == reset else c))
                     p = _bilinear(alpha[x], beta[y], s1, s2)
@@ -142,8 +149,12 @@ def make_grid5(alpha: Sequence[float] = DEFAULT_ALPHA, beta: Sequence[float] = D
     return model
 
 
-def make_grid5_problem(alpha: Sequence[float] = DEFAULT_ALPHA, beta: Sequence[float] = DEFAULT_BETA,
-                       max_steps: int = 100, degree_cap: int | None = None) -> Problem:
+def make_grid5_problem(
+    alpha: Sequence[float] = DEFAULT_ALPHA,
+    beta: Sequence[float] = DEFAULT_BETA,
+    max_steps: int = 100,
+    degree_cap: int | None = None,
+) -> Problem:
     """Grid5 as an episode: θ ~ U[0, 1]² per run, exact uniform prior, ``max_steps`` cut-off.
 
     Args:
@@ -151,9 +162,17 @@ def make_grid5_problem(alpha: Sequence[float] = DEFAULT_ALPHA, beta: Sequence[fl
     """
     model = make_grid5(alpha, beta)
     model.degree_cap = degree_cap
-    return Problem(name="grid5", model=model, prior=model.exact_belief(), initial_state=cell_id(*START),
-                   sample_hidden=lambda rng: rng.random(2).tolist(), max_steps=max_steps,
-                   timeout_is_failure=True, finite_horizon=False, info=dict(model.info))
+    return Problem(
+        name="grid5",
+        model=model,
+        prior=model.exact_belief(),
+        initial_state=cell_id(*START),
+        sample_hidden=lambda rng: rng.random(2).tolist(),
+        max_steps=max_steps,
+        timeout_is_failure=True,
+        finite_horizon=False,
+        info=dict(model.info),
+    )
 
 
 # The seed's pattern (slips growing eastward with θ1 and southward with θ2) stretched to the full

@@ -51,8 +51,10 @@ def _checked_ranges(human: dict | None, robot: dict | None) -> tuple[dict, dict]
     robot = {**ROBOT_RANGE, **{int(k): tuple(v) for k, v in (robot or {}).items()}}
     unknown = set(human) - set(HUMAN) or set(robot) - set(ROBOT_RANGE)
     if unknown:
-        raise ValueError(f"unknown navigation range key(s) {sorted(unknown)}: human keys are "
-                         f"{sorted(HUMAN)}, robot keys are edge types {sorted(ROBOT_RANGE)}")
+        raise ValueError(
+            f"unknown navigation range key(s) {sorted(unknown)}: human keys are "
+            f"{sorted(HUMAN)}, robot keys are edge types {sorted(ROBOT_RANGE)}"
+        )
     for name, (lo, hi) in [*human.items(), *robot.items()]:
         if not 0.0 <= lo <= hi <= 1.0:
             raise ValueError(f"navigation success range {name!r} = [{lo}, {hi}] must satisfy 0 <= lo <= hi <= 1")
@@ -67,8 +69,7 @@ def _human(name: str, human: dict | None = None) -> BernsteinPoly:
     return BernsteinPoly.linear(lo, slope)
 
 
-def graph_robot(num_nodes: int, goal: int, edges: dict, name: str = "robot",
-                human: dict | None = None) -> RobotSA:
+def graph_robot(num_nodes: int, goal: int, edges: dict, name: str = "robot", human: dict | None = None) -> RobotSA:
     """A robot on a directed graph of waypoints (one fail state per directed edge).
 
     Args:
@@ -104,8 +105,13 @@ def graph_robot(num_nodes: int, goal: int, edges: dict, name: str = "robot",
     return RobotSA(S, num_auto, rows, rewards, outcome, domain="box", dim=2, name=name)
 
 
-def fixed_path_robot(rng: np.random.Generator, segments: int = 8, name: str = "robot",
-                     human: dict | None = None, robot: dict | None = None) -> RobotSA:
+def fixed_path_robot(
+    rng: np.random.Generator,
+    segments: int = 8,
+    name: str = "robot",
+    human: dict | None = None,
+    robot: dict | None = None,
+) -> RobotSA:
     """One robot's fixed route: ``segments`` segments of random type and robot success."""
     edges = {}
     for j in range(segments):
@@ -129,8 +135,7 @@ def grid_edges(rng: np.random.Generator, size: int = 5, robot: dict | None = Non
     return out
 
 
-def grid_robot(edge_types: dict, goal: int, size: int = 5, name: str = "robot",
-               human: dict | None = None) -> RobotSA:
+def grid_robot(edge_types: dict, goal: int, size: int = 5, name: str = "robot", human: dict | None = None) -> RobotSA:
     """A robot on the grid with goal ``goal`` (choices: N, E, S, W where on the grid)."""
     edges = {}
     for r in range(size):
@@ -145,9 +150,16 @@ def grid_robot(edge_types: dict, goal: int, size: int = 5, name: str = "robot",
     return graph_robot(size * size, goal, edges, name, human)
 
 
-def make_navigation_problem(kind: str = "fixed", num_robots: int = 4, map_seed: int = 0, segments: int = 8,
-                            size: int = 5, max_steps: int = 150, human: dict | None = None,
-                            robot: dict | None = None) -> Problem:
+def make_navigation_problem(
+    kind: str = "fixed",
+    num_robots: int = 4,
+    map_seed: int = 0,
+    segments: int = 8,
+    size: int = 5,
+    max_steps: int = 150,
+    human: dict | None = None,
+    robot: dict | None = None,
+) -> Problem:
     """Hydra factory: the navigation Problem for one random map.
 
     Args:
@@ -185,7 +197,22 @@ def make_navigation_problem(kind: str = "fixed", num_robots: int = 4, map_seed: 
         # every planner, so comparisons stay paired.
         return [float(v) for v in np.random.default_rng([map_seed, 11, int(r.integers(2**62))]).random(2)]
 
-    return Problem(f"nav_{kind}", model, model.exact_belief(), joint_state(robots, starts), sample_hidden,
-                   max_steps=max_steps, timeout_is_failure=True, finite_horizon=False,
-                   info={"kind": kind, "map_seed": map_seed, "num_robots": num_robots,
-                         "segments": segments, "size": size, "human": human, "robot": robot})
+    return Problem(
+        f"nav_{kind}",
+        model,
+        model.exact_belief(),
+        joint_state(robots, starts),
+        sample_hidden,
+        max_steps=max_steps,
+        timeout_is_failure=True,
+        finite_horizon=False,
+        info={
+            "kind": kind,
+            "map_seed": map_seed,
+            "num_robots": num_robots,
+            "segments": segments,
+            "size": size,
+            "human": human,
+            "robot": robot,
+        },
+    )

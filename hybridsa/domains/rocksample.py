@@ -77,8 +77,16 @@ class RockSample(OutcomeModel):
 
     num_signals = 3
 
-    def __init__(self, n: int, rocks, half_efficiency: float = 20.0, discount: float = 0.95,
-                 good_reward: float = 10.0, bad_penalty: float = -10.0, exit_reward: float = 10.0):
+    def __init__(
+        self,
+        n: int,
+        rocks,
+        half_efficiency: float = 20.0,
+        discount: float = 0.95,
+        good_reward: float = 10.0,
+        bad_penalty: float = -10.0,
+        exit_reward: float = 10.0,
+    ):
         rocks = [tuple(int(v) for v in r) for r in rocks]
         if len(set(rocks)) != len(rocks) or any(not (0 <= x < n and 0 <= y < n) for x, y in rocks):
             raise ValueError(f"rocks must be distinct cells of the {n}x{n} grid, got {rocks}")
@@ -86,13 +94,15 @@ class RockSample(OutcomeModel):
             raise ValueError(f"half_efficiency must be > 0, got {half_efficiency}")
         self.n, self.rocks, self.k = n, rocks, len(rocks)
         self.exit = n * n
-        self.num_states, self.num_hidden, self.num_actions = n * n + 1, 2 ** self.k, 5 + self.k
+        self.num_states, self.num_hidden, self.num_actions = n * n + 1, 2**self.k, 5 + self.k
         self.discount = float(discount)
         self.good_reward, self.bad_penalty, self.exit_reward = good_reward, bad_penalty, exit_reward
         self.rock_at = {y * n + x: i for i, (x, y) in enumerate(rocks)}
         # accuracy[s][i]: P(correct reading) of checking rock i from cell s
-        self.accuracy = [[0.5 * (1.0 + 2.0 ** (-math.hypot(s % n - rx, s // n - ry) / half_efficiency))
-                          for rx, ry in rocks] for s in range(n * n)]
+        self.accuracy = [
+            [0.5 * (1.0 + 2.0 ** (-math.hypot(s % n - rx, s // n - ry) / half_efficiency)) for rx, ry in rocks]
+            for s in range(n * n)
+        ]
         self.terminal = np.zeros(self.num_states, dtype=bool)
         self.terminal[self.exit] = True
         self._actions = [self._legal(s) for s in range(self.num_states)]
@@ -186,7 +196,6 @@ class RockSample(OutcomeModel):
             return (s2, x, r, done, o)
         return OutcomeModel.step(self, s, x, a, rng)
 
-
     def lower(self):
         """This model as arrays for the compiled search, built with numpy (no per-row Python).
 
@@ -251,12 +260,33 @@ class RockSample(OutcomeModel):
         lg = np.zeros((S, A), dtype=np.int64)  # legal actions padded, as build_lowered lays them out
         cnt = np.array([len(acts) for acts in self._actions], dtype=np.int64)
         for s, acts in enumerate(self._actions):
-            lg[s, :len(acts)] = acts
-        return LoweredModel("tabular", "categorical", S, X, A, self.num_observations, 0, self.discount, lg, cnt,
-                            self.terminal.copy(), row_start, np.ones(S * X * A, dtype=bool), out_s2, out_x2,
-                            out_o, out_r, out_d, cum, np.arange(K + 1, dtype=np.int64), prob,
-                            np.zeros(K + 1, dtype=np.int64), np.zeros(0, dtype=np.int64),
-                            np.zeros(0, dtype=np.int64))
+            lg[s, : len(acts)] = acts
+        return LoweredModel(
+            "tabular",
+            "categorical",
+            S,
+            X,
+            A,
+            self.num_observations,
+            0,
+            self.discount,
+            lg,
+            cnt,
+            self.terminal.copy(),
+            row_start,
+            np.ones(S * X * A, dtype=bool),
+            out_s2,
+            out_x2,
+            out_o,
+            out_r,
+            out_d,
+            cum,
+            np.arange(K + 1, dtype=np.int64),
+            prob,
+            np.zeros(K + 1, dtype=np.int64),
+            np.zeros(0, dtype=np.int64),
+            np.zeros(0, dtype=np.int64),
+        )
 
     def start_cell(self, start: tuple[int, int]) -> int:
         """The state index of grid cell ``start = (x, y)``."""
@@ -271,16 +301,18 @@ class RockSample(OutcomeModel):
         return self.to_sparse_pomdp(observe=lambda o: o % 3, states=range(self.n * self.n))
 
 
-def make_rocksample(n: int = 7, k: int = 8, seed: int = 0, half_efficiency: float = 20.0,
-                    discount: float = 0.95) -> tuple[RockSample, int]:
+def make_rocksample(
+    n: int = 7, k: int = 8, seed: int = 0, half_efficiency: float = 20.0, discount: float = 0.95
+) -> tuple[RockSample, int]:
     """RockSample(n, k) and its start cell (see :func:`rock_positions`)."""
     rocks, start = rock_positions(n, k, seed)
     m = RockSample(n, rocks, half_efficiency, discount)
     return m, m.start_cell(start)
 
 
-def make_rocksample_problem(n: int = 7, k: int = 8, seed: int = 0, half_efficiency: float = 20.0,
-                            discount: float = 0.95, max_steps: int = 100) -> Problem:
+def make_rocksample_problem(
+    n: int = 7, k: int = 8, seed: int = 0, half_efficiency: float = 20.0, discount: float = 0.95, max_steps: int = 100
+) -> Problem:
     """RockSample(n, k) as an episode: rocks good independently with probability 1/2.
 
     The episode ends at the exit or after ``max_steps`` (no failure: the literature scores the
@@ -288,8 +320,20 @@ def make_rocksample_problem(n: int = 7, k: int = 8, seed: int = 0, half_efficien
     """
     model, s0 = make_rocksample(n, k, seed, half_efficiency, discount)
     prior = CategoricalBelief.uniform(model.num_hidden, model)
-    return Problem(name=f"rocksample_{n}_{k}", model=model, prior=prior, initial_state=s0,
-                   sample_hidden=lambda rng: int(rng.integers(model.num_hidden)), max_steps=max_steps,
-                   timeout_is_failure=False,
-                   info={"rocks": model.rocks, "n": n, "k": k, "seed": seed, "half_efficiency": float(half_efficiency),
-                         "discount": float(discount)})
+    return Problem(
+        name=f"rocksample_{n}_{k}",
+        model=model,
+        prior=prior,
+        initial_state=s0,
+        sample_hidden=lambda rng: int(rng.integers(model.num_hidden)),
+        max_steps=max_steps,
+        timeout_is_failure=False,
+        info={
+            "rocks": model.rocks,
+            "n": n,
+            "k": k,
+            "seed": seed,
+            "half_efficiency": float(half_efficiency),
+            "discount": float(discount),
+        },
+    )

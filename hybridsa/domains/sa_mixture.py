@@ -38,8 +38,8 @@ from hybridsa.types import ModelError, Problem
 HUMAN, ROBOT = 0, 1
 READY, H_OK, H_FAIL, R_DONE = 0, 1, 2, 3
 DEFAULT_PROFILES = ((0.95, 0.95), (0.4, 0.9), (0.9, 0.4))  # success per task type: expert, poor-fine, poor-gross
-LINCOMB_FAIL = (0.1, 0.9)       # P(fail) of MC_1, MC_2 (seed Ch.4 §4.1)
-LINCOMB_TRUE = (0.625, 0.375)   # the true human's weights (seed eq. 4.1)
+LINCOMB_FAIL = (0.1, 0.9)  # P(fail) of MC_1, MC_2 (seed Ch.4 §4.1)
+LINCOMB_TRUE = (0.625, 0.375)  # the true human's weights (seed eq. 4.1)
 
 
 class TaskChain:
@@ -55,8 +55,15 @@ class TaskChain:
         ModelError: a probability outside [0, 1], a type index out of range, or K = 0.
     """
 
-    def __init__(self, human_success, task_types: Sequence[int], robot_success, human_cost: float = 1.0,
-                 robot_cost: float = 2.0, fail_penalty: float = 2.0):
+    def __init__(
+        self,
+        human_success,
+        task_types: Sequence[int],
+        robot_success,
+        human_cost: float = 1.0,
+        robot_cost: float = 2.0,
+        fail_penalty: float = 2.0,
+    ):
         self.q = np.atleast_2d(np.asarray(human_success, dtype=float))
         self.types = [int(t) for t in task_types]
         self.r = np.atleast_1d(np.asarray(robot_success, dtype=float))
@@ -106,8 +113,12 @@ class TaskChain:
 
     def reward_matrix(self) -> np.ndarray:
         """R^E(s, s') (S, S): the cost of the step that leads to s' (its status says who acted)."""
-        cost = {READY: 0.0, H_OK: -self.human_cost, H_FAIL: -self.human_cost - self.fail_penalty,
-                R_DONE: -self.robot_cost}
+        cost = {
+            READY: 0.0,
+            H_OK: -self.human_cost,
+            H_FAIL: -self.human_cost - self.fail_penalty,
+            R_DONE: -self.robot_cost,
+        }
         R = np.array([[cost[s2 % 4] for s2 in range(self.S)]] * self.S)
         R[self.terminal] = 0.0  # nothing follows a terminal state
         return R
@@ -117,24 +128,44 @@ class TaskChain:
         comps = range(self.N) if components is None else components
         R = np.zeros((self.S, 2))
         R[:, HUMAN], R[:, ROBOT] = -self.human_cost, -self.robot_cost
-        outcome = {(s, HUMAN, self.state(self.task_of(s), H_FAIL)): -self.fail_penalty
-                   for s in range(self.S) if not self.is_done(s) and self.fail_penalty}
+        outcome = {
+            (s, HUMAN, self.state(self.task_of(s), H_FAIL)): -self.fail_penalty
+            for s in range(self.S)
+            if not self.is_done(s) and self.fail_penalty
+        }
         m = mixture_hppmdp([self.component(i) for i in comps], R, terminal=self.terminal, outcome_rewards=outcome)
-        m.info = {"tasks": self.K, "types": list(self.types), "human_success": self.q.tolist(),
-                  "robot_success": self.r.tolist()}
+        m.info = {
+            "tasks": self.K,
+            "types": list(self.types),
+            "human_success": self.q.tolist(),
+            "robot_success": self.r.tolist(),
+        }
         return m
 
 
 def _chain_problem(chain: TaskChain, name: str, max_steps: int | None, sample_hidden) -> Problem:
     model = chain.hppmdp()
-    return Problem(name=name, model=model, prior=model.exact_belief(), initial_state=chain.state(0, READY),
-                   sample_hidden=sample_hidden, max_steps=max_steps or 3 * chain.K, timeout_is_failure=True,
-                   info=dict(model.info))
+    return Problem(
+        name=name,
+        model=model,
+        prior=model.exact_belief(),
+        initial_state=chain.state(0, READY),
+        sample_hidden=sample_hidden,
+        max_steps=max_steps or 3 * chain.K,
+        timeout_is_failure=True,
+        info=dict(model.info),
+    )
 
 
-def make_sa_simplex_problem(human_success=DEFAULT_PROFILES, task_types: Sequence[int] = (0, 1, 0, 1, 0, 1),
-                            robot_success=(0.9, 0.9), human_cost: float = 1.0, robot_cost: float = 2.0,
-                            fail_penalty: float = 2.0, max_steps: int | None = None) -> Problem:
+def make_sa_simplex_problem(
+    human_success=DEFAULT_PROFILES,
+    task_types: Sequence[int] = (0, 1, 0, 1, 0, 1),
+    robot_success=(0.9, 0.9),
+    human_cost: float = 1.0,
+    robot_cost: float = 2.0,
+    fail_penalty: float = 2.0,
+    max_steps: int | None = None,
+) -> Problem:
     """§5.2: the SA system as a simplex HP²-MDP, θ ~ Dirichlet(1, ..., 1) over the N profiles."""
     chain = TaskChain(human_success, task_types, robot_success, human_cost, robot_cost, fail_penalty)
     return _chain_problem(chain, "sa_simplex", max_steps, dirichlet_hidden(chain.N))
@@ -146,16 +177,25 @@ def lincomb_chain(num_tasks: int = 6, robot_cost: float = 2.0, fail_penalty: flo
     return TaskChain(q, [0] * num_tasks, [1.0], 1.0, robot_cost, fail_penalty)
 
 
-def make_lincomb_problem(num_tasks: int = 6, robot_cost: float = 2.0, fail_penalty: float = 2.0,
-                         max_steps: int | None = None, true_theta=LINCOMB_TRUE) -> Problem:
+def make_lincomb_problem(
+    num_tasks: int = 6,
+    robot_cost: float = 2.0,
+    fail_penalty: float = 2.0,
+    max_steps: int | None = None,
+    true_theta=LINCOMB_TRUE,
+) -> Problem:
     """§4.1 as a simplex HP²-MDP; the true human is fixed at ``true_theta`` (default 0.625, 0.375)."""
     th = np.asarray(true_theta, dtype=float)
     if th.shape != (2,) or np.any(th < 0) or abs(th.sum() - 1.0) > 1e-9:
         raise ModelError(f"true_theta must be a point of the 1-simplex (2 weights summing to 1), got {true_theta}")
-    prob = _chain_problem(lincomb_chain(num_tasks, robot_cost, fail_penalty), "lincomb_41", max_steps,
-                          lambda rng: th.tolist())
-    prob.info["lincomb"] = {"num_tasks": int(num_tasks), "robot_cost": float(robot_cost),
-                            "fail_penalty": float(fail_penalty)}
+    prob = _chain_problem(
+        lincomb_chain(num_tasks, robot_cost, fail_penalty), "lincomb_41", max_steps, lambda rng: th.tolist()
+    )
+    prob.info["lincomb"] = {
+        "num_tasks": int(num_tasks),
+        "robot_cost": float(robot_cost),
+        "fail_penalty": float(fail_penalty),
+    }
     return prob
 
 
@@ -168,11 +208,19 @@ def lincomb_sosas(num_tasks: int = 6, robot_cost: float = 2.0, fail_penalty: flo
     """
     chain = lincomb_chain(num_tasks, robot_cost, fail_penalty)
     space = StateSpace({"s": list(range(chain.S))})
-    human = Operator("human", ["MC1", "MC2"], np.stack([chain.component(0)[:, HUMAN], chain.component(1)[:, HUMAN]]),
-                     human=True)
+    human = Operator(
+        "human", ["MC1", "MC2"], np.stack([chain.component(0)[:, HUMAN], chain.component(1)[:, HUMAN]]), human=True
+    )
     robot = Operator("robot", ["robot"], chain.component(0)[:, ROBOT][None])
-    return SOSAS(space, [human, robot], chain.reward_matrix(), chain.state(0, READY),
-                 [np.array([0.5, 0.5]), np.array([1.0])], terminal=chain.terminal, info={"tasks": chain.K}).compile()
+    return SOSAS(
+        space,
+        [human, robot],
+        chain.reward_matrix(),
+        chain.state(0, READY),
+        [np.array([0.5, 0.5]), np.array([1.0])],
+        terminal=chain.terminal,
+        info={"tasks": chain.K},
+    ).compile()
 
 
 # The SO-SAS of a lincomb problem, one per problem model: the planner (``mcts(model=...)``) and its

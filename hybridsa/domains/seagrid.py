@@ -101,13 +101,15 @@ class SeaGrid:
             to twice the glider's speed, pushing two cells, see :func:`push_cells`).
     """
 
-    def __init__(self, u, v, land, start=START, goal=GOAL, shoal=None, failure_cost: float = 75.0,
-                 max_push_cells: int = 1):
+    def __init__(
+        self, u, v, land, start=START, goal=GOAL, shoal=None, failure_cost: float = 75.0, max_push_cells: int = 1
+    ):
         self.u, self.v = np.asarray(u, dtype=float), np.asarray(v, dtype=float)
         self.land = np.asarray(land, dtype=bool)
         if not (self.u.shape == self.v.shape == self.land.shape) or self.u.ndim != 2:
-            raise ModelError(f"u, v and land must share one (ny, nx) shape, got {self.u.shape}, "
-                             f"{self.v.shape}, {self.land.shape}")
+            raise ModelError(
+                f"u, v and land must share one (ny, nx) shape, got {self.u.shape}, {self.v.shape}, {self.land.shape}"
+            )
         self.ny, self.nx = self.u.shape
         self.max_push_cells, self.failure_cost = int(max_push_cells), float(failure_cost)
         if self.max_push_cells < 1:
@@ -116,8 +118,10 @@ class SeaGrid:
             bad = np.argwhere(~np.isfinite(arr) | (np.abs(arr) > self.max_push_cells))
             if len(bad):
                 y, x = bad[0]
-                raise ModelError(f"current {name}[y={y}, x={x}] = {arr[y, x]} m/s: |speed| must be <= "
-                                 f"{self.max_push_cells} (max_push_cells; speed/K is a push probability)")
+                raise ModelError(
+                    f"current {name}[y={y}, x={x}] = {arr[y, x]} m/s: |speed| must be <= "
+                    f"{self.max_push_cells} (max_push_cells; speed/K is a push probability)"
+                )
         self.shoal = np.zeros_like(self.land) if shoal is None else np.asarray(shoal, dtype=bool)
         if self.shoal.shape != self.land.shape:
             raise ModelError(f"shoal mask must have shape {self.land.shape}, got {self.shoal.shape}")
@@ -129,8 +133,9 @@ class SeaGrid:
         self.start, self.goal = tuple(start), tuple(goal)
         for name, (x, y) in (("start", self.start), ("goal", self.goal)):
             if not (0 <= x < self.nx and 0 <= y < self.ny) or self.land[y, x] or self.shoal[y, x]:
-                raise ModelError(f"{name} {(x, y)} must be a sea cell (not land or shoal) inside the "
-                                 f"{self.nx}x{self.ny} grid")
+                raise ModelError(
+                    f"{name} {(x, y)} must be a sea cell (not land or shoal) inside the {self.nx}x{self.ny} grid"
+                )
 
     def cell_id(self, x: int, y: int) -> int:
         return y * self.nx + x
@@ -150,8 +155,8 @@ class SeaGrid:
         u, v = self.u[y, x], self.v[y, x]
         out = []
         kh, kv = push_cells(u) * int(np.sign(u)), push_cells(v) * int(np.sign(v))
-        for ph in ((False, True) if u != 0.0 else (False,)):
-            for pv in ((False, True) if v != 0.0 else (False,)):
+        for ph in (False, True) if u != 0.0 else (False,):
+            for pv in (False, True) if v != 0.0 else (False,):
                 # Only the end cell is checked (a two-cell push jumps the cell between), as a
                 # one-cell move onto land is: it leaves the glider where it is.
                 tx = x + ax + (kh if ph else 0)
@@ -173,8 +178,9 @@ class SeaGrid:
             else:
                 dense = BernsteinPoly.constant(0.0, "box", 2)
                 for ph, pv in parts:
-                    dense = dense + BernsteinPoly(np.outer(_axis_factor(u, ph).coeffs,
-                                                           _axis_factor(v, pv).coeffs), "box", 2)
+                    dense = dense + BernsteinPoly(
+                        np.outer(_axis_factor(u, ph).coeffs, _axis_factor(v, pv).coeffs), "box", 2
+                    )
                 row[s2] = _as_factored(dense)
         return row
 
@@ -193,15 +199,38 @@ class SeaGrid:
                     for s2 in rows[(s, a)]:
                         if s2 in shoals and self.failure_cost:
                             outcome_rewards[(s, a, s2)] = -self.failure_cost
-        m = HPPMDP(self.nx * self.ny, len(MOVES), rows, rewards, outcome_rewards=outcome_rewards, domain="box",
-                   dim=2, discount=1.0, groups=[[0], [1]], degree_cap=degree_cap, reduce_method=reduce_method)
-        m.info = {"start": self.start, "goal": self.goal, "nx": self.nx, "ny": self.ny,
-                  "failure_states": sorted(shoals), "failure_cost": self.failure_cost}
+        m = HPPMDP(
+            self.nx * self.ny,
+            len(MOVES),
+            rows,
+            rewards,
+            outcome_rewards=outcome_rewards,
+            domain="box",
+            dim=2,
+            discount=1.0,
+            groups=[[0], [1]],
+            degree_cap=degree_cap,
+            reduce_method=reduce_method,
+        )
+        m.info = {
+            "start": self.start,
+            "goal": self.goal,
+            "nx": self.nx,
+            "ny": self.ny,
+            "failure_states": sorted(shoals),
+            "failure_cost": self.failure_cost,
+        }
         return m
 
 
-def make_seagrid_problem(max_steps: int = 75, degree_cap: int | None = 12, reduce_method: str = "positive",
-                         start=START, goal=GOAL, currents: str | None = None) -> Problem:
+def make_seagrid_problem(
+    max_steps: int = 75,
+    degree_cap: int | None = 12,
+    reduce_method: str = "positive",
+    start=START,
+    goal=GOAL,
+    currents: str | None = None,
+) -> Problem:
     """SeaGrid as an episode: θ ~ U[0, 1]² per run, factored uniform prior, 75-step limit.
 
     Args:
@@ -212,15 +241,31 @@ def make_seagrid_problem(max_steps: int = 75, degree_cap: int | None = 12, reduc
     u, v, land = seagrid_currents.load(currents or seagrid_currents.DATA)
     grid = SeaGrid(u, v, land, start, goal)
     model = grid.model(degree_cap, reduce_method)
-    return Problem(name="seagrid", model=model, prior=model.exact_belief(), initial_state=grid.cell_id(*grid.start),
-                   sample_hidden=lambda rng: rng.random(2).tolist(), max_steps=max_steps,
-                   timeout_is_failure=True, finite_horizon=False, info=dict(model.info))
+    return Problem(
+        name="seagrid",
+        model=model,
+        prior=model.exact_belief(),
+        initial_state=grid.cell_id(*grid.start),
+        sample_hidden=lambda rng: rng.random(2).tolist(),
+        max_steps=max_steps,
+        timeout_is_failure=True,
+        finite_horizon=False,
+        info=dict(model.info),
+    )
 
 
-def make_seagrid_field_problem(field: str = "strait", max_steps: int = 75, degree_cap: int | None = 12,
-                               reduce_method: str = "positive", start=START, goal=GOAL,
-                               failure_cost: float = 75.0, reduce_every: int | None = None, reduce_to=None,
-                               **field_kwargs) -> Problem:
+def make_seagrid_field_problem(
+    field: str = "strait",
+    max_steps: int = 75,
+    degree_cap: int | None = 12,
+    reduce_method: str = "positive",
+    start=START,
+    goal=GOAL,
+    failure_cost: float = 75.0,
+    reduce_every: int | None = None,
+    reduce_to=None,
+    **field_kwargs,
+) -> Problem:
     """SeaGrid on an analytic field of :mod:`hybridsa.domains.seagrid_fields` (issue #17).
 
     Args:
@@ -239,11 +284,27 @@ def make_seagrid_field_problem(field: str = "strait", max_steps: int = 75, degre
     from hybridsa.domains import seagrid_fields
 
     f = seagrid_fields.make_field(field, **field_kwargs)
-    grid = SeaGrid(f["u"], f["v"], f["land"], start, goal, shoal=f["shoal"], failure_cost=failure_cost,
-                   max_push_cells=f["max_push_cells"])
+    grid = SeaGrid(
+        f["u"],
+        f["v"],
+        f["land"],
+        start,
+        goal,
+        shoal=f["shoal"],
+        failure_cost=failure_cost,
+        max_push_cells=f["max_push_cells"],
+    )
     model = grid.model(degree_cap, reduce_method)
     model.reduce_every, model.reduce_to = reduce_every, reduce_to
     model.info["field"] = dict(f["params"])
-    return Problem(name=f"seagrid_{field}", model=model, prior=model.exact_belief(),
-                   initial_state=grid.cell_id(*grid.start), sample_hidden=lambda rng: rng.random(2).tolist(),
-                   max_steps=max_steps, timeout_is_failure=True, finite_horizon=False, info=dict(model.info))
+    return Problem(
+        name=f"seagrid_{field}",
+        model=model,
+        prior=model.exact_belief(),
+        initial_state=grid.cell_id(*grid.start),
+        sample_hidden=lambda rng: rng.random(2).tolist(),
+        max_steps=max_steps,
+        timeout_is_failure=True,
+        finite_horizon=False,
+        info=dict(model.info),
+    )

@@ -42,13 +42,31 @@ NX, NY = seagrid_currents.NX, seagrid_currents.NY
 def gyre() -> dict:
     """Today's field: the committed steady double gyre (|c| <= 0.8, no shoals)."""
     u, v, land = seagrid_currents.load(seagrid_currents.DATA)
-    return {"u": u, "v": v, "land": land, "shoal": np.zeros_like(land), "max_push_cells": 1,
-            "params": {"field": "gyre"}}
+    return {
+        "u": u,
+        "v": v,
+        "land": land,
+        "shoal": np.zeros_like(land),
+        "max_push_cells": 1,
+        "params": {"field": "gyre"},
+    }
 
 
-def strait(V0: float = 2.0, sigma_x: float = 1.2, sigma_y: float = 2.5, U0: float = 0.8,
-           sigma_c: float = 1.0, probe: float = 0.5, y_reef: int = 6, x_strait: int = 8, half_gap: int = 1,
-           x_pass: int = 0, nx: int = NX, ny: int = NY, decimals: int = 3) -> dict:
+def strait(
+    V0: float = 2.0,
+    sigma_x: float = 1.2,
+    sigma_y: float = 2.5,
+    U0: float = 0.8,
+    sigma_c: float = 1.0,
+    probe: float = 0.5,
+    y_reef: int = 6,
+    x_strait: int = 8,
+    half_gap: int = 1,
+    x_pass: int = 0,
+    nx: int = NX,
+    ny: int = NY,
+    decimals: int = 3,
+) -> dict:
     """The reef-and-strait field (see the module docstring for the formulas).
 
     Args:
@@ -72,12 +90,14 @@ def strait(V0: float = 2.0, sigma_x: float = 1.2, sigma_y: float = 2.5, U0: floa
         if not 0.0 <= val <= 1.0:
             raise ModelError(f"strait: {name} must lie in [0, 1], got {val}")
     if not (0 < y_reef < ny - 1 and 0 <= x_pass < x_strait - half_gap - 1 and x_strait + half_gap < nx):
-        raise ModelError(f"strait: reef row {y_reef}, passage x<={x_pass} and strait {x_strait}±{half_gap} "
-                         f"do not fit a {nx}x{ny} grid with two separate routes")
+        raise ModelError(
+            f"strait: reef row {y_reef}, passage x<={x_pass} and strait {x_strait}±{half_gap} "
+            f"do not fit a {nx}x{ny} grid with two separate routes"
+        )
     x = np.arange(nx)[None, :].astype(float)
     y = np.arange(ny)[:, None].astype(float)
-    v = -V0 * np.exp(-((x - x_strait) / sigma_x) ** 2) * np.exp(-((y - y_reef) / sigma_y) ** 2)
-    u = U0 * np.exp(-((y - (y_reef - 1)) / sigma_c) ** 2) * (x > x_pass)
+    v = -V0 * np.exp(-(((x - x_strait) / sigma_x) ** 2)) * np.exp(-(((y - y_reef) / sigma_y) ** 2))
+    u = U0 * np.exp(-(((y - (y_reef - 1)) / sigma_c) ** 2)) * (x > x_pass)
     # Probe currents in the first three rows: an eastward and a northward component, so the
     # first steps inform both θ_h and θ_v (the reef row is far enough that they do not reach it).
     rows = (y <= 2).astype(float)
@@ -86,12 +106,23 @@ def strait(V0: float = 2.0, sigma_x: float = 1.2, sigma_y: float = 2.5, U0: floa
     shoal = np.zeros((ny, nx), dtype=bool)
     shoal[y_reef, :] = True
     shoal[y_reef, : x_pass + 1] = False
-    shoal[y_reef, x_strait - half_gap: x_strait + half_gap + 1] = False
+    shoal[y_reef, x_strait - half_gap : x_strait + half_gap + 1] = False
     land = np.zeros((ny, nx), dtype=bool)
     u, v = np.round(np.where(shoal, 0.0, u), decimals), np.round(np.where(shoal, 0.0, v), decimals)
     u, v = np.clip(u, -2.0, 2.0), np.clip(v, -2.0, 2.0)
-    params = {"field": "strait", "V0": V0, "sigma_x": sigma_x, "sigma_y": sigma_y, "U0": U0, "sigma_c": sigma_c,
-              "probe": probe, "y_reef": y_reef, "x_strait": x_strait, "half_gap": half_gap, "x_pass": x_pass}
+    params = {
+        "field": "strait",
+        "V0": V0,
+        "sigma_x": sigma_x,
+        "sigma_y": sigma_y,
+        "U0": U0,
+        "sigma_c": sigma_c,
+        "probe": probe,
+        "y_reef": y_reef,
+        "x_strait": x_strait,
+        "half_gap": half_gap,
+        "x_pass": x_pass,
+    }
     return {"u": u, "v": v, "land": land, "shoal": shoal, "max_push_cells": 2, "params": params}
 
 

@@ -108,7 +108,14 @@ def make_sequential_problem(num_robots: int = 2, num_tasks: int = 10, name: str 
     def sample_hidden(rng: np.random.Generator):
         return [float(rng.random())]  # the human's true θ, uniform as the prior
 
-    return Problem(name or f"seq_{num_robots}x{num_tasks}", model, model.exact_belief(),
-                   joint_state(model.robots, [0] * num_robots), sample_hidden, max_steps=num_tasks,
-                   timeout_is_failure=False, finite_horizon=True,
-                   info={"tasks": [[k.reward for k in task_list(i, num_tasks)] for i in range(num_robots)]})
+    return Problem(
+        name or f"seq_{num_robots}x{num_tasks}",
+        model,
+        model.exact_belief(),
+        joint_state(model.robots, [0] * num_robots),
+        sample_hidden,
+        max_steps=num_tasks,
+        timeout_is_failure=False,
+        finite_horizon=True,
+        info={"tasks": [[k.reward for k in task_list(i, num_tasks)] for i in range(num_robots)]},
+    )

@@ -56,21 +56,43 @@ def make_skill_chain(num_params: int, num_tasks: int = 12, seed: int = 0, degree
     for k in range(num_tasks):
         i = k % num_params
         ok = BernsteinPoly([lo[k], hi[k]], "box", 1)
-        rows[(k, HUMAN)] = {k + 1: FactoredPoly({(i,): ok}, num_params),
-                            k: FactoredPoly({(i,): 1.0 - ok}, num_params)}
+        rows[(k, HUMAN)] = {k + 1: FactoredPoly({(i,): ok}, num_params), k: FactoredPoly({(i,): 1.0 - ok}, num_params)}
         rows[(k, ROBOT)] = {k + 1: float(robot[k]), k: 1.0 - float(robot[k])}
         rewards[(k, HUMAN)] = rewards[(k, ROBOT)] = -1.0
-    m = HPPMDP(num_tasks + 1, 2, rows, rewards, domain="box", dim=num_params, discount=1.0,
-               groups=[[i] for i in range(num_params)], degree_cap=degree_cap)
-    m.info = {"num_params": num_params, "num_tasks": num_tasks, "lo": lo.tolist(), "hi": hi.tolist(),
-              "robot": robot.tolist()}
+    m = HPPMDP(
+        num_tasks + 1,
+        2,
+        rows,
+        rewards,
+        domain="box",
+        dim=num_params,
+        discount=1.0,
+        groups=[[i] for i in range(num_params)],
+        degree_cap=degree_cap,
+    )
+    m.info = {
+        "num_params": num_params,
+        "num_tasks": num_tasks,
+        "lo": lo.tolist(),
+        "hi": hi.tolist(),
+        "robot": robot.tolist(),
+    }
     return m
 
 
-def make_skill_chain_problem(num_params: int = 2, num_tasks: int = 12, seed: int = 0, max_steps: int = 60,
-                             degree_cap: int | None = None) -> Problem:
+def make_skill_chain_problem(
+    num_params: int = 2, num_tasks: int = 12, seed: int = 0, max_steps: int = 60, degree_cap: int | None = None
+) -> Problem:
     """The chain as an episode: θ ~ U[0, 1]^N per run; failing to finish in ``max_steps`` fails."""
     model = make_skill_chain(num_params, num_tasks, seed, degree_cap)
-    return Problem(name=f"skill_chain_n{num_params}", model=model, prior=model.exact_belief(), initial_state=0,
-                   sample_hidden=lambda rng: rng.random(num_params).tolist(), max_steps=max_steps,
-                   timeout_is_failure=True, finite_horizon=False, info={**model.info, "seed": seed})
+    return Problem(
+        name=f"skill_chain_n{num_params}",
+        model=model,
+        prior=model.exact_belief(),
+        initial_state=0,
+        sample_hidden=lambda rng: rng.random(num_params).tolist(),
+        max_steps=max_steps,
+        timeout_is_failure=True,
+        finite_horizon=False,
+        info={**model.info, "seed": seed},
+    )

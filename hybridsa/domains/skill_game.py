@@ -37,9 +37,9 @@ from hybridsa.types import Problem, check_index
 
 BIRDS, PIGS, BONUS = 5, 6, 10.0
 SHIELDS = (0, 0, 1, 1, 2, 2)
-HUMAN, AUTO = 0, 1            # actions
-LOW, HIGH = 0, 1              # human profile states
-PLAYERS = ("unskilled", "skilled", "auto")   # human LOW, human HIGH, autonomy
+HUMAN, AUTO = 0, 1  # actions
+LOW, HIGH = 0, 1  # human profile states
+PLAYERS = ("unskilled", "skilled", "auto")  # human LOW, human HIGH, autonomy
 
 HIT = {"skilled": (0.9, 0.8, 0.7), "unskilled": (0.6, 0.2, 0.1), "auto": (0.85, 0.3, 0.15)}
 COLLAPSE = {"skilled": 0.5, "unskilled": 0.0, "auto": 0.1}
@@ -153,8 +153,7 @@ def make_skill_game(p_m: float = 50.0, games: int = 150, seed: int = 0) -> Compi
     human = Operator("human", ("low", "high"), models[:2], human=True)
     auto = Operator("auto", ("auto",), models[2:])
     terminal = np.array([b == 0 or p == 0 for b, p in space])
-    info = {"p_m": float(p_m), "human": HUMAN, "auto": AUTO, "low": LOW, "high": HIGH,
-            "visit_counts": visits[:2]}
+    info = {"p_m": float(p_m), "human": HUMAN, "auto": AUTO, "low": LOW, "high": HIGH, "visit_counts": visits[:2]}
     prior = [np.array([1.0 - p_m / 100.0, p_m / 100.0]), np.array([1.0])]
     return SOSAS(space, [human, auto], game_reward(space), (BIRDS, PIGS), prior, 1.0, terminal, info).compile()
 
@@ -184,8 +183,9 @@ class SkillGameWorld:
         return s2, (player, shields), float(self.reward[s, s2]), birds - 1 == 0 or not shields, s2
 
 
-def make_skill_game_problem(p_d: float = 50.0, p_m: float | str = "same", games: int = 150, seed: int = 0,
-                            world: str = "simulator") -> Problem:
+def make_skill_game_problem(
+    p_d: float = 50.0, p_m: float | str = "same", games: int = 150, seed: int = 0, world: str = "simulator"
+) -> Problem:
     """A skill-game episode: the human is the skilled player with probability p_d%.
 
     Args:
@@ -204,6 +204,14 @@ def make_skill_game_problem(p_d: float = 50.0, p_m: float | str = "same", games:
         hidden = lambda rng: HIGH if rng.random() < p_d / 100.0 else LOW
     else:
         raise ValueError(f"world must be 'simulator' or 'model', got {world!r}")
-    return Problem(name="skill_game", model=model, prior=model.prior_belief(), initial_state=model.sosas.initial_state,
-                   sample_hidden=hidden, max_steps=BIRDS, timeout_is_failure=False, env=env,
-                   info={"p_d": float(p_d), "p_m": pm, "world": world, "games": games, "seed": seed})
+    return Problem(
+        name="skill_game",
+        model=model,
+        prior=model.prior_belief(),
+        initial_state=model.sosas.initial_state,
+        sample_hidden=hidden,
+        max_steps=BIRDS,
+        timeout_is_failure=False,
+        env=env,
+        info={"p_d": float(p_d), "p_m": pm, "world": world, "games": games, "seed": seed},
+    )

@@ -34,11 +34,13 @@ from hybridsa.types import Problem
 
 NORTH, EAST, SOUTH, WEST, TAG = 0, 1, 2, 3, 4
 MOVES = ((0, 1), (1, 0), (0, -1), (-1, 0))  # (dcol, drow) of N, E, S, W
-MAP = ("xxxxxoooxx",  # row 4 (top)
-       "xxxxxoooxx",
-       "xxxxxoooxx",
-       "oooooooooo",
-       "oooooooooo")  # row 0 (bottom)
+MAP = (
+    "xxxxxoooxx",  # row 4 (top)
+    "xxxxxoooxx",
+    "xxxxxoooxx",
+    "oooooooooo",
+    "oooooooooo",
+)  # row 0 (bottom)
 
 
 def tag_cells(grid=MAP) -> list[tuple[int, int]]:
@@ -59,8 +61,15 @@ class Tag(OutcomeModel):
 
     num_signals = 2
 
-    def __init__(self, move_away: float = 0.8, discount: float = 0.95, step_reward: float = -1.0,
-                 tag_reward: float = 10.0, tag_penalty: float = -10.0, grid=MAP):
+    def __init__(
+        self,
+        move_away: float = 0.8,
+        discount: float = 0.95,
+        step_reward: float = -1.0,
+        tag_reward: float = 10.0,
+        tag_penalty: float = -10.0,
+        grid=MAP,
+    ):
         if not 0.0 <= move_away <= 1.0:
             raise ValueError(f"move_away must lie in [0, 1], got {move_away}")
         self.cells = tag_cells(grid)
@@ -71,8 +80,9 @@ class Tag(OutcomeModel):
         self.discount, self.move_away = float(discount), float(move_away)
         self.step_reward, self.tag_reward, self.tag_penalty = step_reward, tag_reward, tag_penalty
         # neighbour[i][d]: the cell reached from i in direction d (i itself at a wall)
-        self.neighbour = [[self.index.get((c + dc, r + dr), i) for dc, dr in MOVES]
-                          for i, (c, r) in enumerate(self.cells)]
+        self.neighbour = [
+            [self.index.get((c + dc, r + dr), i) for dc, dr in MOVES] for i, (c, r) in enumerate(self.cells)
+        ]
         self._opp = {}  # (robot, opponent) -> [(p, opponent')]
         self._actions = tuple(range(5))
         self.terminal = np.zeros(N, dtype=bool)
@@ -110,8 +120,9 @@ class Tag(OutcomeModel):
         return False
 
 
-def make_tag_problem(robot_start: int = 0, move_away: float = 0.8, discount: float = 0.95,
-                     max_steps: int = 100) -> Problem:
+def make_tag_problem(
+    robot_start: int = 0, move_away: float = 0.8, discount: float = 0.95, max_steps: int = 100
+) -> Problem:
     """Tag as an episode: the opponent starts uniformly over the 29 cells.
 
     Pineau et al. draw the robot's start uniformly too; a Problem has one start state, so it is
@@ -121,8 +132,14 @@ def make_tag_problem(robot_start: int = 0, move_away: float = 0.8, discount: flo
     if not 0 <= robot_start < model.num_states:
         raise ValueError(f"robot_start must be a cell in 0..{model.num_states - 1}, got {robot_start}")
     prior = CategoricalBelief.uniform(model.num_hidden, model)
-    return Problem(name="tag", model=model, prior=prior, initial_state=robot_start,
-                   sample_hidden=lambda rng: int(rng.integers(model.num_hidden)), max_steps=max_steps,
-                   timeout_is_failure=False,
-                   # the parameters, so a net trained on one Tag is refused for another (learn/guided.py)
-                   info={"robot_start": int(robot_start), "move_away": float(move_away), "discount": float(discount)})
+    return Problem(
+        name="tag",
+        model=model,
+        prior=prior,
+        initial_state=robot_start,
+        sample_hidden=lambda rng: int(rng.integers(model.num_hidden)),
+        max_steps=max_steps,
+        timeout_is_failure=False,
+        # the parameters, so a net trained on one Tag is refused for another (learn/guided.py)
+        info={"robot_start": int(robot_start), "move_away": float(move_away), "discount": float(discount)},
+    )

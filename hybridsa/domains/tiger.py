@@ -23,8 +23,14 @@ HEAR_LEFT, HEAR_RIGHT, OPENED = 0, 1, 2
 ACTION_NAMES = ("listen", "open-left", "open-right")
 
 
-def make_tiger(variant: str = "reset", accuracy: float = 0.85, discount: float = 0.95,
-               listen_cost: float = 1.0, tiger_penalty: float = 100.0, treasure: float = 10.0) -> TabularPOMDP:
+def make_tiger(
+    variant: str = "reset",
+    accuracy: float = 0.85,
+    discount: float = 0.95,
+    listen_cost: float = 1.0,
+    tiger_penalty: float = 100.0,
+    treasure: float = 10.0,
+) -> TabularPOMDP:
     """Build the Tiger POMDP.
 
     Args:
@@ -66,8 +72,11 @@ def make_tiger(variant: str = "reset", accuracy: float = 0.85, discount: float =
         O[LISTEN, 1] = 0.0
         O[LISTEN, 1, :, OPENED] = 1.0
     terminal = np.array([False] * S) if variant == "reset" else np.array([False, True])
-    names = {"actions": list(ACTION_NAMES), "hidden": ["tiger-left", "tiger-right"],
-             "observations": ["hear-left", "hear-right", "door-opened"]}
+    names = {
+        "actions": list(ACTION_NAMES),
+        "hidden": ["tiger-left", "tiger-right"],
+        "observations": ["hear-left", "hear-right", "door-opened"],
+    }
     return TabularPOMDP(T, R, O, discount=discount, terminal=terminal, names=names)
 
 
@@ -96,8 +105,9 @@ class ListenTwicePolicy:
         return LISTEN
 
 
-def make_tiger_problem(variant: str = "reset", accuracy: float = 0.85, discount: float = 0.95,
-                       max_steps: int = 10) -> Problem:
+def make_tiger_problem(
+    variant: str = "reset", accuracy: float = 0.85, discount: float = 0.95, max_steps: int = 10
+) -> Problem:
     """Tiger as an episode: uniform prior, tiger placed uniformly, ``max_steps`` real steps.
 
     The continuing ("reset") variant has no failure; the episodic one ends when a door opens.
@@ -106,14 +116,27 @@ def make_tiger_problem(variant: str = "reset", accuracy: float = 0.85, discount:
     horizon is not repeated there: it is ``max_steps``, which checkpoints record and compare apart.
     """
     model = make_tiger(variant, accuracy, discount)
-    return Problem(name=f"tiger-{variant}", model=model, prior=tiger_prior(model), initial_state=0,
-                   sample_hidden=lambda rng: int(rng.integers(2)), max_steps=max_steps,
-                   timeout_is_failure=False, finite_horizon=True, info=tiger_info(model, variant, accuracy))
+    return Problem(
+        name=f"tiger-{variant}",
+        model=model,
+        prior=tiger_prior(model),
+        initial_state=0,
+        sample_hidden=lambda rng: int(rng.integers(2)),
+        max_steps=max_steps,
+        timeout_is_failure=False,
+        finite_horizon=True,
+        info=tiger_info(model, variant, accuracy),
+    )
 
 
 def tiger_info(model: TabularPOMDP, variant: str, accuracy: float) -> dict:
     """The parameters of a Tiger model as scalars; the rewards are read back from ``model.R``, so they
     are the model's whatever defaults :func:`make_tiger` had."""
-    return {"variant": variant, "accuracy": float(accuracy), "discount": float(model.discount),
-            "listen_cost": float(-model.R[0, 0, LISTEN]), "tiger_penalty": float(-model.R[0, 0, OPEN_LEFT]),
-            "treasure": float(model.R[0, 0, OPEN_RIGHT])}
+    return {
+        "variant": variant,
+        "accuracy": float(accuracy),
+        "discount": float(model.discount),
+        "listen_cost": float(-model.R[0, 0, LISTEN]),
+        "tiger_penalty": float(-model.R[0, 0, OPEN_LEFT]),
+        "treasure": float(model.R[0, 0, OPEN_RIGHT]),
+    }

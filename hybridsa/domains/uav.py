@@ -36,8 +36,8 @@ import numpy as np
 from hybridsa.models.momdp import SOSAS, CompiledSOSAS, Operator, StateSpace
 from hybridsa.types import ModelError, Problem
 
-HUMAN, AUTO = 0, 1          # actions: who flies the next task
-ALERT, TIRED = 0, 1         # human profile states
+HUMAN, AUTO = 0, 1  # actions: who flies the next task
+ALERT, TIRED = 0, 1  # human profile states
 P_GOOD = {"alert": 0.9, "tired": 0.3, "auto": 0.6}
 RETAKE_COST, MOVE_COST = 20.0, 60.0
 
@@ -71,7 +71,7 @@ def photo_model(space: StateSpace, p_good: float) -> np.ndarray:
         if all(gp):
             P[s, s] = 1.0
             continue
-        target = node if not gp[node] else (node + 1) % n   # retake here, or fly the next leg
+        target = node if not gp[node] else (node + 1) % n  # retake here, or fly the next leg
         if gp[target]:
             P[s, space.encode((f"W{target + 1}", *gp))] = 1.0
             continue
@@ -88,9 +88,15 @@ def uav_reward(space: StateSpace, retake_cost: float = RETAKE_COST, move_cost: f
     return np.where(node[:, None] == node[None, :], -retake_cost, -move_cost)
 
 
-def make_uav(n_f: float = 3.0, num_waypoints: int = 4, p_alert: float = P_GOOD["alert"],
-             p_tired: float = P_GOOD["tired"], p_auto: float = P_GOOD["auto"],
-             retake_cost: float = RETAKE_COST, move_cost: float = MOVE_COST) -> CompiledSOSAS:
+def make_uav(
+    n_f: float = 3.0,
+    num_waypoints: int = 4,
+    p_alert: float = P_GOOD["alert"],
+    p_tired: float = P_GOOD["tired"],
+    p_auto: float = P_GOOD["auto"],
+    retake_cost: float = RETAKE_COST,
+    move_cost: float = MOVE_COST,
+) -> CompiledSOSAS:
     """The UAV SO-SAS MOMDP (Example 5), compiled.
 
     Args:
@@ -103,20 +109,40 @@ def make_uav(n_f: float = 3.0, num_waypoints: int = 4, p_alert: float = P_GOOD["
     """
     space = uav_space(num_waypoints)
     q = fatigue_probability(n_f)
-    human = Operator("human", ("alert", "tired"),
-                     np.stack([photo_model(space, p_alert), photo_model(space, p_tired)]),
-                     active=np.array([[1.0 - q, q], [0.0, 1.0]]), dormant=np.eye(2), human=True)
+    human = Operator(
+        "human",
+        ("alert", "tired"),
+        np.stack([photo_model(space, p_alert), photo_model(space, p_tired)]),
+        active=np.array([[1.0 - q, q], [0.0, 1.0]]),
+        dormant=np.eye(2),
+        human=True,
+    )
     auto = Operator("auto", ("auto",), photo_model(space, p_auto)[None])
     gp = np.array([all(space.decode(s)[1:]) for s in range(space.size)])
     start = ("W1",) + (0,) * num_waypoints
-    info = {"n_f": float(n_f), "human": HUMAN, "auto": AUTO, "alert": ALERT, "tired": TIRED,
-            "num_waypoints": num_waypoints}
-    return SOSAS(space, [human, auto], uav_reward(space, retake_cost, move_cost), start,
-                 prior=[np.array([1.0, 0.0]), np.array([1.0])], discount=1.0, terminal=gp, info=info).compile()
+    info = {
+        "n_f": float(n_f),
+        "human": HUMAN,
+        "auto": AUTO,
+        "alert": ALERT,
+        "tired": TIRED,
+        "num_waypoints": num_waypoints,
+    }
+    return SOSAS(
+        space,
+        [human, auto],
+        uav_reward(space, retake_cost, move_cost),
+        start,
+        prior=[np.array([1.0, 0.0]), np.array([1.0])],
+        discount=1.0,
+        terminal=gp,
+        info=info,
+    ).compile()
 
 
-def make_uav_problem(n_f_d: float = 3.0, n_f_m: float | str = "same", num_waypoints: int = 4,
-                     max_steps: int = 100) -> Problem:
+def make_uav_problem(
+    n_f_d: float = 3.0, n_f_m: float | str = "same", num_waypoints: int = 4, max_steps: int = 100
+) -> Problem:
     """A UAV episode: the world fatigues with n_f^d, the planner's model with n_f^m.
 
     Args:
@@ -132,6 +158,14 @@ def make_uav_problem(n_f_d: float = 3.0, n_f_m: float | str = "same", num_waypoi
     nf_m = float(n_f_d) if n_f_m in ("same", None) else float(n_f_m)
     model = make_uav(nf_m, num_waypoints)
     env = model if nf_m == float(n_f_d) else make_uav(float(n_f_d), num_waypoints)
-    return Problem(name="uav", model=model, prior=model.prior_belief(), initial_state=model.sosas.initial_state,
-                   sample_hidden=lambda rng: ALERT, max_steps=max_steps, timeout_is_failure=True, env=env,
-                   info={"n_f_d": float(n_f_d), "n_f_m": nf_m, "num_waypoints": num_waypoints})
+    return Problem(
+        name="uav",
+        model=model,
+        prior=model.prior_belief(),
+        initial_state=model.sosas.initial_state,
+        sample_hidden=lambda rng: ALERT,
+        max_steps=max_steps,
+        timeout_is_failure=True,
+        env=env,
+        info={"n_f_d": float(n_f_d), "n_f_m": nf_m, "num_waypoints": num_waypoints},
+    )

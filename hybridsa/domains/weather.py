@@ -78,6 +78,7 @@ def move_outcomes(weather: str, x: int, y: int, a: int) -> dict[tuple[int, int],
 
     def add(c, p):
         out[c] = out.get(c, 0.0) + p
+
     if weather == "dry":
         add(one, 0.95), add(stay, 0.05)
     elif weather == "wet":
@@ -123,6 +124,13 @@ def make_weather_problem(max_steps: int = 60) -> Problem:
     terminal[_cell(*GOAL)] = True
     model = mixture_hppmdp(weather_mdps(), -np.ones((S, 4)), terminal=terminal)
     model.info = {"start": START, "goal": GOAL, "components": list(WEATHERS)}
-    return Problem(name="weather", model=model, prior=model.exact_belief(), initial_state=_cell(*START),
-                   sample_hidden=dirichlet_hidden(3), max_steps=max_steps, timeout_is_failure=True,
-                   info=dict(model.info))
+    return Problem(
+        name="weather",
+        model=model,
+        prior=model.exact_belief(),
+        initial_state=_cell(*START),
+        sample_hidden=dirichlet_hidden(3),
+        max_steps=max_steps,
+        timeout_is_failure=True,
+        info=dict(model.info),
+    )

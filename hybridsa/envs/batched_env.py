@@ -42,7 +42,9 @@ class BatchedBeliefEnv(EnvBase):
         B = torch.Size([n])
         self.observation_spec = Composite(
             observation=Unbounded(shape=(n, D), dtype=torch.float32, device=device),
-            action_mask=Bounded(low=0, high=1, shape=(n, A), dtype=torch.bool, device=device), shape=B)
+            action_mask=Bounded(low=0, high=1, shape=(n, A), dtype=torch.bool, device=device),
+            shape=B,
+        )
         self.action_spec = Categorical(n=A, shape=B, dtype=torch.int64, device=device)
         self.reward_spec = Unbounded(shape=(n, 1), dtype=torch.float32, device=device)
         flag = lambda: Categorical(n=2, shape=(n, 1), dtype=torch.bool, device=device)
@@ -81,14 +83,19 @@ class BatchedBeliefEnv(EnvBase):
             self._restart(int(i))
         obs, mask = self._observe()
         z = np.zeros(self.n, dtype=bool)
-        return TensorDict({"observation": obs, "action_mask": mask, **self._flags(z, z, z)},
-                          batch_size=self.batch_size, device=self.device)
+        return TensorDict(
+            {"observation": obs, "action_mask": mask, **self._flags(z, z, z)},
+            batch_size=self.batch_size,
+            device=self.device,
+        )
 
     def _step(self, tensordict: TensorDict) -> TensorDict:
         A = self.model.num_actions
         # every copy's action checked before any copy steps: a bad batch moves no world
-        actions = [check_index(int(a), A, f"action of copy {i}", "BatchedBeliefEnv.step")
-                   for i, a in enumerate(tensordict["action"].reshape(self.n).tolist())]
+        actions = [
+            check_index(int(a), A, f"action of copy {i}", "BatchedBeliefEnv.step")
+            for i, a in enumerate(tensordict["action"].reshape(self.n).tolist())
+        ]
         rew, term, trunc = np.zeros(self.n, dtype=np.float32), np.zeros(self.n, bool), np.zeros(self.n, bool)
         for i, a in enumerate(actions):
             s = self._s[i]
@@ -98,8 +105,16 @@ class BatchedBeliefEnv(EnvBase):
             rew[i], term[i] = r, done
             trunc[i] = (not done) and self._t[i] >= self.problem.max_steps
         obs, mask = self._observe()
-        return TensorDict({"observation": obs, "action_mask": mask, "reward": torch.as_tensor(rew).reshape(self.n, 1),
-                           **self._flags(term | trunc, term, trunc)}, batch_size=self.batch_size, device=self.device)
+        return TensorDict(
+            {
+                "observation": obs,
+                "action_mask": mask,
+                "reward": torch.as_tensor(rew).reshape(self.n, 1),
+                **self._flags(term | trunc, term, trunc),
+            },
+            batch_size=self.batch_size,
+            device=self.device,
+        )
 
     def _set_seed(self, seed: int | None):
         base = 0 if seed is None else int(seed)

@@ -57,8 +57,10 @@ class PPOConfig:
 
     def __post_init__(self):
         if self.frames < self.frames_per_batch or self.frames_per_batch < self.minibatch or self.minibatch < 1:
-            raise ValueError(f"PPOConfig needs frames >= frames_per_batch >= minibatch >= 1, got {self.frames}, "
-                             f"{self.frames_per_batch}, {self.minibatch}")
+            raise ValueError(
+                f"PPOConfig needs frames >= frames_per_batch >= minibatch >= 1, got {self.frames}, "
+                f"{self.frames_per_batch}, {self.minibatch}"
+            )
         self.hidden = tuple(int(h) for h in self.hidden)
 
 
@@ -95,16 +97,26 @@ def train_ppo(problem: Problem, cfg: PPOConfig | None = None, seed: int = 0, pat
     env = BatchedBeliefEnv(problem, cfg.n_envs, spec=spec, seed=seed)
     D, A = env.encoder.size, problem.model.num_actions
     actor_net = mlp(D, cfg.hidden, A)
-    actor = ProbabilisticActor(TensorDictModule(actor_net, in_keys=["observation"], out_keys=["logits"]),
-                               in_keys={"logits": "logits", "mask": "action_mask"}, out_keys=["action"],
-                               distribution_class=MaskedCategorical, return_log_prob=True)
+    actor = ProbabilisticActor(
+        TensorDictModule(actor_net, in_keys=["observation"], out_keys=["logits"]),
+        in_keys={"logits": "logits", "mask": "action_mask"},
+        out_keys=["action"],
+        distribution_class=MaskedCategorical,
+        return_log_prob=True,
+    )
     critic = ValueOperator(mlp(D, cfg.hidden, 1), in_keys=["observation"])
     gae = GAE(gamma=problem.model.discount, lmbda=cfg.gae_lambda, value_network=critic, average_gae=True)
-    loss = ClipPPOLoss(actor, critic, clip_epsilon=cfg.clip, entropy_coeff=cfg.entropy, critic_coeff=1.0,
-                       loss_critic_type="smooth_l1")
+    loss = ClipPPOLoss(
+        actor, critic, clip_epsilon=cfg.clip, entropy_coeff=cfg.entropy, critic_coeff=1.0, loss_critic_type="smooth_l1"
+    )
     opt = torch.optim.Adam(loss.parameters(), lr=cfg.lr)
-    collector = Collector(env, actor, frames_per_batch=cfg.frames_per_batch, total_frames=cfg.frames,
-                          auto_register_policy_transforms=False)
+    collector = Collector(
+        env,
+        actor,
+        frames_per_batch=cfg.frames_per_batch,
+        total_frames=cfg.frames,
+        auto_register_policy_transforms=False,
+    )
     record, t0, frames = [], time.perf_counter(), 0
     for data in collector:
         frames += data.numel()
@@ -122,13 +134,22 @@ def train_ppo(problem: Problem, cfg: PPOConfig | None = None, seed: int = 0, pat
                 opt.step()
         collector.update_policy_weights_()
         if log is not None and len(record) % 10 == 0:
-            log(f"ppo {problem.name}: {frames} frames, mean reward/step {record[-1]:.3f}, "
-                f"{time.perf_counter() - t0:.0f} s")
+            log(
+                f"ppo {problem.name}: {frames} frames, mean reward/step {record[-1]:.3f}, "
+                f"{time.perf_counter() - t0:.0f} s"
+            )
     collector.shutdown()
-    payload = {"kind": "ppo", "problem": problem.name, "features": asdict(spec), "hidden": list(cfg.hidden),
-               "obs_dim": D, "num_actions": A, "actor": actor_net.state_dict(), "config": asdict(cfg),
-               "train": {"frames": frames, "seconds": time.perf_counter() - t0, "seed": seed,
-                         "batch_return": record}}
+    payload = {
+        "kind": "ppo",
+        "problem": problem.name,
+        "features": asdict(spec),
+        "hidden": list(cfg.hidden),
+        "obs_dim": D,
+        "num_actions": A,
+        "actor": actor_net.state_dict(),
+        "config": asdict(cfg),
+        "train": {"frames": frames, "seconds": time.perf_counter() - t0, "seed": seed, "batch_return": record},
+    }
     if path is not None:
         save_checkpoint(path, payload)
     return payload
@@ -148,12 +169,15 @@ class PPOPlanner:
         if payload["problem"] != problem.name:
             raise CheckpointError(f"PPO checkpoint was trained on {payload['problem']!r}, not {problem.name!r}")
         self.problem, self.model = problem, problem.model
-        self.encoder = FeatureEncoder(problem.model, problem.prior, FeatureSpec(**payload["features"]),
-                                      initial_state=problem.initial_state)
+        self.encoder = FeatureEncoder(
+            problem.model, problem.prior, FeatureSpec(**payload["features"]), initial_state=problem.initial_state
+        )
         if self.encoder.size != payload["obs_dim"] or self.model.num_actions != payload["num_actions"]:
-            raise CheckpointError(f"PPO checkpoint expects {payload['obs_dim']} features and "
-                                  f"{payload['num_actions']} actions, the problem gives {self.encoder.size} and "
-                                  f"{self.model.num_actions}")
+            raise CheckpointError(
+                f"PPO checkpoint expects {payload['obs_dim']} features and "
+                f"{payload['num_actions']} actions, the problem gives {self.encoder.size} and "
+                f"{self.model.num_actions}"
+            )
         self.net = mlp(payload["obs_dim"], tuple(payload["hidden"]), payload["num_actions"])
         self.net.load_state_dict(payload["actor"])
         self.net.eval()

@@ -46,7 +46,8 @@ class BeliefEnv(EnvBase):
         self.observation_spec = Composite(
             observation=Unbounded(shape=(D,), dtype=torch.float32, device=device),
             action_mask=Bounded(low=0, high=1, shape=(A,), dtype=torch.bool, device=device),
-            shape=torch.Size([]))
+            shape=torch.Size([]),
+        )
         self.action_spec = Categorical(n=A, shape=torch.Size([]), dtype=torch.int64, device=device)
         self.reward_spec = Unbounded(shape=(1,), dtype=torch.float32, device=device)
         flag = lambda: Categorical(n=2, shape=(1,), dtype=torch.bool, device=device)
@@ -67,11 +68,17 @@ class BeliefEnv(EnvBase):
     def _reset(self, tensordict=None, **kwargs) -> TensorDict:
         self._s, self._belief, self._t = self.problem.initial_state, self.problem.prior, 0
         self._x = self.problem.sample_hidden(self._np_rng)
-        return TensorDict({"observation": self._obs(), "action_mask": self._mask(self._s),
-                           "done": torch.zeros(1, dtype=torch.bool, device=self.device),
-                           "terminated": torch.zeros(1, dtype=torch.bool, device=self.device),
-                           "truncated": torch.zeros(1, dtype=torch.bool, device=self.device)},
-                          batch_size=torch.Size([]), device=self.device)
+        return TensorDict(
+            {
+                "observation": self._obs(),
+                "action_mask": self._mask(self._s),
+                "done": torch.zeros(1, dtype=torch.bool, device=self.device),
+                "terminated": torch.zeros(1, dtype=torch.bool, device=self.device),
+                "truncated": torch.zeros(1, dtype=torch.bool, device=self.device),
+            },
+            batch_size=torch.Size([]),
+            device=self.device,
+        )
 
     def _step(self, tensordict: TensorDict) -> TensorDict:
         # checked here: a model's step may not check (or may wrap a negative index), and the
@@ -83,10 +90,18 @@ class BeliefEnv(EnvBase):
         self._s, self._x, self._t = s2, x2, self._t + 1
         truncated = (not done) and self._t >= self.problem.max_steps
         flag = lambda v: torch.tensor([bool(v)], dtype=torch.bool, device=self.device)
-        return TensorDict({"observation": self._obs(), "action_mask": self._mask(s2),
-                           "reward": torch.tensor([float(r)], dtype=torch.float32, device=self.device),
-                           "done": flag(done or truncated), "terminated": flag(done), "truncated": flag(truncated)},
-                          batch_size=torch.Size([]), device=self.device)
+        return TensorDict(
+            {
+                "observation": self._obs(),
+                "action_mask": self._mask(s2),
+                "reward": torch.tensor([float(r)], dtype=torch.float32, device=self.device),
+                "done": flag(done or truncated),
+                "terminated": flag(done),
+                "truncated": flag(truncated),
+            },
+            batch_size=torch.Size([]),
+            device=self.device,
+        )
 
     def _set_seed(self, seed: int | None):
         self._np_rng, self._rng = make_rngs(0 if seed is None else int(seed))

@@ -26,16 +26,19 @@ register_configs()
 def report(cfg: DictConfig, summary: dict, out: str) -> None:
     """Print the summary rows, where the files went, and the exact optimum / regret line."""
     for row in summary["rows"]:
-        print(f"  {row['planner']:>14s} {row['setting']}  mean={row['mean']:9.3f}  "
-              f"95% CI [{row['ci95_low']:.3f}, {row['ci95_high']:.3f}]  n={row['n']}")
+        print(
+            f"  {row['planner']:>14s} {row['setting']}  mean={row['mean']:9.3f}  "
+            f"95% CI [{row['ci95_low']:.3f}, {row['ci95_high']:.3f}]  n={row['n']}"
+        )
     print(f"results written to {out} (episodes.csv, summary.json, {summary['experiment']}.png)")
     for ref in summary.get("reference", []):
-        print(f"exact optimum V* = {ref['value']:.4f} at {ref['setting'] or 'the default setting'} "
-              f"({ref['entries']} belief-tree entries)")
+        print(
+            f"exact optimum V* = {ref['value']:.4f} at {ref['setting'] or 'the default setting'} "
+            f"({ref['entries']} belief-tree entries)"
+        )
     if summary.get("reference"):
         b = smallest_zero_regret_budget(summary, cfg.planner.name, cfg.domain.name)
-        print(f"smallest_zero_regret_budget[{cfg.domain.name}]={b}  "
-              f"({zero_regret_margin(summary, cfg.domain.name)})")
+        print(f"smallest_zero_regret_budget[{cfg.domain.name}]={b}  ({zero_regret_margin(summary, cfg.domain.name)})")
 
 
 class RunDirCheck(Callback):

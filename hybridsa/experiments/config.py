@@ -20,12 +20,12 @@ from hybridsa.runs.validate import rule
 @dataclass
 class ExperimentConfig:
     """Attributes:
-        name: the experiment's label (results, figure file name).
-        sweep: ``{config.path: [values]}`` swept in a grid; the last path component names the
-            value in the ``setting`` column.
-        plot: figure options (x, y: "return" or "regret", logx, xlabel, ylabel, title).
-        reference: "exact" adds the exact Bayes-optimal root value V* of each setting to the
-            summary and a regret (V* - mean return, with its 95% interval) to every row.
+    name: the experiment's label (results, figure file name).
+    sweep: ``{config.path: [values]}`` swept in a grid; the last path component names the
+        value in the ``setting`` column.
+    plot: figure options (x, y: "return" or "regret", logx, xlabel, ylabel, title).
+    reference: "exact" adds the exact Bayes-optimal root value V* of each setting to the
+        summary and a regret (V* - mean return, with its 95% interval) to every row.
     """
 
     name: str = MISSING
@@ -37,20 +37,20 @@ class ExperimentConfig:
 @dataclass
 class EvalSettings:
     """Attributes:
-        episodes: episodes per (planner, setting).
-        seed: base seed; episode i uses seed ``seed * 1_000_000 + i`` for every planner.
-        progress: show a tqdm bar (off when the CI environment variable is set).
-        workers: episodes run in this many worker processes (1: in-process); results do not
-            depend on it, only the row order of episodes.csv does.
-        seed_per_setting: give every swept setting (budgets excluded) its own episode seeds, so a
-            sweep over random instances (maps) does not replay the same worlds in each.
-        equal_total_time: with seconds budgets, the real belief update is charged to the next
-            decision's budget (``run_episode(charge_belief_update=True)``): equal *total* time per
-            decision, as the seed compares beliefs; summary.json splits the time either way.
-        interleave: run the episodes seed by seed (every planner on seed i before seed i + 1) instead of
-            planner by planner, so that with seconds budgets on a shared machine every planner meets the
-            same load over the run (paired rows then also run minutes, not hours, apart). Results do not
-            depend on it, only the row order of episodes.csv does.
+    episodes: episodes per (planner, setting).
+    seed: base seed; episode i uses seed ``seed * 1_000_000 + i`` for every planner.
+    progress: show a tqdm bar (off when the CI environment variable is set).
+    workers: episodes run in this many worker processes (1: in-process); results do not
+        depend on it, only the row order of episodes.csv does.
+    seed_per_setting: give every swept setting (budgets excluded) its own episode seeds, so a
+        sweep over random instances (maps) does not replay the same worlds in each.
+    equal_total_time: with seconds budgets, the real belief update is charged to the next
+        decision's budget (``run_episode(charge_belief_update=True)``): equal *total* time per
+        decision, as the seed compares beliefs; summary.json splits the time either way.
+    interleave: run the episodes seed by seed (every planner on seed i before seed i + 1) instead of
+        planner by planner, so that with seconds budgets on a shared machine every planner meets the
+        same load over the run (paired rows then also run minutes, not hours, apart). Results do not
+        depend on it, only the row order of episodes.csv does.
     """
 
     episodes: int = field(default=20, metadata=rule(ge=1))

@@ -47,8 +47,15 @@ class TostResult:
     equivalent: bool
 
 
-def tost(diffs=None, *, mean: float | None = None, sem: float | None = None, n: int | None = None,
-         margin: float, alpha: float = 0.05) -> TostResult:
+def tost(
+    diffs=None,
+    *,
+    mean: float | None = None,
+    sem: float | None = None,
+    n: int | None = None,
+    margin: float,
+    alpha: float = 0.05,
+) -> TostResult:
     """TOST equivalence test of paired differences against ``±margin``.
 
     Args:
@@ -81,8 +88,19 @@ def tost(diffs=None, *, mean: float | None = None, sem: float | None = None, n: 
         p_hi = float(stats.t.cdf((mean - margin) / sem, df))
     half = float(stats.t.ppf(1 - alpha, df)) * sem
     p = max(p_lo, p_hi)
-    return TostResult(float(mean), float(sem), int(n), float(margin), p_lo, p_hi, p,
-                      float(mean) - half, float(mean) + half, alpha, bool(p < alpha))
+    return TostResult(
+        float(mean),
+        float(sem),
+        int(n),
+        float(margin),
+        p_lo,
+        p_hi,
+        p,
+        float(mean) - half,
+        float(mean) + half,
+        alpha,
+        bool(p < alpha),
+    )
 
 
 def sem_from_ci(low: float, high: float, n: int, level: float = 0.95) -> float:

@@ -97,11 +97,12 @@ def checkpoint_hashes(cfg: DictConfig) -> dict[str, dict[str, dict[str, str]]]:
                         digests[path] = _sha256(path)
                     except OSError as err:
                         where = f" (at sweep point {named})" if named else ""
-                        raise ConfigError(f"{ckey}: checkpoint {value!r}{where} cannot be read: "
-                                          f"{err.strerror or err} (train one with python train/train.py "
-                                          "domain=<domain>, or pass checkpoint=PATH)") from None
-                out.setdefault(f"{pcfg.name} {setting_json(named)}", {})[ckey] = {"path": path,
-                                                                                  "sha256": digests[path]}
+                        raise ConfigError(
+                            f"{ckey}: checkpoint {value!r}{where} cannot be read: "
+                            f"{err.strerror or err} (train one with python train/train.py "
+                            "domain=<domain>, or pass checkpoint=PATH)"
+                        ) from None
+                out.setdefault(f"{pcfg.name} {setting_json(named)}", {})[ckey] = {"path": path, "sha256": digests[path]}
     return out
 
 
@@ -135,8 +136,10 @@ def _changed_checkpoints(theirs: dict, mine: dict) -> list[str]:
             old, new = theirs[row][ckey], mine[row][ckey]
             if old["sha256"] != new["sha256"]:
                 moved = "" if old["path"] == new["path"] else f" (was {old['path']})"
-                lines.append(f"  {ckey} = {new['path']}{moved} for row {row}: sha256 {old['sha256'][:12]}... "
-                             f"when its episodes ran, {new['sha256'][:12]}... now")
+                lines.append(
+                    f"  {ckey} = {new['path']}{moved} for row {row}: sha256 {old['sha256'][:12]}... "
+                    f"when its episodes ran, {new['sha256'][:12]}... now"
+                )
     return lines
 
 
@@ -178,17 +181,30 @@ def check_fingerprint(cfg: DictConfig, out: Path, checkpoints: dict | None = Non
     theirs_cfg, theirs_ck = _split_fingerprint(theirs)
     if theirs_cfg != mine_cfg:
         import difflib
-        diff = "".join(list(difflib.unified_diff(theirs_cfg.splitlines(True), mine_cfg.splitlines(True),
-                                                 "finished episodes", "this run"))[:40])
-        raise ValueError(f"{out} holds episodes of a different config; resuming would mix them. "
-                         f"Use another hydra.run.dir, or delete the directory.\n{diff}")
+
+        diff = "".join(
+            list(
+                difflib.unified_diff(
+                    theirs_cfg.splitlines(True), mine_cfg.splitlines(True), "finished episodes", "this run"
+                )
+            )[:40]
+        )
+        raise ValueError(
+            f"{out} holds episodes of a different config; resuming would mix them. "
+            f"Use another hydra.run.dir, or delete the directory.\n{diff}"
+        )
     changed = _changed_checkpoints(theirs_ck or {}, checkpoints)
     if changed:
-        raise ValueError(f"{out} holds episodes played by other checkpoint content; resuming would mix two nets. "
-                         "Restore the file, or use another hydra.run.dir.\n" + "\n".join(changed))
+        raise ValueError(
+            f"{out} holds episodes played by other checkpoint content; resuming would mix two nets. "
+            "Restore the file, or use another hydra.run.dir.\n" + "\n".join(changed)
+        )
     if theirs_ck is None and checkpoints:
-        log.warning("%s was written before checkpoint contents were fingerprinted: the nets of its finished "
-                    "episodes cannot be checked; this run's are recorded from now on", out)
+        log.warning(
+            "%s was written before checkpoint contents were fingerprinted: the nets of its finished "
+            "episodes cannot be checked; this run's are recorded from now on",
+            out,
+        )
     merged = {row: dict((theirs_ck or {}).get(row, {}), **ck) for row, ck in checkpoints.items()}
     merged.update({row: ck for row, ck in (theirs_ck or {}).items() if row not in merged})
     atomic_write_text(path, fingerprint_text(mine_cfg, merged))

@@ -16,8 +16,9 @@ def _budgets(pcfg: DictConfig, main_budgets: list, key: str) -> list:
         return [None]
     if pcfg.budget is None:
         return main_budgets
-    return parse_budget(OmegaConf.to_container(pcfg.budget) if OmegaConf.is_list(pcfg.budget) else pcfg.budget,
-                        f"{key}.budget")
+    return parse_budget(
+        OmegaConf.to_container(pcfg.budget) if OmegaConf.is_list(pcfg.budget) else pcfg.budget, f"{key}.budget"
+    )
 
 
 def grid(cfg: DictConfig) -> list[dict]:

@@ -26,11 +26,27 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-_COLUMNS_V1 = ["experiment", "domain", "planner", "belief", "setting", "seed", "return", "steps", "failed",
-               "mean_decision_seconds", "simulations"]
+_COLUMNS_V1 = [
+    "experiment",
+    "domain",
+    "planner",
+    "belief",
+    "setting",
+    "seed",
+    "return",
+    "steps",
+    "failed",
+    "mean_decision_seconds",
+    "simulations",
+]
 # Added columns: the search back end, the real belief's particle events, the time split of a decision.
-_ADDED = {"engine": "python", "reinvigorations": "0", "deprivations": "0", "update_seconds": "nan",
-          "sampling_seconds": "nan"}
+_ADDED = {
+    "engine": "python",
+    "reinvigorations": "0",
+    "deprivations": "0",
+    "update_seconds": "nan",
+    "sampling_seconds": "nan",
+}
 COLUMNS = _COLUMNS_V1 + list(_ADDED)
 #: Wall-time columns: they differ between any two runs of the same episode.
 TIME_COLUMNS = ("mean_decision_seconds", "update_seconds", "sampling_seconds")
@@ -109,11 +125,20 @@ class EpisodesFile:
             self.duplicates += 1
             differing += any(first[c] != typed[c] and not _both_nan(first[c], typed[c]) for c in _RESULT_COLUMNS)
         if self.duplicates:
-            note = (f"; {differing} of them differ in results (seconds budgets make an episode depend on the "
-                    "machine's load)") if differing else ""
-            warnings.warn(f"{self.path} holds {self.duplicates} duplicated episode rows (an episode's domain, planner, "
-                          f"setting and seed again); the first copy of each is used, so no episode is counted "
-                          f"twice{note}", stacklevel=3)
+            note = (
+                (
+                    f"; {differing} of them differ in results (seconds budgets make an episode depend on the "
+                    "machine's load)"
+                )
+                if differing
+                else ""
+            )
+            warnings.warn(
+                f"{self.path} holds {self.duplicates} duplicated episode rows (an episode's domain, planner, "
+                f"setting and seed again); the first copy of each is used, so no episode is counted "
+                f"twice{note}",
+                stacklevel=3,
+            )
 
     def _rewrite(self, text: str) -> None:
         atomic_write_text(self.path, text)
@@ -242,26 +267,28 @@ def summarise(rows: Iterable[dict], experiment: str) -> dict:
         mean = float(ret.mean())
         sem = float(ret.std(ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
         half = float(stats.t.ppf(0.975, n - 1) * sem) if n > 1 else float("nan")
-        out.append({
-            "domain": domain,
-            "planner": planner,
-            "setting": json.loads(setting),
-            "n": n,
-            "mean": mean,
-            "sem": sem,
-            "ci95_low": mean - half,
-            "ci95_high": mean + half,
-            "failure_rate": float(np.mean([r["failed"] for r in rs])),
-            "mean_decision_seconds": float(np.mean([r["mean_decision_seconds"] for r in rs])),
-            "simulations_per_decision": float(np.mean([r["simulations"] for r in rs])),
-            # the time split of a decision: search (planning wall time, root sampling included),
-            # root sampling alone, and the real belief update that follows it
-            "update_seconds_per_decision": float(np.mean([r.get("update_seconds", math.nan) for r in rs])),
-            "sampling_seconds_per_decision": float(np.mean([r.get("sampling_seconds", math.nan) for r in rs])),
-            "reinvigorations": int(sum(r.get("reinvigorations", 0) for r in rs)),
-            "deprivations": int(sum(r.get("deprivations", 0) for r in rs)),
-            "engines": sorted({r.get("engine", "python") for r in rs}),
-        })
+        out.append(
+            {
+                "domain": domain,
+                "planner": planner,
+                "setting": json.loads(setting),
+                "n": n,
+                "mean": mean,
+                "sem": sem,
+                "ci95_low": mean - half,
+                "ci95_high": mean + half,
+                "failure_rate": float(np.mean([r["failed"] for r in rs])),
+                "mean_decision_seconds": float(np.mean([r["mean_decision_seconds"] for r in rs])),
+                "simulations_per_decision": float(np.mean([r["simulations"] for r in rs])),
+                # the time split of a decision: search (planning wall time, root sampling included),
+                # root sampling alone, and the real belief update that follows it
+                "update_seconds_per_decision": float(np.mean([r.get("update_seconds", math.nan) for r in rs])),
+                "sampling_seconds_per_decision": float(np.mean([r.get("sampling_seconds", math.nan) for r in rs])),
+                "reinvigorations": int(sum(r.get("reinvigorations", 0) for r in rs)),
+                "deprivations": int(sum(r.get("deprivations", 0) for r in rs)),
+                "engines": sorted({r.get("engine", "python") for r in rs}),
+            }
+        )
     return {"experiment": experiment, "rows": out}
 
 
@@ -273,8 +300,9 @@ def _t_interval(x: np.ndarray) -> tuple[float, float, float]:
     return m, m - half, m + half
 
 
-def add_regret(summary: dict, references: list[dict], rows: Iterable[dict] | None = None,
-               exact_planner: str = "exact") -> None:
+def add_regret(
+    summary: dict, references: list[dict], rows: Iterable[dict] | None = None, exact_planner: str = "exact"
+) -> None:
     """Attach the exact optimum and regrets to every summary row of its (domain, setting).
 
     * ``regret`` = V* - mean return, its interval mirrored from the return's;
@@ -293,12 +321,21 @@ def add_regret(summary: dict, references: list[dict], rows: Iterable[dict] | Non
     def own(setting: dict) -> dict:
         return {k: v for k, v in setting.items() if k != "budget"}
 
-    exact = {(r["domain"], setting_json(own(json.loads(r["setting"]))), r["seed"]): r["return"]
-             for r in rows if r["planner"] == exact_planner}
+    exact = {
+        (r["domain"], setting_json(own(json.loads(r["setting"]))), r["seed"]): r["return"]
+        for r in rows
+        if r["planner"] == exact_planner
+    }
     for row in summary["rows"]:
         base = own(row["setting"])
-        ref = next((r["value"] for r in references
-                    if r["setting"] == base and r.get("domain", row["domain"]) == row["domain"]), None)
+        ref = next(
+            (
+                r["value"]
+                for r in references
+                if r["setting"] == base and r.get("domain", row["domain"]) == row["domain"]
+            ),
+            None,
+        )
         if ref is None:
             continue
         row["reference_value"] = ref
@@ -306,9 +343,14 @@ def add_regret(summary: dict, references: list[dict], rows: Iterable[dict] | Non
         row["regret_ci95_low"] = ref - row["ci95_high"]
         row["regret_ci95_high"] = ref - row["ci95_low"]
         mine = setting_json(row["setting"])
-        diffs = [exact[k] - r["return"] for r in sorted(rows, key=lambda r: r["seed"])  # order-free sums
-                 if r["planner"] == row["planner"] and r["domain"] == row["domain"] and r["setting"] == mine
-                 and (k := (r["domain"], setting_json(base), r["seed"])) in exact]
+        diffs = [
+            exact[k] - r["return"]
+            for r in sorted(rows, key=lambda r: r["seed"])  # order-free sums
+            if r["planner"] == row["planner"]
+            and r["domain"] == row["domain"]
+            and r["setting"] == mine
+            and (k := (r["domain"], setting_json(base), r["seed"])) in exact
+        ]
         if diffs and row["planner"] != exact_planner:
             m, lo, hi = _t_interval(np.array(diffs))
             row.update(paired_regret=m, paired_regret_ci95_low=lo, paired_regret_ci95_high=hi, paired_n=len(diffs))

@@ -70,8 +70,14 @@ def _run_locked(cfg: DictConfig, out: Path, checkpoints: dict) -> dict:
         if cfg.experiment.reference == "exact":
             problem = instantiate(pcfg_root.domain.factory)
             solver = ExactSolver(problem.model, problem.initial_state, problem.prior, problem.max_steps)
-            references.append({"domain": pcfg_root.domain.name, "setting": named, "value": solver.value,
-                               "entries": solver.num_entries})
+            references.append(
+                {
+                    "domain": pcfg_root.domain.name,
+                    "setting": named,
+                    "value": solver.value,
+                    "entries": solver.num_entries,
+                }
+            )
         for key, pcfg, budgets in planner_rows(pcfg_root):
             for budget in budgets:
                 setting = dict(named, **({"budget": budget} if budget is not None else {}))
@@ -123,8 +129,9 @@ def worker_count(requested: int, jobs: int, cpus: int | None = None) -> int:
 _PROBLEMS: dict[str, Problem] = {}  # per process: domain config (YAML) -> built Problem
 
 
-def episode_row(exp: str, root: DictConfig, pcfg: DictConfig, budget, setting: dict, seed: int,
-                 max_steps: int | None = None) -> dict:
+def episode_row(
+    exp: str, root: DictConfig, pcfg: DictConfig, budget, setting: dict, seed: int, max_steps: int | None = None
+) -> dict:
     """Run one episode and return its episodes.csv row (deterministic in ``seed`` alone).
 
     ``max_steps`` cuts the episode short (the smoke test, hybridsa/experiments/smoke.py): the planner is built for
@@ -139,15 +146,30 @@ def episode_row(exp: str, root: DictConfig, pcfg: DictConfig, budget, setting: d
         problem = _with_prior(problem, planner_belief(pcfg, problem, seed=seed * 7919 + 2))
     if max_steps is not None:
         problem = _with_max_steps(problem, max_steps)
-    res = run_episode(problem, planner, None if budget is None else Budget.of(budget), seed,
-                      charge_belief_update=root.eval.equal_total_time)
+    res = run_episode(
+        problem,
+        planner,
+        None if budget is None else Budget.of(budget),
+        seed,
+        charge_belief_update=root.eval.equal_total_time,
+    )
     return {
-        "experiment": exp, "domain": root.domain.name, "planner": pcfg.name,
-        "belief": type(problem.prior).__name__, "setting": setting_json(setting), "seed": seed,
-        "return": repr(res.ret), "steps": res.steps, "failed": res.failed,
-        "mean_decision_seconds": repr(res.mean_decision_seconds), "simulations": repr(res.simulations),
-        "engine": res.engine, "reinvigorations": res.reinvigorations, "deprivations": res.deprivations,
-        "update_seconds": repr(res.update_seconds), "sampling_seconds": repr(res.sampling_seconds),
+        "experiment": exp,
+        "domain": root.domain.name,
+        "planner": pcfg.name,
+        "belief": type(problem.prior).__name__,
+        "setting": setting_json(setting),
+        "seed": seed,
+        "return": repr(res.ret),
+        "steps": res.steps,
+        "failed": res.failed,
+        "mean_decision_seconds": repr(res.mean_decision_seconds),
+        "simulations": repr(res.simulations),
+        "engine": res.engine,
+        "reinvigorations": res.reinvigorations,
+        "deprivations": res.deprivations,
+        "update_seconds": repr(res.update_seconds),
+        "sampling_seconds": repr(res.sampling_seconds),
     }
 
 
@@ -158,8 +180,9 @@ def _parallel_rows(jobs: list, workers: int):
     a ``kill -9`` of the eval would otherwise leave them blocked on the task queue for ever.
     """
     ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=init_worker,
-                             initargs=(os.getpid(),)) as pool:
+    with ProcessPoolExecutor(
+        max_workers=workers, mp_context=ctx, initializer=init_worker, initargs=(os.getpid(),)
+    ) as pool:
         futures = [pool.submit(episode_row, *job) for job in jobs]
         try:
             for fut in as_completed(futures):
@@ -177,14 +200,20 @@ ZERO_REGRET_MARGIN_REL = 0.02
 
 def zero_regret_margin(summary: dict, domain: str | None = None, margin_rel: float = ZERO_REGRET_MARGIN_REL) -> str:
     """The margin of :func:`smallest_zero_regret_budget` in words, for its printout."""
-    values = sorted({abs(r["value"]) * margin_rel for r in summary.get("reference", [])
-                     if domain is None or r.get("domain", domain) == domain})
+    values = sorted(
+        {
+            abs(r["value"]) * margin_rel
+            for r in summary.get("reference", [])
+            if domain is None or r.get("domain", domain) == domain
+        }
+    )
     absolute = f" = {values[0]:.4g}" if len(values) == 1 else ""
     return f"regret < {margin_rel * 100:g} % of |V*|{absolute}, one-sided t-test at 5 %"
 
 
-def smallest_zero_regret_budget(summary: dict, planner: str, domain: str | None = None,
-                                margin_rel: float = ZERO_REGRET_MARGIN_REL):
+def smallest_zero_regret_budget(
+    summary: dict, planner: str, domain: str | None = None, margin_rel: float = ZERO_REGRET_MARGIN_REL
+):
     """The smallest budget of ``planner`` at which its regret is shown to be below the margin (None if none is).
 
     "Zero regret" is the README's non-inferiority rule ("How 'reproduced?' is decided";
@@ -198,12 +227,17 @@ def smallest_zero_regret_budget(summary: dict, planner: str, domain: str | None 
     """
     budgets = []
     for r in summary["rows"]:
-        if (r["planner"] != planner or "regret" not in r or "budget" not in r["setting"]
-                or (domain is not None and r["domain"] != domain)):
+        if (
+            r["planner"] != planner
+            or "regret" not in r
+            or "budget" not in r["setting"]
+            or (domain is not None and r["domain"] != domain)
+        ):
             continue
         margin = abs(r["reference_value"]) * margin_rel
-        if not (margin > 0 and r["n"] >= 2 and math.isfinite(r["regret_ci95_low"])
-                and math.isfinite(r["regret_ci95_high"])):
+        if not (
+            margin > 0 and r["n"] >= 2 and math.isfinite(r["regret_ci95_low"]) and math.isfinite(r["regret_ci95_high"])
+        ):
             continue  # no margin (V* = 0) or no interval: nothing can be shown
         # A - B = return - V* = -regret, so the regret interval [lo, hi] is [-hi, -lo] of A - B
         point = Point(r["setting"]["budget"], -r["regret"], -r["regret_ci95_high"], -r["regret_ci95_low"], r["n"])

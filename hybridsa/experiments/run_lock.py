@@ -35,8 +35,10 @@ def _holder(lock_path: Path) -> str:
 
 
 def _busy_message(out: Path, lock_path: Path) -> str:
-    return (f"{out} is in use by another eval run ({_holder(lock_path)} holds {lock_path}); two runs in one "
-            "directory would write every episode twice. Wait for it to finish, or use another hydra.run.dir")
+    return (
+        f"{out} is in use by another eval run ({_holder(lock_path)} holds {lock_path}); two runs in one "
+        "directory would write every episode twice. Wait for it to finish, or use another hydra.run.dir"
+    )
 
 
 @contextlib.contextmanager

@@ -73,8 +73,9 @@ def needs_net(cfg: DictConfig) -> bool:
     return any("checkpoint" in (pcfg.factory or {}) for _, pcfg, _ in planner_rows(root))
 
 
-def smoke_experiment(name: str, overrides: tuple[str, ...] = (), decisions: int = DECISIONS,
-                     seed: int = 0) -> list[SmokeRow]:
+def smoke_experiment(
+    name: str, overrides: tuple[str, ...] = (), decisions: int = DECISIONS, seed: int = 0
+) -> list[SmokeRow]:
     """Run one ``decisions``-step episode of every row of experiment ``name`` (its first swept point).
 
     Each row runs on ``backend=auto``, and again on ``backend=python`` when auto ran it compiled.
@@ -98,8 +99,10 @@ def smoke_experiment(name: str, overrides: tuple[str, ...] = (), decisions: int 
             try:
                 row = episode_row(name, root, pcfg, budget, setting, seed, max_steps=decisions)
             except Exception as err:
-                raise SmokeFailure(f"experiment {name!r}, row {key} (planner {pcfg.name!r}), backend={backend}: "
-                                   f"{type(err).__name__}: {err}") from err
+                raise SmokeFailure(
+                    f"experiment {name!r}, row {key} (planner {pcfg.name!r}), backend={backend}: "
+                    f"{type(err).__name__}: {err}"
+                ) from err
             done.append(SmokeRow(name, key, pcfg.name, backend, row["engine"], time.perf_counter() - t0))
         if compiled_rows is None:
             compiled_rows = {r.row for r in done if r.engine == "compiled"}

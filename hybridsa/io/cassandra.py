@@ -90,14 +90,19 @@ def _check_dense(res: ResolvedPOMDP, outcomes: int, max_bytes: int, source: str)
     """Refuse ``form="dense"`` when the dense TabularPOMDP would exceed ``max_bytes``."""
     X, A = res.R.shape
     Z = res.O.shape[1]
-    msg = over(f"form='dense' ({X} states, {A} actions, {Z} observations: T has {X * X * A} cells)",
-               dense_bytes(X, A, Z, outcomes), max_bytes, "use form='sparse' (or 'auto')")
+    msg = over(
+        f"form='dense' ({X} states, {A} actions, {Z} observations: T has {X * X * A} cells)",
+        dense_bytes(X, A, Z, outcomes),
+        max_bytes,
+        "use form='sparse' (or 'auto')",
+    )
     if msg:
         raise CassandraFormatError(msg, source=source)
 
 
-def build_model(res: ResolvedPOMDP, form: str = "auto", terminal_states=None, max_bytes: int = MAX_BYTES,
-                source: str = ""):
+def build_model(
+    res: ResolvedPOMDP, form: str = "auto", terminal_states=None, max_bytes: int = MAX_BYTES, source: str = ""
+):
     """A model from resolved arrays.
 
     Args:
@@ -140,8 +145,14 @@ def build_model(res: ResolvedPOMDP, form: str = "auto", terminal_states=None, ma
     return SparsePOMDP(res.T, res.R, res.O, discount=res.discount, terminal_hidden=term, names=res.names)
 
 
-def parse_pomdp(text: str, tolerance: float = DEFAULT_TOLERANCE, form: str = "auto", source: str = "",
-                terminal_states=None, max_bytes: int = MAX_BYTES) -> PomdpFile:
+def parse_pomdp(
+    text: str,
+    tolerance: float = DEFAULT_TOLERANCE,
+    form: str = "auto",
+    source: str = "",
+    terminal_states=None,
+    max_bytes: int = MAX_BYTES,
+) -> PomdpFile:
     """Parse ``.pomdp`` text.
 
     Args:
@@ -161,8 +172,9 @@ def parse_pomdp(text: str, tolerance: float = DEFAULT_TOLERANCE, form: str = "au
     return PomdpFile(model, res.start, res.names, res.values, res)
 
 
-def read_pomdp(path, tolerance: float = DEFAULT_TOLERANCE, form: str = "auto", terminal_states=None,
-               max_bytes: int = MAX_BYTES) -> PomdpFile:
+def read_pomdp(
+    path, tolerance: float = DEFAULT_TOLERANCE, form: str = "auto", terminal_states=None, max_bytes: int = MAX_BYTES
+) -> PomdpFile:
     """Read a ``.pomdp`` file as UTF-8 (see :func:`parse_pomdp`)."""
     path = Path(path)
     try:
@@ -180,8 +192,13 @@ def bundled(name: str) -> Path:
     return p
 
 
-def make_file_problem(path: str, max_steps: int = 100, form: str = "auto", tolerance: float = DEFAULT_TOLERANCE,
-                      finite_horizon: bool = False) -> Problem:
+def make_file_problem(
+    path: str,
+    max_steps: int = 100,
+    form: str = "auto",
+    tolerance: float = DEFAULT_TOLERANCE,
+    finite_horizon: bool = False,
+) -> Problem:
     """A Problem from a ``.pomdp`` file: the start distribution is the prior and draws the true state.
 
     Args:
@@ -192,7 +209,14 @@ def make_file_problem(path: str, max_steps: int = 100, form: str = "auto", toler
     pf = read_pomdp(p, tolerance, form)
     cum = np.cumsum(pf.start)
     cum[-1] = 1.0
-    return Problem(name=p.stem, model=pf.model, prior=pf.prior(), initial_state=0,
-                   sample_hidden=lambda rng: int(np.searchsorted(cum, rng.random(), side="right")),
-                   max_steps=max_steps, timeout_is_failure=False, finite_horizon=finite_horizon,
-                   info={"file": str(p), "states": len(pf.start)})
+    return Problem(
+        name=p.stem,
+        model=pf.model,
+        prior=pf.prior(),
+        initial_state=0,
+        sample_hidden=lambda rng: int(np.searchsorted(cum, rng.random(), side="right")),
+        max_steps=max_steps,
+        timeout_is_failure=False,
+        finite_horizon=finite_horizon,
+        info={"file": str(p), "states": len(pf.start)},
+    )

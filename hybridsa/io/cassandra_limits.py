@@ -18,11 +18,11 @@ from __future__ import annotations
 
 MAX_BYTES = 4 * 2**30  #: default limit of the reader's estimated peak memory (4 GiB)
 
-PER_NAME = 120      # one state/action/observation: its name string, list slot and index dict entry
-PER_ROW = 100       # one (state, action) row: wipe table, sums, R, permutation, CSR and list indptrs
-PER_ENTRY = 180     # one T/O assignment: parser arrays, resolve's sorted copies, the final CSR
-DENSE_PER_T = 40    # one entry of a dense (X, A, X) T: the array, validation and sampler copies
-DENSE_PER_O = 16    # one entry of a dense (A, X, Z) O
+PER_NAME = 120  # one state/action/observation: its name string, list slot and index dict entry
+PER_ROW = 100  # one (state, action) row: wipe table, sums, R, permutation, CSR and list indptrs
+PER_ENTRY = 180  # one T/O assignment: parser arrays, resolve's sorted copies, the final CSR
+DENSE_PER_T = 40  # one entry of a dense (X, A, X) T: the array, validation and sampler copies
+DENSE_PER_O = 16  # one entry of a dense (A, X, Z) O
 DENSE_PER_OUTCOME = 160  # one prebuilt (s', x', r, done, o) outcome tuple of TabularPOMDP
 
 
@@ -50,5 +50,7 @@ def over(what: str, estimate: int, max_bytes: int, hint: str = "") -> str | None
     """The refusal message if ``estimate`` exceeds ``max_bytes``, else None."""
     if estimate <= max_bytes:
         return None
-    return (f"{what} would need about {gib(estimate)}, over the reader's limit of {gib(max_bytes)} "
-            f"(max_bytes){'; ' + hint if hint else ''}")
+    return (
+        f"{what} would need about {gib(estimate)}, over the reader's limit of {gib(max_bytes)} "
+        f"(max_bytes){'; ' + hint if hint else ''}"
+    )

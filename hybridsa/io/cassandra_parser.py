@@ -164,7 +164,7 @@ class _Cursor:
         """At a statement start: forget consumed tokens and make sure a few hundred are ready."""
         if self.n - self.i < 256:
             if self.i:
-                del self.texts[:self.i], self.nums[:self.i]
+                del self.texts[: self.i], self.nums[: self.i]
                 self.n -= self.i
                 self.i = 0
             self._fill(4096)
@@ -236,8 +236,7 @@ class _Cursor:
                 if t is not None and t.lower() in _NON_FINITE:
                     raise self.error(f"{what}: {t!r} is not a finite number", j)
                 got = "the end of the file" if t is None else repr(t)
-                raise self.error(f"{what}: expected {n} numbers, found {k} before {got}",
-                                 first if t is None else j)
+                raise self.error(f"{what}: expected {n} numbers, found {k} before {got}", first if t is None else j)
             try:
                 v = float(t)
             except ValueError:
@@ -343,13 +342,13 @@ class _Parser:
             j = cur.take("a statement")
             key = texts[j]
             if key not in STATEMENT_KEYS:
-                raise cur.error(f"expected a statement (one of {', '.join(HEADER_KEYS + BODY_KEYS)}), "
-                                f"got {key!r}", j)
+                raise cur.error(f"expected a statement (one of {', '.join(HEADER_KEYS + BODY_KEYS)}), got {key!r}", j)
             if key == "start":
                 self._start(j)
                 continue
-            if self.T is not None and ((key == "R" and self._fast_reward(j))
-                                       or ((key == "T" or key == "O") and self._fast_entry(j, key))):
+            if self.T is not None and (
+                (key == "R" and self._fast_reward(j)) or ((key == "T" or key == "O") and self._fast_entry(j, key))
+            ):
                 continue
             cur.expect_colon(f"'{key}'")
             if key == "T" or key == "O" or key == "R":
@@ -362,8 +361,9 @@ class _Parser:
                 if key == "R":
                     self._R(j)
                 else:
-                    self._table_line(j, self.T if key == "T" else self.O, "states",
-                                     "states" if key == "T" else "observations")
+                    self._table_line(
+                        j, self.T if key == "T" else self.O, "states", "states" if key == "T" else "observations"
+                    )
             elif key == "discount":
                 self.discount = cur.number("the discount")
                 if not 0.0 <= self.discount <= 1.0:
@@ -390,9 +390,21 @@ class _Parser:
         if self.T is None:
             raise CassandraFormatError("the file has no T:, O: or R: lines", source=self.source)
         self._charge(0, cur.n - 1)  # the one-entry lines too, before resolve sorts them all
-        return ParsedPOMDP(self.discount, self.values, self.sets["states"], self.sets["actions"],
-                           self.sets["observations"], self.named, self.start, self.start_line,
-                           self.T, self.O, self.R, cur.lines, self.source)
+        return ParsedPOMDP(
+            self.discount,
+            self.values,
+            self.sets["states"],
+            self.sets["actions"],
+            self.sets["observations"],
+            self.named,
+            self.start,
+            self.start_line,
+            self.T,
+            self.O,
+            self.R,
+            cur.lines,
+            self.source,
+        )
 
     # ----- memory: priced before it is allocated (hybridsa/io/cassandra_limits.py) -----
     def _sizes(self) -> tuple[int, int, int]:
@@ -421,9 +433,12 @@ class _Parser:
         if total <= self.max_entries:  # the common case: one comparison per line
             return
         S, A, Z = self._sizes()
-        msg = over(f"{total} T/O entries over {S} states, {A} actions and {Z} observations",
-                   model_bytes(S, A, Z, total), self.max_bytes,
-                   "wildcard, 'uniform' and whole-matrix lines expand to one entry per cell")
+        msg = over(
+            f"{total} T/O entries over {S} states, {A} actions and {Z} observations",
+            model_bytes(S, A, Z, total),
+            self.max_bytes,
+            "wildcard, 'uniform' and whole-matrix lines expand to one entry per cell",
+        )
         if msg:
             raise self.cur.error(msg, j)
 
@@ -595,8 +610,9 @@ class _Parser:
                 self._block(table, a, WILD, diag, diag, np.ones(S), line)
             else:
                 self._charge(S * C * self._num_a(table, a), j0)
-                self._block(table, a, WILD, np.repeat(np.arange(S), C), np.tile(np.arange(C), S),
-                            np.full(S * C, 1.0 / C), line)
+                self._block(
+                    table, a, WILD, np.repeat(np.arange(S), C), np.tile(np.arange(C), S), np.full(S * C, 1.0 / C), line
+                )
             return
         mat = self._probs(S * C, f"{key} matrix", j0).reshape(S, C)  # spelled out in the file
         r_idx, c_idx = np.nonzero(mat)
@@ -628,11 +644,11 @@ class _Parser:
         ss = np.arange(table.num_rows_s) if s == WILD else np.array([s])
         n = len(aa) * len(ss)
         self._charge(n, j0)
-        table.chunks.append((np.repeat(aa, len(ss)), np.tile(ss, len(aa)), np.full(n, c), np.full(n, p),
-                             self.seq, line))
+        table.chunks.append(
+            (np.repeat(aa, len(ss)), np.tile(ss, len(aa)), np.full(n, c), np.full(n, p), self.seq, line)
+        )
 
-    def _row(self, table: EntryTable, a: int, s: int, row: np.ndarray, line: int, j0: int,
-             wipe: bool = True) -> None:
+    def _row(self, table: EntryTable, a: int, s: int, row: np.ndarray, line: int, j0: int, wipe: bool = True) -> None:
         """Set row(s) ``(a, s)`` (``*`` for all) to ``row`` (C,); ``wipe`` first zeroes them."""
         if wipe:
             table.wipes.append((self.seq, a, s))
@@ -645,8 +661,9 @@ class _Parser:
         self._charge(len(nz) * S * self._num_a(table, a), j0)
         self._block(table, a, None, np.repeat(np.arange(S), len(nz)), np.tile(nz, S), np.tile(row[nz], S), line)
 
-    def _block(self, table: EntryTable, a: int, wipe_s, rows_s: np.ndarray, cols: np.ndarray, vals: np.ndarray,
-               line: int) -> None:
+    def _block(
+        self, table: EntryTable, a: int, wipe_s, rows_s: np.ndarray, cols: np.ndarray, vals: np.ndarray, line: int
+    ) -> None:
         """Add entries ``(rows_s, cols, vals)`` (each (k,)) of one action, repeated over every
         action ``a`` covers; ``wipe_s`` (a row or ``WILD``) first zeroes those rows, None: no wipe.
 
@@ -659,8 +676,9 @@ class _Parser:
             table.chunks.append((np.full(k, a), rows_s, cols, vals, self.seq, line))
             return
         A = table.num_rows_a
-        table.chunks.append((np.repeat(np.arange(A), k), np.tile(rows_s, A), np.tile(cols, A), np.tile(vals, A),
-                             self.seq, line))
+        table.chunks.append(
+            (np.repeat(np.arange(A), k), np.tile(rows_s, A), np.tile(cols, A), np.tile(vals, A), self.seq, line)
+        )
 
     def _R(self, j0: int) -> None:
         cur = self.cur

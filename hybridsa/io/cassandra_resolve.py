@@ -28,7 +28,7 @@ from hybridsa.io.cassandra_parser import WILD, EntryTable, ParsedPOMDP, RewardTa
 from hybridsa.io.cassandra_tokens import CassandraFormatError
 
 DEFAULT_TOLERANCE = 1e-5  # pomdp-solve's acceptance; published files carry 6 decimals
-SILENT_TOLERANCE = 1e-9   # below this a renormalisation is rounding noise, not worth a warning
+SILENT_TOLERANCE = 1e-9  # below this a renormalisation is rounding noise, not worth a warning
 
 
 @dataclass
@@ -54,12 +54,24 @@ class ResolvedPOMDP:
 
 
 def _entry_arrays(table: EntryTable):
-    parts = [tuple(np.frombuffer(getattr(table, k), dtype=float if k == "v" else np.int64)
-                   for k in ("a", "s", "c", "v", "seq", "line"))]
+    parts = [
+        tuple(
+            np.frombuffer(getattr(table, k), dtype=float if k == "v" else np.int64)
+            for k in ("a", "s", "c", "v", "seq", "line")
+        )
+    ]
     for a, s, c, v, seq, line in table.chunks:
         n = len(a)
-        parts.append((a.astype(np.int64), s.astype(np.int64), c.astype(np.int64), v.astype(float),
-                      np.full(n, seq, dtype=np.int64), np.full(n, line, dtype=np.int64)))
+        parts.append(
+            (
+                a.astype(np.int64),
+                s.astype(np.int64),
+                c.astype(np.int64),
+                v.astype(float),
+                np.full(n, seq, dtype=np.int64),
+                np.full(n, line, dtype=np.int64),
+            )
+        )
     return [np.concatenate([p[k] for p in parts]) for k in range(6)]
 
 
@@ -106,18 +118,27 @@ def resolve_table(table: EntryTable, what: str, row_label, tolerance: float, sou
         ra, rs = divmod(r, S)
         mine = line[row == r]
         if len(mine) == 0:
-            raise CassandraFormatError(f"{what} row {row_label(ra, rs)} has no probability mass "
-                                       f"(no line sets it){_more(len(bad))}", source=source)
+            raise CassandraFormatError(
+                f"{what} row {row_label(ra, rs)} has no probability mass (no line sets it){_more(len(bad))}",
+                source=source,
+            )
         ln = int(mine.max())
         raise CassandraFormatError(
             f"{what} row {row_label(ra, rs)} sums to {float(sums[r])!r}, not 1 (off by {sums[r] - 1:+.3g}; "
-            f"tolerance {tolerance:g}){_more(len(bad))}", ln, lines[ln - 1].strip(), source)
+            f"tolerance {tolerance:g}){_more(len(bad))}",
+            ln,
+            lines[ln - 1].strip(),
+            source,
+        )
     noisy = np.flatnonzero(off > SILENT_TOLERANCE)
     if len(noisy):
         r = int(noisy[np.argmax(off[noisy])])
-        warnings.warn(f"{source or 'pomdp file'}: renormalised {len(noisy)} {what} row(s) that sum to 1 "
-                      f"within the tolerance {tolerance:g}; the worst, {row_label(*divmod(r, S))}, sums to "
-                      f"{float(sums[r])!r}", stacklevel=4)
+        warnings.warn(
+            f"{source or 'pomdp file'}: renormalised {len(noisy)} {what} row(s) that sum to 1 "
+            f"within the tolerance {tolerance:g}; the worst, {row_label(*divmod(r, S))}, sums to "
+            f"{float(sums[r])!r}",
+            stacklevel=4,
+        )
     nz = v != 0.0
     row, c, v = row[nz], c[nz], v[nz]
     # Renormalise only rows off by more than rounding noise, so that a file written by
@@ -188,8 +209,10 @@ def expected_reward(R: RewardTable, T: sp.csr_matrix, O: sp.csr_matrix, S: int, 
     cnt = np.diff(O.indptr)[orow]
     dims = np.array([A + 1, S + 1, S + 1, Z + 1], dtype=np.int64)
     if (A + 1) * (S + 1) * (S + 1) * (Z + 1) >= 2**63:  # Python ints: the product itself cannot wrap
-        raise CassandraFormatError(f"R lines over {S} states, {A} actions and {Z} observations: the (a, s, s', o) "
-                                   f"patterns exceed 64-bit keys (the reader supports S * S * A * Z < 2**63)")
+        raise CassandraFormatError(
+            f"R lines over {S} states, {A} actions and {Z} observations: the (a, s, s', o) "
+            f"patterns exceed 64-bit keys (the reader supports S * S * A * Z < 2**63)"
+        )
     tables = _pattern_tables(R, dims)
     # R = ref + sum p (r - ref) with ref = the row's first cell value: exact (no rounding from
     # sum p != 1) when a row's reward does not depend on (s', o), the usual case.
@@ -222,9 +245,11 @@ def _check_rewards(R: np.ndarray, parsed: ParsedPOMDP, st: list, ac: list) -> No
     bad = np.argwhere(~np.isfinite(R))
     if len(bad):
         x, a = (int(i) for i in bad[0])
-        raise CassandraFormatError(f"the expected reward of (action {ac[a]}, state {st[x]}) is not finite "
-                                   f"({float(R[x, a])!r}): its R values are too large to combine",
-                                   source=parsed.source)
+        raise CassandraFormatError(
+            f"the expected reward of (action {ac[a]}, state {st[x]}) is not finite "
+            f"({float(R[x, a])!r}): its R values are too large to combine",
+            source=parsed.source,
+        )
 
 
 def resolve(parsed: ParsedPOMDP, tolerance: float = DEFAULT_TOLERANCE) -> ResolvedPOMDP:
@@ -257,11 +282,14 @@ def resolve(parsed: ParsedPOMDP, tolerance: float = DEFAULT_TOLERANCE) -> Resolv
     dev = abs(start.sum() - 1.0)
     if dev > tolerance:
         ln = parsed.start_line
-        raise CassandraFormatError(f"the start distribution sums to {start.sum()!r}, not 1 "
-                                   f"(tolerance {tolerance:g})", ln, lines[ln - 1].strip() if ln else "", src)
+        raise CassandraFormatError(
+            f"the start distribution sums to {start.sum()!r}, not 1 (tolerance {tolerance:g})",
+            ln,
+            lines[ln - 1].strip() if ln else "",
+            src,
+        )
     if dev > SILENT_TOLERANCE:
-        warnings.warn(f"{src or 'pomdp file'}: renormalised the start distribution (sum {start.sum()!r})",
-                      stacklevel=3)
+        warnings.warn(f"{src or 'pomdp file'}: renormalised the start distribution (sum {start.sum()!r})", stacklevel=3)
     if dev > 1e-12:
         start = start / start.sum()
     names = {"hidden": list(st), "actions": list(ac), "observations": list(ob)}

@@ -38,7 +38,7 @@ _KIND.update({c: "num" for c in "0123456789+-."})
 
 
 def kind(text: str) -> str:
-    """"colon", "star", "num", "name" or "bad", from the token's first character."""
+    """ "colon", "star", "num", "name" or "bad", from the token's first character."""
     k = _KIND.get(text[0])
     if k is not None:
         if k != "num" and len(text) > 1:

@@ -45,8 +45,10 @@ def _sparse(model):
         return model
     if isinstance(model, TabularPOMDP):
         if model.num_states != 1 or model.O is None:
-            raise ValueError("only a standard POMDP (one observable state, an O table) can be written "
-                             f"as a .pomdp file; this TabularPOMDP has {model.num_states} observable states")
+            raise ValueError(
+                "only a standard POMDP (one observable state, an O table) can be written "
+                f"as a .pomdp file; this TabularPOMDP has {model.num_states} observable states"
+            )
         return SparsePOMDP.from_dense(model)
     raise TypeError(f"cannot write a {type(model).__name__} as a .pomdp file")
 
@@ -60,14 +62,18 @@ def _check_table(M, shape: tuple, what: str, label) -> None:
     bad = np.flatnonzero(~np.isfinite(d) | (d < 0) | (d > 1))
     if len(bad):
         r = int(np.searchsorted(M.indptr, bad[0], side="right") - 1)
-        raise ModelError(f"cannot write: {what} row {label(r)} has entry {float(d[bad[0]])!r} "
-                         f"(outcome {int(M.indices[bad[0]])}), not a probability in [0, 1]")
+        raise ModelError(
+            f"cannot write: {what} row {label(r)} has entry {float(d[bad[0]])!r} "
+            f"(outcome {int(M.indices[bad[0]])}), not a probability in [0, 1]"
+        )
     sums = np.asarray(M.sum(axis=1)).ravel()
     bad = np.flatnonzero(~(np.abs(sums - 1.0) <= DEFAULT_TOLERANCE))
     if len(bad):
         r = int(bad[0])
-        raise ModelError(f"cannot write: {what} row {label(r)} sums to {float(sums[r])!r}, not 1 within the "
-                         f"reader's tolerance {DEFAULT_TOLERANCE:g} ({len(bad)} such row(s))")
+        raise ModelError(
+            f"cannot write: {what} row {label(r)} sums to {float(sums[r])!r}, not 1 within the "
+            f"reader's tolerance {DEFAULT_TOLERANCE:g} ({len(bad)} such row(s))"
+        )
 
 
 def check_writable(m, start=None) -> None:

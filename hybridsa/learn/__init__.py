@@ -6,6 +6,20 @@ from hybridsa.learn.guide import Guide, load_guide
 from hybridsa.learn.guided import NetGreedyPolicy, NetPrior, NetValue, guided_mcts
 from hybridsa.learn.nets import BeliefNet, NetConfig, NumpyNet
 
-__all__ = ["BeliefNet", "CheckpointError", "FeatureEncoder", "FeatureSpec", "Guide", "NetConfig",
-           "NetGreedyPolicy", "NetPrior", "NetValue", "NumpyNet", "belief_features", "guided_mcts",
-           "load_checkpoint", "load_guide", "save_checkpoint"]
+__all__ = [
+    "BeliefNet",
+    "CheckpointError",
+    "FeatureEncoder",
+    "FeatureSpec",
+    "Guide",
+    "NetConfig",
+    "NetGreedyPolicy",
+    "NetPrior",
+    "NetValue",
+    "NumpyNet",
+    "belief_features",
+    "guided_mcts",
+    "load_checkpoint",
+    "load_guide",
+    "save_checkpoint",
+]

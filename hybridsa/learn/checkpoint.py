@@ -58,8 +58,10 @@ def save_checkpoint(path: str | os.PathLike, payload: dict) -> Path:
         # temporary file behind; the target was never touched, since only os.replace writes it.
         tmp.unlink(missing_ok=True)
         if isinstance(err, OSError):
-            raise CheckpointError(f"could not write checkpoint {str(path)!r}: {err.strerror or err} "
-                                  f"(errno {err.errno}); the previous file there, if any, is intact") from err
+            raise CheckpointError(
+                f"could not write checkpoint {str(path)!r}: {err.strerror or err} "
+                f"(errno {err.errno}); the previous file there, if any, is intact"
+            ) from err
         raise
     return path
 
@@ -75,13 +77,16 @@ def load_checkpoint(path: str | os.PathLike) -> dict:
         raise CheckpointError(f"checkpoint {str(path)!r} does not exist (train one with python train/train.py)")
     raw = path.read_bytes()
     head = len(MAGIC) + 65
-    if not raw.startswith(MAGIC) or len(raw) < head or raw[head - 1:head] != b"\n":
-        raise CheckpointError(f"checkpoint {str(path)!r} is not a hybridsa checkpoint or is truncated "
-                              f"in its header ({len(raw)} bytes)")
-    digest, data = raw[len(MAGIC):head - 1].decode("ascii", "replace"), raw[head:]
+    if not raw.startswith(MAGIC) or len(raw) < head or raw[head - 1 : head] != b"\n":
+        raise CheckpointError(
+            f"checkpoint {str(path)!r} is not a hybridsa checkpoint or is truncated in its header ({len(raw)} bytes)"
+        )
+    digest, data = raw[len(MAGIC) : head - 1].decode("ascii", "replace"), raw[head:]
     if hashlib.sha256(data).hexdigest() != digest:
-        raise CheckpointError(f"checkpoint {str(path)!r} is corrupt or truncated: the sha256 of its "
-                              f"{len(data)}-byte payload does not match the recorded one")
+        raise CheckpointError(
+            f"checkpoint {str(path)!r} is corrupt or truncated: the sha256 of its "
+            f"{len(data)}-byte payload does not match the recorded one"
+        )
     # Our own verified file: it holds numpy/random RNG states, which weights_only refuses.
     return torch.load(io.BytesIO(data), map_location="cpu", weights_only=False)
 
@@ -136,7 +141,7 @@ def prune(folder: str | os.PathLike, keep: int, run_id: str | None = None) -> li
             continue
         if run_id is None or run_id_of(payload) == run_id:
             mine.append(p)
-    doomed = mine[max(keep, 1):]
+    doomed = mine[max(keep, 1) :]
     for p in doomed:
         p.unlink(missing_ok=True)
     return doomed

@@ -31,13 +31,17 @@ def train_main(cfg: DictConfig) -> None:
     except ConfigError as err:
         sys.exit(f"config error: {err}")
     if m["already_done"]:
-        print(f"nothing to do: run {m['run_id']} in {out} already has {m['iteration']} iterations "
-              f"(trainer.iterations={cfg.trainer.iterations}); raise trainer.iterations to continue it")
+        print(
+            f"nothing to do: run {m['run_id']} in {out} already has {m['iteration']} iterations "
+            f"(trainer.iterations={cfg.trainer.iterations}); raise trainer.iterations to continue it"
+        )
         print(f"checkpoint: {out}/checkpoint.pt")
         return
     shown = {k: round(v, 4) for k, v in m.items() if isinstance(v, float)}
     print(f"finished iteration {m['iteration']} of run {m['run_id']}: {shown}")
     print(f"checkpoint: {out}/checkpoint.pt")
     print(f"TensorBoard: tensorboard --logdir {out}/tb")
-    print(f"evaluate against the pure planner: python eval/evaluate.py experiment=guided_vs_pure "
-          f"domain={cfg.domain.name} checkpoint={out}/checkpoint.pt")
+    print(
+        f"evaluate against the pure planner: python eval/evaluate.py experiment=guided_vs_pure "
+        f"domain={cfg.domain.name} checkpoint={out}/checkpoint.pt"
+    )

@@ -31,8 +31,7 @@ def make_buffer(capacity: int, batch_size: int) -> TensorDictReplayBuffer:
     """A replay buffer of target rows (uniform sampling with replacement; global torch RNG)."""
     if capacity < 1 or batch_size < 1:
         raise ValueError(f"buffer capacity and batch_size must be >= 1, got {capacity}, {batch_size}")
-    return TensorDictReplayBuffer(storage=LazyTensorStorage(capacity), sampler=RandomSampler(),
-                                  batch_size=batch_size)
+    return TensorDictReplayBuffer(storage=LazyTensorStorage(capacity), sampler=RandomSampler(), batch_size=batch_size)
 
 
 def buffer_state(buffer: TensorDictReplayBuffer) -> dict:
@@ -67,9 +66,15 @@ def targets(features: np.ndarray, values, policies: np.ndarray, masks: np.ndarra
         x = np.asarray(x, dtype=dtype)
         return torch.as_tensor(x.reshape(n, -1) if n else x.reshape(0, x.shape[-1] if x.ndim > 1 else 0))
 
-    return TensorDict({"features": rows(features, np.float32),
-                       "value": torch.as_tensor(np.asarray(values, dtype=np.float32).reshape(n)),
-                       "policy": rows(policies, np.float32), "mask": rows(masks, bool)}, batch_size=[n])
+    return TensorDict(
+        {
+            "features": rows(features, np.float32),
+            "value": torch.as_tensor(np.asarray(values, dtype=np.float32).reshape(n)),
+            "policy": rows(policies, np.float32),
+            "mask": rows(masks, bool),
+        },
+        batch_size=[n],
+    )
 
 
 def legal_mask(model, s) -> np.ndarray:
@@ -85,8 +90,9 @@ def greedy_distribution(q: np.ndarray, mask: np.ndarray, tol: float = 1e-9) -> n
     return best / best.sum()
 
 
-def exact_targets(problem, encoder: FeatureEncoder, horizon: int | None = None,
-                  max_entries: int = 200_000) -> tuple[TensorDict, ExactSolver]:
+def exact_targets(
+    problem, encoder: FeatureEncoder, horizon: int | None = None, max_entries: int = 200_000
+) -> tuple[TensorDict, ExactSolver]:
     """All (s, belief, togo) entries of the exact belief tree from the problem's start.
 
     Args:

@@ -121,8 +121,10 @@ class FeatureEncoder:
         """
         b = belief_features(belief, self.spec)
         if len(b) != self.belief_size:
-            raise ValueError(f"{type(belief).__name__} features have width {len(b)}, the encoder was built "
-                             f"for {self.belief_type} of width {self.belief_size}")
+            raise ValueError(
+                f"{type(belief).__name__} features have width {len(b)}, the encoder was built "
+                f"for {self.belief_type} of width {self.belief_size}"
+            )
         return b
 
     def __call__(self, s: Hashable, belief, togo: int) -> np.ndarray:
@@ -133,5 +135,8 @@ class FeatureEncoder:
 
     def batch(self, items) -> np.ndarray:
         """Stack ``[(s, belief, togo), ...]`` into shape (N, D) float32."""
-        return np.stack([self(s, b, t) for s, b, t in items]).astype(np.float32) if items else \
-            np.zeros((0, self.size), dtype=np.float32)
+        return (
+            np.stack([self(s, b, t) for s, b, t in items]).astype(np.float32)
+            if items
+            else np.zeros((0, self.size), dtype=np.float32)
+        )

@@ -37,8 +37,10 @@ def _file_key(checkpoint: str | os.PathLike) -> tuple:
     except OSError:
         st = None
     if st is None or not stat.S_ISREG(st.st_mode):
-        raise CheckpointError(f"checkpoint {str(checkpoint)!r} does not exist (train one with "
-                              f"python train/train.py domain=<domain>, or pass checkpoint=...)")
+        raise CheckpointError(
+            f"checkpoint {str(checkpoint)!r} does not exist (train one with "
+            f"python train/train.py domain=<domain>, or pass checkpoint=...)"
+        )
     return path, (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
 
 
@@ -61,6 +63,7 @@ _GUIDES: dict = {}
 def net_from_payload(payload: dict) -> BeliefNet:
     meta = payload["meta"]
     import torch
+
     with torch.random.fork_rng():  # the init is overwritten: keep the caller's torch stream untouched
         net = BeliefNet(meta["feature_size"], meta["num_actions"], NetConfig(**meta["net"]))
     net.load_state_dict(payload["net"])
@@ -77,8 +80,14 @@ class Guide:
         cache_size: entries of the feature-bytes memo (it stops growing when full).
     """
 
-    def __init__(self, net: NumpyNet | None, encoder: FeatureEncoder | None, cache_size: int = 200_000,
-                 meta: dict | None = None, loader=None):
+    def __init__(
+        self,
+        net: NumpyNet | None,
+        encoder: FeatureEncoder | None,
+        cache_size: int = 200_000,
+        meta: dict | None = None,
+        loader=None,
+    ):
         self.net, self.encoder, self.cache_size = net, encoder, cache_size
         self.meta = meta or {}
         self.root_togo = 1
@@ -90,18 +99,24 @@ class Guide:
     @classmethod
     def lazy(cls, checkpoint: str | os.PathLike | None, problem) -> Guide:
         """A guide that loads ``checkpoint`` for ``problem`` at its first :meth:`ensure`."""
+
         def load():
             if checkpoint is None:
                 raise CheckpointError("guided MCTS needs a checkpoint (checkpoint=PATH)")
             return load_guide(checkpoint, problem)
+
         return cls(None, None, loader=load)
 
     def ensure(self) -> None:
         """Load the network now if this guide was made lazily (raises CheckpointError)."""
         if self.net is None:
             loaded = self._loader()
-            self.net, self.encoder, self.cache_size, self.meta = (loaded.net, loaded.encoder, loaded.cache_size,
-                                                                  loaded.meta)
+            self.net, self.encoder, self.cache_size, self.meta = (
+                loaded.net,
+                loaded.encoder,
+                loaded.cache_size,
+                loaded.meta,
+            )
 
     def outputs(self, s, belief, togo: int) -> tuple[float, np.ndarray]:
         """``(value, logits (A,))`` at ``(s, belief)`` with ``togo`` steps to go."""
@@ -163,8 +178,15 @@ def load_guide(checkpoint: str | os.PathLike, problem=None, model=None, prior=No
     fkey = _file_key(checkpoint)[1]
     info = getattr(problem, "info", None) or {}
     scalars = tuple(sorted((k, v) for k, v in info.items() if isinstance(v, (bool, int, float, str))))
-    key = (fkey, id(model), id(prior), getattr(problem, "name", None),
-           getattr(problem, "initial_state", None), getattr(problem, "max_steps", None), scalars)
+    key = (
+        fkey,
+        id(model),
+        id(prior),
+        getattr(problem, "name", None),
+        getattr(problem, "initial_state", None),
+        getattr(problem, "max_steps", None),
+        scalars,
+    )
     got = _GUIDES.get(key)
     if got is not None and got[0] is model and got[1] is prior:
         net, enc, meta = got[2]
@@ -178,23 +200,35 @@ def load_guide(checkpoint: str | os.PathLike, problem=None, model=None, prior=No
     except (ValueError, TypeError) as err:
         enc, size = None, f"unencodable ({err})"
     name = problem.name if problem is not None else meta["domain"]
-    mine = (f"domain {meta['domain']!r} (feature size {meta['feature_size']}, {meta['num_actions']} actions, "
-            f"{meta['belief_type']})")
-    theirs = (f"domain {name!r} (feature size {size}, {model.num_actions} actions, {type(prior).__name__})")
-    if enc is None or name != meta["domain"] or size != meta["feature_size"] or model.num_actions != meta["num_actions"]:
-        raise CheckpointError(f"checkpoint {str(checkpoint)!r} is incompatible: it was trained on {mine}, "
-                              f"but this problem is {theirs}")
+    mine = (
+        f"domain {meta['domain']!r} (feature size {meta['feature_size']}, {meta['num_actions']} actions, "
+        f"{meta['belief_type']})"
+    )
+    theirs = f"domain {name!r} (feature size {size}, {model.num_actions} actions, {type(prior).__name__})"
+    if (
+        enc is None
+        or name != meta["domain"]
+        or size != meta["feature_size"]
+        or model.num_actions != meta["num_actions"]
+    ):
+        raise CheckpointError(
+            f"checkpoint {str(checkpoint)!r} is incompatible: it was trained on {mine}, but this problem is {theirs}"
+        )
     # A net learnt on other parameters of the same domain (Ch.6's sigma, n_t) is refused by name: its values are
     # another problem's.  Checkpoints from before "problem_info" was recorded are not checked.
     for k, trained in (meta.get("problem_info") or {}).items():
         if k in info and isinstance(info[k], (bool, int, float, str)) and info[k] != trained:
-            raise CheckpointError(f"checkpoint {str(checkpoint)!r} was trained on domain {meta['domain']!r} with "
-                                  f"{k} = {trained!r}, but this problem has {k} = {info[k]!r}")
+            raise CheckpointError(
+                f"checkpoint {str(checkpoint)!r} was trained on domain {meta['domain']!r} with "
+                f"{k} = {trained!r}, but this problem has {k} = {info[k]!r}"
+            )
     # A value head learnt for one horizon is wrong for another (steps to go past its cap look alike).
     trained_h, this_h = meta.get("max_steps"), getattr(problem, "max_steps", None)
     if problem is not None and problem.finite_horizon and trained_h is not None and trained_h != this_h:
-        raise CheckpointError(f"checkpoint {str(checkpoint)!r} was trained for a horizon of {trained_h} decisions "
-                              f"on domain {meta['domain']!r}, but this problem has {this_h}")
+        raise CheckpointError(
+            f"checkpoint {str(checkpoint)!r} was trained for a horizon of {trained_h} decisions "
+            f"on domain {meta['domain']!r}, but this problem has {this_h}"
+        )
     net = NumpyNet(net_from_payload(payload))
     if len(_GUIDES) > 16:
         _GUIDES.clear()

@@ -120,8 +120,10 @@ def lower_guide(guide: Guide, lowered) -> tuple:
     guide.ensure()
     net, enc = guide.net, guide.encoder
     if enc.belief_type != "CategoricalBelief" or enc.belief_size != lowered.num_hidden:
-        raise TypeError(f"the compiled guide needs a net trained on CategoricalBelief features of width "
-                        f"{lowered.num_hidden}, this one was trained on {enc.belief_type} of width {enc.belief_size}")
+        raise TypeError(
+            f"the compiled guide needs a net trained on CategoricalBelief features of width "
+            f"{lowered.num_hidden}, this one was trained on {enc.belief_type} of width {enc.belief_size}"
+        )
     table = np.stack([enc.state_part(s) for s in range(lowered.num_states)])
     fixed_togo = not guide.meta.get("finite_horizon", True)
     return LoweredNet.of(net), LoweredFeatures(table, int(enc.spec.max_togo), fixed_togo)
@@ -143,9 +145,18 @@ def compiled_refusal(problem, rollout_steps: int = 0) -> str | None:
 BELIEF_AT = ("node", "root")
 
 
-def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | None = None,
-                rollout_steps: int = 0, prior_mix: float = 0.0, guide: Guide | None = None,
-                backend: str = "auto", belief_at: str = "node", root_prior: bool = True):
+def guided_mcts(
+    problem,
+    seed: int,
+    settings: MCTSSettings,
+    checkpoint: str | None = None,
+    rollout_steps: int = 0,
+    prior_mix: float = 0.0,
+    guide: Guide | None = None,
+    backend: str = "auto",
+    belief_at: str = "node",
+    root_prior: bool = True,
+):
     """Guided search: the engine with the value head as leaf value and (PUCT) the policy head as prior.
 
     A planner factory (conf/planner/pomcp_guided.yaml): ``make(problem, seed, settings, **kwargs)``.
@@ -173,6 +184,7 @@ def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | No
     from dataclasses import replace
 
     from hybridsa.planners.factory import BACKENDS
+
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if belief_at not in BELIEF_AT:
@@ -188,24 +200,31 @@ def guided_mcts(problem, seed: int, settings: MCTSSettings, checkpoint: str | No
         if reason is None:
             from hybridsa.planners.compiled.guided import CompiledGuidedMCTS
             from hybridsa.planners.compiled.planner import lowered_of
+
             lowered = lowered_of(problem.model)
-            return CompiledGuidedMCTS(problem.model, st, guide=lambda: lower_guide(guide, lowered),
-                                      prior_mix=prior_mix if settings.selection == "puct" else 0.0,
-                                      rollout_steps=rollout_steps)
+            return CompiledGuidedMCTS(
+                problem.model,
+                st,
+                guide=lambda: lower_guide(guide, lowered),
+                prior_mix=prior_mix if settings.selection == "puct" else 0.0,
+                rollout_steps=rollout_steps,
+            )
         if backend == "compiled":
-            raise ValueError(f"backend 'compiled': guided search on {problem.name!r} does not compile: {reason}; "
-                             "use backend=auto or python")
+            raise ValueError(
+                f"backend 'compiled': guided search on {problem.name!r} does not compile: {reason}; "
+                "use backend=auto or python"
+            )
     prior = NetPrior(guide, prior_mix) if settings.selection == "puct" else None
     return MCTS(problem.model, st, evaluator=NetValue(guide, rollout_steps), prior=prior)
 
 
-def _root_leaf_mcts(problem, settings: MCTSSettings, guide: Guide, backend: str, root_prior: bool,
-                    prior_mix: float):
+def _root_leaf_mcts(problem, settings: MCTSSettings, guide: Guide, backend: str, root_prior: bool, prior_mix: float):
     """Guided search with the frozen-belief leaf (``belief_at="root"``), compiled where the model lowers."""
     puct = settings.selection == "puct"
     leaf = RootNetValue(guide, prior=puct and root_prior, prior_mix=prior_mix)
     if backend != "python":
         from hybridsa.planners.compiled.planner import CompiledMCTS, can_compile
+
         if hasattr(problem.model, "lower") and can_compile(problem.model):
             return CompiledMCTS(problem.model, settings, evaluator=leaf, prior=UniformPrior() if puct else None)
         if backend == "compiled":
@@ -237,8 +256,11 @@ class NetGreedyPolicy:
 
     def act(self, s, belief, rng=None) -> int:
         if self.guide is None:
-            self.guide = load_guide(self.checkpoint, self.problem) if self.problem is not None else \
-                load_guide(self.checkpoint, model=self.model, prior=belief)
+            self.guide = (
+                load_guide(self.checkpoint, self.problem)
+                if self.problem is not None
+                else load_guide(self.checkpoint, model=self.model, prior=belief)
+            )
         togo = self.guide.episode_togo(self.t)
         self.t += 1
         acts = self.model.actions(s)

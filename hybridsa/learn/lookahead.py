@@ -85,8 +85,15 @@ class NetLookahead:
             q[a] = self._q(s, belief, a, k, self.depth)
         action = int(np.nanargmax(q))
         n = self._evals
-        return PlanResult(action, q, np.zeros(A, dtype=np.int64), n, time.perf_counter() - t0,
-                          float(q[action]), {"engine": "lookahead", "leaf_evaluations": n})
+        return PlanResult(
+            action,
+            q,
+            np.zeros(A, dtype=np.int64),
+            n,
+            time.perf_counter() - t0,
+            float(q[action]),
+            {"engine": "lookahead", "leaf_evaluations": n},
+        )
 
     def _steps_to_go(self, steps_left: int | None) -> int:
         return int(steps_left) if steps_left is not None else self.guide.episode_togo(self._t, self.horizon)
@@ -126,5 +133,9 @@ def net_lookahead(problem, seed: int, settings, checkpoint: str, depth: int = 1)
     horizon, parameters, feature width): another one is refused by name.  ``seed`` and
     ``settings`` are unused (the lookahead is deterministic and has no search settings).
     """
-    return NetLookahead(problem.model, Guide.lazy(checkpoint, problem), depth=depth,
-                        horizon=problem.max_steps if problem.finite_horizon else None)
+    return NetLookahead(
+        problem.model,
+        Guide.lazy(checkpoint, problem),
+        depth=depth,
+        horizon=problem.max_steps if problem.finite_horizon else None,
+    )

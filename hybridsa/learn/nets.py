@@ -21,9 +21,9 @@ NEG = -1e9  # masked logit: exp() underflows to 0 without the NaNs that -inf giv
 @dataclass
 class NetConfig:
     """Attributes (conf/net/*.yaml):
-        hidden: width of each hidden layer.
-        layers: number of hidden layers (>= 1).
-        activation: "relu" or "tanh".
+    hidden: width of each hidden layer.
+    layers: number of hidden layers (>= 1).
+    activation: "relu" or "tanh".
     """
 
     hidden: int = field(default=64, metadata=rule(ge=1))
@@ -101,10 +101,12 @@ class NumpyNet:
         self.W = [m.weight.detach().double().numpy().T.copy() for m in lin]
         self.b = [m.bias.detach().double().numpy().copy() for m in lin]
         # The two heads as one matrix: one matmul gives [value, logits...].
-        self.Wh = np.concatenate([net.value_head.weight.detach().double().numpy(),
-                                  net.policy_head.weight.detach().double().numpy()]).T.copy()
-        self.bh = np.concatenate([net.value_head.bias.detach().double().numpy(),
-                                  net.policy_head.bias.detach().double().numpy()])
+        self.Wh = np.concatenate(
+            [net.value_head.weight.detach().double().numpy(), net.policy_head.weight.detach().double().numpy()]
+        ).T.copy()
+        self.bh = np.concatenate(
+            [net.value_head.bias.detach().double().numpy(), net.policy_head.bias.detach().double().numpy()]
+        )
         self.relu = net.cfg.activation == "relu"
         self.loc, self.scale = float(net.value_loc), float(net.value_scale)
         self.in_size, self.num_actions = net.in_size, net.num_actions

@@ -73,8 +73,11 @@ class RootNetValue(LeafEvaluator):
         while it fits (a dict lookup and key build per decision cost more than the rest of lazy_table)."""
         net, got = self.guide.net, self._lazy
         if got is None or got[0] is not lowered or got[1] is not net or got[2].shape[1] <= depth:
-            got = self._lazy = (lowered, net, _lazy_table(self.model, lowered, self.guide.encoder, net, self.prior,
-                                                          self.prior_mix, depth + 1))
+            got = self._lazy = (
+                lowered,
+                net,
+                _lazy_table(self.model, lowered, self.guide.encoder, net, self.prior, self.prior_mix, depth + 1),
+            )
         return got[2]
 
     def start_search(self, s, belief, steps_to_go: int) -> None:
@@ -118,15 +121,32 @@ class RootNetValue(LeafEvaluator):
         rows_s, rows_k, base, low = self._rows(lowered, enc, net)
         table = self._value_buf.take((S, depth + 1), np.nan, rows_s, rows_k)
         table[:, 0] = 0.0
-        prior = self._prior_buf.take((S, depth + 1, lowered.num_actions), 0.0, rows_s, rows_k) if self.prior \
-            else _NO_PRIOR
+        prior = (
+            self._prior_buf.take((S, depth + 1, lowered.num_actions), 0.0, rows_s, rows_k) if self.prior else _NO_PRIOR
+        )
         if len(rows_s):
             # The first layer's pre-activation is [state | belief | togo] @ W1 + b1; the state and togo parts
             # are fixed per (root, depth) and cached in ``base``, the belief part is one row per search.
             sf, B = enc.state_size, enc.belief_size
-            first = base + enc.belief_part(self.root_belief) @ net.W[0][sf:sf + B]
-            frozen_belief_tables(first, low.Wm, low.B, low.Wh, low.bh, low.relu, low.loc, low.scale, rows_s, rows_k,
-                                 lowered.legal, lowered.legal_count, self.prior_mix, table, prior, self.prior)
+            first = base + enc.belief_part(self.root_belief) @ net.W[0][sf : sf + B]
+            frozen_belief_tables(
+                first,
+                low.Wm,
+                low.B,
+                low.Wh,
+                low.bh,
+                low.relu,
+                low.loc,
+                low.scale,
+                rows_s,
+                rows_k,
+                lowered.legal,
+                lowered.legal_count,
+                self.prior_mix,
+                table,
+                prior,
+                self.prior,
+            )
         self._prior_table = prior if self.prior else None
         self.tables += 1
         return table
@@ -190,13 +210,14 @@ class RootNetValue(LeafEvaluator):
         if lazy.togo_key != togo_key:
             cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
             ks = np.minimum([self.guide.togo(k) for k in range(lazy.shape[1])], cap)
-            lazy.KW[:] = _togo_features(ks, cap) @ net.W[0][sf + B:]
+            lazy.KW[:] = _togo_features(ks, cap) @ net.W[0][sf + B :]
             lazy.togo_key = togo_key
         b = self.root_belief  # then: reset, and the belief's first-layer part
         if isinstance(b, ParticleBelief) and type(b).features is ParticleBelief.features:
             x = b.particles
-            lazy.begin_particles(x if x.dtype == np.float64 else x.astype(np.float64), b.weights,
-                                 quantile_levels(enc.spec.quantiles))
+            lazy.begin_particles(
+                x if x.dtype == np.float64 else x.astype(np.float64), b.weights, quantile_levels(enc.spec.quantiles)
+            )
         else:
             lazy.begin(enc.belief_part(b))
         self.tables += 1
@@ -212,6 +233,7 @@ class RootNetValue(LeafEvaluator):
         if got is not None and got[0] is lowered and got[1] is net:
             return got[2]
         from hybridsa.planners.compiled.net import LoweredNet
+
         layers = _layers(lowered, s0, depth)  # layer 0, the root, for the prior (its value is never read)
         rows_s = np.concatenate([layers[d] for d in range(depth)])
         rows_k = np.concatenate([np.full(len(layers[d]), depth - d) for d in range(depth)]).astype(np.int64)
@@ -221,7 +243,7 @@ class RootNetValue(LeafEvaluator):
         st = _state_table(self.model, lowered, enc)
         W1 = net.W[0]
         with _single_blas_thread():
-            base = st[rows_s] @ W1[:sf] + togo @ W1[sf + B:] + net.b[0]
+            base = st[rows_s] @ W1[:sf] + togo @ W1[sf + B :] + net.b[0]
         low = LoweredNet.of(net)
         if len(_ROWS) > 1024:
             _ROWS.clear()
@@ -241,8 +263,9 @@ def _lazy_table(model, lowered, enc, net, prior: bool, mix: float, K: int):
     with _single_blas_thread():
         SW = _state_table(model, lowered, enc) @ net.W[0][:sf]
     H = SW.shape[1]
-    lazy = LazyNetTable(LoweredNet.of(net), SW, np.zeros((K, H)), np.zeros(H), lowered.num_actions, prior, mix,
-                        WB=net.W[0][sf:sf + B])
+    lazy = LazyNetTable(
+        LoweredNet.of(net), SW, np.zeros((K, H)), np.zeros(H), lowered.num_actions, prior, mix, WB=net.W[0][sf : sf + B]
+    )
     if len(_LAZY) > 64:
         _LAZY.clear()
     _LAZY[key] = (lowered, net, lazy)
@@ -333,8 +356,10 @@ def _state_table(model, lowered, encoder) -> np.ndarray:
         return cached[1]
     decode = lowered.state_decoder
     if lowered.state_encoder is not None and decode is None:
-        raise TypeError("RootNetValue needs the model states of the lowered ids: this lowered model has a "
-                        "state_encoder but no state_decoder")
+        raise TypeError(
+            "RootNetValue needs the model states of the lowered ids: this lowered model has a "
+            "state_encoder but no state_decoder"
+        )
     states = range(lowered.num_states) if decode is None else (decode(i) for i in range(lowered.num_states))
     table = np.stack([encoder.state_part(s) for s in states])
     try:
@@ -372,5 +397,6 @@ def _single_blas_thread():
     global _BLAS
     if _BLAS is None:
         from threadpoolctl import ThreadpoolController
+
         _BLAS = ThreadpoolController()
     return _BLAS.limit(limits=1, user_api="blas")

@@ -22,23 +22,48 @@ from hybridsa.types import Budget
 
 def build_problem(domain_factory: dict):
     from hydra.utils import instantiate
+
     return instantiate(domain_factory)
 
 
-def search_config(settings: dict, payload: dict | None, rollout_steps: int = 0, prior_mix: float = 0.0,
-                  backend: str = "auto", belief_at: str = "node") -> dict:
+def search_config(
+    settings: dict,
+    payload: dict | None,
+    rollout_steps: int = 0,
+    prior_mix: float = 0.0,
+    backend: str = "auto",
+    belief_at: str = "node",
+) -> dict:
     """The planner config of a self-play search: pure MCTS (UCB1, random rollouts) without a net,
     else guided search (built by :func:`hybridsa.runs.factory.build_planner`, like every planner)."""
     if payload is None:
-        return {"name": "selfplay_pure", "settings": {**settings, "selection": "ucb1"},
-                "factory": {"_target_": "hybridsa.planners.factory.mcts", "backend": backend}}
-    return {"name": "selfplay_guided", "settings": settings,
-            "factory": {"_target_": "hybridsa.learn.guided.guided_mcts", "rollout_steps": rollout_steps,
-                        "prior_mix": prior_mix, "backend": backend, "belief_at": belief_at}}
+        return {
+            "name": "selfplay_pure",
+            "settings": {**settings, "selection": "ucb1"},
+            "factory": {"_target_": "hybridsa.planners.factory.mcts", "backend": backend},
+        }
+    return {
+        "name": "selfplay_guided",
+        "settings": settings,
+        "factory": {
+            "_target_": "hybridsa.learn.guided.guided_mcts",
+            "rollout_steps": rollout_steps,
+            "prior_mix": prior_mix,
+            "backend": backend,
+            "belief_at": belief_at,
+        },
+    }
 
 
-def build_search(problem, settings: dict, payload: dict | None, rollout_steps: int = 0, prior_mix: float = 0.0,
-                 backend: str = "auto", belief_at: str = "node"):
+def build_search(
+    problem,
+    settings: dict,
+    payload: dict | None,
+    rollout_steps: int = 0,
+    prior_mix: float = 0.0,
+    backend: str = "auto",
+    belief_at: str = "node",
+):
     """The self-play planner of ``settings`` (MCTSSettings fields, with ``seed``) and net ``payload``."""
     from hybridsa.learn.features import FeatureEncoder, FeatureSpec
     from hybridsa.learn.guide import Guide, net_from_payload
@@ -73,16 +98,29 @@ def play_episodes(job: dict) -> dict:
     rows, returns, sims, secs = [], [], 0, 0.0
     budget = Budget.of(job["budget"])
     for world_seed, planner_seed in job["seeds"]:
-        planner = build_search(problem, {**job["settings"], "seed": planner_seed}, job["payload"],
-                                  job.get("rollout_steps", 0), job.get("prior_mix", 0.0), job.get("backend", "auto"),
-                                  job.get("belief_at", "node"))
+        planner = build_search(
+            problem,
+            {**job["settings"], "seed": planner_seed},
+            job["payload"],
+            job.get("rollout_steps", 0),
+            job.get("prior_mix", 0.0),
+            job.get("backend", "auto"),
+            job.get("belief_at", "node"),
+        )
         ep, rewards = [], []
 
         def record(s, belief, left, res, r, ep=ep, rewards=rewards, planner=planner):
             togo = left if left is not None else planner.settings.max_depth
             key = (togo, s, belief.key()) if hasattr(belief, "key") else None
-            ep.append({"features": enc(s, belief, togo), "root_value": res.value, "visits": res.visits,
-                       "mask": legal_mask(problem.model, s), "key": key})
+            ep.append(
+                {
+                    "features": enc(s, belief, togo),
+                    "root_value": res.value,
+                    "visits": res.visits,
+                    "mask": legal_mask(problem.model, s),
+                    "key": key,
+                }
+            )
             rewards.append(r)
 
         out = run_episode(problem, planner, budget, world_seed, on_decision=record)
@@ -103,8 +141,7 @@ def run_jobs(jobs: list[dict], workers: int) -> list[dict]:
     if workers <= 0 or len(jobs) <= 1:
         return [play_episodes(j) for j in jobs]
     ctx = mp.get_context("spawn")
-    with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx,
-                                initializer=init_worker) as pool:
+    with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx, initializer=init_worker) as pool:
         return list(pool.map(play_episodes, jobs))
 
 
@@ -115,6 +152,6 @@ def split_seeds(seeds: list, parts: int) -> list[list]:
     out, i = [], 0
     for p in range(parts):
         n = k + (p < r)
-        out.append(seeds[i:i + n])
+        out.append(seeds[i : i + n])
         i += n
     return [c for c in out if c]

@@ -38,8 +38,14 @@ _RUN_ID = re.compile(r"^run-(\d+)$")
 # Keys a resumed run may change without trainer.resume=force: they extend the run or change how it
 # is run and shown, not what it computes (episodes are seeded one by one, so the worker count does
 # not change them; keep_checkpoints only decides how many old files stay on disk).
-RESUME_FREE_KEYS = ("trainer.iterations", "trainer.resume", "trainer.progress", "trainer.histograms",
-                    "trainer.workers", "trainer.keep_checkpoints")
+RESUME_FREE_KEYS = (
+    "trainer.iterations",
+    "trainer.resume",
+    "trainer.progress",
+    "trainer.histograms",
+    "trainer.workers",
+    "trainer.keep_checkpoints",
+)
 
 # Keys even trainer.resume=force cannot change: the saved weights and the saved replay storage have
 # the old shapes (a prefix ending in "." covers a whole group).
@@ -102,8 +108,13 @@ def archive_run(out: str | os.PathLike, rid: str | None) -> Path | None:
     dest.mkdir(parents=True)
     for p in present:
         os.replace(p, dest / p.name)
-    log.warning("a fresh run (trainer.resume=false) into %s: moved the previous run %s to %s "
-                "(trainer.resume=true continues the latest run instead)", out, rid or "(unknown id)", dest)
+    log.warning(
+        "a fresh run (trainer.resume=false) into %s: moved the previous run %s to %s "
+        "(trainer.resume=true continues the latest run instead)",
+        out,
+        rid or "(unknown id)",
+        dest,
+    )
     return dest
 
 
@@ -124,8 +135,11 @@ def config_diff(old: dict, new: dict, ignore=RESUME_FREE_KEYS) -> list[tuple[str
     """``(key, old value, new value)`` for every dotted key whose value differs, ``ignore`` left out
     (a key only one side has shows ``<absent>`` on the other)."""
     a, b = _flatten(old or {}), _flatten(new or {})
-    return [(k, a.get(k, _ABSENT), b.get(k, _ABSENT)) for k in sorted(set(a) | set(b))
-            if k not in ignore and a.get(k, _ABSENT) != b.get(k, _ABSENT)]
+    return [
+        (k, a.get(k, _ABSENT), b.get(k, _ABSENT))
+        for k in sorted(set(a) | set(b))
+        if k not in ignore and a.get(k, _ABSENT) != b.get(k, _ABSENT)
+    ]
 
 
 def check_resume_config(stored: dict, current: dict, force: bool, rid: str, where: str) -> list[tuple]:
@@ -144,12 +158,16 @@ def check_resume_config(stored: dict, current: dict, force: bool, rid: str, wher
     listed = "; ".join(f"{k}: {a!r} -> {b!r}" for k, a, b in diffs)
     fixed = [k for k, _, _ in diffs if any(k == f or (f.endswith(".") and k.startswith(f)) for f in FIXED_KEYS)]
     if force and fixed:
-        raise ConfigError(f"trainer.resume=force: run {rid} ({where}) cannot change {', '.join(fixed)} "
-                          f"(its saved net and replay buffer have the old shapes); differences: {listed}")
+        raise ConfigError(
+            f"trainer.resume=force: run {rid} ({where}) cannot change {', '.join(fixed)} "
+            f"(its saved net and replay buffer have the old shapes); differences: {listed}"
+        )
     if not force:
-        raise ConfigError(f"trainer.resume: run {rid} ({where}) was trained with another config, "
-                          f"{len(diffs)} key(s) differ: {listed}. Pass trainer.resume=force to continue it with "
-                          f"the new values, or trainer.resume=false for a fresh run (the old one is moved to "
-                          f"{ARCHIVE}/); only {', '.join(RESUME_FREE_KEYS)} may differ freely")
+        raise ConfigError(
+            f"trainer.resume: run {rid} ({where}) was trained with another config, "
+            f"{len(diffs)} key(s) differ: {listed}. Pass trainer.resume=force to continue it with "
+            f"the new values, or trainer.resume=false for a fresh run (the old one is moved to "
+            f"{ARCHIVE}/); only {', '.join(RESUME_FREE_KEYS)} may differ freely"
+        )
     log.warning("trainer.resume=force: continuing run %s with a changed config: %s", rid, listed)
     return diffs

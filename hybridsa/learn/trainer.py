@@ -107,18 +107,28 @@ class Trainer:
             self.spec = dataclasses.replace(self.spec, max_togo=max(1, int(togo_start)))
         self.encoder = FeatureEncoder(p.model, p.prior, self.spec, p.initial_state)
         self.meta = {
-            "format": 1, "domain": p.name, "domain_config": cfg.domain.name,
-            "feature_size": self.encoder.size, "num_actions": p.model.num_actions,
-            "belief_type": self.encoder.belief_type, "features": dataclasses.asdict(self.spec),
-            "net": OmegaConf.to_container(cfg.net), "initial_state": p.initial_state,
-            "finite_horizon": p.finite_horizon, "max_steps": p.max_steps,
+            "format": 1,
+            "domain": p.name,
+            "domain_config": cfg.domain.name,
+            "feature_size": self.encoder.size,
+            "num_actions": p.model.num_actions,
+            "belief_type": self.encoder.belief_type,
+            "features": dataclasses.asdict(self.spec),
+            "net": OmegaConf.to_container(cfg.net),
+            "initial_state": p.initial_state,
+            "finite_horizon": p.finite_horizon,
+            "max_steps": p.max_steps,
             "togo_start": togo_start,
             # the problem's scalar parameters (Ch.6: n_t, sigma, ...): a net is refused where they differ
             "problem_info": {k: v for k, v in p.info.items() if isinstance(v, (bool, int, float, str))},
             # how the targets were made, so that an exported net says how to use it (belief_at=root nets are
             # meant for the frozen-belief leaf; value_target says what the value head estimates)
-            "trained_with": {"targets": str(self.tc.targets), "belief_at": str(self.tc.belief_at),
-                             "value_target": str(self.tc.value_target), "search": self.search},
+            "trained_with": {
+                "targets": str(self.tc.targets),
+                "belief_at": str(self.tc.belief_at),
+                "value_target": str(self.tc.value_target),
+                "search": self.search,
+            },
         }
         self.solver = None
         self.heldout = None
@@ -167,8 +177,12 @@ class Trainer:
         self.table = td
         train, self.heldout = split_heldout(td, tc.heldout_fraction, self.np_rng)
         self.buffer.extend(train)
-        log.info("exact targets: %d entries (%d held out), V*=%.4f", td.batch_size[0],
-                 self.heldout.batch_size[0], self.solver.value)
+        log.info(
+            "exact targets: %d entries (%d held out), V*=%.4f",
+            td.batch_size[0],
+            self.heldout.batch_size[0],
+            self.solver.value,
+        )
 
     def _new_run(self) -> None:
         """Take the next run id; an older run found here is archived by :meth:`run` (not here: nothing is
@@ -179,10 +193,18 @@ class Trainer:
 
     def payload(self) -> dict:
         """Everything a resume needs.  No wall-clock times or paths: identical runs give identical bytes."""
-        return {"meta": self.meta, "net": self.net.state_dict(), "optimizer": self.opt.state_dict(),
-                "buffer": buffer_state(self.buffer), "heldout": None if self.heldout is None else self.heldout.to_dict(),
-                "iteration": self.iteration, "normalised": self.normalised, "trained": self.trained,
-                "rng": _rng_state(self.np_rng), "config": OmegaConf.to_container(self.cfg)}
+        return {
+            "meta": self.meta,
+            "net": self.net.state_dict(),
+            "optimizer": self.opt.state_dict(),
+            "buffer": buffer_state(self.buffer),
+            "heldout": None if self.heldout is None else self.heldout.to_dict(),
+            "iteration": self.iteration,
+            "normalised": self.normalised,
+            "trained": self.trained,
+            "rng": _rng_state(self.np_rng),
+            "config": OmegaConf.to_container(self.cfg),
+        }
 
     def _resume(self) -> None:
         """Continue the latest run of the directory: the run of the newest valid iteration checkpoint
@@ -195,17 +217,25 @@ class Trainer:
         """
         found = latest_valid(self.ckdir)
         if found is None:
-            log.warning("trainer.resume=%s but no valid checkpoint in %s: starting a fresh run", self.tc.resume,
-                        self.ckdir)
+            log.warning(
+                "trainer.resume=%s but no valid checkpoint in %s: starting a fresh run", self.tc.resume, self.ckdir
+            )
             return
         path, pl = found
         rid = run_id_of(pl)
-        train_dir.check_resume_config(pl.get("config"), OmegaConf.to_container(self.cfg),
-                                   force=self.tc.resume == "force", rid=rid, where=str(path))
+        train_dir.check_resume_config(
+            pl.get("config"),
+            OmegaConf.to_container(self.cfg),
+            force=self.tc.resume == "force",
+            rid=rid,
+            where=str(path),
+        )
         if pl["meta"]["domain"] != self.meta["domain"] or pl["meta"]["feature_size"] != self.meta["feature_size"]:
-            raise CheckpointError(f"cannot resume from {str(path)!r}: trained on domain {pl['meta']['domain']!r} "
-                                  f"(feature size {pl['meta']['feature_size']}), this run is {self.meta['domain']!r} "
-                                  f"(feature size {self.meta['feature_size']})")
+            raise CheckpointError(
+                f"cannot resume from {str(path)!r}: trained on domain {pl['meta']['domain']!r} "
+                f"(feature size {pl['meta']['feature_size']}), this run is {self.meta['domain']!r} "
+                f"(feature size {self.meta['feature_size']})"
+            )
         self.net.load_state_dict(pl["net"])
         self.opt.load_state_dict(pl["optimizer"])
         for group in self.opt.param_groups:  # the saved groups hold the saved lr: trainer.resume=force changes it
@@ -215,6 +245,7 @@ class Trainer:
         self.buffer.load_state_dict({**pl["buffer"], "_batch_size": int(self.tc.batch_size)})
         if pl["heldout"] is not None:
             from tensordict import TensorDict
+
             h = pl["heldout"]
             self.heldout = TensorDict(h, batch_size=[len(h["value"])])
         self.iteration, self.normalised, self.trained = pl["iteration"], pl["normalised"], pl["trained"]
@@ -223,15 +254,20 @@ class Trainer:
         log.info("resumed run %s from %s at iteration %d", rid, path, self.iteration)
 
     def _net_payload(self) -> dict | None:
-        return {"meta": self.meta, "net": {k: v.clone() for k, v in self.net.state_dict().items()}} \
-            if self.trained else None
+        return (
+            {"meta": self.meta, "net": {k: v.clone() for k, v in self.net.state_dict().items()}}
+            if self.trained
+            else None
+        )
 
     # ----- the three phases -----
     def generate(self, it: int) -> dict:
         tc = self.tc
         if tc.selfplay_episodes <= 0:
             return {}
-        seeds = [(episode_seed(tc.seed, it, k, 0), episode_seed(tc.seed, it, k, 1)) for k in range(tc.selfplay_episodes)]
+        seeds = [
+            (episode_seed(tc.seed, it, k, 0), episode_seed(tc.seed, it, k, 1)) for k in range(tc.selfplay_episodes)
+        ]
         res = self._episodes(seeds, tc.selfplay_budget)
         rows = [r for part in res for r in part["rows"]]
         td = search_targets(rows, tc.value_target)
@@ -264,10 +300,17 @@ class Trainer:
 
     def _episodes(self, seeds, budget) -> list[dict]:
         tc = self.tc
-        job = {"domain_factory": OmegaConf.to_container(self.cfg.domain.factory), "settings": self.search,
-               "payload": self._net_payload(), "feature_spec": self.meta["features"], "budget": budget,
-               "rollout_steps": tc.rollout_steps, "prior_mix": tc.prior_mix, "backend": tc.backend,
-               "belief_at": tc.belief_at}
+        job = {
+            "domain_factory": OmegaConf.to_container(self.cfg.domain.factory),
+            "settings": self.search,
+            "payload": self._net_payload(),
+            "feature_spec": self.meta["features"],
+            "budget": budget,
+            "rollout_steps": tc.rollout_steps,
+            "prior_mix": tc.prior_mix,
+            "backend": tc.backend,
+            "belief_at": tc.belief_at,
+        }
         return run_jobs([{**job, "seeds": part} for part in split_seeds(seeds, max(tc.workers, 1))], tc.workers)
 
     def train_step_block(self) -> dict:
@@ -308,23 +351,29 @@ class Trainer:
         err = pred - self.heldout["value"]
         agree = (self.heldout["policy"].gather(1, logits.argmax(1, keepdim=True)) > 0).float().mean()
         self._heldout_pred = pred
-        return {"value_error/heldout_rmse": float(torch.sqrt((err ** 2).mean())),
-                "value_error/heldout_mae": float(err.abs().mean()),
-                "value_error/table_rmse": float(torch.sqrt((table_err ** 2).mean())),
-                "policy/heldout_greedy_optimal": float(agree)}
+        return {
+            "value_error/heldout_rmse": float(torch.sqrt((err**2).mean())),
+            "value_error/heldout_mae": float(err.abs().mean()),
+            "value_error/table_rmse": float(torch.sqrt((table_err**2).mean())),
+            "policy/heldout_greedy_optimal": float(agree),
+        }
 
     def evaluate(self) -> dict:
         tc = self.tc
         if tc.eval_episodes <= 0 or not self.trained:
             return {}
-        seeds = [(episode_seed(tc.seed, EVAL_STREAM, k, 0), episode_seed(tc.seed, EVAL_STREAM, k, 1))
-                 for k in range(tc.eval_episodes)]
+        seeds = [
+            (episode_seed(tc.seed, EVAL_STREAM, k, 0), episode_seed(tc.seed, EVAL_STREAM, k, 1))
+            for k in range(tc.eval_episodes)
+        ]
         res = self._episodes(seeds, tc.eval_budget)
         rets = np.array([x for part in res for x in part["returns"]])
         sims, secs = sum(p["simulations"] for p in res), sum(p["seconds"] for p in res)
-        out = {"eval/return_mean": float(rets.mean()),
-               "eval/return_sem": float(rets.std(ddof=1) / math.sqrt(len(rets))) if len(rets) > 1 else 0.0,
-               "search/simulations_per_s": sims / secs if secs > 0 else float("nan")}
+        out = {
+            "eval/return_mean": float(rets.mean()),
+            "eval/return_sem": float(rets.std(ddof=1) / math.sqrt(len(rets))) if len(rets) > 1 else 0.0,
+            "search/simulations_per_s": sims / secs if secs > 0 else float("nan"),
+        }
         if self.solver is not None:
             out.update(self._regret(rets, seeds))
         return out
@@ -339,18 +388,27 @@ class Trainer:
         n = len(d)
         half = float(stats.t.ppf(0.975, n - 1) * d.std(ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
         v = self.solver.value
-        return {"eval/exact_value": v, "eval/exact_return_mean": float(self._exact_returns.mean()),
-                "eval/regret_vs_vstar": v - float(rets.mean()),
-                "eval/regret_paired": float(d.mean()), "eval/regret_paired_ci95": half,
-                "eval/regret_paired_share_of_vstar": float(d.mean()) / abs(v) if v else float("nan")}
+        return {
+            "eval/exact_value": v,
+            "eval/exact_return_mean": float(self._exact_returns.mean()),
+            "eval/regret_vs_vstar": v - float(rets.mean()),
+            "eval/regret_paired": float(d.mean()),
+            "eval/regret_paired_ci95": half,
+            "eval/regret_paired_share_of_vstar": float(d.mean()) / abs(v) if v else float("nan"),
+        }
 
     # ----- the loop -----
     def run(self) -> dict:
         """Iterate up to ``trainer.iterations``; returns the last iteration's metrics ({} when already done)."""
         tc = self.tc
         if self.already_done:
-            log.info("run %s in %s already has %d iterations (trainer.iterations=%d): nothing to do",
-                     self.run_id, self.out, self.iteration, tc.iterations)
+            log.info(
+                "run %s in %s already has %d iterations (trainer.iterations=%d): nothing to do",
+                self.run_id,
+                self.out,
+                self.iteration,
+                tc.iterations,
+            )
             return {}
         older, older_id = self._archive
         if older:
@@ -359,8 +417,13 @@ class Trainer:
         writer = SummaryWriter(str(self.out / "tb"), purge_step=self.iteration if self.iteration else None)
         metrics: dict = {}
         try:
-            bar = tqdm(range(self.iteration, tc.iterations), desc="iterations", disable=not tc.progress,
-                       initial=self.iteration, total=tc.iterations)
+            bar = tqdm(
+                range(self.iteration, tc.iterations),
+                desc="iterations",
+                disable=not tc.progress,
+                initial=self.iteration,
+                total=tc.iterations,
+            )
             for it in bar:
                 t0 = time.perf_counter()
                 metrics = {}
@@ -381,8 +444,13 @@ class Trainer:
                 writer.flush()
                 self.iteration = it + 1
                 self.checkpoint()
-                bar.set_postfix({k.split("/")[-1]: round(v, 3) for k, v in metrics.items()
-                                 if k in ("loss/total", "value_error/heldout_rmse", "eval/return_mean")})
+                bar.set_postfix(
+                    {
+                        k.split("/")[-1]: round(v, 3)
+                        for k, v in metrics.items()
+                        if k in ("loss/total", "value_error/heldout_rmse", "eval/return_mean")
+                    }
+                )
         finally:
             writer.close()
         return metrics

@@ -137,12 +137,29 @@ class BAMOMDP:
                         continue
                     sup, cum = self._rows[a][lv][s] if a < nh else self._arows[a - nh][s]
                     probs = np.diff(cum, prepend=0.0)
-                    rows.append([(s2, lv, s2, float(self._R[s][s2]), bool(self._term[s2]), float(p))
-                                 for s2, p in zip(sup, probs)])
+                    rows.append(
+                        [
+                            (s2, lv, s2, float(self._R[s][s2]), bool(self._term[s2]), float(p))
+                            for s2, p in zip(sup, probs)
+                        ]
+                    )
         group = np.array([a if a < nh else -1 for a in range(A)], dtype=np.int64)
-        return build_lowered("bamomdp", "custom", S, L, A, S, G * L * L, self.discount, [self._acts] * S,
-                             np.asarray(self._term, dtype=bool), rows, encoder=_encode_samples,
-                             array_encoder=_encode_arrays, level_group=group)
+        return build_lowered(
+            "bamomdp",
+            "custom",
+            S,
+            L,
+            A,
+            S,
+            G * L * L,
+            self.discount,
+            [self._acts] * S,
+            np.asarray(self._term, dtype=bool),
+            rows,
+            encoder=_encode_samples,
+            array_encoder=_encode_arrays,
+            level_group=group,
+        )
 
     # ----- what the belief consumes -----
     def obs_likelihood(self, s: int, a: int, s2: int, idx: np.ndarray) -> np.ndarray:
@@ -158,9 +175,16 @@ class BAMOMDP:
             top_k: hypotheses kept ("model": the model's ``top_k``).
             prior: Dirichlet pseudo-counts (None: the model's ``prior``).
         """
-        return BAMOMDPBelief(self.obs_likelihood, self.levels, self.b0, num_keys=max(self.num_human, 1),
-                             hidden_key=self.hidden_key, prior=self.prior if prior is None else prior,
-                             top_k=self.top_k if top_k == "model" else top_k, vectorised=True)
+        return BAMOMDPBelief(
+            self.obs_likelihood,
+            self.levels,
+            self.b0,
+            num_keys=max(self.num_human, 1),
+            hidden_key=self.hidden_key,
+            prior=self.prior if prior is None else prior,
+            top_k=self.top_k if top_k == "model" else top_k,
+            vectorised=True,
+        )
 
     def __repr__(self) -> str:
         return f"BAMOMDP(L={self.num_levels}, K={self.cont.K}, S={self.num_states}, top_k={self.top_k})"

@@ -89,8 +89,19 @@ class ContMOMDP:
             state/action of a drift mean that is not zero-sum, or a bad shape.
     """
 
-    def __init__(self, human, drift_mean, sigma: float, reward, initial_state: int, theta0,
-                 auto=None, terminal=None, discount: float = 1.0, info: dict | None = None):
+    def __init__(
+        self,
+        human,
+        drift_mean,
+        sigma: float,
+        reward,
+        initial_state: int,
+        theta0,
+        auto=None,
+        terminal=None,
+        discount: float = 1.0,
+        info: dict | None = None,
+    ):
         H = np.asarray(human, dtype=float)
         if H.ndim != 4 or H.shape[2] != H.shape[3]:
             raise ModelError(f"human must have shape (K, A_h, S, S), got {H.shape}")
@@ -106,13 +117,15 @@ class ContMOMDP:
         elif mu.shape == (Ah, K):
             mu = np.broadcast_to(mu[None], (S, Ah, K))
         elif mu.shape != (S, Ah, K):
-            raise ModelError(f"drift_mean must have shape (K,), (A_h, K) or (S, A_h, K) with K={K}, "
-                             f"A_h={Ah}, S={S}; got {mu.shape}")
+            raise ModelError(
+                f"drift_mean must have shape (K,), (A_h, K) or (S, A_h, K) with K={K}, A_h={Ah}, S={S}; got {mu.shape}"
+            )
         bad = np.argwhere(np.abs(mu.sum(axis=-1)) > 1e-9)
         if len(bad):
             s, a = (int(i) for i in bad[0])
-            raise ModelError(f"drift_mean at s={s}, a={a} sums to {mu[s, a].sum()!r}: eq. 4 puts "
-                             "Δθ on the zero-sum subspace")
+            raise ModelError(
+                f"drift_mean at s={s}, a={a} sums to {mu[s, a].sum()!r}: eq. 4 puts Δθ on the zero-sum subspace"
+            )
         if not sigma >= 0 or not math.isfinite(sigma):
             raise ModelError(f"sigma must be finite and >= 0, got {sigma}")
         R = np.asarray(reward, dtype=float)
@@ -242,19 +255,41 @@ class ContMOMDP:
             if self._term[s]:
                 continue
             for a in range(Ah):
-                rows[s * A + a] = [(j, 0, j, float(self._R[s][j]), bool(self._term[j]),
-                                    tuple((float(q), ((i, 1),)) for i, q in enumerate(p) if q > 0) or ((0.0, ()),))
-                                   for j, p in self._hrows[a][s]]
+                rows[s * A + a] = [
+                    (
+                        j,
+                        0,
+                        j,
+                        float(self._R[s][j]),
+                        bool(self._term[j]),
+                        tuple((float(q), ((i, 1),)) for i, q in enumerate(p) if q > 0) or ((0.0, ()),),
+                    )
+                    for j, p in self._hrows[a][s]
+                ]
             for b, arows in enumerate(self._arows):
                 sup, cum = arows[s]
                 probs = np.diff(cum, prepend=0.0)
-                rows[s * A + Ah + b] = [(j, 0, j, float(self._R[s][j]), bool(self._term[j]), float(p))
-                                        for j, p in zip(sup, probs)]
+                rows[s * A + Ah + b] = [
+                    (j, 0, j, float(self._R[s][j]), bool(self._term[j]), float(p)) for j, p in zip(sup, probs)
+                ]
         mu = np.zeros((S, A, K))
         mu[:, :Ah] = self.drift_mean
-        return build_lowered("contmomdp", "theta", S, 1, A, S, K, self.discount, [self._acts] * S, self.terminal,
-                             rows, drift_act=np.arange(A) < Ah, drift_mu=mu,
-                             drift_noise=self.sigma if self._k2 else self._scale)
+        return build_lowered(
+            "contmomdp",
+            "theta",
+            S,
+            1,
+            A,
+            S,
+            K,
+            self.discount,
+            [self._acts] * S,
+            self.terminal,
+            rows,
+            drift_act=np.arange(A) < Ah,
+            drift_mu=mu,
+            drift_noise=self.sigma if self._k2 else self._scale,
+        )
 
     # ----- explicit one-step model (hybridsa/learn/lookahead.py) -----
     def predictive(self, s: int, a: int, belief) -> list[tuple[int, int, float]]:
@@ -304,8 +339,9 @@ class ContMOMDP:
         eps = self._scale * (z - z.mean(axis=1, keepdims=True))
         return clip_renormalise(thetas + mu + eps)
 
-    def particle_belief(self, num_particles: int, seed, *, jitter_var: float = 0.0,
-                        resample_threshold: float | None = None, theta0=None) -> ParticleFilter:
+    def particle_belief(
+        self, num_particles: int, seed, *, jitter_var: float = 0.0, resample_threshold: float | None = None, theta0=None
+    ) -> ParticleFilter:
         """The cont-MOMDP belief: M particles at ``theta0`` (default the model's), drift as transition.
 
         Args:
@@ -318,10 +354,19 @@ class ContMOMDP:
         """
         th = self.theta0 if theta0 is None else check_simplex(theta0, "theta0")
         particles = np.tile(th, (num_particles, 1)) if th.ndim == 1 else th
-        return ParticleFilter(self.likelihood, particles, seed=seed, resample_threshold=resample_threshold,
-                              jitter_var=jitter_var, domain="simplex", transition_sampler=self.drift_batch,
-                              drift="after")
+        return ParticleFilter(
+            self.likelihood,
+            particles,
+            seed=seed,
+            resample_threshold=resample_threshold,
+            jitter_var=jitter_var,
+            domain="simplex",
+            transition_sampler=self.drift_batch,
+            drift="after",
+        )
 
     def __repr__(self) -> str:
-        return (f"ContMOMDP(K={self.K}, S={self.num_states}, A_h={self.num_human}, "
-                f"A_auto={self.auto.shape[0]}, sigma={self.sigma})")
+        return (
+            f"ContMOMDP(K={self.K}, S={self.num_states}, A_h={self.num_human}, "
+            f"A_auto={self.auto.shape[0]}, sigma={self.sigma})"
+        )

@@ -88,11 +88,23 @@ class HPPMDP:
         ModelError: a row that does not sum to 1 or leaves [0, 1], naming (s, a) and s2.
     """
 
-    def __init__(self, num_states: int, num_actions: int, transitions: Mapping, rewards,
-                 outcome_rewards: Mapping | None = None, domain: str = "box", dim: int = 1,
-                 discount: float = 1.0, prior: Poly | None = None, groups=None,
-                 degree_cap=None, reduce_method: str = "positive", reduce_every: int | None = None,
-                 reduce_to=None):
+    def __init__(
+        self,
+        num_states: int,
+        num_actions: int,
+        transitions: Mapping,
+        rewards,
+        outcome_rewards: Mapping | None = None,
+        domain: str = "box",
+        dim: int = 1,
+        discount: float = 1.0,
+        prior: Poly | None = None,
+        groups=None,
+        degree_cap=None,
+        reduce_method: str = "positive",
+        reduce_every: int | None = None,
+        reduce_to=None,
+    ):
         self.num_states, self.num_actions = int(num_states), int(num_actions)
         self.domain, self.dim, self.discount = domain, int(dim), float(discount)
         if not 0.0 <= self.discount <= 1.0:
@@ -134,8 +146,9 @@ class HPPMDP:
         self._fast: dict[tuple[int, int], tuple] = {}
         self._terms: dict[tuple[int, int], list] = {}
         for (s, a), row in rows.items():
-            outs = [(s2, float(R[s, a] + self.outcome_rewards.get((s, a, s2), 0.0)), bool(self.terminal[s2]))
-                    for s2 in row]
+            outs = [
+                (s2, float(R[s, a] + self.outcome_rewards.get((s, a, s2), 0.0)), bool(self.terminal[s2])) for s2 in row
+            ]
             terms = [_monomial_terms(p) for p in row.values()]
             constant = all(all(not f for _, f in t) for t in terms)
             cum = list(accumulate(sum(c for c, _ in t) for t in terms)) if constant else None
@@ -158,8 +171,12 @@ class HPPMDP:
         """
         row = self._fast.get((s, a))
         if row is None:
-            raise bad_indices("HPPMDP.step", (s, self.num_states, "state s"), (a, self.num_actions, "action a"),
-                              missing="the action is not available in this state")
+            raise bad_indices(
+                "HPPMDP.step",
+                (s, self.num_states, "state s"),
+                (a, self.num_actions, "action a"),
+                missing="the action is not available in this state",
+            )
         outs, cum = row
         if cum is not None:  # a row that does not depend on θ: one bisect
             s2, r, done = outs[bisect_right(cum, rng.random())]
@@ -190,8 +207,7 @@ class HPPMDP:
             else:
                 probs = [tuple(t) if t else ((0.0, ()),) for t in terms]
             rows[s * A + a] = [(s2, 0, s2, r, done, p) for (s2, r, done), p in zip(outs, probs)]
-        return build_lowered("hppmdp", "theta", S, 1, A, S, self.dim, self.discount, self._actions,
-                             self.terminal, rows)
+        return build_lowered("hppmdp", "theta", S, 1, A, S, self.dim, self.discount, self._actions, self.terminal, rows)
 
     def outcome_probs(self, s: int, a: int, theta) -> dict[int, float]:
         """``{s2: T(s, a, s2)(θ)}`` for one θ."""
@@ -215,7 +231,7 @@ class HPPMDP:
         T, R = np.zeros((S, A, S)), self.R.copy()
         legal = np.zeros((S, A), dtype=bool)
         th = [float(v) for v in theta]
-        for (s, a) in self.rows:
+        for s, a in self.rows:
             legal[s, a] = True
             for s2, p in self.outcome_probs(s, a, th).items():
                 T[s, a, s2] += max(p, 0.0)
@@ -244,9 +260,17 @@ class HPPMDP:
 
     def exact_belief(self) -> PolynomialBelief:
         """The prior as an exact PolynomialBelief bound to this model (BAMCP / HP²)."""
-        return PolynomialBelief(self.domain, self.dim, density=self.prior_density, likelihood=self.likelihood,
-                                degree_cap=self.degree_cap, groups=self.groups, reduce_method=self.reduce_method,
-                                reduce_every=getattr(self, "reduce_every", None), reduce_to=getattr(self, "reduce_to", None))
+        return PolynomialBelief(
+            self.domain,
+            self.dim,
+            density=self.prior_density,
+            likelihood=self.likelihood,
+            degree_cap=self.degree_cap,
+            groups=self.groups,
+            reduce_method=self.reduce_method,
+            reduce_every=getattr(self, "reduce_every", None),
+            reduce_to=getattr(self, "reduce_to", None),
+        )
 
     def particle_belief(self, kind: str, num_particles: int, seed: int, **kwargs: Any):
         """BAMCP-G (``kind="weighted"``) or BAMCP-PF (``kind="filter"``) particles from the prior."""
@@ -256,11 +280,18 @@ class HPPMDP:
             return prior.sample(rng, m)
 
         if kind == "weighted":
-            return WeightedParticles(self.particle_likelihood, prior_sampler=sampler,
-                                     num_particles=num_particles, seed=seed, **kwargs)
+            return WeightedParticles(
+                self.particle_likelihood, prior_sampler=sampler, num_particles=num_particles, seed=seed, **kwargs
+            )
         if kind == "filter":
-            return ParticleFilter(self.particle_likelihood, prior_sampler=sampler, num_particles=num_particles,
-                                  seed=seed, domain=self.domain, **kwargs)
+            return ParticleFilter(
+                self.particle_likelihood,
+                prior_sampler=sampler,
+                num_particles=num_particles,
+                seed=seed,
+                domain=self.domain,
+                **kwargs,
+            )
         raise ValueError(f"particle belief kind must be 'weighted' or 'filter', got {kind!r}")
 
     # ----- explicit model (exact solver) -----

@@ -61,8 +61,13 @@ class JointSize:
 
     @property
     def bytes(self) -> int:
-        return (_ROW_B * self.states * self.actions + 8 * (self.states * self.actions + self.states)
-                + _OUT_B * self.outcomes + _TERM_B * self.terms + _FAC_B * self.factors)
+        return (
+            _ROW_B * self.states * self.actions
+            + 8 * (self.states * self.actions + self.states)
+            + _OUT_B * self.outcomes
+            + _TERM_B * self.terms
+            + _FAC_B * self.factors
+        )
 
 
 class _Robot:
@@ -117,7 +122,7 @@ def _pad(lists) -> tuple[np.ndarray, np.ndarray]:
     n = np.array([len(v) for v in lists], dtype=np.int64)
     out = np.zeros((len(lists), max(int(n.max()), 1)), dtype=np.int64)
     for s, v in enumerate(lists):
-        out[s, :len(v)] = v
+        out[s, : len(v)] = v
     return n, out
 
 
@@ -207,9 +212,11 @@ def lower_joint(model, max_bytes: int | None = None) -> LoweredModel:
     cap = MAX_BYTES if max_bytes is None else int(max_bytes)
     size = estimate_joint_lowering(model, cap)
     if size.bytes > cap:
-        raise ModelError(f"joint model too large to lower: {size.states:,} joint states x {size.actions} actions, "
-                         f"{size.outcomes:,} outcomes, {size.bytes:,} bytes > cap {cap:,} bytes "
-                         "(HYBRIDSA_JOINT_LOWER_MAX_BYTES); it runs on the Python engine")
+        raise ModelError(
+            f"joint model too large to lower: {size.states:,} joint states x {size.actions} actions, "
+            f"{size.outcomes:,} outcomes, {size.bytes:,} bytes > cap {cap:,} bytes "
+            "(HYBRIDSA_JOINT_LOWER_MAX_BYTES); it runs on the Python engine"
+        )
     robots, local, dims = _robot_tables(model)
     K, S, A = model.K, int(np.prod(dims)), model.num_actions
     term = np.ones(S, dtype=bool)
@@ -258,8 +265,20 @@ def lower_joint(model, max_bytes: int | None = None) -> LoweredModel:
                 tc = np.where(const, 0, robots[h].tcount[sub[h][w], sla[h][w], ks[h]])
             else:
                 ts = tc = np.zeros(len(w), dtype=np.int64)
-            parts.append([idx[w] * A + action[idx[w]], np.full(len(w), order), s2, rew, done, prob, const,
-                          np.full(len(w), -1 if h is None else h), ts, tc])
+            parts.append(
+                [
+                    idx[w] * A + action[idx[w]],
+                    np.full(len(w), order),
+                    s2,
+                    rew,
+                    done,
+                    prob,
+                    const,
+                    np.full(len(w), -1 if h is None else h),
+                    ts,
+                    tc,
+                ]
+            )
             order += 1
     cat = []
     for j in range(10):  # one field at a time, freeing the pass arrays as we go (peak memory)
@@ -321,7 +340,7 @@ def lower_joint(model, max_bytes: int | None = None) -> LoweredModel:
         sel = hrob[owner[fowner]] == i
         if sel.any():
             fac_var[sel], fac_pow[sel] = r.f_var[fidx[sel]], r.f_pow[fidx[sel]]
-    mult = np.array([int(np.prod(dims[i + 1:], dtype=np.int64)) for i in range(K)], dtype=np.int64)
+    mult = np.array([int(np.prod(dims[i + 1 :], dtype=np.int64)) for i in range(K)], dtype=np.int64)
 
     def encode_state(s) -> int:
         if len(s) != K:
@@ -339,7 +358,31 @@ def lower_joint(model, max_bytes: int | None = None) -> LoweredModel:
             raise ValueError(f"joint state id {i} outside 0..{S - 1}")
         return tuple(int(int(i) // int(mu) % d) for d, mu in zip(dims, mult))
 
-    return LoweredModel("joint", "theta", S, 1, A, S, model.dim, model.discount, legal, count, term, row_start,
-                        row_const, s2, np.zeros(Kout, dtype=np.int64), s2.copy(), rew.astype(np.float64),
-                        done.astype(bool), cum, out_term_start, term_coef, term_fac_start, fac_var, fac_pow,
-                        state_encoder=encode_state, state_decoder=decode_state)
+    return LoweredModel(
+        "joint",
+        "theta",
+        S,
+        1,
+        A,
+        S,
+        model.dim,
+        model.discount,
+        legal,
+        count,
+        term,
+        row_start,
+        row_const,
+        s2,
+        np.zeros(Kout, dtype=np.int64),
+        s2.copy(),
+        rew.astype(np.float64),
+        done.astype(bool),
+        cum,
+        out_term_start,
+        term_coef,
+        term_fac_start,
+        fac_var,
+        fac_pow,
+        state_encoder=encode_state,
+        state_decoder=decode_state,
+    )

@@ -150,10 +150,21 @@ class LoweredModel:
             raise ModelError("a LoweredModel has an encoder exactly when its hidden kind is 'custom'")
         S, X, A = self.num_states, self.num_hidden, self.num_actions
         R, K = S * X * A, len(self.out_s2)
-        expect = {"legal": (S, A), "legal_count": (S,), "terminal": (S,), "row_start": (R + 1,),
-                  "row_const": (R,), "out_x2": (K,), "out_o": (K,), "out_reward": (K,), "out_done": (K,),
-                  "out_cum": (K,), "out_term_start": (K + 1,),
-                  "term_fac_start": (len(self.term_coef) + 1,), "fac_pow": (len(self.fac_var),)}
+        expect = {
+            "legal": (S, A),
+            "legal_count": (S,),
+            "terminal": (S,),
+            "row_start": (R + 1,),
+            "row_const": (R,),
+            "out_x2": (K,),
+            "out_o": (K,),
+            "out_reward": (K,),
+            "out_done": (K,),
+            "out_cum": (K,),
+            "out_term_start": (K + 1,),
+            "term_fac_start": (len(self.term_coef) + 1,),
+            "fac_pow": (len(self.fac_var),),
+        }
         for name, shape in expect.items():
             got = getattr(self, name).shape
             if got != shape:
@@ -164,8 +175,10 @@ class LoweredModel:
             if self.hidden != "theta" or self.theta_dim < 1:
                 raise ModelError("a drifting θ needs hidden kind 'theta' and theta_dim >= 1")
             if self.drift_act.shape != (A,) or self.drift_mu.shape != (S, A, self.theta_dim):
-                raise ModelError(f"LoweredModel.drift_act / drift_mu must have shapes ({A},) and "
-                                 f"({S}, {A}, {self.theta_dim}), got {self.drift_act.shape} and {self.drift_mu.shape}")
+                raise ModelError(
+                    f"LoweredModel.drift_act / drift_mu must have shapes ({A},) and "
+                    f"({S}, {A}, {self.theta_dim}), got {self.drift_act.shape} and {self.drift_mu.shape}"
+                )
             if not (self.drift_noise >= 0.0 and np.isfinite(self.drift_noise)):
                 raise ModelError(f"LoweredModel.drift_noise must be finite and >= 0, got {self.drift_noise}")
         elif self.drift_mu.size:
@@ -173,20 +186,47 @@ class LoweredModel:
         if len(self.level_group):
             g = self.level_group
             if g.shape != (A,) or g.min() < -1 or (g.max() + 1) * X * X > self.theta_dim:
-                raise ModelError(f"LoweredModel.level_group must have shape ({A},) with groups in [-1, G) and "
-                                 f"G·X·X <= theta_dim = {self.theta_dim}, got {g}")
+                raise ModelError(
+                    f"LoweredModel.level_group must have shape ({A},) with groups in [-1, G) and "
+                    f"G·X·X <= theta_dim = {self.theta_dim}, got {g}"
+                )
         if self.array_encoder is not None and self.hidden != "custom":
             raise ModelError("LoweredModel.array_encoder is for hidden kind 'custom' only")
-        if K and (self.out_s2.min() < 0 or self.out_s2.max() >= S or self.out_x2.min() < 0
-                  or self.out_x2.max() >= X or self.out_o.min() < 0 or self.out_o.max() >= self.num_observations):
+        if K and (
+            self.out_s2.min() < 0
+            or self.out_s2.max() >= S
+            or self.out_x2.min() < 0
+            or self.out_x2.max() >= X
+            or self.out_o.min() < 0
+            or self.out_o.max() >= self.num_observations
+        ):
             raise ModelError("LoweredModel outcome ids out of range (s' in [0, S), x' in [0, X), o in [0, Z))")
 
     def arrays(self) -> ModelArrays:
         """The fields the compiled search reads, by name (:class:`ModelArrays`)."""
-        return ModelArrays(self.num_hidden, self.num_actions, self.legal, self.legal_count, self.row_start,
-                           self.row_const, self.out_s2, self.out_x2, self.out_o, self.out_reward, self.out_done,
-                           self.out_cum, self.out_term_start, self.term_coef, self.term_fac_start, self.fac_var,
-                           self.fac_pow, self.drift_act, self.drift_mu, float(self.drift_noise), self.level_group)
+        return ModelArrays(
+            self.num_hidden,
+            self.num_actions,
+            self.legal,
+            self.legal_count,
+            self.row_start,
+            self.row_const,
+            self.out_s2,
+            self.out_x2,
+            self.out_o,
+            self.out_reward,
+            self.out_done,
+            self.out_cum,
+            self.out_term_start,
+            self.term_coef,
+            self.term_fac_start,
+            self.fac_var,
+            self.fac_pow,
+            self.drift_act,
+            self.drift_mu,
+            float(self.drift_noise),
+            self.level_group,
+        )
 
     def sample_root(self, belief, rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
         """``n`` root samples of ``belief`` as kernel arrays ``(x (n,) int64, θ (n, D) float64)``.
@@ -205,8 +245,9 @@ class LoweredModel:
         x = np.ascontiguousarray(x, dtype=np.int64)
         theta = np.ascontiguousarray(theta, dtype=np.float64)
         if x.shape != (n,) or theta.shape != (n, self.theta_dim):
-            raise ValueError(f"encoded samples must have shapes ({n},) and ({n}, {self.theta_dim}), got "
-                             f"{x.shape} and {theta.shape}")
+            raise ValueError(
+                f"encoded samples must have shapes ({n},) and ({n}, {self.theta_dim}), got {x.shape} and {theta.shape}"
+            )
         if n and (x.min() < 0 or x.max() >= self.num_hidden):
             raise ValueError(f"encoded hidden indices must lie in [0, {self.num_hidden})")
         return x, theta
@@ -241,8 +282,7 @@ class LoweredModel:
             return np.zeros(n, dtype=np.int64), theta
         x = np.asarray(samples, dtype=np.int64).reshape(n)
         if n and (x.min() < 0 or x.max() >= self.num_hidden):
-            raise ValueError(f"hidden samples must be ints in [0, {self.num_hidden}), got range "
-                             f"[{x.min()}, {x.max()}]")
+            raise ValueError(f"hidden samples must be ints in [0, {self.num_hidden}), got range [{x.min()}, {x.max()}]")
         return x, theta
 
 
@@ -251,14 +291,26 @@ def _legal_arrays(actions_per_state, num_actions: int) -> tuple[np.ndarray, np.n
     legal = np.zeros((S, num_actions), dtype=np.int64)
     count = np.zeros(S, dtype=np.int64)
     for s, acts in enumerate(actions_per_state):
-        legal[s, :len(acts)] = acts
+        legal[s, : len(acts)] = acts
         count[s] = len(acts)
     return legal, count
 
 
-def build_lowered(family: str, hidden: str, num_states: int, num_hidden: int, num_actions: int,
-                  num_observations: int, theta_dim: int, discount: float, actions_per_state, terminal,
-                  rows, encoder: Callable | None = None, **extra) -> LoweredModel:
+def build_lowered(
+    family: str,
+    hidden: str,
+    num_states: int,
+    num_hidden: int,
+    num_actions: int,
+    num_observations: int,
+    theta_dim: int,
+    discount: float,
+    actions_per_state,
+    terminal,
+    rows,
+    encoder: Callable | None = None,
+    **extra,
+) -> LoweredModel:
     """Assemble a :class:`LoweredModel` from per-row outcome lists.
 
     Args:
@@ -318,7 +370,31 @@ def build_lowered(family: str, hidden: str, num_states: int, num_hidden: int, nu
     def f64(v):
         return np.asarray(v, dtype=np.float64)
 
-    return LoweredModel(family, hidden, num_states, num_hidden, num_actions, num_observations, theta_dim,
-                        float(discount), legal, count, np.asarray(terminal, dtype=bool), row_start, row_const,
-                        i64(s2l), i64(x2l), i64(ol), f64(rl), np.asarray(dl, dtype=bool), f64(cuml), i64(tstart),
-                        f64(coefs), i64(fstart), i64(fvar), i64(fpow), encoder, **extra)
+    return LoweredModel(
+        family,
+        hidden,
+        num_states,
+        num_hidden,
+        num_actions,
+        num_observations,
+        theta_dim,
+        float(discount),
+        legal,
+        count,
+        np.asarray(terminal, dtype=bool),
+        row_start,
+        row_const,
+        i64(s2l),
+        i64(x2l),
+        i64(ol),
+        f64(rl),
+        np.asarray(dl, dtype=bool),
+        f64(cuml),
+        i64(tstart),
+        f64(coefs),
+        i64(fstart),
+        i64(fvar),
+        i64(fpow),
+        encoder,
+        **extra,
+    )

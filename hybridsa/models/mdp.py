@@ -18,8 +18,9 @@ from hybridsa.types import FastRNG, ModelError, bad_indices
 ROW_TOL = 1e-9
 
 
-def validate_stochastic(T: np.ndarray, what: str, index_names: Sequence[str] = (),
-                        where: Callable[[tuple[int, ...]], str] | None = None) -> None:
+def validate_stochastic(
+    T: np.ndarray, what: str, index_names: Sequence[str] = (), where: Callable[[tuple[int, ...]], str] | None = None
+) -> None:
     """Check that ``T[..., :]`` are probability rows: entries in [0,1], rows summing to 1.
 
     Args:
@@ -47,8 +48,9 @@ def validate_stochastic(T: np.ndarray, what: str, index_names: Sequence[str] = (
             label = f"{where(idx)}: row"
         else:
             label = f"{what} row ({', '.join(f'{n}={i}' for n, i in zip(index_names, idx))})"
-        raise ModelError(f"{label} sums to {float(sums[idx])!r}, not 1 "
-                         f"(off by {sums[idx] - 1.0:+.3g}; tolerance {ROW_TOL})")
+        raise ModelError(
+            f"{label} sums to {float(sums[idx])!r}, not 1 (off by {sums[idx] - 1.0:+.3g}; tolerance {ROW_TOL})"
+        )
 
 
 class CumulativeSampler:
@@ -106,8 +108,7 @@ class TabularMDP:
             naming the (s, a).
     """
 
-    def __init__(self, T, R, discount: float = 1.0, terminal=None, legal=None,
-                 state_names=None, action_names=None):
+    def __init__(self, T, R, discount: float = 1.0, terminal=None, legal=None, state_names=None, action_names=None):
         T = np.asarray(T, dtype=float)
         R = np.asarray(R, dtype=float)
         if T.ndim != 3 or T.shape[0] != T.shape[2]:
@@ -147,8 +148,9 @@ class TabularMDP:
         self._term = term.tolist()
         # (outcomes, cumulative, reward) by (s, a): a bad index misses instead of wrapping (bounds.py)
         smp = self._sampler
-        self._row_of = {(s, a): (smp._outcomes[s * A + a], smp._cum[s * A + a], self._R[s][a])
-                        for s in range(S) for a in range(A)}
+        self._row_of = {
+            (s, a): (smp._outcomes[s * A + a], smp._cum[s * A + a], self._R[s][a]) for s in range(S) for a in range(A)
+        }
 
     def actions(self, s: int) -> tuple[int, ...]:
         """Legal actions in ``s``."""
@@ -166,8 +168,9 @@ class TabularMDP:
         try:
             outs, cum, r = self._row_of[s, a]
         except KeyError:
-            raise bad_indices("TabularMDP.step", (s, self.num_states, "state s"),
-                              (a, self.num_actions, "action a")) from None
+            raise bad_indices(
+                "TabularMDP.step", (s, self.num_states, "state s"), (a, self.num_actions, "action a")
+            ) from None
         s2 = outs[0] if len(outs) == 1 else outs[bisect_right(cum, rng.random())]
         return s2, x, r, self._term[s2], s2
 
@@ -190,8 +193,9 @@ class TabularMDP:
             for a in range(A):
                 outs, cum = self._sampler._outcomes[s * A + a], self._sampler._cum[s * A + a]
                 probs = np.diff(cum, prepend=0.0)
-                rows.append([(s2, 0, s2, float(self.R[s, a]), bool(self.terminal[s2]), float(p))
-                             for s2, p in zip(outs, probs)])
+                rows.append(
+                    [(s2, 0, s2, float(self.R[s, a]), bool(self.terminal[s2]), float(p)) for s2, p in zip(outs, probs)]
+                )
         return build_lowered("tabular", "ignored", S, 1, A, S, 0, self.discount, self._actions, self.terminal, rows)
 
 

@@ -21,8 +21,15 @@ from hybridsa.models.hppmdp import HPPMDP
 from hybridsa.types import ModelError
 
 
-def mixture_hppmdp(Ts: Sequence[np.ndarray], R: np.ndarray, terminal=None, legal=None, outcome_rewards=None,
-                   discount: float = 1.0, tol: float = 1e-12) -> HPPMDP:
+def mixture_hppmdp(
+    Ts: Sequence[np.ndarray],
+    R: np.ndarray,
+    terminal=None,
+    legal=None,
+    outcome_rewards=None,
+    discount: float = 1.0,
+    tol: float = 1e-12,
+) -> HPPMDP:
     """The simplex HP²-MDP ``T_θ(s, a, s') = Σ_i θ_i T_i(s, a, s')``.
 
     Args:
@@ -82,4 +89,5 @@ def dirichlet_hidden(dim: int, alpha: float = 1.0):
 
     def sample(rng: np.random.Generator):
         return rng.dirichlet(a).tolist()
+
     return sample

@@ -135,8 +135,17 @@ class SOSAS:
             operator (and state) of malformed profile dynamics.
     """
 
-    def __init__(self, space: StateSpace, operators: Sequence[Operator], reward, initial_state, prior,
-                 discount: float = 1.0, terminal=None, info: dict | None = None):
+    def __init__(
+        self,
+        space: StateSpace,
+        operators: Sequence[Operator],
+        reward,
+        initial_state,
+        prior,
+        discount: float = 1.0,
+        terminal=None,
+        info: dict | None = None,
+    ):
         self.space, self.operators = space, list(operators)
         if not self.operators:
             raise ModelError("a SO-SAS needs at least one operator")
@@ -148,7 +157,9 @@ class SOSAS:
             self._validate(op, S)
         self.num_profiles = [op.num_profiles for op in self.operators]
         self.num_hidden = int(np.prod(self.num_profiles))
-        self.initial_state = initial_state if isinstance(initial_state, (int, np.integer)) else space.encode(initial_state)
+        self.initial_state = (
+            initial_state if isinstance(initial_state, (int, np.integer)) else space.encode(initial_state)
+        )
         self.prior = self._joint_prior(prior)
         self.discount = float(discount)
         self.terminal = np.zeros(S, dtype=bool) if terminal is None else np.asarray(terminal, dtype=bool)
@@ -162,16 +173,25 @@ class SOSAS:
         if L < 1:
             raise ModelError(f"operator {op.name!r} has no performance profile states")
         if op.profile_models.shape != (L, S, S):
-            raise ModelError(f"operator {op.name!r}: profile_models must have shape (L, S, S)=({L}, {S}, {S}), "
-                             f"got {op.profile_models.shape}")
-        _check_rows(op.profile_models, lambda i: (f"operator {op.name!r}, profile {op.profiles[i[0]]!r}, "
-                                                  f"state {self.space.label(i[1])}"))
+            raise ModelError(
+                f"operator {op.name!r}: profile_models must have shape (L, S, S)=({L}, {S}, {S}), "
+                f"got {op.profile_models.shape}"
+            )
+        _check_rows(
+            op.profile_models,
+            lambda i: f"operator {op.name!r}, profile {op.profiles[i[0]]!r}, state {self.space.label(i[1])}",
+        )
         if op.active.shape not in ((L, L), (S, L, L)):
-            raise ModelError(f"operator {op.name!r}: active profile dynamics must be (L, L) or (S, L, L), "
-                             f"got {op.active.shape}")
+            raise ModelError(
+                f"operator {op.name!r}: active profile dynamics must be (L, L) or (S, L, L), got {op.active.shape}"
+            )
         act = np.broadcast_to(op.active, (S, L, L))
-        _check_rows(act, lambda i: (f"operator {op.name!r}, active model, state {self.space.label(i[0])}, "
-                                    f"profile {op.profiles[i[1]]!r}"))
+        _check_rows(
+            act,
+            lambda i: (
+                f"operator {op.name!r}, active model, state {self.space.label(i[0])}, profile {op.profiles[i[1]]!r}"
+            ),
+        )
         op.active = np.ascontiguousarray(act)
         if op.dormant.shape != (L, L):
             raise ModelError(f"operator {op.name!r}: dormant model must be (L, L)=({L}, {L}), got {op.dormant.shape}")
@@ -205,8 +225,9 @@ class SOSAS:
         return int(np.ravel_multi_index(tuple(profiles), self.num_profiles))
 
     def hidden_names(self) -> list[str]:
-        return [",".join(op.profiles[j] for op, j in zip(self.operators, self.joint(x)))
-                for x in range(self.num_hidden)]
+        return [
+            ",".join(op.profiles[j] for op, j in zip(self.operators, self.joint(x))) for x in range(self.num_hidden)
+        ]
 
     # ----- eq. 1, 3, 5 -----
     def profile_transition(self) -> np.ndarray:
@@ -258,8 +279,11 @@ class CompiledSOSAS(TabularPOMDP):
 
     def __init__(self, sosas: SOSAS):
         T = sosas.transition()
-        names = {"states": [sosas.space.label(i) for i in range(sosas.space.size)],
-                 "hidden": sosas.hidden_names(), "actions": [op.name for op in sosas.operators]}
+        names = {
+            "states": [sosas.space.label(i) for i in range(sosas.space.size)],
+            "hidden": sosas.hidden_names(),
+            "actions": [op.name for op in sosas.operators],
+        }
         super().__init__(T, sosas.reward_table(T), None, sosas.discount, sosas.terminal, None, names)
         self.sosas, self.space, self.info = sosas, sosas.space, sosas.info
 

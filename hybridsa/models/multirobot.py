@@ -56,9 +56,20 @@ class RobotSA:
             HPPMDP validation error (rows not summing to 1, probabilities outside [0, 1]).
     """
 
-    def __init__(self, num_states: int, num_auto: int, transitions: Mapping, rewards: Mapping,
-                 outcome_rewards: Mapping | None = None, domain: str = "box", dim: int = 1, prior=None,
-                 discount: float = 1.0, name: str = "robot", autonomy_horizon: int | None = None):
+    def __init__(
+        self,
+        num_states: int,
+        num_auto: int,
+        transitions: Mapping,
+        rewards: Mapping,
+        outcome_rewards: Mapping | None = None,
+        domain: str = "box",
+        dim: int = 1,
+        prior=None,
+        discount: float = 1.0,
+        name: str = "robot",
+        autonomy_horizon: int | None = None,
+    ):
         self.name, self.num_auto = name, int(num_auto)
         self.autonomy_horizon = autonomy_horizon
         for (s, a), row in transitions.items():
@@ -67,13 +78,25 @@ class RobotSA:
             if a < self.num_auto:
                 for s2, p in row.items():
                     if isinstance(p, BernsteinPoly) and np.ptp(p.coeffs) > 1e-12:
-                        raise ModelError(f"{name}: robot action {a} in state {s} -> {s2} depends on θ; "
-                                         f"only human actions (>= {self.num_auto}) may")
-        self.model = HPPMDP(num_states, 2 * self.num_auto, transitions, dict(rewards), outcome_rewards,
-                            domain=domain, dim=dim, discount=discount, prior=prior)
+                        raise ModelError(
+                            f"{name}: robot action {a} in state {s} -> {s2} depends on θ; "
+                            f"only human actions (>= {self.num_auto}) may"
+                        )
+        self.model = HPPMDP(
+            num_states,
+            2 * self.num_auto,
+            transitions,
+            dict(rewards),
+            outcome_rewards,
+            domain=domain,
+            dim=dim,
+            discount=discount,
+            prior=prior,
+        )
         self.num_states, self.domain, self.dim = int(num_states), domain, int(dim)
-        self._human = [frozenset(a for a in self.model.actions(s) if a >= self.num_auto)
-                       for s in range(self.num_states)]
+        self._human = [
+            frozenset(a for a in self.model.actions(s) if a >= self.num_auto) for s in range(self.num_states)
+        ]
         self._auto = [tuple(a for a in self.model.actions(s) if a < self.num_auto) for s in range(self.num_states)]
         for s in range(self.num_states):
             if not self.model.is_terminal(s) and not self._auto[s]:
@@ -109,8 +132,11 @@ class RobotSA:
         leave it") the autonomy-only value would be -inf; there the human's actions are kept, at
         the prior-mean θ, so ``V_i`` is "the robot acts alone and the human only rescues it".
         """
-        mean = PolynomialBelief(self.domain, self.dim, density=self.model.prior_density).mean() \
-            if self.stuck_states else None
+        mean = (
+            PolynomialBelief(self.domain, self.dim, density=self.model.prior_density).mean()
+            if self.stuck_states
+            else None
+        )
         return self.autonomy_mdp_at(mean)
 
     def autonomy_mdp_at(self, rescue_theta) -> TabularMDP:
@@ -388,8 +414,13 @@ class JointSAModel:
 
     def expected_reward(self, s: tuple, a: int, belief) -> float:
         _, la = self.local_actions(a)
-        return float(sum(r.model.expected_reward(si, ai, belief)
-                         for r, si, ai in zip(self.robots, s, la) if not r.model.is_terminal(si)))
+        return float(
+            sum(
+                r.model.expected_reward(si, ai, belief)
+                for r, si, ai in zip(self.robots, s, la)
+                if not r.model.is_terminal(si)
+            )
+        )
 
 
 def joint_state(robots: Sequence[RobotSA], starts: Sequence[int]) -> tuple:
@@ -400,4 +431,3 @@ def joint_state(robots: Sequence[RobotSA], starts: Sequence[int]) -> tuple:
         if not 0 <= s < r.num_states:
             raise ModelError(f"{r.name}: start state {s} outside 0..{r.num_states - 1}")
     return tuple(int(s) for s in starts)
-

@@ -50,14 +50,20 @@ class OutcomeModel:
     def _row(self, s: int, x: int, a: int):
         # The only path to a row step has not seen: rows are cached by (s, x, a), so this check
         # covers every step for free (a flat index (s * X + x) * A + a could land on another row).
-        check_indices(f"{type(self).__name__}.step", (s, self.num_states, "state s"),
-                      (x, self.num_hidden, "hidden x"), (a, self.num_actions, "action a"))
+        check_indices(
+            f"{type(self).__name__}.step",
+            (s, self.num_states, "state s"),
+            (x, self.num_hidden, "hidden x"),
+            (a, self.num_actions, "action a"),
+        )
         outs = self.outcomes(s, x, a)
         probs = [p for p, _ in outs]
         cum = list(accumulate(probs))  # plain Python: rows are short and built in the search loop
         if abs(cum[-1] - 1.0) > 1e-9 or min(probs) <= 0.0:
-            raise ModelError(f"{type(self).__name__}.outcomes(s={s}, x={x}, a={a}) is not a distribution "
-                             f"(sum {cum[-1]!r}, min {min(probs)!r})")
+            raise ModelError(
+                f"{type(self).__name__}.outcomes(s={s}, x={x}, a={a}) is not a distribution "
+                f"(sum {cum[-1]!r}, min {min(probs)!r})"
+            )
         cum[-1] = 1.0
         row = ([o for _, o in outs], cum)
         self._rows[(s, x, a)] = row
@@ -97,18 +103,34 @@ class OutcomeModel:
                 continue
             for x in range(X):
                 for a in self.actions(s):
-                    rows[(s * X + x) * A + a] = [(s2, x2, o, float(r), bool(d), float(p))
-                                                 for p, (s2, x2, r, d, o) in self.outcomes(s, x, a)]
-        return build_lowered("tabular", "categorical", S, X, A, self.num_observations, 0, self.discount,
-                             [self.actions(s) for s in range(S)], terminal, rows)
+                    rows[(s * X + x) * A + a] = [
+                        (s2, x2, o, float(r), bool(d), float(p)) for p, (s2, x2, r, d, o) in self.outcomes(s, x, a)
+                    ]
+        return build_lowered(
+            "tabular",
+            "categorical",
+            S,
+            X,
+            A,
+            self.num_observations,
+            0,
+            self.discount,
+            [self.actions(s) for s in range(S)],
+            terminal,
+            rows,
+        )
 
     def likelihood(self, s: int, a: int, s2: int, o=None) -> sp.csr_matrix:
         """``L[x, x'] = P(s2, x', o | s, x, a)`` as CSR (X, X); cached per argument tuple."""
         key = (s, a, s2, o)
         L = self._lik.get(key)
         if L is None:  # only valid keys are cached
-            check_indices(f"{type(self).__name__}.likelihood", (s, self.num_states, "state s"),
-                          (a, self.num_actions, "action a"), (s2, self.num_states, "next state s2"))
+            check_indices(
+                f"{type(self).__name__}.likelihood",
+                (s, self.num_states, "state s"),
+                (a, self.num_actions, "action a"),
+                (s2, self.num_states, "next state s2"),
+            )
             if o is not None:
                 check_indices(f"{type(self).__name__}.likelihood", (o, self.num_observations, "observation o"))
             rows, cols, vals = [], [], []

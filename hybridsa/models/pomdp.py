@@ -66,8 +66,9 @@ class TabularPOMDP:
         self._rows = self._outcome_rows()
         # step looks rows up by (s, x, a): an index out of range misses (a flat index would
         # wrap or land on another state's row) at no cost to the hot path (hybridsa/types.py, "index range checks")
-        self._row_of = {(s, x, a): self._rows[(s * X + x) * A + a]
-                        for s in range(S) for x in range(X) for a in range(A)}
+        self._row_of = {
+            (s, x, a): self._rows[(s * X + x) * A + a] for s in range(S) for x in range(X) for a in range(A)
+        }
         self._lik_cache: dict = {}
 
     def _outcome_rows(self) -> list:
@@ -117,8 +118,12 @@ class TabularPOMDP:
         return outs[bisect_right(cum, rng.random())]
 
     def _bad(self, s, x, a):
-        return bad_indices("TabularPOMDP.step", (s, self.num_states, "state s"), (x, self.num_hidden, "hidden x"),
-                           (a, self.num_actions, "action a"))
+        return bad_indices(
+            "TabularPOMDP.step",
+            (s, self.num_states, "state s"),
+            (x, self.num_hidden, "hidden x"),
+            (a, self.num_actions, "action a"),
+        )
 
     def step_batch(self, s: np.ndarray, x: np.ndarray, a: np.ndarray, rng: np.random.Generator):
         """Vectorised step without observations: returns ``(s', x', r, done)`` arrays.
@@ -143,10 +148,23 @@ class TabularPOMDP:
         """
         from hybridsa.models.lowered import build_lowered
 
-        rows = [[(s2, x2, o, r, done, float(p)) for (s2, x2, r, done, o), p in zip(outs, np.diff(cum, prepend=0.0))]
-                for outs, cum in self._rows]
-        return build_lowered("tabular", "categorical", self.num_states, self.num_hidden, self.num_actions,
-                             self.num_observations, 0, self.discount, self._actions, self.terminal, rows)
+        rows = [
+            [(s2, x2, o, r, done, float(p)) for (s2, x2, r, done, o), p in zip(outs, np.diff(cum, prepend=0.0))]
+            for outs, cum in self._rows
+        ]
+        return build_lowered(
+            "tabular",
+            "categorical",
+            self.num_states,
+            self.num_hidden,
+            self.num_actions,
+            self.num_observations,
+            0,
+            self.discount,
+            self._actions,
+            self.terminal,
+            rows,
+        )
 
     # ----- explicit model (beliefs and exact solvers) -----
     def likelihood(self, s: int, a: int, s2: int, o=None) -> np.ndarray:
@@ -195,8 +213,9 @@ class TabularPOMDP:
         """
         S = self.num_states
         if not (0 <= s < S and 0 <= a < self.num_actions and 0 <= s2 < S):
-            raise bad_indices(f"TabularPOMDP.{where}", (s, S, "state s"), (a, self.num_actions, "action a"),
-                              (s2, S, "next state s2"))
+            raise bad_indices(
+                f"TabularPOMDP.{where}", (s, S, "state s"), (a, self.num_actions, "action a"), (s2, S, "next state s2")
+            )
 
     def is_terminal(self, s: int) -> bool:
         return bool(self.terminal[s])

@@ -61,8 +61,7 @@ class SparsePOMDP:
 
     num_states = 1
 
-    def __init__(self, T, R, O, discount: float = 1.0, terminal_hidden=None, names=None,
-                 tolerance: float = ROW_TOL):
+    def __init__(self, T, R, O, discount: float = 1.0, terminal_hidden=None, names=None, tolerance: float = ROW_TOL):
         R = np.asarray(R, dtype=float)
         if R.ndim != 2:
             raise ModelError(f"R must have shape (X, A), got {R.shape}")
@@ -112,14 +111,18 @@ class SparsePOMDP:
         bad = np.flatnonzero(~np.isfinite(d) | (d < 0) | (d > 1))
         if len(bad):
             r = int(np.searchsorted(M.indptr, bad[0], side="right") - 1)
-            raise ModelError(f"{what} row {label(r)}: entry {float(d[bad[0]])!r} for outcome "
-                             f"{int(M.indices[bad[0]])} is not a probability in [0, 1]")
+            raise ModelError(
+                f"{what} row {label(r)}: entry {float(d[bad[0]])!r} for outcome "
+                f"{int(M.indices[bad[0]])} is not a probability in [0, 1]"
+            )
         sums = np.asarray(M.sum(axis=1)).ravel()
         bad = np.flatnonzero(np.abs(sums - 1.0) > tol)
         if len(bad):
             r = int(bad[0])
-            raise ModelError(f"{what} row {label(r)} sums to {float(sums[r])!r}, not 1 (off by "
-                             f"{sums[r] - 1:+.3g}; tolerance {tol:g}; {len(bad)} bad row(s))")
+            raise ModelError(
+                f"{what} row {label(r)} sums to {float(sums[r])!r}, not 1 (off by "
+                f"{sums[r] - 1:+.3g}; tolerance {tol:g}; {len(bad)} bad row(s))"
+            )
         # Renormalise rows off by more than rounding noise (the samplers pin each row's last
         # cumulative to 1 anyway); untouched rows keep their exact values for a bitwise round trip.
         scale = np.where(np.abs(sums - 1.0) > 1e-12, sums, 1.0)
@@ -136,8 +139,9 @@ class SparsePOMDP:
         Rows are cached by the tuple (s, x, a), so this check, on a miss, covers every step at
         no cost to the hot path (a flat index x * A + a would land on another row).
         """
-        check_indices("SparsePOMDP.step", (s, 1, "state s"), (x, self.num_hidden, "hidden x"),
-                      (a, self.num_actions, "action a"))
+        check_indices(
+            "SparsePOMDP.step", (s, 1, "state s"), (x, self.num_hidden, "hidden x"), (a, self.num_actions, "action a")
+        )
         entry = self._rows[(s, x, a)] = self._build_row(int(x) * self.num_actions + int(a))
         return entry
 
@@ -208,17 +212,20 @@ class SparsePOMDP:
         M = self._blocks.get(a)
         if M is None:  # only valid actions are cached (T[-1::A] would be one wrong row)
             check_indices("SparsePOMDP.transition_block", (a, self.num_actions, "action a"))
-            M = self._blocks[a] = self.T[a::self.num_actions].tocsr()
+            M = self._blocks[a] = self.T[a :: self.num_actions].tocsr()
         return M
 
     def observation_column(self, a: int, o: int) -> np.ndarray:
         """P(o | a, x') for every x', shape (X,) (cached per (a, o); read-only)."""
         col = self._ocol.get((a, o))
         if col is None:
-            check_indices("SparsePOMDP.observation_column", (a, self.num_actions, "action a"),
-                          (o, self.num_observations, "observation o"))
+            check_indices(
+                "SparsePOMDP.observation_column",
+                (a, self.num_actions, "action a"),
+                (o, self.num_observations, "observation o"),
+            )
             X = self.num_hidden
-            col = self.O[a * X:(a + 1) * X, [o]].toarray().ravel()
+            col = self.O[a * X : (a + 1) * X, [o]].toarray().ravel()
             col.setflags(write=False)
             self._ocol[(a, o)] = col
         return col
@@ -240,7 +247,7 @@ class SparsePOMDP:
         """All ``(0, o, prob)`` with positive probability under a belief with ``.probs`` (X,)."""
         X = self.num_hidden
         nxt = self.transition_block(a).T @ np.asarray(belief.probs)  # (X',)
-        po = self.O[a * X:(a + 1) * X].T @ nxt  # (Z,)
+        po = self.O[a * X : (a + 1) * X].T @ nxt  # (Z,)
         return [(0, int(z), float(po[z])) for z in np.flatnonzero(po > 0)]
 
     def expected_reward(self, s: int, a: int, belief) -> float:
@@ -255,8 +262,7 @@ class SparsePOMDP:
     # ----- conversions and accounting -----
     def nbytes(self) -> int:
         """Bytes held by the CSR tables and R (not the lazily built Python outcome rows)."""
-        return int(sum(M.data.nbytes + M.indices.nbytes + M.indptr.nbytes for M in (self.T, self.O))
-                   + self.R.nbytes)
+        return int(sum(M.data.nbytes + M.indices.nbytes + M.indptr.nbytes for M in (self.T, self.O)) + self.R.nbytes)
 
     def to_dense(self):
         """The same POMDP as a :class:`TabularPOMDP` (S = 1); only for small models.
@@ -279,5 +285,10 @@ class SparsePOMDP:
         if model.num_states != 1 or model.O is None:
             raise ModelError("from_dense needs a TabularPOMDP with one observable state and an O table")
         X, A, Z = model.num_hidden, model.num_actions, model.num_observations
-        return cls(sp.csr_matrix(model.T.reshape(X * A, X)), model.R.reshape(X, A),
-                   sp.csr_matrix(model.O.reshape(A * X, Z)), discount=model.discount, names=model.names)
+        return cls(
+            sp.csr_matrix(model.T.reshape(X * A, X)),
+            model.R.reshape(X, A),
+            sp.csr_matrix(model.O.reshape(A * X, Z)),
+            discount=model.discount,
+            names=model.names,
+        )

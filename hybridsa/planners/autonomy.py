@@ -35,8 +35,10 @@ def autonomy_values_at(robot, rescue_theta) -> np.ndarray:
 
 def autonomy_policy(robot) -> np.ndarray:
     """The autonomy-only optimal *robot* action per state, shape (S,) (Dahiya et al.'s route)."""
+
     def compute():
         Q = _values_q(robot, robot.autonomy_mdp)[1].copy()
-        Q[:, robot.num_auto:] = -np.inf
+        Q[:, robot.num_auto :] = -np.inf
         return np.where(robot.model.terminal, 0, Q.argmax(axis=1))
+
     return per_model(robot, "policy", compute)

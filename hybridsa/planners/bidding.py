@@ -73,15 +73,21 @@ class BonusModel:
             nobody asks for the only help that can free it (docs/ch7.md).
     """
 
-    def __init__(self, robot: RobotSA, alpha: float, horizon: int, expected_rewards: bool = True,
-                 rescue_value: str = "prior"):
+    def __init__(
+        self, robot: RobotSA, alpha: float, horizon: int, expected_rewards: bool = True, rescue_value: str = "prior"
+    ):
         if rescue_value not in ("prior", "posterior"):
             raise ValueError(f"rescue_value must be 'prior' or 'posterior', got {rescue_value!r}")
         if not 0.0 <= alpha <= 1.0:
             raise ValueError(f"alpha must lie in [0, 1], got {alpha}")
         if horizon < 1:
             raise ValueError(f"horizon must be >= 1, got {horizon}")
-        self.robot, self.alpha, self.horizon, self.expected_rewards = robot, float(alpha), int(horizon), expected_rewards
+        self.robot, self.alpha, self.horizon, self.expected_rewards = (
+            robot,
+            float(alpha),
+            int(horizon),
+            expected_rewards,
+        )
         m = robot.model
         self.num_actions, self.discount = m.num_actions, m.discount
         self._step, self._actions = m.step, m.actions
@@ -90,8 +96,10 @@ class BonusModel:
         self._V_at: dict = {}  # rounded posterior mean -> (1 - α) V_i with rescues at that mean
         self._human = robot.num_auto
         # Per (s, a): outcomes with their full rewards, for the θ-conditional expected reward.
-        self._outs = {(s, a): [(s2, m.R[s, a] + m.outcome_rewards.get((s, a, s2), 0.0)) for s2 in row]
-                      for (s, a), row in m.rows.items()}
+        self._outs = {
+            (s, a): [(s2, m.R[s, a] + m.outcome_rewards.get((s, a, s2), 0.0)) for s2 in row]
+            for (s, a), row in m.rows.items()
+        }
         self._beliefs: dict = {}
         self._bonus: dict = {}
         self.set_root(None)
@@ -221,8 +229,13 @@ def _search(planner: BiddingPlanner, i: int, s_i: int, belief, budget: Budget, h
     bm.set_root(belief)
     # The exploration constant is given in environment-reward units: eq. 7 scales those by 1 - α.
     base = planner.settings.search
-    st = replace(base, seed=seed, reuse_tree=False, max_depth=max(base.max_depth, horizon),
-                 exploration=base.exploration * max(1.0 - bm.alpha, 0.05))
+    st = replace(
+        base,
+        seed=seed,
+        reuse_tree=False,
+        max_depth=max(base.max_depth, horizon),
+        exploration=base.exploration * max(1.0 - bm.alpha, 0.05),
+    )
     autonomy = planner.settings.rollout == "autonomy"
     if planner.settings.backend != "python":
         res = _compiled_search(planner, bm, i, s_i, belief, budget, horizon, st, autonomy)
@@ -251,8 +264,10 @@ def _compiled_search(planner, bm, i, s_i, belief, budget, horizon, st, autonomy)
     search = lower_bid_search(bm, s_i, route)
     if search is None:
         if strict:
-            raise ValueError(f"bidding backend 'compiled': robot {i}'s search tree at horizon {bm.horizon} "
-                             "is too large to enumerate; use backend=auto or python")
+            raise ValueError(
+                f"bidding backend 'compiled': robot {i}'s search tree at horizon {bm.horizon} "
+                "is too large to enumerate; use backend=auto or python"
+            )
         return None
     # The enumeration computes the bonuses the Python search computes inside its budget: charge it
     # to a time budget too (the kernel still runs its first batch when nothing is left).
@@ -276,8 +291,9 @@ def _worker_search(args):
     i, s_i, (domain, dim, factors, log_ev), budget, horizon, seed = args
     density = factors[0][1] if len(factors) == 1 else FactoredPoly(factors, dim)
     groups = [g for g, _ in factors]
-    belief = PolynomialBelief(domain, dim, density=density, groups=groups if len(groups) > 1 else None,
-                              log_evidence=log_ev)
+    belief = PolynomialBelief(
+        domain, dim, density=density, groups=groups if len(groups) > 1 else None, log_evidence=log_ev
+    )
     return _search(_WORKER, i, s_i, belief, budget, horizon, seed)
 
 
@@ -299,8 +315,9 @@ class BiddingPlanner:
             raise TypeError(f"the bidding system plans over a JointSAModel, got {type(model).__name__}")
         self.model, self.settings, self.seed = model, settings or BiddingSettings(), int(seed)
         st = self.settings
-        self.bonus_models = [BonusModel(r, st.alpha, st.horizon, st.expected_rewards, st.rescue_value)
-                             for r in model.robots]
+        self.bonus_models = [
+            BonusModel(r, st.alpha, st.horizon, st.expected_rewards, st.rescue_value) for r in model.robots
+        ]
         self._pool = None
         self.reset()
 
@@ -389,15 +406,30 @@ class BiddingPlanner:
                 q[m.encode(b["robot"], full)] = base + b["bid"]
         sims = int(sum(b["simulations"] for b in bids))
         visits[action] = sims
-        return PlanResult(action, q, visits, max(sims, 1), time.perf_counter() - t0,
-                          float(np.nanmax(q)) if bids else 0.0,
-                          {"bids": [(b["robot"], b["bid"]) for b in bids], "human": h,
-                           "engine": "+".join(sorted(self._engines))})
+        return PlanResult(
+            action,
+            q,
+            visits,
+            max(sims, 1),
+            time.perf_counter() - t0,
+            float(np.nanmax(q)) if bids else 0.0,
+            {"bids": [(b["robot"], b["bid"]) for b in bids], "human": h, "engine": "+".join(sorted(self._engines))},
+        )
 
 
-def make_bidding_planner(problem, seed: int, settings: MCTSSettings, alpha: float = 0.5, horizon: int = 2,
-                         expected_rewards: bool = True, rollout: str = "autonomy", parallel: bool = False,
-                         workers: int = 2, rescue_value: str = "prior", backend: str = "auto") -> BiddingPlanner:
+def make_bidding_planner(
+    problem,
+    seed: int,
+    settings: MCTSSettings,
+    alpha: float = 0.5,
+    horizon: int = 2,
+    expected_rewards: bool = True,
+    rollout: str = "autonomy",
+    parallel: bool = False,
+    workers: int = 2,
+    rescue_value: str = "prior",
+    backend: str = "auto",
+) -> BiddingPlanner:
     """Planner factory (conf/planner/bidding_*.yaml): the bidding system on ``problem.model`` (a JointSAModel).
 
     Args:
@@ -409,11 +441,21 @@ def make_bidding_planner(problem, seed: int, settings: MCTSSettings, alpha: floa
     """
     if not isinstance(settings, MCTSSettings):  # Hydra hands dataclass arguments over as configs
         from omegaconf import OmegaConf
-        settings = MCTSSettings(**(OmegaConf.to_container(settings) if OmegaConf.is_config(settings)
-                                   else dict(settings)))
+
+        settings = MCTSSettings(
+            **(OmegaConf.to_container(settings) if OmegaConf.is_config(settings) else dict(settings))
+        )
     if rollout not in ("autonomy", "random"):
         raise ValueError(f"rollout must be 'autonomy' or 'random', got {rollout!r}")
-    st = BiddingSettings(alpha=alpha, horizon=horizon, search=replace(settings, seed=seed),
-                         expected_rewards=expected_rewards, rollout=rollout, parallel=parallel, workers=workers,
-                         rescue_value=rescue_value, backend=backend)
+    st = BiddingSettings(
+        alpha=alpha,
+        horizon=horizon,
+        search=replace(settings, seed=seed),
+        expected_rewards=expected_rewards,
+        rollout=rollout,
+        parallel=parallel,
+        workers=workers,
+        rescue_value=rescue_value,
+        backend=backend,
+    )
     return BiddingPlanner(problem.model, st, seed=seed)

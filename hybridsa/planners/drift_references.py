@@ -61,8 +61,10 @@ class DriftReferencePlanner:
     def _root_belief(self):
         if self.mode == "clairvoyant":
             if self._truth is None:
-                raise ValueError("the clairvoyant reference needs the true θ: run it through run_episode "
-                                 "(which calls observe_truth), or call observe_truth(x) before plan")
+                raise ValueError(
+                    "the clairvoyant reference needs the true θ: run it through run_episode "
+                    "(which calls observe_truth), or call observe_truth(x) before plan"
+                )
             theta = self._truth
         else:
             theta = self._blind
@@ -81,12 +83,15 @@ class DriftReferencePlanner:
         self.inner.advance(a, o)
 
 
-def drift_reference(problem, seed: int, settings, mode: str, num_particles: int = 200, backend: str = "auto",
-                    evaluator=None):
+def drift_reference(
+    problem, seed: int, settings, mode: str, num_particles: int = 200, backend: str = "auto", evaluator=None
+):
     """Planner factory (conf/planner/drift_reference.yaml, ``mode`` clairvoyant or blind): pure search
     (:func:`~hybridsa.planners.factory.mcts`) from the clairvoyant or θ-blind root belief."""
     if not hasattr(problem.model, "drift_batch"):
-        raise ValueError(f"drift references need a model with a drifting θ (drift_batch); {problem.name!r}'s "
-                         f"{type(problem.model).__name__} has none")
+        raise ValueError(
+            f"drift references need a model with a drifting θ (drift_batch); {problem.name!r}'s "
+            f"{type(problem.model).__name__} has none"
+        )
     inner = mcts(problem, seed, settings, evaluator=evaluator, backend=backend)
     return DriftReferencePlanner(inner, problem.model, mode, num_particles, seed)

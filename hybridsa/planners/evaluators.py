@@ -16,8 +16,15 @@ import numpy as np
 from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
 from hybridsa.types import FastRNG
 
-__all__ = ["ActionPrior", "LeafEvaluator", "PolicyRollout", "RandomRollout", "UniformPrior", "ValueFunction",
-           "ValueTable"]
+__all__ = [
+    "ActionPrior",
+    "LeafEvaluator",
+    "PolicyRollout",
+    "RandomRollout",
+    "UniformPrior",
+    "ValueFunction",
+    "ValueTable",
+]
 
 
 class RandomRollout(LeafEvaluator):

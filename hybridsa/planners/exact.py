@@ -45,8 +45,10 @@ def check_explicit(model) -> None:
     """Raise :class:`NotExplicit` naming the methods an exact solve needs and ``model`` lacks."""
     missing = [m for m in EXPLICIT_METHODS if not hasattr(model, m)]
     if missing:
-        raise NotExplicit(f"the model {type(model).__name__} is generative (no {', '.join(missing)}): "
-                          f"the exact solver needs an explicit model")
+        raise NotExplicit(
+            f"the model {type(model).__name__} is generative (no {', '.join(missing)}): "
+            f"the exact solver needs an explicit model"
+        )
 
 
 def belief_key(belief) -> Hashable:
@@ -84,14 +86,24 @@ class ExactSolver:
         seconds: wall time of the solve.
     """
 
-    def __init__(self, model, s0, belief0, horizon: int, max_entries: int = 2_000_000,
-                 discount: float | None = None, policy: Callable | None = None):
+    def __init__(
+        self,
+        model,
+        s0,
+        belief0,
+        horizon: int,
+        max_entries: int = 2_000_000,
+        discount: float | None = None,
+        policy: Callable | None = None,
+    ):
         if horizon < 1:
             raise ValueError(f"horizon must be >= 1, got {horizon}")
         check_explicit(model)
         if getattr(belief0, "key", None) is None:
-            raise NotExplicit(f"the belief {type(belief0).__name__} has no canonical key(): the exact solver needs an "
-                              "exact belief that has one (a particle belief is an approximation)")
+            raise NotExplicit(
+                f"the belief {type(belief0).__name__} has no canonical key(): the exact solver needs an "
+                "exact belief that has one (a particle belief is an approximation)"
+            )
         self.model, self.horizon, self.max_entries = model, int(horizon), int(max_entries)
         self.discount = model.discount if discount is None else float(discount)
         self.policy = policy
@@ -141,7 +153,8 @@ class ExactSolver:
                                     f"the reachable belief tree exceeds max_entries={self.max_entries} "
                                     f"at depth {t + 1} of horizon {self.horizon} "
                                     f"({sum(len(lay) for lay in self.nodes)} entries up to depth {t}); "
-                                    f"horizon {fits} fits, or raise max_entries")
+                                    f"horizon {fits} fits, or raise max_entries"
+                                )
                         else:
                             self.hits += 1
                         kids.append((p, j))
@@ -227,5 +240,12 @@ class ExactPlanner:
             node = self.solver.node(s, belief, togo)
         q = np.where(np.isfinite(node.q), node.q, np.nan)
         action = int(np.nanargmax(q))
-        return PlanResult(action, q, np.zeros(self.model.num_actions, dtype=np.int64), 0,
-                          time.perf_counter() - t0, node.value, {"entries": self.solver.num_entries})
+        return PlanResult(
+            action,
+            q,
+            np.zeros(self.model.num_actions, dtype=np.int64),
+            0,
+            time.perf_counter() - t0,
+            node.value,
+            {"entries": self.solver.num_entries},
+        )

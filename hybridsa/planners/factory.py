@@ -29,8 +29,15 @@ def budgetless(factory: Callable) -> Callable:
 BACKENDS = ("auto", "python", "compiled")
 
 
-def mcts(problem: Problem, seed: int, settings: MCTSSettings, evaluator=None, prior=None,
-         model: Callable[[Problem], object] | None = None, backend: str = "auto"):
+def mcts(
+    problem: Problem,
+    seed: int,
+    settings: MCTSSettings,
+    evaluator=None,
+    prior=None,
+    model: Callable[[Problem], object] | None = None,
+    backend: str = "auto",
+):
     """The engine on the problem's model (POMCP, BAMCP, BAMCP-G/-PF: the belief is the config's).
 
     Args:
@@ -68,9 +75,11 @@ def engine(model, settings: MCTSSettings, evaluator=None, prior=None, backend: s
         if can_compile(model, evaluator, prior):
             return CompiledMCTS(model, settings, evaluator=evaluator, prior=prior)
         if backend == "compiled":
-            raise ValueError(f"backend 'compiled': {type(model).__name__} with evaluator "
-                             f"{type(evaluator).__name__} and prior {type(prior).__name__} does not lower; "
-                             "use backend=auto or python")
+            raise ValueError(
+                f"backend 'compiled': {type(model).__name__} with evaluator "
+                f"{type(evaluator).__name__} and prior {type(prior).__name__} does not lower; "
+                "use backend=auto or python"
+            )
     return MCTS(model, settings, evaluator=evaluator, prior=prior)
 
 

@@ -87,8 +87,9 @@ class GoalDistance(LeafEvaluator):
 
     def evaluate(self, s, x, depth_left, rng):
         if self._dist is None:
-            raise TypeError(f"GoalDistance needs an HP²-MDP-like model with `rows` and `terminal`, "
-                            f"got {type(self.model).__name__}")
+            raise TypeError(
+                f"GoalDistance needs an HP²-MDP-like model with `rows` and `terminal`, got {type(self.model).__name__}"
+            )
         d = self._dist[s]
         return -self.cost * min(d, depth_left)
 

@@ -84,8 +84,14 @@ class MCTS:
             are documented in hybridsa/planners/plugins.py.
     """
 
-    def __init__(self, model, settings: MCTSSettings | None = None, evaluator: LeafEvaluator | None = None,
-                 prior=None, **overrides):
+    def __init__(
+        self,
+        model,
+        settings: MCTSSettings | None = None,
+        evaluator: LeafEvaluator | None = None,
+        prior=None,
+        **overrides,
+    ):
         if settings is None:
             settings = MCTSSettings(**overrides)
         elif overrides:
@@ -149,8 +155,7 @@ class MCTS:
         return b
 
     # ----- public API -----
-    def plan(self, s: Hashable, belief: Belief, budget: Budget | float,
-             steps_left: int | None = None) -> PlanResult:
+    def plan(self, s: Hashable, belief: Belief, budget: Budget | float, steps_left: int | None = None) -> PlanResult:
         """Search from observable state ``s`` with hidden-state belief ``belief``.
 
         Args:
@@ -195,8 +200,14 @@ class MCTS:
     # ----- the search -----
     def _simulate(self, s0, belief, budget: Budget, t0: float, max_depth: int) -> int:
         st, tree = self.settings, self.tree
-        visits, acts_l, n_l, q_l, kids_l, prior_l = (tree.visits, tree.actions, tree.child_n, tree.child_q,
-                                                     tree.children, tree.prior)
+        visits, acts_l, n_l, q_l, kids_l, prior_l = (
+            tree.visits,
+            tree.actions,
+            tree.child_n,
+            tree.child_q,
+            tree.children,
+            tree.prior,
+        )
         step, rng, np_rng, select = self.model.step, self.rng, self.np_rng, self.select
         evaluate, gamma, c = self.evaluator.evaluate, self.discount, st.exploration
         needs_b = self.evaluator.needs_belief
@@ -272,5 +283,12 @@ class MCTS:
         else:
             action = int(np.nanargmax(q))
         value = float(np.nanmax(q)) if visits.sum() else float("nan")
-        return PlanResult(action, q, visits, sims, seconds, value, {"tree_nodes": self.num_nodes, "engine": "python",
-                                                                    "sampling_seconds": self._sampling_seconds})
+        return PlanResult(
+            action,
+            q,
+            visits,
+            sims,
+            seconds,
+            value,
+            {"tree_nodes": self.num_nodes, "engine": "python", "sampling_seconds": self._sampling_seconds},
+        )

@@ -26,8 +26,9 @@ def _single_profile_models(model: CompiledSOSAS, human: int) -> dict[int, np.nda
         if a == human:
             continue
         if op.num_profiles != 1:
-            raise ValueError(f"these MDP baselines need single-profile non-human operators; "
-                             f"{op.name!r} has {op.num_profiles}")
+            raise ValueError(
+                f"these MDP baselines need single-profile non-human operators; {op.name!r} has {op.num_profiles}"
+            )
         out[a] = op.profile_models[0]
     return out
 
@@ -52,8 +53,9 @@ def _terminal_rows(T: np.ndarray, terminal: np.ndarray) -> np.ndarray:
     return T
 
 
-def deterministic_human_mdp(model: CompiledSOSAS, n_f: float, human: int = 0, alert: int = 0,
-                            tired: int = 1) -> TabularMDP:
+def deterministic_human_mdp(
+    model: CompiledSOSAS, n_f: float, human: int = 0, alert: int = 0, tired: int = 1
+) -> TabularMDP:
     """Feng et al.'s MDP: the profile is observable and the human is tired after exactly n_f tasks.
 
     State ``(s, c)`` flattened as ``s * (n + 1) + c`` with ``c`` in 0..n the human tasks so far,
@@ -135,9 +137,13 @@ class DeterministicHumanPolicy:
         self.human = info.get("human", 0)
         self.n = max(1, int(round(info["n_f"] if n_f is None else n_f)))
         alert, tired = info.get("alert", 0), info.get("tired", 1)
-        self.policy = per_model(model, ("deterministic", self.n), lambda: greedy(value_iteration(
-            deterministic_human_mdp(model, self.n, self.human, alert, tired)).Q, self.human).reshape(
-            model.num_states, self.n + 1))
+        self.policy = per_model(
+            model,
+            ("deterministic", self.n),
+            lambda: greedy(
+                value_iteration(deterministic_human_mdp(model, self.n, self.human, alert, tired)).Q, self.human
+            ).reshape(model.num_states, self.n + 1),
+        )
         self.reset()
 
     def reset(self) -> None:
@@ -162,8 +168,13 @@ class StochasticHumanPolicy:
     def __init__(self, model: CompiledSOSAS):
         self.model = model
         self.X = model.num_hidden
-        self.policy = per_model(model, ("stochastic",), lambda: greedy(value_iteration(observable_profile_mdp(
-            model)).Q, model.info.get("human", 0)).reshape(model.num_states, self.X))
+        self.policy = per_model(
+            model,
+            ("stochastic",),
+            lambda: greedy(value_iteration(observable_profile_mdp(model)).Q, model.info.get("human", 0)).reshape(
+                model.num_states, self.X
+            ),
+        )
         # P(x' | s, x, a) with s' marginalised out: the profile dynamics alone.
         self.profile_dyn = model.T.sum(axis=3)  # (S, X, A, X')
         self.start = int(np.argmax(model.sosas.prior))
@@ -198,8 +209,14 @@ class MixedHumanMDPPolicy:
         low, high = info.get("low", 0), info.get("high", 1)
         w = np.zeros(model.sosas.operators[info.get("human", 0)].num_profiles)
         w[low], w[high] = 1.0 - p, p
-        self.policy = per_model(model, ("mixed", tuple(w)), lambda: greedy(value_iteration(mixed_human_mdp(
-            model, w, info.get("visit_counts"), info.get("human", 0))).Q, info.get("human", 0)))
+        self.policy = per_model(
+            model,
+            ("mixed", tuple(w)),
+            lambda: greedy(
+                value_iteration(mixed_human_mdp(model, w, info.get("visit_counts"), info.get("human", 0))).Q,
+                info.get("human", 0),
+            ),
+        )
 
     def reset(self) -> None:
         pass

@@ -71,11 +71,11 @@ class LeafEvaluator:
     def lower(self, lowered):
         """The compiled twin for the planner's life, a ``LoweredEvaluator`` (hybridsa/planners/compiled/
         evaluators.py) for ``lowered`` (this evaluator is bound), or None: it does not compile."""
-        return None
+        return
 
     def lower_search(self, lowered):
         """The compiled twin for the coming search only (after :meth:`start_search`), or None to keep ``lower``'s."""
-        return None
+        return
 
     def evaluates_as(self, cls: type) -> bool:
         """Whether ``evaluate`` is ``cls``'s own: a built-in evaluator's ``lower`` describes ``cls.evaluate``, so a
@@ -119,8 +119,12 @@ def check_plugins(evaluator, prior=None) -> None:
         TypeError: ``evaluator`` is not a LeafEvaluator, or ``prior`` (when not None) not an ActionPrior.
     """
     if not isinstance(evaluator, LeafEvaluator):
-        raise TypeError(f"leaf evaluator {type(evaluator).__name__} must subclass "
-                        "hybridsa.planners.plugins.LeafEvaluator (its hooks and their defaults are documented there)")
+        raise TypeError(
+            f"leaf evaluator {type(evaluator).__name__} must subclass "
+            "hybridsa.planners.plugins.LeafEvaluator (its hooks and their defaults are documented there)"
+        )
     if prior is not None and not isinstance(prior, ActionPrior):
-        raise TypeError(f"prior {type(prior).__name__} must subclass hybridsa.planners.plugins.ActionPrior "
-                        "(its hooks and their defaults are documented there)")
+        raise TypeError(
+            f"prior {type(prior).__name__} must subclass hybridsa.planners.plugins.ActionPrior "
+            "(its hooks and their defaults are documented there)"
+        )

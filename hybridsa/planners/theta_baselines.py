@@ -53,8 +53,7 @@ def optimal_table(model, theta, horizon: int) -> np.ndarray:
     return finite_horizon(model.mdp_at(np.asarray(theta, dtype=float)), int(horizon)).policy
 
 
-def evaluate_policy(mdp: TabularMDP, policy: np.ndarray, s0: int, steps: int,
-                    failure_states=()) -> dict:
+def evaluate_policy(mdp: TabularMDP, policy: np.ndarray, s0: int, steps: int, failure_states=()) -> dict:
     """Exact expected return of a policy over ``steps`` steps from ``s0`` (no sampling).
 
     Args:
@@ -94,9 +93,9 @@ def prior_mean_theta(problem) -> np.ndarray:
 @dataclass
 class BlindSearchResult:
     """Attributes:
-        policy: shape (S,) the best stationary θ-independent policy found.
-        objective: its mean return over the training draws.
-        history: objective after each accepted round.
+    policy: shape (S,) the best stationary θ-independent policy found.
+    objective: its mean return over the training draws.
+    history: objective after each accepted round.
     """
 
     policy: np.ndarray
@@ -106,7 +105,7 @@ class BlindSearchResult:
 
 def _stack(model, thetas: np.ndarray):
     mdps = [model.mdp_at(t) for t in thetas]
-    T = np.stack([m.T for m in mdps])                                   # (K, S, A, S)
+    T = np.stack([m.T for m in mdps])  # (K, S, A, S)
     R = np.stack([np.where(m.terminal[:, None], 0.0, m.R) for m in mdps])  # (K, S, A)
     return T, R, mdps[0].legal, mdps[0].terminal
 
@@ -120,7 +119,7 @@ def _values(T, R, pol, s0, steps):
     """
     K, S = T.shape[:2]
     idx = np.arange(S)
-    Tp, Rp = T[:, idx, pol], R[:, idx, pol]                              # (K, S, S), (K, S)
+    Tp, Rp = T[:, idx, pol], R[:, idx, pol]  # (K, S, S), (K, S)
     V = np.zeros((steps + 1, K, S))
     for t in range(1, steps + 1):
         V[t] = Rp + np.einsum("kij,kj->ki", Tp, V[t - 1])
@@ -133,8 +132,9 @@ def _values(T, R, pol, s0, steps):
     return V[steps][:, s0], V, D
 
 
-def best_blind_stationary(model, thetas: np.ndarray, s0: int, steps: int, inits, terminal=None,
-                          max_rounds: int = 30) -> BlindSearchResult:
+def best_blind_stationary(
+    model, thetas: np.ndarray, s0: int, steps: int, inits, terminal=None, max_rounds: int = 30
+) -> BlindSearchResult:
     """Local search for ``argmax_π mean_k V_{θ_k}^π(s0)`` over stationary deterministic π.
 
     Each round scores every single-state switch ``π(s) -> a`` by its first-order gain
@@ -161,7 +161,7 @@ def best_blind_stationary(model, thetas: np.ndarray, s0: int, steps: int, inits,
             gain = np.zeros(legal.shape)
             for step in range(steps):
                 togo = steps - step
-                Q = R + np.einsum("ksaj,kj->ksa", T, V[togo - 1])        # (K, S, A)
+                Q = R + np.einsum("ksaj,kj->ksa", T, V[togo - 1])  # (K, S, A)
                 gain += np.einsum("ks,ksa->sa", D[step], Q - V[togo][:, :, None])
             gain = np.where(legal & ~term[:, None], gain, -np.inf)
             gain[np.arange(len(pol)), pol] = -np.inf
@@ -170,7 +170,7 @@ def best_blind_stationary(model, thetas: np.ndarray, s0: int, steps: int, inits,
                 break
             order = cand[np.argsort(-gain[cand[:, 0], cand[:, 1]])]
             improved = False
-            tries = [order] + [order[i:i + 1] for i in range(min(len(order), 8))]
+            tries = [order] + [order[i : i + 1] for i in range(min(len(order), 8))]
             for sw in tries:
                 new = pol.copy()
                 seen = set()
@@ -270,18 +270,26 @@ def value_of_learning(problem, worlds: int, train: int, rng: np.random.Generator
             cost[name].append(-r["return"])
             fail[name].append(r["p_fail"])
     c = {k: np.array(v) for k, v in cost.items()}
-    out = {"policies": {k: {"cost": float(v.mean()), "se": float(v.std(ddof=1) / np.sqrt(len(v))),
-                            "fail": float(np.mean(fail[k]))} for k, v in c.items()},
-           "value_of_learning": {}, "worlds": worlds, "train": train,
-           "plugin_theta": plugin_theta}
+    out = {
+        "policies": {
+            k: {"cost": float(v.mean()), "se": float(v.std(ddof=1) / np.sqrt(len(v))), "fail": float(np.mean(fail[k]))}
+            for k, v in c.items()
+        },
+        "value_of_learning": {},
+        "worlds": worlds,
+        "train": train,
+        "plugin_theta": plugin_theta,
+    }
     blind = [k for k in pols if k != "north"]
     best = min(blind, key=lambda k: c[k].mean())
     out["best_blind"] = best  # chosen on the test worlds among <= 3: biased low, so the VoL is conservative
     base = c["clairvoyant"].mean()
     for k in pols:
         d = c[k] - c["clairvoyant"]
-        out["value_of_learning"][k] = {"ratio": float(d.mean() / base),
-                                       "se": float(d.std(ddof=1) / np.sqrt(len(d)) / base)}
+        out["value_of_learning"][k] = {
+            "ratio": float(d.mean() / base),
+            "se": float(d.std(ddof=1) / np.sqrt(len(d)) / base),
+        }
     return out
 
 
@@ -289,6 +297,7 @@ def best_blind_draws(problem, num_draws: int = 64, seed: int = 0) -> tuple[np.nd
     """``(thetas (K, N), best_blind(problem, thetas))`` on ``num_draws`` seeded prior draws, memoised per
     model: the θ-blind baseline and the blind-policy value leaf (``value_leaf.py``) share one search,
     which takes minutes on the SeaGrid strait."""
+
     def solve():
         rng = np.random.default_rng(seed)
         thetas = np.array([problem.sample_hidden(rng) for _ in range(int(num_draws))], dtype=float)
@@ -303,7 +312,7 @@ def blind_policy_values(problem, num_draws: int = 64, seed: int = 0) -> np.ndarr
     thetas, found = best_blind_draws(problem, num_draws, seed)
     T, R, _, _ = _stack(problem.model, thetas)
     H = int(problem.max_steps)
-    _, V, _ = _values(T, R, found["stationary"], problem.initial_state, H)   # V (H+1, K, S)
+    _, V, _ = _values(T, R, found["stationary"], problem.initial_state, H)  # V (H+1, K, S)
     return V[H].mean(axis=0)
 
 

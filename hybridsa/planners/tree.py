@@ -93,8 +93,10 @@ class Tree:
         self.children = [[remap(kd) for kd in self.children[i]] for i in order]
         self.prior = [self.prior[i] for i in order]
         self.state = [self.state[i] for i in order]
-        self.origin = [(index.get(p), a, s2, o) if p is not None else (None, a, s2, o)
-                       for p, a, s2, o in (self.origin[i] for i in order)]
+        self.origin = [
+            (index.get(p), a, s2, o) if p is not None else (None, a, s2, o)
+            for p, a, s2, o in (self.origin[i] for i in order)
+        ]
         self.origin[0] = (None, None, self.state[0], None)
         self.belief = [None] * len(order)
         self.root = 0

@@ -16,11 +16,11 @@ from hybridsa.models.mdp import TabularMDP
 @dataclass
 class VIResult:
     """Attributes:
-        V: shape (S,) state values (finite horizon: shape (H+1, S), V[t] with t steps to go).
-        Q: shape (S, A) (finite horizon: (H, S, A), Q[t-1] with t steps to go); -inf where illegal.
-        policy: shape (S,) greedy actions (finite horizon: (H, S)).
-        iterations: sweeps performed.
-        residual: final max |V_k - V_{k-1}| (0 for finite horizon).
+    V: shape (S,) state values (finite horizon: shape (H+1, S), V[t] with t steps to go).
+    Q: shape (S, A) (finite horizon: (H, S, A), Q[t-1] with t steps to go); -inf where illegal.
+    policy: shape (S,) greedy actions (finite horizon: (H, S)).
+    iterations: sweeps performed.
+    residual: final max |V_k - V_{k-1}| (0 for finite horizon).
     """
 
     V: np.ndarray
@@ -56,8 +56,9 @@ def value_iteration(mdp: TabularMDP, epsilon: float = 1e-10, max_iterations: int
         if res < epsilon:
             return VIResult(V, Q, Q.argmax(axis=1), it, res)
     kind = "SSP (gamma=1): is every policy proper?" if mdp.discount == 1.0 else "discounted MDP"
-    raise RuntimeError(f"value iteration did not converge in {max_iterations} sweeps "
-                       f"(residual {res:.3g}) for this {kind}")
+    raise RuntimeError(
+        f"value iteration did not converge in {max_iterations} sweeps (residual {res:.3g}) for this {kind}"
+    )
 
 
 def finite_horizon(mdp: TabularMDP, horizon: int, terminal_value: np.ndarray | None = None) -> VIResult:

@@ -72,8 +72,17 @@ def theta_free_values(problem: Problem, leaf: str = "prior_mean", num_draws: int
     return per_model(model, ("theta_free_values", leaf, int(num_draws), int(seed), mean.tobytes(), H), solve)
 
 
-def mcts_value_leaf(problem: Problem, seed: int, settings: MCTSSettings, backend: str = "auto", prior=None,
-                    evaluator=None, leaf: str = "prior_mean", num_draws: int = 64, leaf_seed: int = 0):
+def mcts_value_leaf(
+    problem: Problem,
+    seed: int,
+    settings: MCTSSettings,
+    backend: str = "auto",
+    prior=None,
+    evaluator=None,
+    leaf: str = "prior_mean",
+    num_draws: int = 64,
+    leaf_seed: int = 0,
+):
     """The engine (``planners.factory.mcts``) with a θ-free value leaf; the belief is the config's.
 
     ``evaluator`` exists only so that configs inheriting ``bamcp.yaml`` can null its leaf; any other

@@ -22,8 +22,16 @@ from hybridsa.models.multirobot import JointSAModel, RobotSA
 from hybridsa.planners.autonomy import autonomy_policy
 
 
-def _solve(T: np.ndarray, R: np.ndarray, legal: np.ndarray, terminal: np.ndarray, gamma: float,
-           V0: np.ndarray | None = None, tol: float = 1e-9, max_iter: int = 100_000) -> np.ndarray:
+def _solve(
+    T: np.ndarray,
+    R: np.ndarray,
+    legal: np.ndarray,
+    terminal: np.ndarray,
+    gamma: float,
+    V0: np.ndarray | None = None,
+    tol: float = 1e-9,
+    max_iter: int = 100_000,
+) -> np.ndarray:
     """Q (S, A) of a tabular MDP by value iteration; -inf where illegal, 0 at terminals."""
     V = np.zeros(T.shape[0]) if V0 is None else V0.copy()
     for _ in range(max_iter):
@@ -73,7 +81,7 @@ def whittle_indices(robot: RobotSA, theta, lambda_max: float | None = None, grid
     """
     T, R, legal, _ = route_mdp(robot, theta)
     human = np.zeros(R.shape[1], dtype=bool)
-    human[robot.num_auto:] = True
+    human[robot.num_auto :] = True
     term = robot.model.terminal
     gamma = robot.model.discount
     if lambda_max is None:
@@ -124,8 +132,10 @@ class WhittlePolicy:
         cache = model.__dict__.setdefault("_whittle_cache", {})
         key = (tuple(self.theta), lambda_max, grid)
         if key not in cache:
-            cache[key] = ([whittle_indices(r, self.theta, lambda_max, grid) for r in model.robots],
-                          [route_mdp(r, self.theta)[3] for r in model.robots])
+            cache[key] = (
+                [whittle_indices(r, self.theta, lambda_max, grid) for r in model.robots],
+                [route_mdp(r, self.theta)[3] for r in model.robots],
+            )
         self.indices, self.routes = cache[key]
 
     def act(self, s: tuple, belief=None, rng=None) -> int:

@@ -14,19 +14,19 @@ from hybridsa.types import Budget, ImpossibleObservation, Problem, make_rngs
 @dataclass
 class EpisodeResult:
     """Attributes:
-        ret: the discounted return (a cost is negative).
-        steps: real steps taken.
-        failed: the episode hit ``max_steps`` in a problem where that is a failure.
-        mean_decision_seconds: mean wall time per decision.
-        simulations: mean simulations per decision.
-        belief_lost: the real belief met an observation it ruled out (approximate beliefs only).
-        engine: the search back end that ran ("python", "compiled"; "none" for planners that do not
-            search), from the planners' ``PlanResult.info["engine"]``.
-        reinvigorations: times the real belief redrew its particles after deprivation (particle beliefs).
-        deprivations: real observations no particle could explain (skipped or reinvigorated).
-        update_seconds: mean wall time of the real belief update per decision.
-        sampling_seconds: mean wall time of the root sampling inside the search per decision (when
-            the planner reports it: ``PlanResult.info["sampling_seconds"]``).
+    ret: the discounted return (a cost is negative).
+    steps: real steps taken.
+    failed: the episode hit ``max_steps`` in a problem where that is a failure.
+    mean_decision_seconds: mean wall time per decision.
+    simulations: mean simulations per decision.
+    belief_lost: the real belief met an observation it ruled out (approximate beliefs only).
+    engine: the search back end that ran ("python", "compiled"; "none" for planners that do not
+        search), from the planners' ``PlanResult.info["engine"]``.
+    reinvigorations: times the real belief redrew its particles after deprivation (particle beliefs).
+    deprivations: real observations no particle could explain (skipped or reinvigorated).
+    update_seconds: mean wall time of the real belief update per decision.
+    sampling_seconds: mean wall time of the root sampling inside the search per decision (when
+        the planner reports it: ``PlanResult.info["sampling_seconds"]``).
     """
 
     ret: float
@@ -42,8 +42,14 @@ class EpisodeResult:
     sampling_seconds: float = 0.0
 
 
-def run_episode(problem: Problem, planner, budget: Budget | float | None, seed: int,
-                on_decision: Callable | None = None, charge_belief_update: bool = False) -> EpisodeResult:
+def run_episode(
+    problem: Problem,
+    planner,
+    budget: Budget | float | None,
+    seed: int,
+    on_decision: Callable | None = None,
+    charge_belief_update: bool = False,
+) -> EpisodeResult:
     """Run one episode; the world's randomness depends only on ``seed`` (common random numbers).
 
     Args:
@@ -110,6 +116,16 @@ def run_episode(problem: Problem, planner, budget: Budget | float | None, seed: 
         s = s2
     failed = ((not done) and problem.timeout_is_failure) or (done and s in problem.info.get("failure_states", ()))
     n = max(steps, 1)
-    return EpisodeResult(ret, steps, failed, secs / n, sims / n, lost, engine,
-                         int(getattr(belief, "reinvigorations", 0)), int(getattr(belief, "deprivations", 0)),
-                         update_secs / n, sampling_secs / n)
+    return EpisodeResult(
+        ret,
+        steps,
+        failed,
+        secs / n,
+        sims / n,
+        lost,
+        engine,
+        int(getattr(belief, "reinvigorations", 0)),
+        int(getattr(belief, "deprivations", 0)),
+        update_secs / n,
+        sampling_secs / n,
+    )

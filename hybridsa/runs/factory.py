@@ -42,8 +42,9 @@ def factory_target(pcfg: Mapping | DictConfig):
     """The factory callable named by ``pcfg.factory._target_``."""
     spec = pcfg.get("factory")
     if not spec or "_target_" not in spec:
-        raise ValueError(f"planner {pcfg.get('name')!r} has no factory._target_ "
-                         "(a callable make(problem, seed, settings, **kwargs))")
+        raise ValueError(
+            f"planner {pcfg.get('name')!r} has no factory._target_ (a callable make(problem, seed, settings, **kwargs))"
+        )
     return get_method(spec["_target_"])
 
 

@@ -21,8 +21,8 @@ from hybridsa.runs.validate import rule
 @dataclass
 class DomainConfig:
     """Attributes:
-        name: the domain's label in results files.
-        factory: ``{_target_: <callable returning a hybridsa.types.Problem>, **kwargs}``.
+    name: the domain's label in results files.
+    factory: ``{_target_: <callable returning a hybridsa.types.Problem>, **kwargs}``.
     """
 
     name: str = MISSING

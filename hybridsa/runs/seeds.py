@@ -57,6 +57,7 @@ def init_worker(parent_pid: int | None = None) -> None:
     os.environ["OMP_NUM_THREADS"] = "1"
     try:
         import torch
+
         torch.set_num_threads(1)
     except ImportError:  # pragma: no cover - torch is a dependency, but eval does not need it
         pass

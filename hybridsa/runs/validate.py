@@ -64,16 +64,23 @@ def parse_budget(value: Any, key: str) -> list[int | float]:
     if isinstance(value, float) and not (math.isfinite(value) and value > 0):
         raise ConfigError(f"{key}: {value} seconds is not a budget; it must be > 0")
     if isinstance(value, int) and value > MAX_BUDGET_SIMULATIONS:
-        raise ConfigError(f"{key}: {value} simulations per decision is above the ceiling of "
-                          f"{MAX_BUDGET_SIMULATIONS:.0e}")
+        raise ConfigError(
+            f"{key}: {value} simulations per decision is above the ceiling of {MAX_BUDGET_SIMULATIONS:.0e}"
+        )
     if isinstance(value, float) and value > MAX_BUDGET_SECONDS:
-        raise ConfigError(f"{key}: {value} seconds per decision is above the ceiling of {MAX_BUDGET_SECONDS:.0f} s "
-                          "(1 hour); a float budget is seconds (an int is simulations)")
+        raise ConfigError(
+            f"{key}: {value} seconds per decision is above the ceiling of {MAX_BUDGET_SECONDS:.0f} s "
+            "(1 hour); a float budget is seconds (an int is simulations)"
+        )
     return [value]
 
 
-_BOUNDS = {"ge": (lambda v, b: v >= b, ">="), "gt": (lambda v, b: v > b, ">"),
-           "le": (lambda v, b: v <= b, "<="), "lt": (lambda v, b: v < b, "<")}
+_BOUNDS = {
+    "ge": (lambda v, b: v >= b, ">="),
+    "gt": (lambda v, b: v > b, ">"),
+    "le": (lambda v, b: v <= b, "<="),
+    "lt": (lambda v, b: v < b, "<"),
+}
 
 
 def _check_finite(value: Any, key: str) -> None:
@@ -103,8 +110,11 @@ def _check_field(value: Any, meta: dict, key: str, default: Any) -> None:
     if bounded and isinstance(value, float) and not math.isfinite(value):
         raise ConfigError(f"{key}: {value!r} is not a finite number")
     for name, (ok, sign) in _BOUNDS.items():
-        if name in meta and value is not None and (
-                isinstance(value, bool) or not isinstance(value, int | float) or not ok(value, meta[name])):
+        if (
+            name in meta
+            and value is not None
+            and (isinstance(value, bool) or not isinstance(value, int | float) or not ok(value, meta[name]))
+        ):
             raise ConfigError(f"{key}: {value!r} is out of range; it must be {sign} {meta[name]}")
 
 

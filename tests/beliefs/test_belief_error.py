@@ -47,7 +47,7 @@ def test_belief_error_hand_values_beta21_vs_uniform():
     q = PolynomialBelief("box", 1)
     e = belief_error(q, p)
     assert e["mean_error"] == pytest.approx(2 / 3 - 1 / 2)
-    assert e["tv"] == pytest.approx(0.25, abs=1e-4)            # ½ ∫ |2θ - 1| (a kink: quadrature O(1/n²))
+    assert e["tv"] == pytest.approx(0.25, abs=1e-4)  # ½ ∫ |2θ - 1| (a kink: quadrature O(1/n²))
     assert e["kl"] == pytest.approx(math.log(2) - 0.5, abs=1e-6)  # ∫ 2θ log 2θ
     assert e["l2"] == pytest.approx(math.sqrt(1 / 3))
     assert e["negative_mass"] == 0.0

@@ -20,6 +20,7 @@ SUPPORT = {(0, 0): ["a", "b", "c"], (0, 1): ["a", "b"], (1, 0): ["c"]}
 
 # -- DirichletCounts ----------------------------------------------------------------------
 
+
 def test_counts_hand_computed_posterior_and_evidence():
     b = DirichletCounts(SUPPORT)
     post = b.update(0, 0, "b").update(0, 0, "b").update(0, 0, "c")
@@ -28,7 +29,7 @@ def test_counts_hand_computed_posterior_and_evidence():
     assert post.predictive(0, 1) == pytest.approx({"a": 0.5, "b": 0.5})
     np.testing.assert_allclose(post.mean(), [1 / 6, 3 / 6, 2 / 6, 0.5, 0.5, 1.0])
     a0 = 6.0
-    np.testing.assert_allclose(post.var()[:3], [a * (a0 - a) / (a0 ** 2 * (a0 + 1)) for a in (1, 3, 2)])
+    np.testing.assert_allclose(post.var()[:3], [a * (a0 - a) / (a0**2 * (a0 + 1)) for a in (1, 3, 2)])
     np.testing.assert_allclose(post.var()[3:], [1 / 12, 1 / 12, 0.0])
     # Dirichlet-multinomial sequence probability: 1/3 · 2/4 · 1/5.
     assert post.log_evidence == pytest.approx(math.log(1 / 3 * 2 / 4 * 1 / 5))
@@ -85,6 +86,7 @@ def test_transition_sample_steps_with_its_probabilities():
 
 # -- BAMOMDPBelief --------------------------------------------------------------------------
 
+
 def two_level(s, a, s2, i):
     """P(s2 = 1 | θ̃ = i) = [0.2, 0.7][i]."""
     p = (0.2, 0.7)[i]
@@ -101,8 +103,9 @@ def test_bamomdp_one_step_by_hand():
     assert post.log_evidence == pytest.approx(math.log(0.4))  # 0.6·0.2 + 0.4·0.7
     got = {(i, tuple(c.ravel())): w for i, c, w in post.hypotheses}
     # Pre-transition posterior (0.3, 0.7); each θ̃ → θ̃' with the uniform-prior predictive 1/2.
-    assert got == pytest.approx({(0, (1, 0, 0, 0)): 0.15, (1, (0, 1, 0, 0)): 0.15,
-                                 (0, (0, 0, 1, 0)): 0.35, (1, (0, 0, 0, 1)): 0.35})
+    assert got == pytest.approx(
+        {(0, (1, 0, 0, 0)): 0.15, (1, (0, 1, 0, 0)): 0.15, (0, (0, 0, 1, 0)): 0.35, (1, (0, 0, 0, 1)): 0.35}
+    )
     np.testing.assert_allclose(post.marginal(), [0.5, 0.5])
     # E[φ]: row 0 is Dir(2,1) w.p. 0.15, Dir(1,2) w.p. 0.15, Dir(1,1) w.p. 0.7.
     e_phi = post.expected_phi()[0]
@@ -120,8 +123,7 @@ def test_bamomdp_top_k_truncation_reports_dropped_mass():
     post = b.update(0, 0, 1)
     assert post.num_hypotheses == 2 and post.dropped_mass == pytest.approx(0.3)
     assert sorted(w for _, _, w in post.hypotheses) == pytest.approx([0.5, 0.5])
-    assert {(i, tuple(c.ravel())) for i, c, _ in post.hypotheses} == {(0, (0, 0, 1, 0)),
-                                                                       (1, (0, 0, 0, 1))}
+    assert {(i, tuple(c.ravel())) for i, c, _ in post.hypotheses} == {(0, (0, 0, 1, 0)), (1, (0, 0, 0, 1))}
     three = BAMOMDPBelief(two_level, [0.0, 1.0], [0.6, 0.4], top_k=3).update(0, 0, 1)
     assert three.num_hypotheses == 3 and three.dropped_mass == pytest.approx(0.15)
     assert sorted(w for _, _, w in three.hypotheses) == pytest.approx([0.15, 0.35, 0.35] / np.float64(0.85))
@@ -173,12 +175,22 @@ def test_bamomdp_matches_exhaustive_enumeration():
 
 def test_bamomdp_structural_zeros_and_inert_actions():
     # Tiredness never decreases; action 1 (autonomy) leaves θ̃ alone.
-    b = BAMOMDPBelief(flat_obs, [0.0, 0.5, 1.0], [0.0, 0.0, 1.0], prior=np.triu(np.ones((3, 3))),
-                      hidden_key=lambda a: 0 if a == 0 else None)
+    b = BAMOMDPBelief(
+        flat_obs,
+        [0.0, 0.5, 1.0],
+        [0.0, 0.0, 1.0],
+        prior=np.triu(np.ones((3, 3))),
+        hidden_key=lambda a: 0 if a == 0 else None,
+    )
     post = b.update(0, 0, 0)
     assert post.num_hypotheses == 1 and post.marginal()[2] == pytest.approx(1.0)
-    up = BAMOMDPBelief(flat_obs, [0.0, 0.5, 1.0], [1.0, 0.0, 0.0], prior=np.triu(np.ones((3, 3))),
-                       hidden_key=lambda a: 0 if a == 0 else None)
+    up = BAMOMDPBelief(
+        flat_obs,
+        [0.0, 0.5, 1.0],
+        [1.0, 0.0, 0.0],
+        prior=np.triu(np.ones((3, 3))),
+        hidden_key=lambda a: 0 if a == 0 else None,
+    )
     np.testing.assert_allclose(up.update(0, 0, 0).marginal(), [1 / 3, 1 / 3, 1 / 3])
     inert = up.update(0, 1, 0)
     np.testing.assert_allclose(inert.marginal(), [1.0, 0.0, 0.0])

@@ -15,13 +15,14 @@ def test_keep_skips_an_impossible_observation_and_counts_it():
     heads = b.update(0, 0, 1)  # w ∝ (0.2, 0.6) = (0.25, 0.75)
     assert heads.weights == pytest.approx([0.25, 0.75])
     kept = heads.update(0, 0, 2)  # impossible for every particle
-    assert kept.weights == pytest.approx([0.25, 0.75])   # unchanged: the observation is skipped
-    assert kept.particles is heads.particles             # the fixed prior draws stay (no redraw)
+    assert kept.weights == pytest.approx([0.25, 0.75])  # unchanged: the observation is skipped
+    assert kept.particles is heads.particles  # the fixed prior draws stay (no redraw)
     assert (kept.deprivations, kept.reinvigorations) == (1, 0)
     assert kept.log_evidence == heads.log_evidence
     # later informative observations still count
-    assert kept.update(0, 0, 0).weights == pytest.approx([0.25 * 0.8 / (0.25 * 0.8 + 0.75 * 0.4),
-                                                          0.75 * 0.4 / (0.25 * 0.8 + 0.75 * 0.4)])
+    assert kept.update(0, 0, 0).weights == pytest.approx(
+        [0.25 * 0.8 / (0.25 * 0.8 + 0.75 * 0.4), 0.75 * 0.4 / (0.25 * 0.8 + 0.75 * 0.4)]
+    )
     assert kept.update(0, 0, 2).deprivations == 2
 
 

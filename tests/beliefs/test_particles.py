@@ -45,6 +45,7 @@ def die(s, a, s2, o, thetas):
 
 # -- WeightedParticles --------------------------------------------------------------------
 
+
 def test_weighted_particles_hand_computed_update():
     b = WeightedParticles(coin, np.array([[0.2], [0.5], [0.8]]))
     post = b.update(0, 0, 1)
@@ -55,7 +56,7 @@ def test_weighted_particles_hand_computed_update():
     var = (0.2 * (0.2 - m) ** 2 + 0.5 * (0.5 - m) ** 2 + 0.8 * (0.8 - m) ** 2) / 1.5
     np.testing.assert_allclose(post.var(), [var])
     np.testing.assert_allclose(post.cov(), [[var]])
-    assert post.ess == pytest.approx(1.5 ** 2 / (0.04 + 0.25 + 0.64))
+    assert post.ess == pytest.approx(1.5**2 / (0.04 + 0.25 + 0.64))
     assert b.ess == pytest.approx(3.0)
     # Immutable, and the sample array is shared (BAMCP-G never moves the particles).
     assert post.particles is b.particles and not b.particles.flags.writeable
@@ -81,8 +82,7 @@ def test_weighted_particles_matches_beta_posterior():
     assert b.var()[0] == pytest.approx(exact.var(), rel=0.05)
     # Evidence of the sequence under a uniform prior is B(8, 4) / B(1, 1); the Monte-Carlo
     # standard error of its log with M = 20000 is about 0.0075, so 0.04 is ~5 sigma.
-    assert b.log_evidence == pytest.approx(math.log(math.factorial(7) * 6 / math.factorial(11)),
-                                           abs=0.04)
+    assert b.log_evidence == pytest.approx(math.log(math.factorial(7) * 6 / math.factorial(11)), abs=0.04)
     xs = b.sample(np.random.default_rng(0), 4000)[:, 0]
     assert stats.kstest(xs, exact.cdf).pvalue > 0.01
 
@@ -94,8 +94,7 @@ def test_deprivation_raises_by_default():
 
 
 def test_deprivation_reinvigorates_with_likelihood_weights():
-    b = WeightedParticles(coin, np.zeros((50, 1)), prior_sampler=uniform_prior, seed=0,
-                          on_deprivation="reinvigorate")
+    b = WeightedParticles(coin, np.zeros((50, 1)), prior_sampler=uniform_prior, seed=0, on_deprivation="reinvigorate")
     post = b.update(0, 0, 1)
     assert post.reinvigorations == 1 and b.reinvigorations == 0
     assert post.particles is not b.particles and np.all(post.particles > 0)
@@ -104,14 +103,16 @@ def test_deprivation_reinvigorates_with_likelihood_weights():
     # Deterministic: the same belief updated again gives the same redraw.
     np.testing.assert_array_equal(b.update(0, 0, 1).particles, post.particles)
     # The counter is carried along further updates and adds up.
-    post2 = WeightedParticles(coin, np.zeros((5, 1)), prior_sampler=uniform_prior, seed=0,
-                              on_deprivation="reinvigorate").update(0, 0, 1).update(0, 0, 0)
+    post2 = (
+        WeightedParticles(coin, np.zeros((5, 1)), prior_sampler=uniform_prior, seed=0, on_deprivation="reinvigorate")
+        .update(0, 0, 1)
+        .update(0, 0, 0)
+    )
     assert post2.reinvigorations == 1
 
 
 def test_deprivation_reinvigorates_uniform_when_nothing_fits():
-    b = WeightedParticles(coin, prior_sampler=uniform_prior, num_particles=10, seed=0,
-                          on_deprivation="reinvigorate")
+    b = WeightedParticles(coin, prior_sampler=uniform_prior, num_particles=10, seed=0, on_deprivation="reinvigorate")
     post = b.update(0, 0, 2)
     assert post.reinvigorations == 1
     np.testing.assert_allclose(post.weights, np.full(10, 0.1))
@@ -123,8 +124,7 @@ def test_reinvigorate_needs_prior_and_seed():
     with pytest.raises(ValueError, match="prior_sampler"):
         WeightedParticles(coin, np.zeros((2, 1)), on_deprivation="reinvigorate")
     with pytest.raises(ValueError, match="seed"):
-        WeightedParticles(coin, np.zeros((2, 1)), prior_sampler=uniform_prior,
-                          on_deprivation="reinvigorate")
+        WeightedParticles(coin, np.zeros((2, 1)), prior_sampler=uniform_prior, on_deprivation="reinvigorate")
     with pytest.raises(ValueError, match="on_deprivation"):
         WeightedParticles(coin, np.zeros((2, 1)), on_deprivation="ignore")
 
@@ -178,7 +178,7 @@ def test_compiled_features_equal_the_numpy_statistics(seed, layout):
     np.testing.assert_array_equal(with_ess[:-1], b.features(qs))
     assert with_ess[-1] == pytest.approx(b.ess / 200, rel=1e-12)
     moments = b.features([], ess=True)  # no quantile levels: the moments and the ESS alone
-    np.testing.assert_array_equal(moments, np.concatenate([with_ess[:2 * x.shape[1]], with_ess[-1:]]))
+    np.testing.assert_array_equal(moments, np.concatenate([with_ess[: 2 * x.shape[1]], with_ess[-1:]]))
 
 
 def test_sample_frequencies_follow_weights():
@@ -190,6 +190,7 @@ def test_sample_frequencies_follow_weights():
 
 
 # -- ParticleFilter -------------------------------------------------------------------------
+
 
 def test_systematic_resample_counts_are_floor_or_ceil():
     w = np.array([0.05, 0.45, 0.3, 0.2])
@@ -206,6 +207,7 @@ def test_filter_is_deterministic_and_immutable():
         for s2 in (1, 0, 1, 1):
             b = b.update(0, 0, s2)
         return b
+
     b1, b2 = run(7), run(7)
     np.testing.assert_array_equal(b1.particles, b2.particles)
     np.testing.assert_array_equal(b1.weights, b2.weights)
@@ -213,10 +215,8 @@ def test_filter_is_deterministic_and_immutable():
     assert not np.array_equal(run(8).particles, b1.particles)
     np.testing.assert_array_equal(b1.update(0, 0, 1).particles, b1.update(0, 0, 1).particles)
     # A Generator seed is accepted and gives the same result as the same Generator state.
-    g1 = ParticleFilter(coin, prior_sampler=uniform_prior, num_particles=20,
-                        seed=np.random.default_rng(1))
-    g2 = ParticleFilter(coin, prior_sampler=uniform_prior, num_particles=20,
-                        seed=np.random.default_rng(1))
+    g1 = ParticleFilter(coin, prior_sampler=uniform_prior, num_particles=20, seed=np.random.default_rng(1))
+    g2 = ParticleFilter(coin, prior_sampler=uniform_prior, num_particles=20, seed=np.random.default_rng(1))
     np.testing.assert_array_equal(g1.update(0, 0, 1).particles, g2.update(0, 0, 1).particles)
 
 
@@ -225,8 +225,7 @@ def test_filter_contract_box_and_simplex():
     check_belief(b, (0, 0, 1))
     post = b.update(0, 0, 1)
     assert np.all((post.particles >= 0) & (post.particles <= 1))
-    d = ParticleFilter(die, prior_sampler=dirichlet_prior, num_particles=300, seed=0,
-                       domain="simplex")
+    d = ParticleFilter(die, prior_sampler=dirichlet_prior, num_particles=300, seed=0, domain="simplex")
     check_belief(d, (0, 0, 2))
     p = d.update(0, 0, 2).particles
     assert np.all(p >= 0) and np.allclose(p.sum(axis=1), 1.0)
@@ -234,8 +233,9 @@ def test_filter_contract_box_and_simplex():
 
 
 def test_filter_without_jitter_matches_beta_posterior():
-    b = ParticleFilter(coin, prior_sampler=uniform_prior, num_particles=8000, seed=2,
-                       jitter_var=0.0, resample_threshold=0.5)
+    b = ParticleFilter(
+        coin, prior_sampler=uniform_prior, num_particles=8000, seed=2, jitter_var=0.0, resample_threshold=0.5
+    )
     for s2 in [1, 1, 0, 1, 1, 1, 0, 1]:
         b = b.update(0, 0, s2)
     exact = stats.beta(7, 3)
@@ -246,8 +246,7 @@ def test_filter_without_jitter_matches_beta_posterior():
 
 
 def test_jitter_adds_sigma_squared_and_resets_weights():
-    b = ParticleFilter(flat, prior_sampler=uniform_prior, num_particles=40000, seed=4,
-                       domain=None)
+    b = ParticleFilter(flat, prior_sampler=uniform_prior, num_particles=40000, seed=4, domain=None)
     post = b.update(0, 0, 0)
     assert post.ess == pytest.approx(40000)
     assert post.var()[0] - b.var()[0] == pytest.approx(0.01, abs=1e-3)
@@ -255,8 +254,7 @@ def test_jitter_adds_sigma_squared_and_resets_weights():
 
 
 def test_resample_threshold_controls_resampling():
-    b = ParticleFilter(coin, np.linspace(0.05, 0.95, 10)[:, None], seed=0,
-                       resample_threshold=0.5)
+    b = ParticleFilter(coin, np.linspace(0.05, 0.95, 10)[:, None], seed=0, resample_threshold=0.5)
     mild = b.update(0, 0, 1)  # ESS ≈ 8.2 > 5: weights move, particles stay
     assert mild.particles is b.particles and mild.ess < 10
     np.testing.assert_allclose(mild.weights, mild.particles[:, 0] / mild.particles[:, 0].sum())
@@ -283,8 +281,7 @@ def test_transition_sampler_drifts_before_or_after_weighting():
     post = before.update(0, 1, 0)
     np.testing.assert_allclose(seen[-1][:, 0], [0.25, 0.75, 1.0])
     np.testing.assert_allclose(np.sort(post.particles[:, 0]), [0.25, 0.75, 1.0])
-    after = ParticleFilter(record, th, seed=0, jitter_var=0.0, transition_sampler=tire,
-                           drift="after")
+    after = ParticleFilter(record, th, seed=0, jitter_var=0.0, transition_sampler=tire, drift="after")
     post = after.update(0, 1, 0)
     np.testing.assert_allclose(seen[-1][:, 0], [0.0, 0.5, 0.9])
     np.testing.assert_allclose(np.sort(post.particles[:, 0]), [0.25, 0.75, 1.0])
@@ -296,8 +293,9 @@ def test_filter_deprivation_both_ways():
     b = ParticleFilter(coin, np.zeros((20, 1)), seed=0)
     with pytest.raises(ImpossibleObservation):
         b.update(0, 0, 1)
-    r = ParticleFilter(coin, np.zeros((20, 1)), seed=0, prior_sampler=uniform_prior,
-                       on_deprivation="reinvigorate").update(0, 0, 1)
+    r = ParticleFilter(
+        coin, np.zeros((20, 1)), seed=0, prior_sampler=uniform_prior, on_deprivation="reinvigorate"
+    ).update(0, 0, 1)
     assert r.reinvigorations == 1 and np.all(r.particles >= 0)
     assert r.mean()[0] > 0.5  # reweighted by the heads likelihood before resampling
 
@@ -312,9 +310,10 @@ def test_filter_needs_seed_and_valid_settings():
 
 
 def test_project_simplex_hand_values_and_optimality():
-    np.testing.assert_allclose(project_simplex(np.array([[0.5, 0.5, 0.5], [2.0, 0.0, 0.0],
-                                                         [0.6, 0.6, -1.0], [0.2, 0.3, 0.5]])),
-                               [[1 / 3] * 3, [1, 0, 0], [0.5, 0.5, 0.0], [0.2, 0.3, 0.5]])
+    np.testing.assert_allclose(
+        project_simplex(np.array([[0.5, 0.5, 0.5], [2.0, 0.0, 0.0], [0.6, 0.6, -1.0], [0.2, 0.3, 0.5]])),
+        [[1 / 3] * 3, [1, 0, 0], [0.5, 0.5, 0.0], [0.2, 0.3, 0.5]],
+    )
     rng = np.random.default_rng(0)
     x = rng.normal(0.3, 0.5, (50, 4))
     y = project_simplex(x)
@@ -326,6 +325,7 @@ def test_project_simplex_hand_values_and_optimality():
 
 def test_filter_tracks_drifting_simplex_theta():
     """Ch.6 cont-MOMDP shape: θ = (normal, tired) drifts towards tired after each human action."""
+
     def tire(thetas, s, a, rng):
         if a != 1:  # only human actions (a = 1) tire the operator
             return thetas
@@ -337,8 +337,7 @@ def test_filter_tracks_drifting_simplex_theta():
         good = thetas @ np.array([0.9, 0.4])
         return good if s2 == 1 else 1.0 - good
 
-    b = ParticleFilter(photo, np.tile([1.0, 0.0], (400, 1)), seed=0, domain="simplex",
-                       transition_sampler=tire)
+    b = ParticleFilter(photo, np.tile([1.0, 0.0], (400, 1)), seed=0, domain="simplex", transition_sampler=tire)
     check_belief(b, (0, 1, 1))
     tired = [b.mean()[1]]
     for s2 in (1, 0, 1, 0):
@@ -351,8 +350,7 @@ def test_filter_tracks_drifting_simplex_theta():
 
 
 def test_reinvigorated_belief_still_meets_contract():
-    b = WeightedParticles(coin, np.zeros((100, 1)), prior_sampler=uniform_prior, seed=0,
-                          on_deprivation="reinvigorate")
+    b = WeightedParticles(coin, np.zeros((100, 1)), prior_sampler=uniform_prior, seed=0, on_deprivation="reinvigorate")
     post = b.update(0, 0, 1)
     check_belief(post, (0, 0, 0))
     assert post.features().shape == b.features().shape

@@ -30,7 +30,7 @@ BP = BernsteinPoly
 # ----------------------------------------------------------------------------- helpers
 def mono_eval(terms, theta):
     """Plain evaluation of the seed's monomial form (independent of the Bernstein code)."""
-    return sum(b * math.prod(t ** e for t, e in zip(theta, a)) for a, b in terms.items())
+    return sum(b * math.prod(t**e for t, e in zip(theta, a)) for a, b in terms.items())
 
 
 def random_positive_terms(rng, dim, maxdeg, total=False):
@@ -54,8 +54,7 @@ def quad(f, domain, dim):
     if dim == 2:
         return integrate.quad(lambda x: f((x, 1 - x)), 0, 1, **opts)[0]
     assert dim == 3
-    return integrate.nquad(lambda y, x: f((x, y, 1 - x - y)), [lambda x: [0, 1 - x], [0, 1]],
-                           opts=[opts, opts])[0]
+    return integrate.nquad(lambda y, x: f((x, y, 1 - x - y)), [lambda x: [0, 1 - x], [0, 1]], opts=[opts, opts])[0]
 
 
 def bernoulli_lik(s, a, s2, o):
@@ -98,8 +97,9 @@ def test_monomial_roundtrip_product_and_integrals():
         if domain == "box":
             lit = sum(b * math.prod(1.0 / (e + 1) for e in a) for a, b in t1.items())
         else:
-            lit = sum(b * math.prod(math.gamma(e + 1) for e in a) / math.gamma(sum(e + 1 for e in a))
-                      for a, b in t1.items())
+            lit = sum(
+                b * math.prod(math.gamma(e + 1) for e in a) / math.gamma(sum(e + 1 for e in a)) for a, b in t1.items()
+            )
         assert p.integral() == pytest.approx(lit, rel=1e-12)
     lin = BP.linear(0.4, [0.3], "box")
     np.testing.assert_allclose(lin.coeffs, [0.4, 0.7])  # docs/design.md: 0.4 + 0.3t = 0.4(1-t) + 0.7t
@@ -139,8 +139,9 @@ def test_impossible_observation_and_missing_likelihood():
 
 
 # ----------------------------------------------------------------------------- against quadrature
-@pytest.mark.parametrize("domain,dim,deg", [("box", 1, 5), ("box", 2, 3), ("box", 3, 1),
-                                            ("simplex", 2, 5), ("simplex", 3, 3)])
+@pytest.mark.parametrize(
+    "domain,dim,deg", [("box", 1, 5), ("box", 2, 3), ("box", 3, 1), ("simplex", 2, 5), ("simplex", 3, 3)]
+)
 def test_posterior_against_quadrature(domain, dim, deg):
     rng = np.random.default_rng(dim * 7 + deg)
     total = domain == "simplex"
@@ -170,8 +171,10 @@ def test_seed_ch7_eq9_variance_from_monomials():
     eq9 = []
     for k in range(2):
         sq = sum(beta * math.prod(1 / (a[i] + 1) for i in range(2) if i != k) / (a[k] + 3) for a, beta in terms.items())
-        lin = sum(beta * math.prod(1 / (a[i] + 1) for i in range(2) if i != k) / (a[k] + 2) for a, beta in terms.items())
-        eq9.append(sq - lin ** 2)
+        lin = sum(
+            beta * math.prod(1 / (a[i] + 1) for i in range(2) if i != k) / (a[k] + 2) for a, beta in terms.items()
+        )
+        eq9.append(sq - lin**2)
     np.testing.assert_allclose(b.var(), eq9, rtol=1e-9)
     assert b.var().sum() == pytest.approx(sum(eq9), rel=1e-9)  # the seed's scalar var(theta | h)
 
@@ -287,7 +290,9 @@ def test_signed_density_paths_and_mcmc_fallback():
         ks = stats.kstest(xs[:, i], forced.marginal(i).cdf).statistic
         assert ks < 0.02  # looser than the exact samplers: MCMC draws are (weakly) correlated
     np.testing.assert_allclose(xs.mean(0), forced.mean(), atol=0.01)
-    uni = PolynomialBelief("box", 2, density=p, sampler_settings=SamplerSettings(method="mcmc", mcmc_proposal="uniform"))
+    uni = PolynomialBelief(
+        "box", 2, density=p, sampler_settings=SamplerSettings(method="mcmc", mcmc_proposal="uniform")
+    )
     np.testing.assert_allclose(uni.sample(np.random.default_rng(2), 20_000).mean(0), forced.mean(), atol=0.015)
 
 
@@ -299,7 +304,8 @@ def test_cdf_inversion_1d():
     assert stats.kstest(xs[:, 0], b.cdf).pvalue > 1e-3
     with pytest.raises(ValueError):
         PolynomialBelief("box", 1, density=p, sampler_settings=SamplerSettings(method="mixture")).sample(
-            np.random.default_rng(0))
+            np.random.default_rng(0)
+        )
 
 
 # ----------------------------------------------------------------------------- stability
@@ -508,8 +514,10 @@ def test_validation_subdivides_inconclusive_bounds():
     validate_transition_polys({(0, 0): {"a": p, "b": 1.0 - p}})
     ok, amount, pt = certify_range(p - 0.01, 0.0, 1.0)
     assert not ok and amount == pytest.approx(0.01) and pt is not None and abs(pt[0] - 0.5) < 0.1
-    seagrid = {"stay": FactoredPoly({(0,): BP.linear(0, [0.3]), (1,): BP.linear(1, [-0.6])}, 2),
-               "west": FactoredPoly({(0,): BP.linear(1, [-0.3]), (1,): BP.linear(1, [-0.6])}, 2),
-               "north": FactoredPoly({(0,): BP.linear(0, [0.3]), (1,): BP.linear(0, [0.6])}, 2),
-               "nw": FactoredPoly({(0,): BP.linear(1, [-0.3]), (1,): BP.linear(0, [0.6])}, 2)}
+    seagrid = {
+        "stay": FactoredPoly({(0,): BP.linear(0, [0.3]), (1,): BP.linear(1, [-0.6])}, 2),
+        "west": FactoredPoly({(0,): BP.linear(1, [-0.3]), (1,): BP.linear(1, [-0.6])}, 2),
+        "north": FactoredPoly({(0,): BP.linear(0, [0.3]), (1,): BP.linear(0, [0.6])}, 2),
+        "nw": FactoredPoly({(0,): BP.linear(1, [-0.3]), (1,): BP.linear(0, [0.6])}, 2),
+    }
     validate_transition_polys({((3, 4), "west"): seagrid})  # seed Example 1

@@ -17,7 +17,7 @@ def test_quadrature_respects_max_points(dim):
     assert len(th) <= 200_000
     assert w.sum() == pytest.approx(1.0, rel=1e-12)
     # Gauss-Legendre with k nodes per axis integrates degree 2k-1 exactly: x1^2 x2^2 ... here.
-    assert w @ np.prod(th ** 2, axis=1) == pytest.approx(3.0 ** -dim, rel=1e-10)
+    assert w @ np.prod(th**2, axis=1) == pytest.approx(3.0**-dim, rel=1e-10)
 
 
 def test_automatic_cap_reduction_skips_the_quadrature_diagnostics(monkeypatch):

@@ -29,12 +29,14 @@ def test_separable_reference_matches_mpmath_quadrature():
     data = bs.simulate("separable", 2, seed=4, t_max=12)
     ref = bs.separable_reference(data, [12])[0]
     for i in range(2):
+
         def post(x, i=i):
             val = mpmath.mpf(1)
             for k, y in zip(data["k"][:, i], data["y"][:, i]):
                 c = mpmath.mpf(int(k)) / bs.DEN
                 val *= c * x if y else 1 - c * x
             return val
+
         with mpmath.workdps(30):
             mean = mpmath.quad(lambda x: x * post(x), [0, 1]) / mpmath.quad(post, [0, 1])
         assert ref[i] == pytest.approx(float(mean), abs=1e-14)
@@ -50,6 +52,7 @@ def test_coupled_reference_matches_mpmath_2d_quadrature():
             p = (ka * x1 + kb * x2) / mpmath.mpf(bs.DEN)
             val *= p if y else 1 - p
         return val
+
     with mpmath.workdps(20):
         z = mpmath.quad(post, [0, 1], [0, 1])
         m1 = mpmath.quad(lambda a, b: a * post(a, b), [0, 1], [0, 1]) / z
@@ -90,9 +93,14 @@ def test_degree_cap_only_where_the_dense_size_demands_it():
 
 def test_speedup_uses_the_faster_particle_belief_that_reaches_the_target():
     poly = {"update_s": 0.5}
-    row = {"family": "separable", "N": 3, "t": 50, "polynomial": poly,
-           "WeightedParticles": {"update_s": 4.0, "reached": True, "M": 1000, "target": 0.01},
-           "ParticleFilter": {"update_s": 2.0, "reached": False, "M": 10**6, "target": 0.01}}
+    row = {
+        "family": "separable",
+        "N": 3,
+        "t": 50,
+        "polynomial": poly,
+        "WeightedParticles": {"update_s": 4.0, "reached": True, "M": 1000, "target": 0.01},
+        "ParticleFilter": {"update_s": 2.0, "reached": False, "M": 10**6, "target": 0.01},
+    }
     assert bs.speedup([row])[0] == pytest.approx(8.0)
     row["WeightedParticles"]["reached"] = False
     ratio, note = bs.speedup([row])
@@ -102,8 +110,26 @@ def test_speedup_uses_the_faster_particle_belief_that_reaches_the_target():
 
 def test_main_tiny_run_writes_json_png_and_prints_speedup_last(tmp_path, capsys):
     out = tmp_path / "r.json"
-    payload = bs.main(["--n", "1", "3", "--t", "5", "50", "--seeds", "3", "--m-max", "1000", "--m-per-decade", "1",
-                       "--families", "separable", "--out", str(out)])
+    payload = bs.main(
+        [
+            "--n",
+            "1",
+            "3",
+            "--t",
+            "5",
+            "50",
+            "--seeds",
+            "3",
+            "--m-max",
+            "1000",
+            "--m-per-decade",
+            "1",
+            "--families",
+            "separable",
+            "--out",
+            str(out),
+        ]
+    )
     printed = capsys.readouterr().out.strip().splitlines()
     assert printed[-1].startswith("speedup_at_N3=") and float(printed[-1].split("=")[1]) > 0
     saved = json.loads(out.read_text())

@@ -16,9 +16,20 @@ pooled = _load("ch7_pooled")
 
 
 def _gap_file(path, n_f, budgets):
-    rows = [{"n_f": n_f, "budget": b, "episodes": 10, "max_saving_vs_det": 3.0, "pomcp_sum_gap": [1.0, 0.5, 1.5],
-             "saving_vs_det": [2.0, 1.5, 2.5], "found_fraction": 2 / 3, "paired_return_vs_det": [0.1, -1.0, 1.2],
-             "seconds_per_episode": 1.0} for b in budgets]
+    rows = [
+        {
+            "n_f": n_f,
+            "budget": b,
+            "episodes": 10,
+            "max_saving_vs_det": 3.0,
+            "pomcp_sum_gap": [1.0, 0.5, 1.5],
+            "saving_vs_det": [2.0, 1.5, 2.5],
+            "found_fraction": 2 / 3,
+            "paired_return_vs_det": [0.1, -1.0, 1.2],
+            "seconds_per_episode": 1.0,
+        }
+        for b in budgets
+    ]
     path.write_text(json.dumps({"command": f"cmd {n_f}", "rows": rows}))
     return path
 
@@ -42,8 +53,9 @@ def test_collect_refuses_a_missing_budget_and_a_repeated_n_f(tmp_path):
 def test_ch7_pooled_json_is_per_robot_and_paired_on_map_and_seed(tmp_path):
     rows = []
     for m, seed, rb, rd in [(0, 11, -40.0, -80.0), (1, 12, -100.0, -100.0), (2, 13, -60.0, -140.0)]:
-        rows.append({"planner": "bidding", "setting": json.dumps({"budget": 400000, "map_seed": m}), "seed": seed,
-                     "return": rb})
+        rows.append(
+            {"planner": "bidding", "setting": json.dumps({"budget": 400000, "map_seed": m}), "seed": seed, "return": rb}
+        )
         rows.append({"planner": "dahiya_whittle", "setting": json.dumps({"map_seed": m}), "seed": seed, "return": rd})
     with open(tmp_path / "episodes.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["planner", "setting", "seed", "return"])
@@ -54,4 +66,7 @@ def test_ch7_pooled_json_is_per_robot_and_paired_on_map_and_seed(tmp_path):
     (p,) = doc["points"]
     assert p["x"] == 4 and p["n"] == 3 and p["mean"] == pytest.approx(10.0)
     bid = next(r for r in doc["pooled"] if r["planner"] == "bidding")
-    assert bid["mean"] == pytest.approx((-10.0 - 25.0 - 15.0) / 3) and json.loads((tmp_path / "out.json").read_text()) == doc
+    assert (
+        bid["mean"] == pytest.approx((-10.0 - 25.0 - 15.0) / 3)
+        and json.loads((tmp_path / "out.json").read_text()) == doc
+    )

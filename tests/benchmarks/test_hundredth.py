@@ -10,8 +10,15 @@ hundredth = load_benchmark("hundredth")
 
 
 def _row(ret, steps=1, sec=0.0, sims=0.0):
-    return {"return": str(ret), "steps": str(steps), "mean_decision_seconds": str(sec), "simulations": str(sims),
-            "failed": "False", "engine": "compiled", "setting": json.dumps({})}
+    return {
+        "return": str(ret),
+        "steps": str(steps),
+        "mean_decision_seconds": str(sec),
+        "simulations": str(sims),
+        "failed": "False",
+        "engine": "compiled",
+        "setting": json.dumps({}),
+    }
 
 
 def test_compare_by_hand():
@@ -20,7 +27,7 @@ def test_compare_by_hand():
     c = hundredth.compare(a, b, 0.02)
     # differences 1, 0, -1: mean 0, sd 1, sem 1/sqrt(3); margin 0.02 * 100 = 2
     assert c["n"] == 3 and c["mean"] == pytest.approx(0.0) and c["margin"] == pytest.approx(2.0)
-    assert c["ci95"][1] == pytest.approx(4.302653 / 3 ** 0.5, rel=1e-5)
+    assert c["ci95"][1] == pytest.approx(4.302653 / 3**0.5, rel=1e-5)
     # t = 2 / (1/sqrt 3) = 3.464 on 2 df: one-sided p = 0.0371 < 0.05 on each side
     assert c["tost"]["p"] == pytest.approx(0.03709, abs=2e-4) and c["tost"]["equivalent"]
     assert c["non_inferior"] and not c["a_better"] and not c["b_better"]
@@ -34,9 +41,11 @@ def test_compare_detects_a_loss_beyond_the_margin():
 
 
 def test_describe_drops_the_first_episode_and_weights_by_steps():
-    rows = {0: _row(1.0, steps=2, sec=5.0, sims=10.0),  # warm-up: dropped from the times
-            1: _row(2.0, steps=1, sec=0.004, sims=100.0),
-            2: _row(3.0, steps=3, sec=0.002, sims=100.0)}
+    rows = {
+        0: _row(1.0, steps=2, sec=5.0, sims=10.0),  # warm-up: dropped from the times
+        1: _row(2.0, steps=1, sec=0.004, sims=100.0),
+        2: _row(3.0, steps=3, sec=0.002, sims=100.0),
+    }
     d = hundredth.describe(rows)
     assert d["n"] == 3 and d["mean"] == pytest.approx(2.0) and d["mean_steps"] == pytest.approx(2.0)
     assert d["decision_seconds"] == pytest.approx((0.004 + 3 * 0.002) / 4)
@@ -52,8 +61,9 @@ def test_points_read_a_comparison_from_its_own_file_or_another(tmp_path, monkeyp
 
     (tmp_path / "dom_paired.json").write_text(json.dumps({"comparisons": [comp("g", "p", 1.0)]}))
     (tmp_path / "dom_more_paired.json").write_text(json.dumps({"comparisons": [comp("gt", "pt", 2.0)]}))
-    monkeypatch.setattr(points, "SELECT", {("dom", "D"): {"hundredth": ("g", "p"),
-                                                           "equal_time": ("dom_more", "gt", "pt")}})
+    monkeypatch.setattr(
+        points, "SELECT", {("dom", "D"): {"hundredth": ("g", "p"), "equal_time": ("dom_more", "gt", "pt")}}
+    )
     assert points.main(["--dir", str(tmp_path)]) == 0
     out = json.loads((tmp_path / "points.json").read_text())
     assert [r["mean"] for r in out["hundredth"]] == [1.0] and [r["mean"] for r in out["equal_time"]] == [2.0]
@@ -72,6 +82,8 @@ def test_guided_overhead_benchmark_times_both_planners(tmp_path):
     assert row["domain"] == "sa_simplex" and row["guided_ms"] > 0 and row["pure_ms"] > 0
     assert row["ratio"] == pytest.approx(row["guided_ms"] / row["pure_ms"])
     # --episodes: whole interleaved episodes, as the eval harness runs them
-    assert overhead.main(["--domains", "uav_continuous_wide6", "--sims", "3", "--episodes", "2", "--out", str(out)]) == 0
+    assert (
+        overhead.main(["--domains", "uav_continuous_wide6", "--sims", "3", "--episodes", "2", "--out", str(out)]) == 0
+    )
     (row,) = json.loads(out.read_text())["rows"]
     assert row["episodes"] == 2 and row["guided_ms"] > 0 and row["pure_ms"] > 0

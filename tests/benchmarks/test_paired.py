@@ -22,7 +22,7 @@ def test_paired_by_hand():
     (p,) = paired_mod.paired(rows, "so@p_m=50", "so@p_m=same", "p_d")
     # differences 1, 0, 3: mean 4/3, sd 1.5275, t_{0.975,2} = 4.3027
     assert p["x"] == 0 and p["n"] == 3 and p["mean"] == pytest.approx(4 / 3)
-    assert p["hi"] - p["mean"] == pytest.approx(4.302653 * 1.527525 / 3 ** 0.5, rel=1e-5)
+    assert p["hi"] - p["mean"] == pytest.approx(4.302653 * 1.527525 / 3**0.5, rel=1e-5)
 
 
 def test_paired_without_x_pools_one_point():

@@ -12,9 +12,15 @@ _ROOT = Path(__file__).resolve().parents[2]
 
 def _run_payload(trained: bool) -> dict:
     tc = {"targets": "auto", "selfplay_episodes": 8, "selfplay_budget": 100, "lr": 0.003, "optimizer_only": 1}
-    return {"meta": {"domain": "tiger_60"}, "net": {"w": [1.0]}, "optimizer": {"big": list(range(100))},
-            "buffer": {"rows": list(range(100))}, "trained": trained, "iteration": 3,
-            "config": {"trainer": tc, "net": {"hidden": 8}}}
+    return {
+        "meta": {"domain": "tiger_60"},
+        "net": {"w": [1.0]},
+        "optimizer": {"big": list(range(100))},
+        "buffer": {"rows": list(range(100))},
+        "trained": trained,
+        "iteration": 3,
+        "config": {"trainer": tc, "net": {"hidden": 8}},
+    }
 
 
 def test_export_keeps_net_and_meta_only(tmp_path):

@@ -21,8 +21,9 @@ def test_worked_example_polynomials(problem):
     m = problem.model
     # Docstring: cell (2, 1), α_2 = 0.3, β_1 = 0.5, action east, θ = (0.5, 0.5).
     probs = m.outcome_probs(cell_id(2, 1), EAST, [0.5, 0.5])
-    assert probs == pytest.approx({cell_id(3, 1): 0.6375, cell_id(2, 0): 0.1125,
-                                   cell_id(2, 2): 0.2125, cell_id(2, 1): 0.0375})
+    assert probs == pytest.approx(
+        {cell_id(3, 1): 0.6375, cell_id(2, 0): 0.1125, cell_id(2, 2): 0.2125, cell_id(2, 1): 0.0375}
+    )
     east = m.rows[(cell_id(2, 1), EAST)][cell_id(3, 1)]
     np.testing.assert_allclose(east.coeffs, [[1.0, 0.5], [0.7, 0.35]])
     for th in ([0, 0], [1, 1], [0.3, 0.9]):

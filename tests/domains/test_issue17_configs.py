@@ -11,8 +11,9 @@ from omegaconf import OmegaConf
 CONF = pathlib.Path(__file__).resolve().parents[2] / "conf"
 
 
-@pytest.mark.parametrize("name", ["seagrid_gyre", "seagrid_strait", "grid5_hard", "weather", "sa_simplex",
-                                  "lincomb_41"])
+@pytest.mark.parametrize(
+    "name", ["seagrid_gyre", "seagrid_strait", "grid5_hard", "weather", "sa_simplex", "lincomb_41"]
+)
 def test_domain_yaml_builds(name):
     cfg = OmegaConf.load(CONF / "domain" / f"{name}.yaml")
     problem = instantiate(cfg.factory)
@@ -22,6 +23,7 @@ def test_domain_yaml_builds(name):
 
 def test_baseline_planner_configs_build_and_are_budgetless():
     from hybridsa.runs.factory import build_planner, uses_budget
+
     problem = instantiate(OmegaConf.load(CONF / "domain" / "lincomb_41.yaml").factory)
     for name in ("theta_blind", "clairvoyant"):
         cfg = OmegaConf.load(CONF / "planner" / f"{name}.yaml")

@@ -36,8 +36,9 @@ def test_grid_moves_and_random_maps_differ():
     r = p.model.robots[0]
     corner_moves = r.auto_actions(0)
     assert corner_moves == (1, 2)  # from (0, 0): east and south only
-    s2, _, rew, _done, _ = p.model.step(p.initial_state, [0.5, 0.5], p.model.actions(p.initial_state)[0],
-                                       random.Random(0))
+    s2, _, rew, _done, _ = p.model.step(
+        p.initial_state, [0.5, 0.5], p.model.actions(p.initial_state)[0], random.Random(0)
+    )
     assert len(s2) == 3 and rew <= 3 * ATTEMPT + 1e-9
 
 
@@ -53,6 +54,7 @@ def test_hidden_theta_differs_across_maps_for_the_same_episode_seed():
     def theta(map_seed, seed):
         p = make_navigation_problem("fixed", num_robots=2, map_seed=map_seed)
         return tuple(p.sample_hidden(np.random.default_rng([seed, 0])))
+
     per_map = {theta(m, 0) for m in range(10)}
     assert len(per_map) == 10
     assert theta(3, 1) == theta(3, 1) and theta(3, 1) != theta(3, 0)

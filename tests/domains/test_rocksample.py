@@ -101,7 +101,8 @@ def test_classic_flat_form_is_sparse_and_consistent():
     j = index[(cell(7, 6, 0), x)]
     assert flat.step(0, j, EAST, random.Random(0))[1:4] == (12544, 10.0, True)
     prior = SparseCategoricalBelief.from_probs(
-        np.bincount([index[(s0, x)] for x in range(256)], minlength=12545) / 256, flat)
+        np.bincount([index[(s0, x)] for x in range(256)], minlength=12545) / 256, flat
+    )
     post = prior.update(0, 5 + 3, 0, GOOD)
     assert len(post.support) == 256 and post.log_evidence == pytest.approx(math.log(0.5))
     # and the flat 12,545-state POMDP plans: the engine takes it like any model
@@ -144,4 +145,3 @@ def test_fast_step_equals_the_outcome_distribution():
                 r1, r2 = random.Random(s * 1000 + x), random.Random(s * 1000 + x)
                 for _ in range(5):  # same stream, same draws
                     assert m.step(s, x, a, r1) == OutcomeModel.step(m, s, x, a, r2)
-

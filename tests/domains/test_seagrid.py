@@ -29,10 +29,12 @@ def test_seed_example_1_polynomials():
     g = tiny()
     row = g.outcome_polys(1, 1, WEST)
     th, tv = 0.37, 0.81
-    want = {g.cell_id(1, 1): 0.3 * th * (1 - 0.6 * tv),        # stationary
-            g.cell_id(0, 1): (1 - 0.3 * th) * (1 - 0.6 * tv),  # west
-            g.cell_id(1, 2): 0.3 * th * 0.6 * tv,              # north
-            g.cell_id(0, 2): (1 - 0.3 * th) * 0.6 * tv}        # north-west
+    want = {
+        g.cell_id(1, 1): 0.3 * th * (1 - 0.6 * tv),  # stationary
+        g.cell_id(0, 1): (1 - 0.3 * th) * (1 - 0.6 * tv),  # west
+        g.cell_id(1, 2): 0.3 * th * 0.6 * tv,  # north
+        g.cell_id(0, 2): (1 - 0.3 * th) * 0.6 * tv,
+    }  # north-west
     assert set(row) == set(want)
     for s2, p in row.items():
         assert isinstance(p, FactoredPoly)  # a product outcome keeps the belief factored

@@ -42,8 +42,15 @@ def test_shoal_is_absorbing_with_the_failure_cost():
     # 3 x 1 row: start (0, 0), shoal (1, 0) east of it, goal (2, 0).  East from the start grounds.
     shoal = np.zeros((1, 3), bool)
     shoal[0, 1] = True
-    g = SeaGrid(np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3), bool), start=(0, 0), goal=(2, 0),
-                shoal=shoal, failure_cost=40.0)
+    g = SeaGrid(
+        np.zeros((1, 3)),
+        np.zeros((1, 3)),
+        np.zeros((1, 3), bool),
+        start=(0, 0),
+        goal=(2, 0),
+        shoal=shoal,
+        failure_cost=40.0,
+    )
     m = g.model(degree_cap=None)
     assert m.is_terminal(1) and m.info["failure_states"] == [1]
     assert m.outcome_rewards[(0, 1, 1)] == -40.0
@@ -105,12 +112,14 @@ def test_strait_route_flips_with_theta_v():
 @pytest.mark.slow
 def test_strait_value_of_learning_at_least_20_percent():
     from hybridsa.planners.theta_baselines import value_of_learning
+
     r = value_of_learning(make_seagrid_field_problem("strait"), 60, 24, np.random.default_rng(0))
     assert min(v["ratio"] for v in r["value_of_learning"].values()) >= 0.2
 
 
 def test_goal_distance_heuristic_does_not_aim_at_shoals():
     from hybridsa.planners.goal_distance import support_distances
+
     # 3 x 2: start (0, 0), shoal (1, 0), goal (2, 0); the way round is north, east, east, south.
     shoal = np.zeros((2, 3), bool)
     shoal[0, 1] = True

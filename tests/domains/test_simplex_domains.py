@@ -46,7 +46,7 @@ def test_mixture_rows_are_linear_on_the_simplex_and_constant_when_shared():
     T1, T2 = np.zeros((2, 2, 2)), np.zeros((2, 2, 2))
     T1[0, 0] = [0.2, 0.8]
     T2[0, 0] = [0.6, 0.4]
-    T1[0, 1] = T2[0, 1] = [0.5, 0.5]   # shared: θ-free
+    T1[0, 1] = T2[0, 1] = [0.5, 0.5]  # shared: θ-free
     T1[1, :, 1] = T2[1, :, 1] = 1.0
     m = mixture_hppmdp([T1, T2], -np.ones((2, 2)), terminal=[False, True])
     assert m.domain == "simplex" and m.dim == 2
@@ -82,8 +82,8 @@ def test_weather_best_route_flips_between_wet_and_frozen():
     first = {}
     for name, th in (("wet", [0.0, 1.0, 0.0]), ("frozen", [0.0, 0.0, 1.0])):
         first[name] = optimal_table(p.model, th, p.max_steps)[-1, p.initial_state]
-    assert first["wet"] == 0      # north: the slope, dry of mud
-    assert first["frozen"] == 1   # east: the dirt track, no ice
+    assert first["wet"] == 0  # north: the slope, dry of mud
+    assert first["frozen"] == 1  # east: the dirt track, no ice
 
 
 @pytest.mark.parametrize("theta", [(0.6, 0.3, 0.1), (0.1, 0.2, 0.7)])
@@ -134,9 +134,9 @@ def test_lincomb_reproduces_the_seeds_numbers():
     pred = {s2: p for s2, _, p in sosas.predictive(READY, HUMAN, b0)}
     assert pred[H_FAIL] == pytest.approx(0.5)
     b1 = b0.update(READY, HUMAN, H_FAIL)
-    assert b1.probs == pytest.approx([0.1, 0.9])                   # seed: B(1) = 0.1, B(2) = 0.9
+    assert b1.probs == pytest.approx([0.1, 0.9])  # seed: B(1) = 0.1, B(2) = 0.9
     pred1 = {s2: p for s2, _, p in sosas.predictive(H_FAIL, HUMAN, b1)}
-    assert pred1[H_FAIL] == pytest.approx(0.82)                    # seed: 0.82
+    assert pred1[H_FAIL] == pytest.approx(0.82)  # seed: 0.82
     assert prob.model.outcome_probs(READY, HUMAN, LINCOMB_TRUE)[H_FAIL] == pytest.approx(0.4)  # seed: 0.4
     # the simplex model's predictive after the same failure is a mixture, not a collapse
     s1 = prob.prior.update(READY, HUMAN, H_FAIL)

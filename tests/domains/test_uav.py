@@ -10,7 +10,7 @@ from hybridsa.types import ModelError
 from tests.contracts import check_planner
 
 
-@pytest.mark.parametrize("n_f, q", [(1, 0.5), (2, 1 - 0.5 ** 0.5), (7, 1 - 0.5 ** (1 / 7))])
+@pytest.mark.parametrize("n_f, q", [(1, 0.5), (2, 1 - 0.5**0.5), (7, 1 - 0.5 ** (1 / 7))])
 def test_eq2_fatigue_probability(n_f, q):
     assert fatigue_probability(n_f) == pytest.approx(q)
     # Half of the humans are tired after n_f tasks in control.
@@ -71,6 +71,7 @@ def test_cheapest_mission_costs_200():
     p = make_uav_problem(n_f_d=10**6, n_f_m=13)  # the world human is never tired in practice
     from hybridsa.planners.mdp_baselines import DeterministicHumanPolicy
     from hybridsa.planners.policies import PolicyPlanner
+
     planner = PolicyPlanner(p.model, DeterministicHumanPolicy(p.model))  # reset() clears its task count
     rets = [run_episode(p, planner, None, i).ret for i in range(50)]
     assert max(rets) == -200.0 and all((-r - 200) % 20 == 0 for r in rets)

@@ -68,7 +68,7 @@ def test_tiredness_grows_by_one_over_n_per_human_task():
         after2.append(x[1])
     # 0 -> N(1/4, σ²) (clipped at 0: 5 σ away, negligible) -> + N(1/4, σ²): mean 0.5, var 2σ²
     assert np.mean(after2) == pytest.approx(0.5, abs=4 * 0.05 * math.sqrt(2 / n))
-    assert np.var(after2) == pytest.approx(2 * 0.05 ** 2, rel=0.1)
+    assert np.var(after2) == pytest.approx(2 * 0.05**2, rel=0.1)
 
 
 def test_factories_use_n_m_for_search_and_belief():
@@ -103,7 +103,9 @@ def test_cont_momdp_retires_a_human_it_believes_tired():
 def test_episodes_finish_with_both_planners():
     p = make_uav_continuous_problem(n_t=3)
     st = MCTSSettings(max_depth=40, exploration=300.0, seed=0)
-    for planner, belief in [(cont_momdp_planner(p, 0, st), cont_momdp_belief(p, seed=2)),
-                            (ba_momdp_planner(p, 0, st), ba_momdp_belief(p))]:
+    for planner, belief in [
+        (cont_momdp_planner(p, 0, st), cont_momdp_belief(p, seed=2)),
+        (ba_momdp_planner(p, 0, st), ba_momdp_belief(p)),
+    ]:
         res = run_episode(replace(p, prior=belief), planner, 100, seed=5)
         assert not res.failed and res.ret == -60.0 * res.steps and res.steps >= 4

@@ -21,8 +21,9 @@ from hybridsa.runs.episodes import run_episode
 logging.getLogger("torchrl").setLevel(logging.WARNING)
 
 
-@pytest.mark.parametrize("make", [lambda: make_tiger_problem(max_steps=5),
-                                  lambda: make_rocksample_problem(5, 3, max_steps=6)])
+@pytest.mark.parametrize(
+    "make", [lambda: make_tiger_problem(max_steps=5), lambda: make_rocksample_problem(5, 3, max_steps=6)]
+)
 def test_batched_env_specs(make):
     check_env_specs(BatchedBeliefEnv(make(), 3, seed=0), seed=0)
 
@@ -86,8 +87,14 @@ def test_committed_ppo_config_builds_and_plays():
 
     root = Path(__file__).resolve().parents[2]
     with initialize_config_dir(version_base="1.3", config_dir=str(root / "conf")):
-        cfg = compose("eval", overrides=["domain=tiger_60", "planner=ppo_tiger60",
-                                         f"planner.factory.checkpoint={root}/docs/standard_problems/ppo_tiger60.pt"])
+        cfg = compose(
+            "eval",
+            overrides=[
+                "domain=tiger_60",
+                "planner=ppo_tiger60",
+                f"planner.factory.checkpoint={root}/docs/standard_problems/ppo_tiger60.pt",
+            ],
+        )
     problem = instantiate(cfg.domain.factory)
     assert not uses_budget(cfg.planner)
     res = run_episode(problem, build_planner(cfg.planner, problem, seed=0), None, seed=0)

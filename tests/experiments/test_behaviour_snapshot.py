@@ -11,8 +11,9 @@ import pytest
 
 from tests.eval_modules import EVAL_DIR
 
-_spec = importlib.util.spec_from_file_location("behaviour_snapshot", EVAL_DIR.parent / "benchmarks" /
-                                               "behaviour_snapshot.py")
+_spec = importlib.util.spec_from_file_location(
+    "behaviour_snapshot", EVAL_DIR.parent / "benchmarks" / "behaviour_snapshot.py"
+)
 snapshot = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(snapshot)
 

@@ -6,9 +6,18 @@ ch5_report = load_eval_module("ch5_tables")
 
 
 def row(planner, setting, mean, sem, n=10, fail=0.0):
-    return {"planner": planner, "setting": setting, "n": n, "mean": mean, "sem": sem,
-            "ci95_low": mean - 2 * sem, "ci95_high": mean + 2 * sem, "failure_rate": fail,
-            "mean_decision_seconds": 0.05, "simulations_per_decision": 2000.0}
+    return {
+        "planner": planner,
+        "setting": setting,
+        "n": n,
+        "mean": mean,
+        "sem": sem,
+        "ci95_low": mean - 2 * sem,
+        "ci95_high": mean + 2 * sem,
+        "failure_rate": fail,
+        "mean_decision_seconds": 0.05,
+        "simulations_per_decision": 2000.0,
+    }
 
 
 def test_pooled_hp2_rows_by_hand():
@@ -21,10 +30,14 @@ def test_pooled_hp2_rows_by_hand():
 
 
 def test_seagrid_table_has_seed_column():
-    summary = {"experiment": "ch5_seagrid", "rows": [
-        row("hp2", {"budget": 0.05, "num_particles": 100}, -20.0, 0.5),
-        row("bamcp_g", {"budget": 0.05, "num_particles": 100}, -25.0, 1.0, fail=0.1),
-        row("bamcp_pf", {"budget": 0.05, "num_particles": 300}, -22.0, 0.7)]}
+    summary = {
+        "experiment": "ch5_seagrid",
+        "rows": [
+            row("hp2", {"budget": 0.05, "num_particles": 100}, -20.0, 0.5),
+            row("bamcp_g", {"budget": 0.05, "num_particles": 100}, -25.0, 1.0, fail=0.1),
+            row("bamcp_pf", {"budget": 0.05, "num_particles": 300}, -22.0, 0.7),
+        ],
+    }
     md = ch5_report.seagrid_table(summary)
     assert "| HP²-MDP | — | 0.00 | 20.0 ± 0.50 |" in md and "17.6 ± 0.435" in md
     assert "| BAMCP-G | 100 | 0.10 | 25.0 ± 1.00 |" in md and "| 1.00 | — |" in md
@@ -32,9 +45,13 @@ def test_seagrid_table_has_seed_column():
 
 
 def test_scaling_picks_best_m():
-    summary = {"rows": [row("hp2", {"num_params": 2, "num_particles": 10}, -20.0, 1.0),
-                        row("bamcp_g", {"num_params": 2, "num_particles": 10}, -25.0, 1.0),
-                        row("bamcp_g", {"num_params": 2, "num_particles": 100}, -21.0, 1.0)]}
+    summary = {
+        "rows": [
+            row("hp2", {"num_params": 2, "num_particles": 10}, -20.0, 1.0),
+            row("bamcp_g", {"num_params": 2, "num_particles": 10}, -25.0, 1.0),
+            row("bamcp_g", {"num_params": 2, "num_particles": 100}, -21.0, 1.0),
+        ]
+    }
     best = ch5_report.scaling_rows(summary)[2]
     assert best["bamcp_g"][0] == 100 and "bamcp_pf" not in best
     times = ch5_report.update_times([1, 3], [10], steps=5, repeats=1, runs=2)
@@ -54,26 +71,47 @@ def test_paired_differences_by_hand():
 
 def test_hp2_reruns_are_averaged_per_seed():
     # HP² re-run at two M on seeds 0, 1: per-seed means -11 and -13 -> mean -12, s.e. 1 (n = 2 seeds)
-    rows = [{"planner": "hp2", "setting": f'{{"num_particles":{m}}}', "seed": sd, "return": r, "failed": False,
-             "mean_decision_seconds": 0.05, "simulations": 100.0}
-            for m, sd, r in ((10, 0, -10.0), (20, 0, -12.0), (10, 1, -13.0), (20, 1, -13.0))]
+    rows = [
+        {
+            "planner": "hp2",
+            "setting": f'{{"num_particles":{m}}}',
+            "seed": sd,
+            "return": r,
+            "failed": False,
+            "mean_decision_seconds": 0.05,
+            "simulations": 100.0,
+        }
+        for m, sd, r in ((10, 0, -10.0), (20, 0, -12.0), (10, 1, -13.0), (20, 1, -13.0))
+    ]
     out = ch5_report.by_seed(rows)
     assert out["n"] == 2 and out["mean"] == pytest.approx(-12.0) and out["sem"] == pytest.approx(1.0)
     assert out["reruns"] == 2
 
 
 def _ep(planner, seed, ret, setting='{"budget":0.05}', failed=False, sims=1000.0):
-    return {"planner": planner, "setting": setting, "seed": seed, "return": str(ret), "failed": str(failed),
-            "steps": "10", "mean_decision_seconds": "0.05", "update_seconds": "0.001", "sampling_seconds": "0.002",
-            "simulations": str(sims), "deprivations": "0"}
+    return {
+        "planner": planner,
+        "setting": setting,
+        "seed": seed,
+        "return": str(ret),
+        "failed": str(failed),
+        "steps": "10",
+        "mean_decision_seconds": "0.05",
+        "update_seconds": "0.001",
+        "sampling_seconds": "0.002",
+        "simulations": str(sims),
+        "deprivations": "0",
+    }
 
 
 def test_field_tables_pair_by_seed_and_split_settings():
     assert ch5_report.split_name("bamcp_g_seed_M300") == ("bamcp_g_seed", 300)
     assert ch5_report.split_name("hp2") == ("hp2", None)
     rows = [_ep("hp2", i, r) for i, r in enumerate([-10.0, -12.0, -14.0])]
-    rows += [_ep("bamcp_g_seed_M100", i, r, failed=f) for i, (r, f) in enumerate([(-11.0, True), (-15.0, False),
-                                                                                   (-14.0, False)])]
+    rows += [
+        _ep("bamcp_g_seed_M100", i, r, failed=f)
+        for i, (r, f) in enumerate([(-11.0, True), (-15.0, False), (-14.0, False)])
+    ]
     rows += [_ep("theta_blind", i, r, setting="{}", sims=0.0) for i, r in enumerate([-20.0, -20.0, -20.0])]
     (p,) = ch5_report.field_paired(rows)
     # particle cost - HP² cost = 1, 3, 0: mean 1.33, s.e. 0.882; failure rate 1/3 - 0

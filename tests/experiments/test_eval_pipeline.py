@@ -51,8 +51,13 @@ def test_smoke_run_writes_results_and_resumes(tmp_path):
     cfg = compose_eval(QUICK)
     summary = run(cfg, tmp_path)
     rows = {(r["planner"], json.dumps(r["setting"], sort_keys=True)): r for r in summary["rows"]}
-    assert set(rows) == {("pomcp", '{"budget": 20}'), ("pomcp", '{"budget": 50}'),
-                         ("random", "{}"), ("listen_twice", "{}"), ("exact", "{}")}
+    assert set(rows) == {
+        ("pomcp", '{"budget": 20}'),
+        ("pomcp", '{"budget": 50}'),
+        ("random", "{}"),
+        ("listen_twice", "{}"),
+        ("exact", "{}"),
+    }
     for r in summary["rows"]:
         assert r["n"] == 3 and r["ci95_low"] <= r["mean"] <= r["ci95_high"]
     on_disk = json.loads((tmp_path / "summary.json").read_text())
@@ -117,9 +122,12 @@ def test_main_planner_without_budget_is_refused(tmp_path):
 def test_parallel_workers_give_the_same_rows(tmp_path):
     serial = run(compose_eval(QUICK), tmp_path / "serial")
     parallel = run(compose_eval(QUICK + ["eval.workers=2"]), tmp_path / "parallel")
+
     def stats(summary):  # everything but wall time
-        return [{k: v for k, v in r.items() if not k.endswith("seconds_per_decision") and k != "mean_decision_seconds"}
-                for r in summary["rows"]]
+        return [
+            {k: v for k, v in r.items() if not k.endswith("seconds_per_decision") and k != "mean_decision_seconds"}
+            for r in summary["rows"]
+        ]
 
     assert stats(serial) == stats(parallel)
 
@@ -138,6 +146,7 @@ def test_resume_with_a_different_config_is_refused(tmp_path):
 
 def test_seed_per_setting_gives_each_setting_its_own_worlds():
     from hybridsa.runs.seeds import eval_episode_seed as episode_seed
+
     assert episode_seed(0, 3) == 3  # default: the same seeds in every setting
     a, b = episode_seed(0, 3, {"map_seed": 1}), episode_seed(0, 3, {"map_seed": 2})
     assert a != b and a == episode_seed(0, 3, {"map_seed": 1})
@@ -154,7 +163,9 @@ def test_interleave_runs_seed_by_seed_with_the_same_rows(tmp_path):
     assert [r["planner"] for r in rows[:5]] != [rows[0]["planner"]] * 5
 
     def key_rows(p):
-        return sorted((r["planner"], r["setting"], r["seed"], r["return"], r["steps"])
-                      for r in EpisodesFile(p / "episodes.csv").rows)
+        return sorted(
+            (r["planner"], r["setting"], r["seed"], r["return"], r["steps"])
+            for r in EpisodesFile(p / "episodes.csv").rows
+        )
 
     assert key_rows(tmp_path / "seed_major") == key_rows(tmp_path / "planner_major")

@@ -19,9 +19,17 @@ from hybridsa.experiments.smoke import (
 from hybridsa.learn.config import register_train_configs
 from hybridsa.learn.trainer import train
 
-TINY_TRAINING = ["trainer.iterations=1", "trainer.updates_per_iteration=20", "trainer.selfplay_episodes=1",
-                 "trainer.selfplay_budget=10", "trainer.eval_episodes=1", "trainer.eval_budget=5",
-                 "trainer.progress=false", "trainer.batch_size=16", "trainer.buffer_capacity=500"]
+TINY_TRAINING = [
+    "trainer.iterations=1",
+    "trainer.updates_per_iteration=20",
+    "trainer.selfplay_episodes=1",
+    "trainer.selfplay_budget=10",
+    "trainer.eval_episodes=1",
+    "trainer.eval_budget=5",
+    "trainer.progress=false",
+    "trainer.batch_size=16",
+    "trainer.buffer_capacity=500",
+]
 
 
 @pytest.fixture(scope="module")
@@ -36,8 +44,15 @@ def tiny_nets(tmp_path_factory):
             out = tmp_path_factory.mktemp(f"net_{domain}")
             belief_at = (cfg.planner.factory or {}).get("belief_at", "node")
             with initialize_config_dir(version_base="1.3", config_dir=str(CONF_DIR)):
-                tcfg = compose("train", overrides=[f"domain={domain}", f"trainer.belief_at={belief_at}",
-                                                   "trainer.targets=selfplay", *TINY_TRAINING])
+                tcfg = compose(
+                    "train",
+                    overrides=[
+                        f"domain={domain}",
+                        f"trainer.belief_at={belief_at}",
+                        "trainer.targets=selfplay",
+                        *TINY_TRAINING,
+                    ],
+                )
             train(tcfg, out)
             nets[domain] = out / "checkpoint.pt"
         return nets[domain]
@@ -50,8 +65,9 @@ def test_every_row_of_the_experiment_runs(name, tiny_nets, smoke_log):
     cfg = compose_experiment(name)
     overrides = ()
     if needs_net(cfg) and not Path(cfg.checkpoint).exists():
-        assert not str(cfg.checkpoint).startswith(str(CONF_DIR.parent / "docs")), \
+        assert not str(cfg.checkpoint).startswith(str(CONF_DIR.parent / "docs")), (
             f"{name} names a committed net that is not in the repository: {cfg.checkpoint}"
+        )
         overrides = (f"checkpoint={tiny_nets(cfg)}",)
     rows = smoke_experiment(name, overrides)
     smoke_log.extend(rows)

@@ -14,8 +14,8 @@ from hydra import compose, initialize_config_dir
 from hybridsa.experiments import run as run_module
 from hybridsa.experiments.cli import report
 from hybridsa.experiments.config import register_configs
-from hybridsa.experiments.results import COLUMNS, EpisodesFile, atomic_write_text, summarise
 from hybridsa.experiments.fingerprint import check_fingerprint, checkpoint_hashes, config_fingerprint
+from hybridsa.experiments.results import COLUMNS, EpisodesFile, atomic_write_text, summarise
 from hybridsa.experiments.run import run, smallest_zero_regret_budget, worker_count
 from hybridsa.experiments.run_lock import LOCK_NAME, RunDirInUse, lock_run_dir
 from hybridsa.runs.validate import ConfigError
@@ -32,14 +32,27 @@ def compose_eval(overrides=()):
 
 def a_row(seed=0, ret=1.5, seconds=0.01, planner="pomcp"):
     row = dict.fromkeys(COLUMNS, "0")
-    row.update(experiment="tiger", domain="tiger", planner=planner, belief="CategoricalBelief",
-               setting='{"budget":10}', seed=seed, steps=10, failed=False, engine="python",
-               mean_decision_seconds=seconds, simulations=10.0, update_seconds=0.0, sampling_seconds=0.0)
+    row.update(
+        experiment="tiger",
+        domain="tiger",
+        planner=planner,
+        belief="CategoricalBelief",
+        setting='{"budget":10}',
+        seed=seed,
+        steps=10,
+        failed=False,
+        engine="python",
+        mean_decision_seconds=seconds,
+        simulations=10.0,
+        update_seconds=0.0,
+        sampling_seconds=0.0,
+    )
     row["return"] = ret
     return row
 
 
 # ----- item 1: one writer per directory; no episode counted twice -----
+
 
 def test_a_run_into_a_locked_directory_is_refused_naming_it_and_the_holder(tmp_path):
     # run() opens the lock file again: flock refuses that open file like another process's
@@ -93,6 +106,7 @@ def test_summarise_refuses_the_same_episode_twice():
 
 def _typed_rows(seeds):
     from hybridsa.experiments.results import _typed
+
     return [_typed({c: str(v) for c, v in a_row(s).items()}) for s in seeds]
 
 
@@ -109,6 +123,7 @@ def test_a_resume_into_a_directory_with_duplicates_reports_each_episode_once(tmp
 
 # ----- item 2: checkpoint content is fingerprinted -----
 
+
 def guided(tmp_path, net: Path):
     return compose_eval(["experiment=guided_vs_pure", f"checkpoint={net}", *QUICK])
 
@@ -121,7 +136,8 @@ def test_a_swapped_checkpoint_is_refused_naming_the_file(tmp_path):
     cfg = guided(tmp_path, net)
     hashes = checkpoint_hashes(cfg)
     assert {"planner.factory.checkpoint", "baselines.net_greedy.factory.checkpoint"} <= {
-        k for row in hashes.values() for k in row}
+        k for row in hashes.values() for k in row
+    }
     check_fingerprint(cfg, out)
     EpisodesFile(out / "episodes.csv").append(a_row(planner="pomcp_guided"))
     check_fingerprint(cfg, out)  # same content: resumes
@@ -161,8 +177,10 @@ def test_configs_without_checkpoints_keep_their_fingerprint_format(tmp_path):
 
 # ----- item 3: a run that wrote no episode can be re-run with another config -----
 
+
 def test_a_run_that_failed_before_its_first_episode_can_be_rerun_with_a_new_config(tmp_path, monkeypatch):
     """Defect: the corrected command was refused ("holds episodes of a different config")."""
+
     def fail(*job):
         raise RuntimeError("the first episode failed")
 
@@ -179,6 +197,7 @@ def test_a_run_that_failed_before_its_first_episode_can_be_rerun_with_a_new_conf
 
 
 # ----- item 4: workers capped -----
+
 
 def test_workers_are_capped_at_the_cpus_and_the_jobs(caplog):
     """Defect: eval.workers=1000 started one process (~250 MB) per queued episode."""
@@ -206,6 +225,7 @@ def test_run_starts_no_more_workers_than_cpus(tmp_path, monkeypatch):
 
 # ----- item 7: results files get the mode a plain open() gives -----
 
+
 def test_results_files_are_readable_like_episodes_csv(tmp_path):
     """Defect: summary.json and config_fingerprint.yaml were 0600 (mkstemp), episodes.csv 0644."""
     old = os.umask(0o022)
@@ -225,13 +245,30 @@ def test_results_files_are_readable_like_episodes_csv(tmp_path):
 
 # ----- item 9: zero regret is the README's non-inferiority decision -----
 
+
 def regret_summary(*points):
     """A summary with V* = 10 and one pomcp row per (budget, regret, half-width, n)."""
-    rows = [{"planner": "pomcp", "domain": "tiger", "setting": {"budget": b}, "n": n, "mean": 10 - reg,
-             "regret": reg, "regret_ci95_low": reg - hw, "regret_ci95_high": reg + hw, "reference_value": 10.0,
-             "ci95_low": 10 - reg - hw, "ci95_high": 10 - reg + hw} for b, reg, hw, n in points]
-    return {"experiment": "regret", "rows": rows,
-            "reference": [{"domain": "tiger", "setting": {}, "value": 10.0, "entries": 1}]}
+    rows = [
+        {
+            "planner": "pomcp",
+            "domain": "tiger",
+            "setting": {"budget": b},
+            "n": n,
+            "mean": 10 - reg,
+            "regret": reg,
+            "regret_ci95_low": reg - hw,
+            "regret_ci95_high": reg + hw,
+            "reference_value": 10.0,
+            "ci95_low": 10 - reg - hw,
+            "ci95_high": 10 - reg + hw,
+        }
+        for b, reg, hw, n in points
+    ]
+    return {
+        "experiment": "regret",
+        "rows": rows,
+        "reference": [{"domain": "tiger", "setting": {}, "value": 10.0, "entries": 1}],
+    }
 
 
 def test_an_interval_containing_zero_is_not_zero_regret():

@@ -12,10 +12,17 @@ register_configs()
 
 def test_slurm_seed_launcher_composes_with_the_fig2_protocol():
     with initialize_config_dir(version_base="1.3", config_dir=CONF):
-        cfg = compose("eval", overrides=["hydra/launcher=slurm_seed", "hydra.launcher.partition=p",
-                                         "experiment=ch4_uav_fig2", "eval.episodes=2000",
-                                         "planner.budget=[10000,100000,1000000,3000000]"],
-                      return_hydra_config=True)
+        cfg = compose(
+            "eval",
+            overrides=[
+                "hydra/launcher=slurm_seed",
+                "hydra.launcher.partition=p",
+                "experiment=ch4_uav_fig2",
+                "eval.episodes=2000",
+                "planner.budget=[10000,100000,1000000,3000000]",
+            ],
+            return_hydra_config=True,
+        )
     launcher = cfg.hydra.launcher
     assert launcher._target_.endswith("SlurmLauncher")
     assert launcher.timeout_min == 2880 and launcher.cpus_per_task == 16 and launcher.partition == "p"
@@ -27,11 +34,21 @@ def test_a_protocol_is_split_into_jobs_by_sweeping_the_experiment_sweep_itself()
     # would otherwise override a command-line value of the same key and every job would run all of it.
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
-    job_values = list(OverridesParser.create().parse_override(
-        "experiment.sweep={domain.factory.n_t:[2]},{domain.factory.n_t:[3]}").sweep_string_iterator())
+    job_values = list(
+        OverridesParser.create()
+        .parse_override("experiment.sweep={domain.factory.n_t:[2]},{domain.factory.n_t:[3]}")
+        .sweep_string_iterator()
+    )
     assert job_values == ["{domain.factory.n_t:[2]}", "{domain.factory.n_t:[3]}"]
     with initialize_config_dir(version_base="1.3", config_dir=CONF):
-        cfg = compose("eval", overrides=["hydra/launcher=slurm_seed", "hydra.launcher.partition=p",
-                                         "experiment=ch6_uav", "planner.budget=200000",
-                                         f"experiment.sweep={job_values[1]}"])
+        cfg = compose(
+            "eval",
+            overrides=[
+                "hydra/launcher=slurm_seed",
+                "hydra.launcher.partition=p",
+                "experiment=ch6_uav",
+                "planner.budget=200000",
+                f"experiment.sweep={job_values[1]}",
+            ],
+        )
     assert dict(cfg.experiment.sweep) == {"domain.factory.n_t": [3]}

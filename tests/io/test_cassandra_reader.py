@@ -52,24 +52,26 @@ def test_matrix_forms():
     np.testing.assert_array_equal(pf.start, [0.5, 0, 0.5])
 
 
-@pytest.mark.parametrize("line, expected", [
-    ("start: uniform", [1 / 3] * 3),
-    ("start: mid", [0, 1, 0]),
-    ("start: 2", [0, 0, 1]),
-    ("start: 0.1 0.2 0.7", [0.1, 0.2, 0.7]),
-    ("start include: left mid", [0.5, 0.5, 0]),
-    ("start exclude: left", [0, 0.5, 0.5]),
-    ("start exclude: 0 2", [0, 1, 0]),
-    ("", [1 / 3] * 3),
-])
+@pytest.mark.parametrize(
+    "line, expected",
+    [
+        ("start: uniform", [1 / 3] * 3),
+        ("start: mid", [0, 1, 0]),
+        ("start: 2", [0, 0, 1]),
+        ("start: 0.1 0.2 0.7", [0.1, 0.2, 0.7]),
+        ("start include: left mid", [0.5, 0.5, 0]),
+        ("start exclude: left", [0, 0.5, 0.5]),
+        ("start exclude: 0 2", [0, 1, 0]),
+        ("", [1 / 3] * 3),
+    ],
+)
 def test_every_start_form(line, expected):
     pf = parse_pomdp(HEADER + line + "\n" + BODY)
     np.testing.assert_allclose(pf.start, expected)
 
 
 def test_row_uniform_and_square_observation_identity():
-    text = ("discount: 1\nstates: 2\nactions: 1\nobservations: 2\n"
-            "T: 0 : 0\nuniform\nT: 0 : 1\n0 1\nO: 0 identity\n")
+    text = "discount: 1\nstates: 2\nactions: 1\nobservations: 2\nT: 0 : 0\nuniform\nT: 0 : 1\n0 1\nO: 0 identity\n"
     T, O, _ = dense(parse_pomdp(text))
     np.testing.assert_array_equal(T[:, 0, :], [[0.5, 0.5], [0, 1]])
     np.testing.assert_array_equal(O[0], np.eye(2))
@@ -103,23 +105,26 @@ def test_six_decimal_rows_pass_at_the_default_tolerance():
     np.testing.assert_allclose(pf.arrays.T.toarray()[0], [1 / 3] * 3, atol=1e-15)
 
 
-@pytest.mark.parametrize("text, line, fragment", [
-    (HEADER + "T: a : nowhere : left 1\n", 5, "unknown state 'nowhere'"),
-    (HEADER + "T: a : left : left 1.5\n", 5, "not a probability"),
-    (HEADER + "T: a\n1 0 0\n0 1\n", 5, "expected 9 numbers, found 5 before the end"),
-    (HEADER + "T: a\n1 0 0\n0 1\nO: * uniform\n", 8, "expected 9 numbers, found 5 before 'O'"),
-    (HEADER + "T: c : 0 : 0 1\n", 5, "unknown action 'c'"),
-    (HEADER + "T: a : 3 : 0 1\n", 5, "index '3' is not in 0..2"),
-    (HEADER + "Q: a : 0 : 0 1\n", 5, "expected a statement"),
-    (HEADER + "T: a : 0 : 0 0.5%\n", 5, "got '0.5%'"),
-    (HEADER + "values: utility\n", 5, "values must be 'reward' or 'cost'"),
-    ("discount: 0.9\nT: a : 0 : 0 1\n", 2, "before the preamble declares states"),
-    (HEADER + "O: a identity\n", 5, "'identity' needs a square matrix"),
-    (HEADER + "start: nowhere\n", 5, "unknown state"),
-    (HEADER + "T: * identity\nT: a : left\n0.5 0.4 0\nO: * uniform\n", 6, "sums to 0.9"),
-    ("discount: 2\n", 1, "discount must lie in [0, 1]"),
-    ("discount: 0.9\nstates: a a\n", 2, "lists 'a' twice"),
-])
+@pytest.mark.parametrize(
+    "text, line, fragment",
+    [
+        (HEADER + "T: a : nowhere : left 1\n", 5, "unknown state 'nowhere'"),
+        (HEADER + "T: a : left : left 1.5\n", 5, "not a probability"),
+        (HEADER + "T: a\n1 0 0\n0 1\n", 5, "expected 9 numbers, found 5 before the end"),
+        (HEADER + "T: a\n1 0 0\n0 1\nO: * uniform\n", 8, "expected 9 numbers, found 5 before 'O'"),
+        (HEADER + "T: c : 0 : 0 1\n", 5, "unknown action 'c'"),
+        (HEADER + "T: a : 3 : 0 1\n", 5, "index '3' is not in 0..2"),
+        (HEADER + "Q: a : 0 : 0 1\n", 5, "expected a statement"),
+        (HEADER + "T: a : 0 : 0 0.5%\n", 5, "got '0.5%'"),
+        (HEADER + "values: utility\n", 5, "values must be 'reward' or 'cost'"),
+        ("discount: 0.9\nT: a : 0 : 0 1\n", 2, "before the preamble declares states"),
+        (HEADER + "O: a identity\n", 5, "'identity' needs a square matrix"),
+        (HEADER + "start: nowhere\n", 5, "unknown state"),
+        (HEADER + "T: * identity\nT: a : left\n0.5 0.4 0\nO: * uniform\n", 6, "sums to 0.9"),
+        ("discount: 2\n", 1, "discount must lie in [0, 1]"),
+        ("discount: 0.9\nstates: a a\n", 2, "lists 'a' twice"),
+    ],
+)
 def test_malformed_file_names_the_line(text, line, fragment):
     with pytest.raises(CassandraFormatError) as err:
         parse_pomdp(text, source="bad.pomdp")

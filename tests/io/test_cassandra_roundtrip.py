@@ -15,8 +15,7 @@ DATA = Path(__file__).parent / "data"
 
 def assert_same(pf_a, pf_b):
     for k in ("T", "O"):
-        np.testing.assert_allclose(getattr(pf_a.arrays, k).toarray(), getattr(pf_b.arrays, k).toarray(),
-                                   rtol=0, atol=0)
+        np.testing.assert_allclose(getattr(pf_a.arrays, k).toarray(), getattr(pf_b.arrays, k).toarray(), rtol=0, atol=0)
     np.testing.assert_allclose(pf_a.arrays.R, pf_b.arrays.R, rtol=0, atol=1e-12)
     np.testing.assert_allclose(pf_a.start, pf_b.start, rtol=0, atol=0)
     assert pf_a.arrays.discount == pf_b.arrays.discount
@@ -90,7 +89,9 @@ def test_reader_models_and_domains_import_no_torch():
     import subprocess
     import sys
 
-    code = ("import sys, hybridsa.io, hybridsa.models.sparse_pomdp, hybridsa.domains.rocksample, "
-            "hybridsa.domains.tag; print('torch' in sys.modules)")
+    code = (
+        "import sys, hybridsa.io, hybridsa.models.sparse_pomdp, hybridsa.domains.rocksample, "
+        "hybridsa.domains.tag; print('torch' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"

@@ -30,16 +30,19 @@ def with_data(M, i, v):
     return M
 
 
-@pytest.mark.parametrize("make_bad, fragment", [
-    (lambda m: corrupt(m, T=with_data(m.T, 0, np.nan)), r"T row \(state 0, action 0\) has entry nan"),
-    (lambda m: corrupt(m, T=with_data(m.T, 0, 0.5)), r"T row \(state 0, action 0\) sums to 0.5, not 1"),
-    (lambda m: corrupt(m, O=with_data(m.O, 0, -0.15)), r"O row \(action 0, end state 0\) has entry -0.15"),
-    (lambda m: corrupt(m, O=with_data(m.O, 0, np.inf)), r"O row \(action 0, end state 0\) has entry inf"),
-    (lambda m: corrupt(m, R=np.where(m.R == 10, np.nan, m.R)), r"R\(state 0, action 2\) = nan is not finite"),
-    (lambda m: corrupt(m, O=sp.csr_matrix(m.O.toarray()[:, :2])), r"O has shape \(6, 2\), expected \(6, 3\)"),
-    (lambda m: corrupt(m, T=sp.csr_matrix(m.T.toarray()[:5])), r"T has shape \(5, 2\), expected \(6, 2\)"),
-    (lambda m: corrupt(m, discount=1.5), r"discount 1.5 is not in \[0, 1\]"),
-])
+@pytest.mark.parametrize(
+    "make_bad, fragment",
+    [
+        (lambda m: corrupt(m, T=with_data(m.T, 0, np.nan)), r"T row \(state 0, action 0\) has entry nan"),
+        (lambda m: corrupt(m, T=with_data(m.T, 0, 0.5)), r"T row \(state 0, action 0\) sums to 0.5, not 1"),
+        (lambda m: corrupt(m, O=with_data(m.O, 0, -0.15)), r"O row \(action 0, end state 0\) has entry -0.15"),
+        (lambda m: corrupt(m, O=with_data(m.O, 0, np.inf)), r"O row \(action 0, end state 0\) has entry inf"),
+        (lambda m: corrupt(m, R=np.where(m.R == 10, np.nan, m.R)), r"R\(state 0, action 2\) = nan is not finite"),
+        (lambda m: corrupt(m, O=sp.csr_matrix(m.O.toarray()[:, :2])), r"O has shape \(6, 2\), expected \(6, 3\)"),
+        (lambda m: corrupt(m, T=sp.csr_matrix(m.T.toarray()[:5])), r"T has shape \(5, 2\), expected \(6, 2\)"),
+        (lambda m: corrupt(m, discount=1.5), r"discount 1.5 is not in \[0, 1\]"),
+    ],
+)
 def test_bad_models_are_refused_before_anything_is_written(make_bad, fragment, tmp_path):
     bad = make_bad(tiger_sparse())
     path = tmp_path / "bad.pomdp"
@@ -53,11 +56,14 @@ def test_bad_models_are_refused_before_anything_is_written(make_bad, fragment, t
     assert [p.name for p in tmp_path.iterdir()] == ["bad.pomdp"]  # no temporary left behind
 
 
-@pytest.mark.parametrize("start, fragment", [
-    ([0.5, np.nan], r"start\[1\] = nan is not a probability"),
-    ([0.7, 0.7], "start distribution sums to 1.4"),
-    ([1.5, -0.5], r"start\[0\] = 1.5"),
-])
+@pytest.mark.parametrize(
+    "start, fragment",
+    [
+        ([0.5, np.nan], r"start\[1\] = nan is not a probability"),
+        ([0.7, 0.7], "start distribution sums to 1.4"),
+        ([1.5, -0.5], r"start\[0\] = 1.5"),
+    ],
+)
 def test_bad_start_vectors_are_refused(start, fragment):
     with pytest.raises(ModelError, match=fragment):
         format_pomdp(tiger_sparse(), start)

@@ -66,6 +66,7 @@ def run2_copy(run2, tmp_path):
 
 # ----- 1. runs sharing a directory -----
 
+
 def _payload(run_id: str, iteration: int) -> dict:
     return {"meta": {"run_id": run_id}, "iteration": iteration}
 
@@ -77,8 +78,12 @@ def test_prune_and_latest_valid_only_see_their_own_run(tmp_path):
     for it in (1, 2, 3):
         save_checkpoint(iteration_path(tmp_path, it), _payload("run-0002", it))
     assert [p.name for p in prune(tmp_path, 2, "run-0002")] == ["iter_0001.pt"]
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["iter_0002.pt", "iter_0003.pt", "iter_0005.pt",
-                                                          "iter_0006.pt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "iter_0002.pt",
+        "iter_0003.pt",
+        "iter_0005.pt",
+        "iter_0006.pt",
+    ]
     path, payload = latest_valid(tmp_path, "run-0002")
     assert path.name == "iter_0003.pt" and payload["iteration"] == 3
     assert latest_valid(tmp_path, "run-0001")[1]["iteration"] == 6
@@ -107,17 +112,22 @@ def test_fresh_run_archives_older_run_and_resume_continues_the_new_one(run2_copy
     assert snapshot(archived) == {k: v for k, v in before.items() if k.split("/")[0] in RUN_FILES}
     # A third fresh run takes the next id after every run of the directory, archived ones included.
     from hybridsa.learn.train_dir import current_run_id, next_run_id
+
     assert next_run_id(out, current_run_id(out)) == "run-0003"
 
 
 # ----- 2. resuming with other hyperparameters -----
 
+
 def test_resume_with_other_hyperparameters_is_refused_unless_forced(run2_copy):
     """A resume with another lr (or any other key) went ahead silently with a mix of both configs."""
     out = run2_copy
     before = snapshot(out)
-    with pytest.raises(ConfigError, match=r"trainer\.resume: run run-0001 .*trainer\.lr: 0\.003 -> 0\.01.*"
-                                          r"trainer\.resume=force") as err:
+    with pytest.raises(
+        ConfigError,
+        match=r"trainer\.resume: run run-0001 .*trainer\.lr: 0\.003 -> 0\.01.*"
+        r"trainer\.resume=force",
+    ) as err:
         train(cfg("trainer.iterations=3", "trainer.lr=0.01", "trainer.resume=true"), out)
     assert "1 key(s) differ: trainer.lr" in str(err.value)  # trainer.iterations extends a run: no difference
     assert snapshot(out) == before  # refused before anything was written
@@ -141,22 +151,32 @@ def test_resume_accepts_only_false_true_force(value):
 
 # ----- 3. resuming with fewer iterations -----
 
+
 def test_resume_with_fewer_iterations_says_nothing_to_do(run2_copy):
     """Resuming a 2-iteration run with trainer.iterations=1 printed a bogus 'finished iteration 2: {}'."""
     out = run2_copy
     before = snapshot(out)
-    args = [sys.executable, str(REPO / "train/train.py"), *TINY, *FAST, "trainer.iterations=1",
-            "trainer.resume=true", f"hydra.run.dir={out}"]
+    args = [
+        sys.executable,
+        str(REPO / "train/train.py"),
+        *TINY,
+        *FAST,
+        "trainer.iterations=1",
+        "trainer.resume=true",
+        f"hydra.run.dir={out}",
+    ]
     res = subprocess.run(args, check=False, capture_output=True, text=True, timeout=120, cwd=REPO)
     assert res.returncode == 0, res.stderr
     assert "nothing to do: run run-0001" in res.stdout and "already has 2 iterations" in res.stdout
     assert "trainer.iterations=1" in res.stdout and "finished" not in res.stdout
     after = snapshot(out)
-    assert {k: v for k, v in after.items() if k.split("/")[0] in RUN_FILES} == \
-           {k: v for k, v in before.items() if k.split("/")[0] in RUN_FILES}  # (Hydra rewrote .hydra/, its log)
+    assert {k: v for k, v in after.items() if k.split("/")[0] in RUN_FILES} == {
+        k: v for k, v in before.items() if k.split("/")[0] in RUN_FILES
+    }  # (Hydra rewrote .hydra/, its log)
 
 
 # ----- 4. domain parameters -----
+
 
 def test_tiger_net_is_refused_for_another_accuracy(run2):
     """Tiger recorded no parameters: a net trained at accuracy 0.85 loaded for any accuracy."""
@@ -172,17 +192,28 @@ def test_domain_factories_record_their_parameters():
     """Tag and RockSample recorded none (or only n) of their factory's scalar parameters."""
     from hybridsa.domains.rocksample import make_rocksample_problem
     from hybridsa.domains.tag import make_tag_problem
-    assert make_tag_problem(move_away=0.6, discount=0.9).info == {"robot_start": 0, "move_away": 0.6,
-                                                                    "discount": 0.9}
+
+    assert make_tag_problem(move_away=0.6, discount=0.9).info == {"robot_start": 0, "move_away": 0.6, "discount": 0.9}
     info = make_rocksample_problem(n=4, k=2, seed=3, half_efficiency=10.0).info
-    assert {k: info[k] for k in ("n", "k", "seed", "half_efficiency", "discount")} == \
-           {"n": 4, "k": 2, "seed": 3, "half_efficiency": 10.0, "discount": 0.95}
+    assert {k: info[k] for k in ("n", "k", "seed", "half_efficiency", "discount")} == {
+        "n": 4,
+        "k": 2,
+        "seed": 3,
+        "half_efficiency": 10.0,
+        "discount": 0.95,
+    }
     assert make_tiger_problem("episodic", 0.7, 0.9).info == {
-        "variant": "episodic", "accuracy": 0.7, "discount": 0.9, "listen_cost": 1.0, "tiger_penalty": 100.0,
-        "treasure": 10.0}
+        "variant": "episodic",
+        "accuracy": 0.7,
+        "discount": 0.9,
+        "listen_cost": 1.0,
+        "tiger_penalty": 100.0,
+        "treasure": 10.0,
+    }
 
 
 # ----- 5. full disk -----
+
 
 class _FullDisk:
     """A file whose write stores half the bytes and then fails as a full disk does."""
@@ -227,6 +258,7 @@ def test_full_disk_leaves_no_temp_file_and_the_old_checkpoint(tmp_path, monkeypa
 
 # ----- 6. byte-identical checkpoints -----
 
+
 def test_buffer_state_zeroes_the_unfilled_rows():
     """The replay storage preallocates with torch.empty_like: rows past its length were stray memory."""
     buf = make_buffer(16, 4)
@@ -251,9 +283,15 @@ def test_identical_runs_write_identical_bytes(run2, tmp_path):
 
 # ----- 7. train config errors -----
 
-@pytest.mark.parametrize("override,key", [("trainer.targets=bogus", "trainer.targets"),
-                                          ("trainer.value_target=best", "trainer.value_target"),
-                                          ("net.activation=gelu", "net.activation")])
+
+@pytest.mark.parametrize(
+    "override,key",
+    [
+        ("trainer.targets=bogus", "trainer.targets"),
+        ("trainer.value_target=best", "trainer.value_target"),
+        ("net.activation=gelu", "net.activation"),
+    ],
+)
 def test_bad_trainer_enum_is_a_config_error_before_anything_is_written(run2_copy, override, key):
     """trainer.targets=bogus raised a ValueError from inside the trainer instead of a config error."""
     before = snapshot(run2_copy)
@@ -265,8 +303,14 @@ def test_bad_trainer_enum_is_a_config_error_before_anything_is_written(run2_copy
 def test_train_cli_prints_one_config_error_line(tmp_path):
     """Through train/train.py the bogus value gave a traceback; now one line, as eval/evaluate.py does."""
     out = tmp_path / "run"
-    res = subprocess.run([sys.executable, str(REPO / "train/train.py"), *TINY, "trainer.targets=bogus",
-                          f"hydra.run.dir={out}"], check=False, capture_output=True, text=True, timeout=120, cwd=REPO)
+    res = subprocess.run(
+        [sys.executable, str(REPO / "train/train.py"), *TINY, "trainer.targets=bogus", f"hydra.run.dir={out}"],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=REPO,
+    )
     lines = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.strip()]
     assert res.returncode == 1
     assert lines == ["config error: trainer.targets: 'bogus' is not one of ['exact', 'selfplay', 'auto']"]

@@ -32,8 +32,9 @@ TIGER = make_tiger_problem(max_steps=6)
 SETTINGS = {"max_depth": 6, "exploration": 20.0, "selection": "puct", "final": "visits"}
 
 
-def make_guide(problem, seed=0, hidden=32, layers=2, activation="relu", max_togo=6, value_scale=10.0,
-               value_loc=-2.0) -> Guide:
+def make_guide(
+    problem, seed=0, hidden=32, layers=2, activation="relu", max_togo=6, value_scale=10.0, value_loc=-2.0
+) -> Guide:
     """A randomly initialised BeliefNet behind a Guide (value head scaled to the rewards' size)."""
     enc = FeatureEncoder(problem.model, problem.prior, FeatureSpec(max_togo=max_togo), problem.initial_state)
     torch.manual_seed(seed)
@@ -66,7 +67,7 @@ def test_kernel_forward_equals_numpy_and_torch(layers, activation):
             got = np.zeros(3)
             masked_prior(out, np.array(legal + (0,) * (3 - len(legal))), len(legal), mix, got)
             want = (1 - mix) * masked_softmax(l_np, legal) + mix / len(legal)
-            np.testing.assert_allclose(got[:len(legal)], want, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(got[: len(legal)], want, rtol=0, atol=1e-12)
 
 
 def test_kernel_features_equal_encoder():
@@ -84,8 +85,10 @@ def _problem(name):
         return TIGER
     if name == "uav":
         from hybridsa.domains.uav import make_uav_problem
+
         return make_uav_problem()
     from hybridsa.domains.skill_game import make_skill_game_problem
+
     return make_skill_game_problem()
 
 
@@ -96,6 +99,7 @@ def test_kernel_belief_update_equals_categorical_belief(name):
     out_p = outcome_probs(L)
     rng = np.random.default_rng(1)
     import random
+
     step_rng = random.Random(1)
     checked = 0
     for _ in range(8):  # random paths from the start
@@ -107,8 +111,9 @@ def test_kernel_belief_update_equals_categorical_belief(name):
             a = acts[rng.integers(len(acts))]
             s2, x, _, done, o = model.step(s, x, a, step_rng)
             post = np.empty(L.num_hidden)
-            ok = categorical_update(L.num_hidden, L.num_actions, L.row_start, L.out_s2, L.out_x2, L.out_o, out_p,
-                                    kb, s, a, s2, o, post)
+            ok = categorical_update(
+                L.num_hidden, L.num_actions, L.row_start, L.out_s2, L.out_x2, L.out_o, out_p, kb, s, a, s2, o, post
+            )
             b = b.update(s, a, s2, o)
             assert ok
             np.testing.assert_allclose(post, b.probs, rtol=0, atol=1e-9)
@@ -121,11 +126,17 @@ def test_kernel_belief_update_equals_categorical_belief(name):
     if problem is TIGER:
         point = np.array([1.0, 0.0])
         bad = np.empty(2)
-        impossible = [(a, s2, o) for a in model.actions(0) for s2 in range(L.num_states) for o in range(L.num_observations)
-                      if _raises(problem.prior.__class__(point, model), 0, a, s2, o)]
+        impossible = [
+            (a, s2, o)
+            for a in model.actions(0)
+            for s2 in range(L.num_states)
+            for o in range(L.num_observations)
+            if _raises(problem.prior.__class__(point, model), 0, a, s2, o)
+        ]
         for a, s2, o in impossible:
-            assert not categorical_update(2, L.num_actions, L.row_start, L.out_s2, L.out_x2, L.out_o, out_p, point,
-                                          0, a, s2, o, bad)
+            assert not categorical_update(
+                2, L.num_actions, L.row_start, L.out_s2, L.out_x2, L.out_o, out_p, point, 0, a, s2, o, bad
+            )
             np.testing.assert_array_equal(bad, point)
 
 
@@ -140,8 +151,15 @@ def _raises(b, s, a, s2, o) -> bool:
 def _searches(problem, guide, backend, seeds, sims=120, settings=SETTINGS, mix=0.1, rollout_steps=0):
     Q, V, acts = [], [], []
     for seed in seeds:
-        planner = guided_mcts(problem, seed, MCTSSettings(**settings), guide=guide, prior_mix=mix, backend=backend,
-                              rollout_steps=rollout_steps)
+        planner = guided_mcts(
+            problem,
+            seed,
+            MCTSSettings(**settings),
+            guide=guide,
+            prior_mix=mix,
+            backend=backend,
+            rollout_steps=rollout_steps,
+        )
         res = planner.plan(problem.initial_state, problem.prior, sims, steps_left=settings["max_depth"])
         assert res.info["engine"] == backend
         Q.append(res.q_values)
@@ -156,8 +174,9 @@ def python_tiger():
     return g, _searches(TIGER, g, "python", range(60))
 
 
-@pytest.mark.parametrize("settings", [SETTINGS, {**SETTINGS, "selection": "ucb1", "exploration": 30.0,
-                                                 "final": "q"}], ids=["puct", "ucb1"])
+@pytest.mark.parametrize(
+    "settings", [SETTINGS, {**SETTINGS, "selection": "ucb1", "exploration": 30.0, "final": "q"}], ids=["puct", "ucb1"]
+)
 def test_python_and_compiled_guided_agree_in_distribution(python_tiger, settings):
     g, py = python_tiger
     if settings["selection"] != "puct":
@@ -205,8 +224,16 @@ def test_compiled_guided_deterministic_growth_and_reuse():
         b1 = TIGER.prior.update(0, 0, 0, 1)
         np.testing.assert_allclose(p.tree.node_belief[0], b1.probs, rtol=0, atol=1e-12)
         r2 = p.plan(0, b1, 300, steps_left=5)
-        runs.append((r1.q_values, r1.visits, r2.q_values, r2.visits, np.array([kept, r2.info["tree_nodes"]]),
-                     np.array([r2.info["net_calls"]])))
+        runs.append(
+            (
+                r1.q_values,
+                r1.visits,
+                r2.q_values,
+                r2.visits,
+                np.array([kept, r2.info["tree_nodes"]]),
+                np.array([r2.info["net_calls"]]),
+            )
+        )
         forwards.append(r2.info["net_forwards"])
     for a, b in zip(*runs):
         np.testing.assert_array_equal(a, b)
@@ -224,6 +251,7 @@ def test_backend_choice_and_refusals():
     with pytest.raises(ValueError, match="backend must be one of"):
         guided_mcts(TIGER, 0, st, guide=g, backend="gpu")
     from hybridsa.domains.grid5 import make_grid5_problem
+
     grid = make_grid5_problem()
     with pytest.raises(ValueError, match="does not compile.*hidden kind 'theta'"):
         guided_mcts(grid, 0, st, guide=g, backend="compiled")
@@ -273,9 +301,14 @@ def test_compiled_guided_same_seed_same_search_in_another_process():
 
     root = Path(__file__).resolve().parents[2]
     env = {**os.environ, "PYTHONPATH": str(root)}
-    out = subprocess.run([sys.executable, "-c", _PROCESS_SCRIPT], capture_output=True, text=True, env=env,
-                         check=True, cwd=root).stdout
-    p = CompiledGuidedMCTS(TIGER.model, MCTSSettings(seed=3, **SETTINGS),
-                           guide=lower_guide(make_guide(TIGER), lowered_of(TIGER.model)), prior_mix=0.1)
+    out = subprocess.run(
+        [sys.executable, "-c", _PROCESS_SCRIPT], capture_output=True, text=True, env=env, check=True, cwd=root
+    ).stdout
+    p = CompiledGuidedMCTS(
+        TIGER.model,
+        MCTSSettings(seed=3, **SETTINGS),
+        guide=lower_guide(make_guide(TIGER), lowered_of(TIGER.model)),
+        prior_mix=0.1,
+    )
     r = p.plan(0, TIGER.prior, 500, steps_left=6)
     assert out == f"{r.q_values.tolist()!r} {r.visits.tolist()}\n"

@@ -16,6 +16,7 @@ from hybridsa.learn.nets import NEG, BeliefNet, NetConfig, NumpyNet, masked_soft
 
 class _Model:
     """A stand-in model with 3 integer states and 2 actions (the encoder needs only this)."""
+
     num_states, num_actions = 3, 2
 
 
@@ -93,7 +94,7 @@ def test_net_shapes_masks_and_numpy_forward():
         nv, nl = npn(x[i].double().numpy())
         assert nv == pytest.approx(float(tv[i]), abs=1e-5)
         np.testing.assert_allclose(nl, tl[i].numpy(), atol=1e-5)
-    bv, bl = npn.batch(x.numpy())
+    bv, _bl = npn.batch(x.numpy())
     np.testing.assert_allclose(bv, tv.numpy(), atol=1e-5)
     np.testing.assert_allclose(masked_softmax(np.array([0.0, 5.0, np.log(3.0)]), [0, 2]), [0.25, 0.75])
     with pytest.raises(ValueError, match="activation"):
@@ -113,7 +114,10 @@ def test_exact_targets_match_solver_and_buffer_round_trip():
     assert float(td["value"][0]) == pytest.approx(solver.value, abs=1e-5)  # the root comes first
     assert torch.allclose(td["policy"].sum(-1), torch.ones(td.batch_size[0]))
     train, held = split_heldout(td, 0.25, np.random.default_rng(0))
-    assert held.batch_size[0] == round(0.25 * td.batch_size[0]) and train.batch_size[0] + held.batch_size[0] == td.batch_size[0]
+    assert (
+        held.batch_size[0] == round(0.25 * td.batch_size[0])
+        and train.batch_size[0] + held.batch_size[0] == td.batch_size[0]
+    )
     rb = make_buffer(64, 8)
     rb.extend(train)
     state = rb.state_dict()
@@ -128,10 +132,22 @@ def test_exact_targets_match_solver_and_buffer_round_trip():
 
 
 def test_search_targets_visits_and_value_choice():
-    rows = [{"features": np.zeros(2), "root_value": 1.0, "return_to_go": 3.0, "visits": np.array([2, 6, 0]),
-             "mask": np.array([True, True, False])},
-            {"features": np.ones(2), "root_value": float("nan"), "return_to_go": -1.0, "visits": np.zeros(3),
-             "mask": np.array([True, True, False])}]
+    rows = [
+        {
+            "features": np.zeros(2),
+            "root_value": 1.0,
+            "return_to_go": 3.0,
+            "visits": np.array([2, 6, 0]),
+            "mask": np.array([True, True, False]),
+        },
+        {
+            "features": np.ones(2),
+            "root_value": float("nan"),
+            "return_to_go": -1.0,
+            "visits": np.zeros(3),
+            "mask": np.array([True, True, False]),
+        },
+    ]
     td = search_targets(rows, "mix")
     np.testing.assert_allclose(td["value"].numpy(), [2.0, -1.0])  # NaN root falls back to the return
     np.testing.assert_allclose(td["policy"].numpy(), [[0.25, 0.75, 0], [0.5, 0.5, 0]])

@@ -71,11 +71,13 @@ def test_with_the_exact_value_one_step_gives_the_exact_q(problem):
 def test_at_depth_horizon_it_is_the_exact_solver_and_never_asks_the_net():
     solver = ExactSolver(SEQ.model, SEQ.initial_state, SEQ.prior, SEQ.max_steps)
     guide = ExactGuide(solver, shift=lambda s, b: 1e6)  # would show in any Q that read it
-    res = NetLookahead(SEQ.model, guide, depth=SEQ.max_steps).plan(SEQ.initial_state, SEQ.prior,
-                                                                    steps_left=SEQ.max_steps)
+    res = NetLookahead(SEQ.model, guide, depth=SEQ.max_steps).plan(
+        SEQ.initial_state, SEQ.prior, steps_left=SEQ.max_steps
+    )
     legal = list(SEQ.model.actions(SEQ.initial_state))
-    np.testing.assert_allclose(res.q_values[legal], solver.q_values(SEQ.initial_state, SEQ.prior,
-                                                                     SEQ.max_steps)[legal], atol=1e-9)
+    np.testing.assert_allclose(
+        res.q_values[legal], solver.q_values(SEQ.initial_state, SEQ.prior, SEQ.max_steps)[legal], atol=1e-9
+    )
     assert guide.calls == 0 and res.simulations == 0
 
 
@@ -85,8 +87,11 @@ def test_a_wrong_value_moves_q_by_the_outcome_weighted_error():
     solver = ExactSolver(SEQ.model, SEQ.initial_state, SEQ.prior, SEQ.max_steps)
     s, b, k = SEQ.initial_state, SEQ.prior, SEQ.max_steps
     exact = NetLookahead(SEQ.model, ExactGuide(solver)).plan(s, b, steps_left=k).q_values
-    shifted = NetLookahead(SEQ.model, ExactGuide(solver, shift=lambda s2, b2: float(b2.var()[0]))).plan(
-        s, b, steps_left=k).q_values
+    shifted = (
+        NetLookahead(SEQ.model, ExactGuide(solver, shift=lambda s2, b2: float(b2.var()[0])))
+        .plan(s, b, steps_left=k)
+        .q_values
+    )
     gaps = []
     for a in SEQ.model.actions(s):
         moved = sum(p * float(b.update(s, a, s2, o).var()[0]) for s2, o, p in SEQ.model.predictive(s, a, b))

@@ -86,8 +86,10 @@ def test_the_lazy_table_computes_only_what_searches_read_and_equals_the_eager_on
     L = lowered_of(GRID.model)
     for prior in (False, True):
         lazy, eager = RootNetValue(g, prior=prior, prior_mix=0.1), _Eager(g, prior=prior, prior_mix=0.1)
-        planners = [CompiledMCTS(GRID.model, MCTSSettings(seed=5, **SET), evaluator=ev, prior=UniformPrior())
-                    for ev in (lazy, eager)]
+        planners = [
+            CompiledMCTS(GRID.model, MCTSSettings(seed=5, **SET), evaluator=ev, prior=UniformPrior())
+            for ev in (lazy, eager)
+        ]
         for s, b in [(GRID.initial_state, GRID.prior), (7, GRID.prior.update(0, 1, 1, 1))]:
             a, e = (p.plan(s, b, 300) for p in planners)
             np.testing.assert_array_equal(a.visits, e.visits)  # the same tree: entries agree to rounding
@@ -114,8 +116,15 @@ def test_lazy_table_begin_resets_and_sets_the_belief_part():
 
     rng = np.random.default_rng(3)
     H, B, S, K, A = 5, 4, 6, 3, 2
-    net = LoweredNet.from_layers([rng.normal(size=(9, H))], [rng.normal(size=H)], rng.normal(size=(H, 1 + A)),
-                                 rng.normal(size=1 + A), True, 0.0, 1.0)
+    net = LoweredNet.from_layers(
+        [rng.normal(size=(9, H))],
+        [rng.normal(size=H)],
+        rng.normal(size=(H, 1 + A)),
+        rng.normal(size=1 + A),
+        True,
+        0.0,
+        1.0,
+    )
     WB = rng.normal(size=(B, H))
     t = LazyNetTable(net, rng.normal(size=(S, H)), rng.normal(size=(K, H)), np.zeros(H), A, True, 0.0, WB=WB)
     t.values[2, 1], t.prior[2, 1] = 7.0, 0.5
@@ -142,10 +151,15 @@ def test_lazy_table_begin_particles_equals_begin_with_the_belief_features(quanti
     f = b.features(quantiles, ess=True)
     rng = np.random.default_rng(1)
     H, B = 6, len(f)
-    net = LoweredNet.from_layers([rng.normal(size=(B + 3, H))], [rng.normal(size=H)], rng.normal(size=(H, 3)),
-                                 rng.normal(size=3), True, 0.0, 1.0)
-    tables = [LazyNetTable(net, rng.normal(size=(4, H)), rng.normal(size=(3, H)), np.zeros(H), 2, True, 0.0,
-                           WB=rng.normal(size=(B, H))) for _ in range(2)]
+    net = LoweredNet.from_layers(
+        [rng.normal(size=(B + 3, H))], [rng.normal(size=H)], rng.normal(size=(H, 3)), rng.normal(size=3), True, 0.0, 1.0
+    )
+    tables = [
+        LazyNetTable(
+            net, rng.normal(size=(4, H)), rng.normal(size=(3, H)), np.zeros(H), 2, True, 0.0, WB=rng.normal(size=(B, H))
+        )
+        for _ in range(2)
+    ]
     tables[1].WB[:] = tables[0].WB
     for t in tables:
         t.values[1, 2], t.written[0], t.nw[0] = 3.0, 1 * 3 + 2, 1
@@ -189,8 +203,11 @@ def _LAZY_TABLE(ev, lowered):
     """The shared lazy table ``ev``'s last search filled (without resetting it)."""
     from hybridsa.learn.root_leaf import _LAZY
 
-    return next(t for low, net, t in _LAZY.values() if low is lowered and net is ev.guide.net
-                and (t.prior.shape[0] > 1) == ev.prior)
+    return next(
+        t
+        for low, net, t in _LAZY.values()
+        if low is lowered and net is ev.guide.net and (t.prior.shape[0] > 1) == ev.prior
+    )
 
 
 def _searches(guide, engine, seeds, settings=SET, sims=300, belief=None):
@@ -308,8 +325,10 @@ def test_root_prior_agrees_across_engines_and_moves_the_search():
     py, co = runs("python", range(30)), runs("compiled", range(10_000, 10_200))
     stats = compare(py, co, GRID.model.num_actions)
     assert stats["z_q"] < Z_MAX and stats["z_visits"] < Z_MAX and stats["p_action"] > ALPHA, stats
-    uniform = [guided_mcts(GRID, s, st, guide=g, belief_at="root", root_prior=False).plan(0, GRID.prior, 200)
-               for s in range(10_000, 10_050)]
+    uniform = [
+        guided_mcts(GRID, s, st, guide=g, belief_at="root", root_prior=False).plan(0, GRID.prior, 200)
+        for s in range(10_000, 10_050)
+    ]
     share = np.mean([r.visits[2] / r.visits.sum() for r in uniform])
     assert co[1][:, 2].mean() > share + 0.1, (co[1][:, 2].mean(), share)
 

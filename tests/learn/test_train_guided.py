@@ -22,9 +22,17 @@ from tests.contracts import check_planner
 
 CONF = str(Path(__file__).resolve().parents[2] / "conf")
 register_train_configs()
-TINY = ["domain=tiger_h8", "trainer.updates_per_iteration=100", "trainer.selfplay_episodes=2",
-        "trainer.selfplay_budget=20", "trainer.eval_episodes=2", "trainer.eval_budget=10",
-        "trainer.progress=false", "trainer.batch_size=32", "trainer.buffer_capacity=2000"]
+TINY = [
+    "domain=tiger_h8",
+    "trainer.updates_per_iteration=100",
+    "trainer.selfplay_episodes=2",
+    "trainer.selfplay_budget=20",
+    "trainer.eval_episodes=2",
+    "trainer.eval_budget=10",
+    "trainer.progress=false",
+    "trainer.batch_size=32",
+    "trainer.buffer_capacity=2000",
+]
 
 
 def compose_train(overrides=()):
@@ -69,8 +77,14 @@ def test_train_smoke_writes_checkpoint_tensorboard_and_learns(trained):
     acc = EventAccumulator(str(out / "tb"), size_guidance={"scalars": 0, "histograms": 0})
     acc.Reload()
     tags = set(acc.Tags()["scalars"])
-    for tag in ("loss/value", "loss/policy", "value_error/heldout_rmse", "eval/return_mean",
-                "search/simulations_per_s", "buffer/size"):
+    for tag in (
+        "loss/value",
+        "loss/policy",
+        "value_error/heldout_rmse",
+        "eval/return_mean",
+        "search/simulations_per_s",
+        "buffer/size",
+    ):
         assert tag in tags, tag
         assert [e.step for e in acc.Scalars(tag)] == [0, 1, 2]
     assert acc.Tags()["histograms"]
@@ -81,6 +95,7 @@ def test_train_smoke_writes_checkpoint_tensorboard_and_learns(trained):
     assert rmse[-1] < 3.0 and rmse[-1] < rmse[0]
     # The trainer's own log: one line per iteration; the regret is paired with the exact policy's returns.
     import json
+
     lines = [json.loads(ln) for ln in (out / "metrics.jsonl").read_text().splitlines()]
     assert [r["iteration"] for r in lines] == [0, 1, 2]
     for r, e in zip(lines, acc.Scalars("eval/regret_paired")):
@@ -94,10 +109,20 @@ def test_exact_weight_mixes_exact_and_search_targets(tmp_path):
     """w * exact + (1 - w) * search on a belief the exact tree holds; rows it does not hold keep the search's."""
     from hybridsa.learn.data import search_targets
     from hybridsa.learn.trainer import Trainer
+
     tr = Trainer(compose_train(["trainer.exact_weight=0.25"]), tmp_path)
     p, enc = tr.problem, tr.encoder
-    rows = [{"features": enc(0, p.prior, 8), "root_value": 4.0, "return_to_go": 0.0, "visits": np.array([6, 2, 0]),
-             "mask": np.ones(3, bool), "key": key} for key in [(8, 0, p.prior.key()), None]]
+    rows = [
+        {
+            "features": enc(0, p.prior, 8),
+            "root_value": 4.0,
+            "return_to_go": 0.0,
+            "visits": np.array([6, 2, 0]),
+            "mask": np.ones(3, bool),
+            "key": key,
+        }
+        for key in [(8, 0, p.prior.key()), None]
+    ]
     td = search_targets(rows)
     tr._relabel(td, rows, 0.25)
     v_star = tr.solver.value
@@ -105,6 +130,7 @@ def test_exact_weight_mixes_exact_and_search_targets(tmp_path):
     assert td["policy"][0].tolist() == pytest.approx([0.25 + 0.75 * 0.75, 0.75 * 0.25, 0.0])  # listen is optimal
     assert float(td["value"][1]) == 4.0 and td["policy"][1].tolist() == pytest.approx([0.75, 0.25, 0.0])
     from hybridsa.runs.validate import ConfigError, validate_config
+
     with pytest.raises(ConfigError, match="exact_weight"):
         validate_config(compose_train(["trainer.exact_weight=1.5"]))
 
@@ -123,6 +149,7 @@ def test_resume_after_stop_equals_uninterrupted(trained, tmp_path):
     for k in a["net"]:
         assert torch.equal(a["net"][k], b["net"][k]), k
     from hybridsa.learn.data import make_buffer
+
     ra, rb = make_buffer(2000, 32), make_buffer(2000, 32)
     ra.load_state_dict(a["buffer"])
     rb.load_state_dict(b["buffer"])
@@ -134,11 +161,13 @@ def test_resume_after_stop_equals_uninterrupted(trained, tmp_path):
     acc.Reload()
     assert [e.step for e in acc.Scalars("loss/total")] == [0, 1, 2]
     import json
+
     assert [json.loads(ln)["iteration"] for ln in (tmp_path / "metrics.jsonl").read_text().splitlines()] == [0, 1, 2]
 
 
 def test_bad_trainer_override_is_named():
     from hydra.errors import ConfigCompositionException
+
     with pytest.raises(ConfigCompositionException, match="iterations"):
         compose_train(["trainer.iterations=abc"])
 
@@ -146,14 +175,19 @@ def test_bad_trainer_override_is_named():
 def test_guided_search_passes_planner_contract(trained):
     out, _ = trained
     p = make_tiger_problem(max_steps=8)
-    planner = guided_mcts(p, seed=0, settings=MCTSSettings(max_depth=8, exploration=20.0, selection="puct"),
-                               checkpoint=str(out / "checkpoint.pt"))
+    planner = guided_mcts(
+        p,
+        seed=0,
+        settings=MCTSSettings(max_depth=8, exploration=20.0, selection="puct"),
+        checkpoint=str(out / "checkpoint.pt"),
+    )
     res = check_planner(planner, 0, p.prior, p.model, simulations=100)
     assert res.info["net_forwards"] <= res.info["net_calls"]
     # At the uniform prior with 8 steps to go, listening is optimal (opening risks -100).
     planner.reset()
     assert planner.plan(0, p.prior, 100, steps_left=8).action == 0
     from hybridsa.planners.exact import ExactSolver
+
     exact = ExactSolver(p.model, 0, p.prior, 8)
     pol = NetGreedyPolicy(p.model, str(out / "checkpoint.pt"))
     pol.reset()
@@ -173,15 +207,21 @@ def test_missing_and_incompatible_checkpoints_name_both(trained, tmp_path):
     with pytest.raises(CheckpointError, match="nope.pt.*does not exist"):
         planner.plan(0, p.prior, 10)
     from dataclasses import replace
+
     other = replace(p, name="uav")
-    with pytest.raises(CheckpointError, match="trained on domain 'tiger-reset' \\(feature size 13.*"
-                                              "this problem is domain 'uav' \\(feature size 13"):
+    with pytest.raises(
+        CheckpointError,
+        match="trained on domain 'tiger-reset' \\(feature size 13.*this problem is domain 'uav' \\(feature size 13",
+    ):
         load_guide(out / "checkpoint.pt", other)
     from hybridsa.domains.tiger import make_tiger
+
     episodic = make_tiger("episodic")
     with pytest.raises(CheckpointError, match="feature size 13.*feature size 14"):
         load_guide(out / "checkpoint.pt", replace(p, model=episodic))
-    with pytest.raises(CheckpointError, match="horizon of 8 decisions on domain 'tiger-reset', but this problem has 40"):
+    with pytest.raises(
+        CheckpointError, match="horizon of 8 decisions on domain 'tiger-reset', but this problem has 40"
+    ):
         load_guide(out / "checkpoint.pt", replace(p, max_steps=40))
 
 
@@ -189,6 +229,7 @@ def test_guides_are_memoised_per_file_and_problem_and_checked_on_each_new_pair(t
     """The eval loop builds a planner per episode: the checked net is built once per (file, problem), a rewritten
     file is read again, and a problem it does not fit is still refused after a hit."""
     import shutil
+
     out, _ = trained
     p = make_tiger_problem(max_steps=8)
     ck = tmp_path / "c.pt"
@@ -196,10 +237,12 @@ def test_guides_are_memoised_per_file_and_problem_and_checked_on_each_new_pair(t
     a, b = load_guide(ck, p), load_guide(ck, p)
     assert a is not b and a.net is b.net  # fresh memo/counters per planner, one net
     from dataclasses import replace
+
     with pytest.raises(CheckpointError, match="horizon of 8 decisions"):
         load_guide(ck, replace(p, max_steps=40))
     save_checkpoint(ck, load_checkpoint(ck))  # rewritten (new mtime): read again
     import os
+
     os.utime(ck, ns=(1, 1))
     assert load_guide(ck, p).net is not a.net
 
@@ -207,6 +250,7 @@ def test_guides_are_memoised_per_file_and_problem_and_checked_on_each_new_pair(t
 def test_a_net_trained_on_other_problem_parameters_is_refused_by_name(trained, tmp_path):
     """Same domain name, another parameter (Ch.6's sigma): the checkpoint's problem_info names the difference."""
     from dataclasses import replace
+
     out, _ = trained
     payload = load_checkpoint(out / "checkpoint.pt")
     assert "problem_info" in payload["meta"]  # the trainer records the problem's scalar parameters
@@ -222,12 +266,15 @@ def test_a_net_trained_on_other_problem_parameters_is_refused_by_name(trained, t
 def test_eval_configs_build_guided_planners(trained):
     from hybridsa.experiments.config import register_configs
     from hybridsa.runs.factory import build_planner
+
     register_configs()
     out, _ = trained
     with initialize_config_dir(version_base="1.3", config_dir=CONF):
-        cfg = compose("eval", overrides=["experiment=guided_vs_pure", "domain=tiger_h8",
-                                         f"checkpoint={out}/checkpoint.pt"])
+        cfg = compose(
+            "eval", overrides=["experiment=guided_vs_pure", "domain=tiger_h8", f"checkpoint={out}/checkpoint.pt"]
+        )
     from hydra.utils import instantiate
+
     problem = instantiate(cfg.domain.factory)
     nets = [cfg.planner, cfg.baselines.net_greedy]
     assert [p.factory.checkpoint for p in nets] == [f"{out}/checkpoint.pt"] * 2  # one override sets every net
@@ -237,11 +284,14 @@ def test_eval_configs_build_guided_planners(trained):
         assert pl.plan(0, problem.prior, 20, steps_left=8).action in (0, 1, 2)
     # Every row that uses the net refuses it for another horizon, by name (the 8-step net in a 40-step run).
     from dataclasses import replace
+
     longer = replace(problem, max_steps=40)
     for pcfg in nets:
         pl = build_planner(pcfg, longer, seed=1)
         pl.reset()
-        with pytest.raises(CheckpointError, match="horizon of 8 decisions on domain 'tiger-reset', but this problem has 40"):
+        with pytest.raises(
+            CheckpointError, match="horizon of 8 decisions on domain 'tiger-reset', but this problem has 40"
+        ):
             pl.plan(0, longer.prior, 20, steps_left=40)
         pl = build_planner(pcfg, replace(problem, name="uav"), seed=1)
         pl.reset()
@@ -252,11 +302,16 @@ def test_eval_configs_build_guided_planners(trained):
 @pytest.mark.slow  # two spawn workers each import torch: ~40 s on the shared 2-core machine
 def test_selfplay_rows_do_not_depend_on_worker_count(trained):
     from hybridsa.learn.selfplay import run_jobs, split_seeds
+
     out, _ = trained
     ck = load_checkpoint(out / "checkpoint.pt")
-    job = {"domain_factory": {"_target_": "hybridsa.domains.tiger.make_tiger_problem", "max_steps": 4},
-           "settings": {"max_depth": 4, "exploration": 20.0, "selection": "puct"}, "budget": 15,
-           "payload": None, "feature_spec": ck["meta"]["features"]}
+    job = {
+        "domain_factory": {"_target_": "hybridsa.domains.tiger.make_tiger_problem", "max_steps": 4},
+        "settings": {"max_depth": 4, "exploration": 20.0, "selection": "puct"},
+        "budget": 15,
+        "payload": None,
+        "feature_spec": ck["meta"]["features"],
+    }
     seeds = [(11, 12), (13, 14), (15, 16)]
     one = run_jobs([{**job, "seeds": seeds}], 0)[0]
     two = run_jobs([{**job, "seeds": part} for part in split_seeds(seeds, 2)], 2)
@@ -278,6 +333,7 @@ def test_steps_to_go_features_span_the_horizon(trained):
 def test_generative_model_falls_back_to_selfplay_targets_or_is_refused_by_name(tmp_path):
     """Tag has only step(): targets=auto trains on self-play targets, targets=exact names what is missing."""
     from hybridsa.learn.trainer import Trainer
+
     auto = Trainer(compose_train(["domain=tag", "trainer.targets=auto"]), tmp_path / "auto")  # builds; exact skipped
     assert auto.solver is None and len(auto.buffer) == 0
     with pytest.raises(ValueError, match="generative.*expected_reward"):

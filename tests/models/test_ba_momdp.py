@@ -15,8 +15,8 @@ from hybridsa.types import ModelError
 from tests.contracts import check_belief, check_planner
 
 CONT = make_uav_continuous(5.0)
-S0 = CONT.initial_state                           # W1, no photo
-GOOD = CONT.space.encode(("W1", 1, 0, 0, 0))      # the first photo was good
+S0 = CONT.initial_state  # W1, no photo
+GOOD = CONT.space.encode(("W1", 1, 0, 0, 0))  # the first photo was good
 
 
 def levels(tired):

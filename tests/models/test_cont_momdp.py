@@ -20,8 +20,16 @@ TA = np.array([[0.5, 0.0, 0.5], [0.0, 0.5, 0.5], [0.0, 0.0, 1.0]])
 
 
 def tiny(mu=(-0.25, 0.25), sigma=0.0, theta0=(1.0, 0.0)):
-    return ContMOMDP(np.stack([T1, T2])[:, None], np.asarray(mu), sigma, -np.ones((3, 3)), 0, theta0,
-                     auto=TA[None], terminal=[False, False, True])
+    return ContMOMDP(
+        np.stack([T1, T2])[:, None],
+        np.asarray(mu),
+        sigma,
+        -np.ones((3, 3)),
+        0,
+        theta0,
+        auto=TA[None],
+        terminal=[False, False, True],
+    )
 
 
 def test_mixture_transition_eq3_by_hand():
@@ -69,8 +77,9 @@ def test_drift_without_noise_is_exact_and_clips():
 
 def test_clip_renormalise_on_the_simplex():
     np.testing.assert_allclose(clip_renormalise(np.array([1.2, -0.1, -0.1])), [1.0, 0.0, 0.0])
-    np.testing.assert_allclose(clip_renormalise(np.array([[0.7, 0.5, -0.2], [0.2, 0.3, 0.5]])),
-                               [[0.7 / 1.2, 0.5 / 1.2, 0.0], [0.2, 0.3, 0.5]])
+    np.testing.assert_allclose(
+        clip_renormalise(np.array([[0.7, 0.5, -0.2], [0.2, 0.3, 0.5]])), [[0.7 / 1.2, 0.5 / 1.2, 0.0], [0.2, 0.3, 0.5]]
+    )
 
 
 def test_drift_moments_k2_scalar_and_batch():
@@ -106,11 +115,11 @@ def test_drift_moments_k3_zero_sum_covariance():
     rng = random.Random(4)
     scal = np.array([m3.drift(th.tolist(), 0, 0, rng) for _ in range(n)])
     batch = m3.drift_batch(np.tile(th, (n, 1)), 0, 0, np.random.default_rng(4))
-    want = 0.04 ** 2 * (1.5 * np.eye(3) - 0.5)
+    want = 0.04**2 * (1.5 * np.eye(3) - 0.5)
     for x in (scal, batch):
         np.testing.assert_allclose(x.sum(axis=1), 1.0)
         np.testing.assert_allclose(x.mean(axis=0), th + mu, atol=4 * 0.04 / math.sqrt(n))
-        np.testing.assert_allclose(np.cov(x.T), want, atol=0.06 * 0.04 ** 2)
+        np.testing.assert_allclose(np.cov(x.T), want, atol=0.06 * 0.04**2)
 
 
 def test_validation_names_the_offender():
@@ -157,8 +166,16 @@ def test_predictive_and_expected_reward_are_the_particle_average():
     from hybridsa.planners.exact import ExactSolver, NotExplicit
 
     R = -np.tile(np.arange(1.0, 4.0), (3, 1))  # R(s, s2) = -(s2 + 1)
-    m = ContMOMDP(np.stack([T1, T2])[:, None], np.array([-0.25, 0.25]), 0.1, R, 0, (1.0, 0.0), auto=TA[None],
-                  terminal=[False, False, True])
+    m = ContMOMDP(
+        np.stack([T1, T2])[:, None],
+        np.array([-0.25, 0.25]),
+        0.1,
+        R,
+        0,
+        (1.0, 0.0),
+        auto=TA[None],
+        terminal=[False, False, True],
+    )
     b = m.particle_belief(3, seed=0, theta0=np.array([[1.0, 0.0], [0.25, 0.75], [0.0, 1.0]])).update(0, 1, 0)
     b = b.update(0, 0, 0)  # unequal weights
     for a in (0, 1):

@@ -19,9 +19,15 @@ def one_task_model():
         (0, 0): {1: lin(0.1, [0.9, 0.0]), 2: lin(0.9, [-0.9, 0.0])},
         (0, 1): {1: 0.5, 2: 0.5},
     }
-    return HPPMDP(3, 2, rows, rewards={(0, 0): 0.0, (0, 1): 0.0},
-                  outcome_rewards={(0, 0, 1): 10.0, (0, 1, 1): 10.0, (0, 0, 2): -1.0, (0, 1, 2): -1.0},
-                  domain="box", dim=2)
+    return HPPMDP(
+        3,
+        2,
+        rows,
+        rewards={(0, 0): 0.0, (0, 1): 0.0},
+        outcome_rewards={(0, 0, 1): 10.0, (0, 1, 1): 10.0, (0, 0, 2): -1.0, (0, 1, 2): -1.0},
+        domain="box",
+        dim=2,
+    )
 
 
 def test_step_frequencies_match_polynomials():

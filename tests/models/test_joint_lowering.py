@@ -42,7 +42,7 @@ def test_states_and_legal_actions_in_the_models_order(lowered):
     assert L.num_states == L.num_observations == len(states)
     for s in states:
         i = L.state_id(s)
-        assert L.legal[i, :L.legal_count[i]].tolist() == list(m.actions(s))
+        assert L.legal[i, : L.legal_count[i]].tolist() == list(m.actions(s))
         assert bool(L.terminal[i]) == m.is_terminal(s)
     assert sorted(L.state_id(s) for s in states) == list(range(len(states)))
 
@@ -61,8 +61,10 @@ def test_rows_equal_the_product_of_local_rows_at_random_theta(lowered):
                 continue
             _, la = m.local_actions(a)
             want = {}
-            locs = [[(si, 1.0)] if rb.model.is_terminal(si) else list(rb.model.outcome_probs(si, ai, theta).items())
-                    for rb, si, ai in zip(m.robots, s, la)]
+            locs = [
+                [(si, 1.0)] if rb.model.is_terminal(si) else list(rb.model.outcome_probs(si, ai, theta).items())
+                for rb, si, ai in zip(m.robots, s, la)
+            ]
             for combo in itertools.product(*locs):
                 s2 = tuple(c[0] for c in combo)
                 want[(L.state_id(s2), 0, L.state_id(s2))] = float(np.prod([c[1] for c in combo]))

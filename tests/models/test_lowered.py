@@ -63,15 +63,17 @@ def test_mdp_rows_and_ignored_hidden_part():
 def test_hppmdp_polynomials_match_outcome_probs(domain):
     if domain == "grid5":
         from hybridsa.domains.grid5 import make_grid5
+
         m = make_grid5()
     else:
         from hybridsa.domains.skill_chain import make_skill_chain
+
         m = make_skill_chain(2)
     L = m.lower()
     assert (L.family, L.hidden, L.theta_dim, L.num_hidden) == ("hppmdp", "theta", m.dim, 1)
     rng = np.random.default_rng(1)
     for theta in rng.random((5, m.dim)):
-        for (s, a) in m.rows:
+        for s, a in m.rows:
             got = row_probs(L, s * m.num_actions + a, theta)
             want = m.outcome_probs(s, a, theta)
             assert {k[0] for k in got} == set(want)
@@ -145,8 +147,11 @@ def test_cont_momdp_rows_are_the_theta_mixture():
             if m.is_terminal(s):
                 assert got == {}
                 continue
-            want = {(int(j), 0, int(j)): m.transition_prob(s, theta, a, j)
-                    for j in range(m.num_states) if m.transition_prob(s, theta, a, j) > 0}
+            want = {
+                (int(j), 0, int(j)): m.transition_prob(s, theta, a, j)
+                for j in range(m.num_states)
+                if m.transition_prob(s, theta, a, j) > 0
+            }
             assert got.keys() == want.keys()
             for key, p in want.items():
                 assert got[key] == pytest.approx(p, abs=1e-12)
@@ -154,13 +159,11 @@ def test_cont_momdp_rows_are_the_theta_mixture():
 
 def test_bad_lowering_input_is_refused():
     with pytest.raises(ModelError, match="sums to"):
-        build_lowered("tabular", "categorical", 1, 1, 1, 1, 0, 1.0, [(0,)], [False],
-                      [[(0, 0, 0, 0.0, False, 0.7)]])
+        build_lowered("tabular", "categorical", 1, 1, 1, 1, 0, 1.0, [(0,)], [False], [[(0, 0, 0, 0.0, False, 0.7)]])
     with pytest.raises(ModelError, match="expected 2 rows"):
         build_lowered("tabular", "categorical", 1, 1, 2, 1, 0, 1.0, [(0,)], [False], [None])
     with pytest.raises(ModelError, match="out of range"):
-        build_lowered("tabular", "categorical", 1, 1, 1, 1, 0, 1.0, [(0,)], [False],
-                      [[(3, 0, 0, 0.0, False, 1.0)]])
+        build_lowered("tabular", "categorical", 1, 1, 1, 1, 0, 1.0, [(0,)], [False], [[(3, 0, 0, 0.0, False, 1.0)]])
     L = make_tiger().lower()
     with pytest.raises(ValueError, match="ints in"):
         L.encode_samples([0, 2])

@@ -19,6 +19,7 @@ def test_valid_mdp_builds_and_steps():
     T, R = two_state()
     mdp = TabularMDP(T, R, discount=0.9)
     import random
+
     assert mdp.step(0, None, 1, random.Random(0)) == (1, None, 0.0, False, 1)
     assert mdp.actions(0) == (0, 1)
 
@@ -61,6 +62,7 @@ def test_sampler_frequencies_match_probabilities():
     P = np.array([[0.2, 0.0, 0.8], [0.5, 0.25, 0.25]])
     cs = CumulativeSampler(P)
     import random
+
     r = random.Random(3)
     for row in range(2):
         draws = np.bincount([cs.sample(row, r) for _ in range(40000)], minlength=3) / 40000

@@ -14,13 +14,24 @@ def toy(p_good=0.9, p_bad=0.3, p_auto=0.6, q=0.25, recover=0.0):
     # One task: state "todo" -> "done" (absorbing); reward -1 per attempt.
     space = StateSpace({"task": ("todo", "done")})
     mc = lambda p: np.array([[1 - p, p], [0.0, 1.0]])
-    human = Operator("human", ("good", "bad"), np.stack([mc(p_good), mc(p_bad)]),
-                     active=np.array([[1 - q, q], [0.0, 1.0]]),
-                     dormant=np.array([[1.0, 0.0], [recover, 1 - recover]]), human=True)
+    human = Operator(
+        "human",
+        ("good", "bad"),
+        np.stack([mc(p_good), mc(p_bad)]),
+        active=np.array([[1 - q, q], [0.0, 1.0]]),
+        dormant=np.array([[1.0, 0.0], [recover, 1 - recover]]),
+        human=True,
+    )
     auto = Operator("auto", ("one",), mc(p_auto)[None])
     R = np.array([[-1.0, -1.0], [0.0, 0.0]])
-    return SOSAS(space, [human, auto], R, ("todo",), prior=[np.array([0.5, 0.5]), np.array([1.0])],
-                 terminal=np.array([False, True]))
+    return SOSAS(
+        space,
+        [human, auto],
+        R,
+        ("todo",),
+        prior=[np.array([0.5, 0.5]), np.array([1.0])],
+        terminal=np.array([False, True]),
+    )
 
 
 def test_state_space_round_trip_and_labels():
@@ -66,15 +77,30 @@ def test_malformed_profile_model_names_operator_profile_and_state():
     space = StateSpace({"task": ("todo", "done")})
     bad = np.stack([np.array([[0.5, 0.4], [0.0, 1.0]]), np.eye(2)])
     with pytest.raises(ModelError, match=r"operator 'human', profile 'tired', state \(task=todo\).*0\.9"):
-        SOSAS(space, [Operator("human", ("alert", "tired"), bad[::-1])], np.zeros((2, 2)), ("todo",),
-              prior=[1.0, 0.0])
+        SOSAS(space, [Operator("human", ("alert", "tired"), bad[::-1])], np.zeros((2, 2)), ("todo",), prior=[1.0, 0.0])
     with pytest.raises(ModelError, match="operator 'h', dormant model, profile 'b'"):
-        SOSAS(space, [Operator("h", ("a", "b"), np.stack([np.eye(2)] * 2), dormant=[[1, 0], [0.5, 0.6]])],
-              np.zeros((2, 2)), ("todo",), prior=[1.0, 0.0])
+        SOSAS(
+            space,
+            [Operator("h", ("a", "b"), np.stack([np.eye(2)] * 2), dormant=[[1, 0], [0.5, 0.6]])],
+            np.zeros((2, 2)),
+            ("todo",),
+            prior=[1.0, 0.0],
+        )
     with pytest.raises(ModelError, match="operator 'h', active model, state \\(task=done\\), profile 'a'"):
-        SOSAS(space, [Operator("h", ("a", "b"), np.stack([np.eye(2)] * 2),
-                               active=np.array([[[1, 0], [0, 1]], [[0.7, 0.7], [0, 1]]]))],
-              np.zeros((2, 2)), ("todo",), prior=[1.0, 0.0])
+        SOSAS(
+            space,
+            [
+                Operator(
+                    "h",
+                    ("a", "b"),
+                    np.stack([np.eye(2)] * 2),
+                    active=np.array([[[1, 0], [0, 1]], [[0.7, 0.7], [0, 1]]]),
+                )
+            ],
+            np.zeros((2, 2)),
+            ("todo",),
+            prior=[1.0, 0.0],
+        )
     with pytest.raises(ModelError, match="shape"):
         SOSAS(space, [Operator("h", ("a",), np.eye(3)[None])], np.zeros((2, 2)), ("todo",), prior=[1.0])
 

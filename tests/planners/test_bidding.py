@@ -62,12 +62,12 @@ def test_ties_go_to_the_lowest_index_and_no_positive_bid_means_no_human():
     m = JointSAModel([one_task(0.2, 0.1, 0.9), one_task(0.2, 0.1, 0.9)])
     pl = BiddingPlanner(m, BiddingSettings(alpha=0.0, horizon=1, search=MCTSSettings(exploration=1.0)), seed=0)
     pl.bids = lambda s, b, budget, h: [
-        {"robot": i, "bid": 0.3, "human": 1, "auto": 0, "q": np.array([0.0, 0.3]), "simulations": 1}
-        for i in range(2)]
+        {"robot": i, "bid": 0.3, "human": 1, "auto": 0, "q": np.array([0.0, 0.3]), "simulations": 1} for i in range(2)
+    ]
     assert pl.plan((0, 0), m.exact_belief(), 10).info["human"] == 0
     pl.bids = lambda s, b, budget, h: [
-        {"robot": i, "bid": -0.1, "human": 1, "auto": 0, "q": np.array([0.0, -0.1]), "simulations": 1}
-        for i in range(2)]
+        {"robot": i, "bid": -0.1, "human": 1, "auto": 0, "q": np.array([0.0, -0.1]), "simulations": 1} for i in range(2)
+    ]
     assert pl.plan((0, 0), m.exact_belief(), 10).info["human"] is None
 
 
@@ -77,7 +77,7 @@ def test_alpha_one_explores_alpha_zero_exploits():
     a0 = make_bidding_planner(p, 0, MCTSSettings(exploration=0.5), alpha=0.0).plan(s, b, 3000)
     a1 = make_bidding_planner(p, 0, MCTSSettings(exploration=0.5), alpha=1.0).plan(s, b, 3000)
     assert a0.info["human"] is None  # at the prior mean the robots are better: no human
-    assert a1.info["human"] == 0     # pure information: robot 1's task 0.1 + 0.9θ is the most informative
+    assert a1.info["human"] == 0  # pure information: robot 1's task 0.1 + 0.9θ is the most informative
 
 
 def test_parallel_matches_serial():
@@ -120,12 +120,23 @@ def test_posterior_rescue_value_keeps_a_stuck_robot_asking_for_a_poor_human():
 
 def test_factory_rejects_a_non_joint_model():
     from hybridsa.domains.tiger import make_tiger_problem
+
     with pytest.raises(TypeError, match="JointSAModel"):
         make_bidding_planner(make_tiger_problem(), 0, MCTSSettings())
 
 
-@pytest.mark.parametrize("exp", ["ch7_seq_alpha", "ch7_nav_fixed", "ch7_nav_general", "ch7_nav_fixed_hard",
-                                 "ch7_nav_fixed_wide", "ch7_nav_general_hard", "ch7_nav_general_wide"])
+@pytest.mark.parametrize(
+    "exp",
+    [
+        "ch7_seq_alpha",
+        "ch7_nav_fixed",
+        "ch7_nav_general",
+        "ch7_nav_fixed_hard",
+        "ch7_nav_fixed_wide",
+        "ch7_nav_general_hard",
+        "ch7_nav_general_wide",
+    ],
+)
 def test_ch7_configs_compose_and_build(exp):
     from pathlib import Path
 

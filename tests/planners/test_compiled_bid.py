@@ -25,8 +25,12 @@ from tests.models.test_lowered import row_probs
 from tests.planners.test_compiled_equivalence import ALPHA, Z_MAX, compare
 
 SEQ = {"alpha": 0.5, "horizon": 2, "search": MCTSSettings(max_depth=50, exploration=0.5, reuse_tree=False)}
-NAV = {"alpha": 0.99, "horizon": 1, "rescue_value": "posterior",
-       "search": MCTSSettings(max_depth=50, exploration=5.0, reuse_tree=False)}
+NAV = {
+    "alpha": 0.99,
+    "horizon": 1,
+    "rescue_value": "posterior",
+    "search": MCTSSettings(max_depth=50, exploration=5.0, reuse_tree=False),
+}
 
 
 def seq_problem():
@@ -82,8 +86,9 @@ def bid_stats(backend, p, kw, s, b, robot, sims, n, seed0):
     planner = BiddingPlanner(p.model, BiddingSettings(backend=backend, **kw))
     Q, V, acts = [], [], []
     for i in range(n):
-        q, visits, _, _, engine = _search(planner, robot, s[robot], b, Budget(simulations=sims), kw["horizon"],
-                                          seed0 + i)
+        q, visits, _, _, engine = _search(
+            planner, robot, s[robot], b, Budget(simulations=sims), kw["horizon"], seed0 + i
+        )
         assert engine == backend
         Q.append(q)
         V.append(visits / visits.sum())
@@ -116,11 +121,13 @@ def test_checker_detects_a_different_bonus():
 def test_bids_deterministic_and_engine_tagged():
     p = nav_problem()
     s, b = posterior(p)
-    runs = [BiddingPlanner(p.model, BiddingSettings(backend="compiled", **NAV), seed=4).plan(s, b, 0.01)
-            for _ in range(2)]
+    runs = [
+        BiddingPlanner(p.model, BiddingSettings(backend="compiled", **NAV), seed=4).plan(s, b, 0.01) for _ in range(2)
+    ]
     assert runs[0].info["engine"] == "compiled"
-    r1, r2 = (BiddingPlanner(p.model, BiddingSettings(backend="compiled", **NAV), seed=4).plan(s, b, 500)
-              for _ in range(2))
+    r1, r2 = (
+        BiddingPlanner(p.model, BiddingSettings(backend="compiled", **NAV), seed=4).plan(s, b, 500) for _ in range(2)
+    )
     assert r1.info["bids"] == r2.info["bids"] and r1.action == r2.action
     assert BiddingPlanner(p.model, BiddingSettings(backend="python", **NAV)).plan(s, b, 50).info["engine"] == "python"
 

@@ -68,7 +68,7 @@ def assert_same_distribution(py: np.ndarray, co: np.ndarray):
         z_mean = (a.mean() - b.mean()) / np.sqrt(a.var() / n1 + b.var() / n2)
         # Var of a sample variance ~ (m4 - σ⁴) / n.
         va, vb = a.var(), b.var()
-        se_var = np.sqrt((((a - a.mean()) ** 4).mean() - va ** 2) / n1 + (((b - b.mean()) ** 4).mean() - vb ** 2) / n2)
+        se_var = np.sqrt((((a - a.mean()) ** 4).mean() - va**2) / n1 + (((b - b.mean()) ** 4).mean() - vb**2) / n2)
         z_var = (va - vb) / se_var
         assert abs(z_mean) < Z_MAX and abs(z_var) < Z_MAX, (k, z_mean, z_var, a.mean(), b.mean(), va, vb)
         for edge in (0.0, 1.0):
@@ -90,8 +90,9 @@ def test_kernel_normals_are_standard():
 @pytest.mark.parametrize("theta0", [[0.6, 0.4], [0.02, 0.98]])  # inside, and at the edge (clipping)
 def test_kernel_drift_matches_model_k2(theta0):
     m = make_uav_continuous(4.0, sigma=0.1)
-    assert_same_distribution(python_drifts(m, theta0, m.initial_state, 0, N_DRAWS),
-                             kernel_drifts(m, theta0, m.initial_state, 0, N_DRAWS))
+    assert_same_distribution(
+        python_drifts(m, theta0, m.initial_state, 0, N_DRAWS), kernel_drifts(m, theta0, m.initial_state, 0, N_DRAWS)
+    )
 
 
 def three_behaviour_model(sigma=0.15, mean=(-0.1, 0.03, 0.07), scale=1.0) -> ContMOMDP:
@@ -101,8 +102,17 @@ def three_behaviour_model(sigma=0.15, mean=(-0.1, 0.03, 0.07), scale=1.0) -> Con
         H[i, 0] = [[1 - p, p, 0.0], [0.0, 1 - p, p], [0.0, 0.0, 1.0]]
     auto = np.array([[[0.4, 0.6, 0.0], [0.0, 0.4, 0.6], [0.0, 0.0, 1.0]]])
     R = np.full((3, 3), -1.0)
-    return ContMOMDP(H, np.asarray(mean) * scale, sigma, R, 0, [0.5, 0.3, 0.2], auto=auto,
-                     terminal=[False, False, True], discount=0.95)
+    return ContMOMDP(
+        H,
+        np.asarray(mean) * scale,
+        sigma,
+        R,
+        0,
+        [0.5, 0.3, 0.2],
+        auto=auto,
+        terminal=[False, False, True],
+        discount=0.95,
+    )
 
 
 @pytest.mark.parametrize("theta0", [[0.5, 0.3, 0.2], [0.05, 0.05, 0.9]])
@@ -114,8 +124,9 @@ def test_kernel_drift_matches_model_k3(theta0):
 def test_drift_check_detects_a_different_noise():
     m, other = three_behaviour_model(), three_behaviour_model(sigma=0.18)
     with pytest.raises(AssertionError):
-        assert_same_distribution(python_drifts(m, [0.5, 0.3, 0.2], 0, 0, N_DRAWS),
-                                 kernel_drifts(other, [0.5, 0.3, 0.2], 0, 0, N_DRAWS))
+        assert_same_distribution(
+            python_drifts(m, [0.5, 0.3, 0.2], 0, 0, N_DRAWS), kernel_drifts(other, [0.5, 0.3, 0.2], 0, 0, N_DRAWS)
+        )
 
 
 def spread_belief(model: ContMOMDP, seed=0, m=60):
@@ -141,8 +152,7 @@ def test_cont_momdp_k3_engines_agree():
 def test_cont_momdp_check_detects_a_faster_drift():
     m, other = make_uav_continuous(3.0), make_uav_continuous(1.5)  # tires in 1.5 tasks, not 3
     with pytest.raises(AssertionError, match="engines disagree"):
-        assert_equivalent(m, m.initial_state, m.particle_belief(60, seed=0), 120, UAV_SETTINGS,
-                          compiled_model=other)
+        assert_equivalent(m, m.initial_state, m.particle_belief(60, seed=0), 120, UAV_SETTINGS, compiled_model=other)
 
 
 def updated_ba_belief():
@@ -178,7 +188,7 @@ def test_ba_sample_arrays_match_the_posterior():
     marg = b.marginal()
     se = np.sqrt(marg * (1 - marg) / n) + 1e-12
     assert np.all(np.abs(freq - marg) < Z_MAX * se + 1e-12)
-    mean, var = b.expected_phi(), b.var(include_phi=True)[len(b.thetas):].reshape(b.prior.shape)
+    mean, var = b.expected_phi(), b.var(include_phi=True)[len(b.thetas) :].reshape(b.prior.shape)
     got_mean, got_var = phi.mean(axis=0), phi.var(axis=0)
     live = var > 0
     assert np.all(np.abs(got_mean - mean)[live] < Z_MAX * np.sqrt(var[live] / n))

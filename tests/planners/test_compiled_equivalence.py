@@ -39,8 +39,9 @@ def run_engine(engine, model, s0, belief, sims, settings: dict, evaluator=None, 
     Q, V, acts = [], [], []
     for i in range(n):
         ev = evaluator() if evaluator is not None else None
-        planner = engine(model, MCTSSettings(seed=seed0 + i, **settings), evaluator=ev,
-                         prior=prior() if prior is not None else None)
+        planner = engine(
+            model, MCTSSettings(seed=seed0 + i, **settings), evaluator=ev, prior=prior() if prior is not None else None
+        )
         res = planner.plan(s0, belief, sims)
         Q.append(res.q_values)
         V.append(res.visits / res.visits.sum())
@@ -72,11 +73,13 @@ def compare(py, co, num_actions) -> dict:
 
 def assert_equivalent(model, s0, belief, sims, settings, evaluator=None, prior=None, compiled_model=None):
     py = run_engine(MCTS, model, s0, belief, sims, settings, evaluator, prior, seed0=0)
-    co = run_engine(CompiledMCTS, compiled_model or model, s0, belief, sims, settings, evaluator, prior,
-                    seed0=100_000, n=N_CO)
+    co = run_engine(
+        CompiledMCTS, compiled_model or model, s0, belief, sims, settings, evaluator, prior, seed0=100_000, n=N_CO
+    )
     stats = compare(py, co, model.num_actions)
     assert stats["z_q"] < Z_MAX and stats["z_visits"] < Z_MAX and stats["p_action"] > ALPHA, (
-        f"engines disagree: {stats}; mean Q python {np.nanmean(py[0], 0)} compiled {np.nanmean(co[0], 0)}")
+        f"engines disagree: {stats}; mean Q python {np.nanmean(py[0], 0)} compiled {np.nanmean(co[0], 0)}"
+    )
     return stats
 
 
@@ -94,10 +97,13 @@ def point():
     return CategoricalBelief([1.0])
 
 
-@pytest.mark.parametrize("settings", [
-    {"max_depth": 3, "exploration": 100.0},  # wide exploration: Q-values with a small spread (power)
-    {"max_depth": 6, "exploration": 20.0},   # focused search: the chosen action varies between seeds
-])
+@pytest.mark.parametrize(
+    "settings",
+    [
+        {"max_depth": 3, "exploration": 100.0},  # wide exploration: Q-values with a small spread (power)
+        {"max_depth": 6, "exploration": 20.0},  # focused search: the chosen action varies between seeds
+    ],
+)
 def test_tiger_pomdp_with_observation_model(settings):
     m = make_tiger("reset")
     assert_equivalent(m, 0, tiger_prior(m), 300, settings)
@@ -131,8 +137,7 @@ def test_uav_sosas():
 
 def test_mdp_puct_uniform_prior():
     m = random_mdp(3)
-    assert_equivalent(m, 0, point(), 200, {"max_depth": 8, "exploration": 2.0, "selection": "puct"},
-                      prior=UniformPrior)
+    assert_equivalent(m, 0, point(), 200, {"max_depth": 8, "exploration": 2.0, "selection": "puct"}, prior=UniformPrior)
 
 
 def test_mdp_value_table_leaf():
@@ -144,31 +149,35 @@ def test_mdp_value_table_leaf():
 def test_mdp_policy_table_rollout():
     m = random_mdp(5)
     table = np.random.default_rng(0).integers(0, m.num_actions, m.num_states)
-    assert_equivalent(m, 0, point(), 200, {"max_depth": 8, "exploration": 1.0},
-                      evaluator=lambda: PolicyTableRollout(table))
+    assert_equivalent(
+        m, 0, point(), 200, {"max_depth": 8, "exploration": 1.0}, evaluator=lambda: PolicyTableRollout(table)
+    )
 
 
 def test_tiger_policy_table_by_hidden_state():
     m = make_tiger("reset")
     table = np.array([[1, 2]])  # a clairvoyant rollout: open the door without the tiger
-    assert_equivalent(m, 0, tiger_prior(m), 300, {"max_depth": 6, "exploration": 20.0},
-                      evaluator=lambda: PolicyTableRollout(table))
+    assert_equivalent(
+        m, 0, tiger_prior(m), 300, {"max_depth": 6, "exploration": 20.0}, evaluator=lambda: PolicyTableRollout(table)
+    )
 
 
 def test_grid5_hppmdp_goal_distance():
     from hybridsa.domains.grid5 import make_grid5_problem
 
     p = make_grid5_problem()
-    assert_equivalent(p.model, p.initial_state, p.prior, 200, {"max_depth": 40, "exploration": 5.0},
-                      evaluator=GoalDistance)
+    assert_equivalent(
+        p.model, p.initial_state, p.prior, 200, {"max_depth": 40, "exploration": 5.0}, evaluator=GoalDistance
+    )
 
 
 def test_skill_chain_hppmdp_random_rollout():
     from hybridsa.domains.skill_chain import make_skill_chain_problem
 
     p = make_skill_chain_problem()
-    assert_equivalent(p.model, p.initial_state, p.prior, 150, {"max_depth": 30, "exploration": 5.0},
-                      evaluator=RandomRollout)
+    assert_equivalent(
+        p.model, p.initial_state, p.prior, 150, {"max_depth": 30, "exploration": 5.0}, evaluator=RandomRollout
+    )
 
 
 def test_uav_ba_momdp_root_sampled_dynamics():

@@ -39,8 +39,9 @@ def test_checker_detects_another_robot():
     high = st.TaskKind(st.HIGH.reward, 0.8, st.HIGH.human0, st.HIGH.human1)
     other = st.JointSAModel([p.model.robots[0], st.sequential_robot(st.task_list(1, 3, high=high))])
     with pytest.raises(AssertionError, match="engines disagree"):
-        assert_equivalent(p.model, p.initial_state, p.prior, 200, {"max_depth": 3, "exploration": 0.5},
-                          compiled_model=other)
+        assert_equivalent(
+            p.model, p.initial_state, p.prior, 200, {"max_depth": 3, "exploration": 0.5}, compiled_model=other
+        )
 
 
 def test_same_seed_same_result_and_engine_tag():

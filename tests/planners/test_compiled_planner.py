@@ -103,8 +103,9 @@ print(repr(r.q_values.tolist()), r.visits.tolist(), r.info["tree_nodes"])
 
 def test_same_seed_same_result_across_processes():
     env = {"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}
-    out = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, env=env, check=True,
-                         cwd=ROOT).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", SCRIPT], capture_output=True, text=True, env=env, check=True, cwd=ROOT
+    ).stdout
     m = make_tiger()
     r = CompiledMCTS(m, max_depth=10, exploration=20, seed=11).plan(0, tiger_prior(m), 2000)
     assert out == f"{r.q_values.tolist()!r} {r.visits.tolist()} {r.info['tree_nodes']}\n"
@@ -142,8 +143,8 @@ def test_tree_reuse_after_advance():
     np.testing.assert_array_equal(p.tree.edge_n[0], n_child)
     np.testing.assert_array_equal(p.tree.edge_q[0], q_child)
     # The kept subtree is closed: every child id lies inside it.
-    heads = p.tree.child_head[:p.num_nodes]
-    assert heads.max() < p.num_nodes and p.tree.node_next[:p.num_nodes].max() < p.num_nodes
+    heads = p.tree.child_head[: p.num_nodes]
+    assert heads.max() < p.num_nodes and p.tree.node_next[: p.num_nodes].max() < p.num_nodes
     res = p.plan(0, b.update(0, LISTEN, 0, 0), 1000)
     assert res.visits.sum() == n_child.sum() + 1000  # the search continued on the kept subtree
     # An unseen step (door-opened cannot follow listen) drops the tree.

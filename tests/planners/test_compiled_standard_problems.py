@@ -18,8 +18,24 @@ from hybridsa.planners.compiled import can_compile
 from hybridsa.planners.evaluators import RandomRollout
 from tests.planners.test_compiled_equivalence import assert_equivalent
 
-FIELDS = ("legal", "legal_count", "terminal", "row_start", "row_const", "out_s2", "out_x2", "out_o", "out_reward",
-          "out_done", "out_cum", "out_term_start", "term_coef", "term_fac_start", "fac_var", "fac_pow")
+FIELDS = (
+    "legal",
+    "legal_count",
+    "terminal",
+    "row_start",
+    "row_const",
+    "out_s2",
+    "out_x2",
+    "out_o",
+    "out_reward",
+    "out_done",
+    "out_cum",
+    "out_term_start",
+    "term_coef",
+    "term_fac_start",
+    "fac_var",
+    "fac_pow",
+)
 
 
 @pytest.mark.parametrize("n,k", [(5, 3), (6, 4)])
@@ -43,14 +59,26 @@ def test_standard_problems_compile():
 
 def test_tag_search_equivalent():
     p = make_tag_problem(robot_start=12)
-    assert_equivalent(p.model, p.initial_state, p.prior, 100, {"max_depth": 8, "exploration": 10.0},
-                      evaluator=lambda: RandomRollout(batched=False))
+    assert_equivalent(
+        p.model,
+        p.initial_state,
+        p.prior,
+        100,
+        {"max_depth": 8, "exploration": 10.0},
+        evaluator=lambda: RandomRollout(batched=False),
+    )
 
 
 def test_rocksample_search_equivalent():
     p = make_rocksample_problem(5, 3, seed=1)
-    assert_equivalent(p.model, p.initial_state, p.prior, 100, {"max_depth": 10, "exploration": 10.0},
-                      evaluator=lambda: RandomRollout(batched=False))
+    assert_equivalent(
+        p.model,
+        p.initial_state,
+        p.prior,
+        100,
+        {"max_depth": 10, "exploration": 10.0},
+        evaluator=lambda: RandomRollout(batched=False),
+    )
 
 
 def test_compiled_planner_contract_on_rocksample_7_8_and_tag():
@@ -59,7 +87,8 @@ def test_compiled_planner_contract_on_rocksample_7_8_and_tag():
     from tests.contracts import check_planner
 
     for p in (make_rocksample_problem(7, 8), make_tag_problem()):
-        planner = CompiledMCTS(p.model, MCTSSettings(seed=0, max_depth=20, exploration=10.0),
-                               evaluator=RandomRollout(batched=False))
+        planner = CompiledMCTS(
+            p.model, MCTSSettings(seed=0, max_depth=20, exploration=10.0), evaluator=RandomRollout(batched=False)
+        )
         res = check_planner(planner, p.initial_state, p.prior, p.model, simulations=300)
         assert res.info["engine"] == "compiled"

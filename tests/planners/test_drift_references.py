@@ -65,5 +65,6 @@ def test_bad_input_is_named():
     with pytest.raises(ValueError, match="num_particles must be >= 1"):
         DriftReferencePlanner(None, P.model, "blind", num_particles=0)
     from hybridsa.domains.tiger import make_tiger_problem
+
     with pytest.raises(ValueError, match="drifting θ"):
         drift_reference(make_tiger_problem(), 0, SET, mode="blind")

@@ -13,8 +13,10 @@ def brute_force_tiger(b_left: float, H: int) -> float:
     if H == 0:
         return 0.0
     p_hl = 0.85 * b_left + 0.15 * (1 - b_left)
-    q_listen = -1 + GAMMA * (p_hl * brute_force_tiger(0.85 * b_left / p_hl, H - 1)
-                             + (1 - p_hl) * brute_force_tiger(0.15 * b_left / (1 - p_hl), H - 1))
+    q_listen = -1 + GAMMA * (
+        p_hl * brute_force_tiger(0.85 * b_left / p_hl, H - 1)
+        + (1 - p_hl) * brute_force_tiger(0.15 * b_left / (1 - p_hl), H - 1)
+    )
     # Opening resets the tiger; each of the two uninformative growls (prob 1/2) leads to b = 1/2.
     cont = sum(0.5 * brute_force_tiger(0.5, H - 1) for _ in range(2))
     q_left = b_left * -100 + (1 - b_left) * 10 + GAMMA * cont

@@ -36,8 +36,9 @@ class KnownTheta:
 
 def fixed_policies(model, s0):
     """Always take the k-th legal action, for every k that exists in the start state."""
-    return [lambda s, b, k, j=j: model.actions(s)[min(j, len(model.actions(s)) - 1)]
-            for j in range(len(model.actions(s0)))]
+    return [
+        lambda s, b, k, j=j: model.actions(s)[min(j, len(model.actions(s)) - 1)] for j in range(len(model.actions(s0)))
+    ]
 
 
 @pytest.mark.parametrize("domain", ["seq_1x6", "seq_2x3"])
@@ -47,8 +48,9 @@ def test_polynomial_instances(domain):
     exact = ExactSolver(p.model, p.initial_state, p.prior, H)
     # Oracle: E_θ[V*_θ] under the uniform prior, by Gauss-Legendre quadrature on [0, 1].
     x, w = np.polynomial.legendre.leggauss(24)
-    oracle = sum(0.5 * wi * ExactSolver(p.model, p.initial_state, KnownTheta([0.5 * (xi + 1)]), H).value
-                 for xi, wi in zip(x, w))
+    oracle = sum(
+        0.5 * wi * ExactSolver(p.model, p.initial_state, KnownTheta([0.5 * (xi + 1)]), H).value for xi, wi in zip(x, w)
+    )
     assert oracle >= exact.value - 1e-9
     for pol in fixed_policies(p.model, p.initial_state):
         fixed = ExactSolver(p.model, p.initial_state, p.prior, H, policy=pol).value

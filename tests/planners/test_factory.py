@@ -30,8 +30,9 @@ def unlowered_tiger():
 def test_auto_picks_compiled_where_it_lowers_and_python_elsewhere():
     tiger = make_tiger_problem(max_steps=4)
     assert mcts(tiger, 0, MCTSSettings(max_depth=4)).plan(0, tiger.prior, 50).info["engine"] == "compiled"
-    assert mcts(tiger, 0, MCTSSettings(max_depth=4), backend="python").plan(0, tiger.prior, 50).info["engine"] \
-        == "python"
+    assert (
+        mcts(tiger, 0, MCTSSettings(max_depth=4), backend="python").plan(0, tiger.prior, 50).info["engine"] == "python"
+    )
     other = unlowered_tiger()
     res = mcts(other, 0, MCTSSettings(max_depth=5)).plan(other.initial_state, other.prior, 20)
     assert res.info["engine"] == "python"
@@ -55,6 +56,7 @@ def test_plan_without_a_budget_is_refused(backend):
 def test_per_model_memo_computes_once_and_skips_unreferenceable_keys():
     class M:
         pass
+
     m, calls = M(), []
     assert per_model(m, "k", lambda: calls.append(1) or 7) == 7
     assert per_model(m, "k", lambda: calls.append(1) or 8) == 7 and calls == [1]

@@ -85,6 +85,7 @@ def test_random_rollout_batched_and_sequential_are_unbiased():
         ev = RandomRollout(batched=batched)
         ev.bind(mdp, mdp.discount, np.random.default_rng(5))
         import random
+
         rr = random.Random(6)
         xs = np.array([ev.evaluate(s, 0, d, rr) for _ in range(20000)])
         assert abs(xs.mean() - V[s]) < 4 * xs.std() / np.sqrt(len(xs)), (batched, xs.mean(), V[s])
@@ -197,6 +198,7 @@ def test_a_subclass_that_changes_evaluate_does_not_inherit_the_compiled_twin():
 
 def test_tree_keep_subtree_renumbers_and_drops_the_rest():
     from hybridsa.planners.tree import Tree
+
     t = Tree()
     r = t.add("s0", (0, 1), (None, None, "s0", None), belief="b0")
     a = t.add("s1", (0,), (r, 0, "s1", "o1"))
@@ -216,11 +218,12 @@ def test_tree_keep_subtree_renumbers_and_drops_the_rest():
 @pytest.mark.parametrize("name", ["ucb1", "puct"])
 def test_selection_plugins(name):
     from hybridsa.planners.selection import SELECTIONS
+
     select = SELECTIONS[name]
     if name == "ucb1":
-        assert select([3, 0, 2], [1.0, 0.0, 5.0], 5, None, 1.0) == 1      # an untried edge first
-        assert select([10, 10], [1.0, 0.9], 20, None, 0.0) == 0           # c = 0: greedy
-        assert select([100, 1], [1.0, 0.9], 101, None, 1.0) == 1          # the rarely tried one
+        assert select([3, 0, 2], [1.0, 0.0, 5.0], 5, None, 1.0) == 1  # an untried edge first
+        assert select([10, 10], [1.0, 0.9], 20, None, 0.0) == 0  # c = 0: greedy
+        assert select([100, 1], [1.0, 0.9], 101, None, 1.0) == 1  # the rarely tried one
     else:
-        assert select([0, 0], [0.0, 0.0], 0, [0.2, 0.8], 1.0) == 1        # the prior decides at first
+        assert select([0, 0], [0.0, 0.0], 0, [0.2, 0.8], 1.0) == 1  # the prior decides at first
         assert select([50, 1], [1.0, 0.0], 51, [0.5, 0.5], 0.1) == 0

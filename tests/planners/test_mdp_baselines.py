@@ -100,4 +100,4 @@ def test_mixed_policy_extremes_match_known_skill_policies():
     assert MixedHumanMDPPolicy(m0).act(s0) == known[s0, sg.LOW]
     assert MixedHumanMDPPolicy(m100).act(s0) == known[s0, sg.HIGH]
     assert MixedHumanMDPPolicy(m100).act(s0) == sg.HUMAN  # a skilled human takes the first shot
-    assert MixedHumanMDPPolicy(m0).act(s0) == sg.AUTO     # the unskilled one does not
+    assert MixedHumanMDPPolicy(m0).act(s0) == sg.AUTO  # the unskilled one does not

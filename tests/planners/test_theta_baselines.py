@@ -26,11 +26,19 @@ H = 10
 
 def coin_problem(q: float = 0.4, horizon: int = H) -> Problem:
     """State 0 -> goal 1: action 0 succeeds with θ, action 1 with q; each try costs 1."""
-    rows = {(0, 0): {1: BernsteinPoly([0.0, 1.0], "box", 1), 0: BernsteinPoly([1.0, 0.0], "box", 1)},
-            (0, 1): {1: q, 0: 1.0 - q}}
+    rows = {
+        (0, 0): {1: BernsteinPoly([0.0, 1.0], "box", 1), 0: BernsteinPoly([1.0, 0.0], "box", 1)},
+        (0, 1): {1: q, 0: 1.0 - q},
+    }
     m = HPPMDP(2, 2, rows, {(0, 0): -1.0, (0, 1): -1.0}, domain="box", dim=1)
-    return Problem(name="coin", model=m, prior=m.exact_belief(), initial_state=0,
-                   sample_hidden=lambda rng: [float(rng.random())], max_steps=horizon)
+    return Problem(
+        name="coin",
+        model=m,
+        prior=m.exact_belief(),
+        initial_state=0,
+        sample_hidden=lambda rng: [float(rng.random())],
+        max_steps=horizon,
+    )
 
 
 def geometric_cost(p: float, h: int = H) -> float:
@@ -45,7 +53,7 @@ def test_evaluate_policy_matches_the_truncated_geometric_by_hand():
     mdp = TabularMDP(T, np.array([[-1.0], [0.0]]), terminal=np.array([False, True]))
     r = evaluate_policy(mdp, np.zeros(2, int), 0, 5)
     assert r["return"] == pytest.approx(-geometric_cost(0.3, 5))
-    assert r["p_timeout"] == pytest.approx(0.7 ** 5)
+    assert r["p_timeout"] == pytest.approx(0.7**5)
     # the goal as a failure state: every finished run failed
     assert evaluate_policy(mdp, np.zeros(2, int), 0, 5, failure_states=[1])["p_fail"] == pytest.approx(1.0)
 
@@ -81,8 +89,9 @@ def test_value_of_learning_hand_computed():
     grid = (np.arange(20000) + 0.5) / 20000
     clair = np.mean([geometric_cost(max(t, 0.4)) for t in grid])
     assert r["policies"]["clairvoyant"]["cost"] == pytest.approx(clair, abs=4 * r["policies"]["clairvoyant"]["se"])
-    assert r["policies"]["prior_mean"]["cost"] == pytest.approx(sum(1 / (k + 1) for k in range(H)),
-                                                              abs=4 * r["policies"]["prior_mean"]["se"])
+    assert r["policies"]["prior_mean"]["cost"] == pytest.approx(
+        sum(1 / (k + 1) for k in range(H)), abs=4 * r["policies"]["prior_mean"]["se"]
+    )
     assert r["value_of_learning"]["prior_mean"]["ratio"] > 0
 
 
@@ -127,18 +136,19 @@ def test_grid5_value_of_learning_small_and_hard_variant_large():
     hard = value_of_learning(make_grid5_hard_problem(), 40, 16, np.random.default_rng(0))
     best = min(v["ratio"] for v in base["value_of_learning"].values())
     best_hard = min(v["ratio"] for v in hard["value_of_learning"].values())
-    assert best < 0.15          # measured 9.7 % (200 worlds)
-    assert best_hard > 0.25     # measured ~40 %
+    assert best < 0.15  # measured 9.7 % (200 worlds)
+    assert best_hard > 0.25  # measured ~40 %
 
 
 def test_certainty_equivalent_follows_the_posterior_mean():
     from hybridsa.planners.theta_baselines import CertaintyEquivalentPlanner
+
     p = coin_problem()
     ce = CertaintyEquivalentPlanner(p)
     b = p.prior
-    assert ce.plan(0, b).action == 0          # mean 0.5 > q = 0.4
+    assert ce.plan(0, b).action == 0  # mean 0.5 > q = 0.4
     for _ in range(6):
-        b = b.update(0, 0, 0)                 # action 0 keeps failing: mean θ = 1/8
+        b = b.update(0, 0, 0)  # action 0 keeps failing: mean θ = 1/8
     assert ce.plan(0, b).action == 1
 
 

@@ -17,17 +17,19 @@ register_configs()
 register_train_configs()
 
 
-@pytest.mark.parametrize("config,override,named", [
-    ("eval", "planner.settings.max_depth=abc", "max_depth"),
-    ("eval", "eval.episodes=many", "episodes"),
-    ("eval", "planner.settings.no_such_key=1", "no_such_key"),
-    ("eval", "domain=atlantis", "atlantis"),
-    ("train", "trainer.lr=fast", "lr"),
-    ("train", "trainer.no_such_key=1", "no_such_key"),
-])
+@pytest.mark.parametrize(
+    "config,override,named",
+    [
+        ("eval", "planner.settings.max_depth=abc", "max_depth"),
+        ("eval", "eval.episodes=many", "episodes"),
+        ("eval", "planner.settings.no_such_key=1", "no_such_key"),
+        ("eval", "domain=atlantis", "atlantis"),
+        ("train", "trainer.lr=fast", "lr"),
+        ("train", "trainer.no_such_key=1", "no_such_key"),
+    ],
+)
 def test_bad_config_is_refused_by_name(config, override, named):
-    with initialize_config_dir(version_base="1.3", config_dir=CONF), \
-            pytest.raises(ConfigCompositionException) as err:
+    with initialize_config_dir(version_base="1.3", config_dir=CONF), pytest.raises(ConfigCompositionException) as err:
         compose(config, overrides=[override])
     text = str(err.value) + str(err.value.__cause__)
     assert named in text

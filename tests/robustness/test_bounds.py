@@ -46,8 +46,10 @@ print(r.action, list(r.visits), [round(float(q), 12) for q in r.q_values])
 
 
 def test_same_seed_same_result_across_processes():
-    outs = {subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, check=True).stdout
-            for _ in range(2)}
+    outs = {
+        subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, check=True).stdout
+        for _ in range(2)
+    }
     assert len(outs) == 1
     here = MCTS(make_tiger(), max_depth=8, exploration=30, seed=7).plan(0, tiger_prior(make_tiger()), 3000)
     assert outs.pop().split()[0] == str(here.action)

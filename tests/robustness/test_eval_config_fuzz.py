@@ -30,11 +30,16 @@ register_configs()
 with initialize_config_dir(version_base="1.3", config_dir=CONF):
     BASE = compose("eval", overrides=["eval.progress=false"])
 PARSER = OverridesParser.create()
-KEYS = ["planner.budget", "planner.settings.exploration", "eval.episodes", "eval.workers",
-        "baselines.exact.settings.exploration"]
+KEYS = [
+    "planner.budget",
+    "planner.settings.exploration",
+    "eval.episodes",
+    "eval.workers",
+    "baselines.exact.settings.exploration",
+]
 
 numbers = st.one_of(
-    st.integers(-10**12, 10**12),
+    st.integers(-(10**12), 10**12),
     st.sampled_from([0, 1, MAX_BUDGET_SIMULATIONS, MAX_BUDGET_SIMULATIONS + 1]),
     st.floats(allow_nan=True, allow_infinity=True),
     st.sampled_from([0.0, -0.0, 1e-300, MAX_BUDGET_SECONDS, MAX_BUDGET_SECONDS * (1 + 1e-15), 1e9]),

@@ -46,7 +46,7 @@ def children(pid: int) -> list[int]:
                 stat = (entry / "stat").read_text()
             except OSError:
                 continue
-            fields = stat[stat.rfind(")") + 2:].split()  # after "pid (comm) ": state, ppid, ...
+            fields = stat[stat.rfind(")") + 2 :].split()  # after "pid (comm) ": state, ppid, ...
             if int(fields[1]) == pid:
                 out.append(int(entry.name))
     return out
@@ -71,14 +71,25 @@ def is_pool_worker(pid: int) -> bool:
 def test_second_run_into_a_busy_directory_is_refused_before_it_writes(tmp_path):
     """Defect: two evals into one directory both ran every episode (400 rows, half duplicates) and exited 0."""
     out = tmp_path / "run"
-    first = subprocess.Popen(EVAL + LONG + [f"hydra.run.dir={out}"], cwd=tmp_path, start_new_session=True,
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    first = subprocess.Popen(
+        EVAL + LONG + [f"hydra.run.dir={out}"],
+        cwd=tmp_path,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     try:
         wait_for(lambda: rows_on_disk(out / "episodes.csv") >= 2, first, what="the first run wrote episodes")
         overrides = (out / ".hydra" / "overrides.yaml").read_text()
         # a distinguishable (harmless) override: if the second run wrote .hydra/, it would show
-        second = subprocess.run(EVAL + LONG + ["eval.seed=0", f"hydra.run.dir={out}"], cwd=tmp_path,
-                                capture_output=True, text=True, timeout=120, check=False)
+        second = subprocess.run(
+            EVAL + LONG + ["eval.seed=0", f"hydra.run.dir={out}"],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            timeout=120,
+            check=False,
+        )
         assert first.poll() is None, "the first run ended before the second started; make it longer"
         assert second.returncode != 0
         message = (second.stderr + second.stdout).strip().splitlines()[-1]
@@ -96,8 +107,13 @@ def test_second_run_into_a_busy_directory_is_refused_before_it_writes(tmp_path):
 def test_workers_die_with_a_killed_parent(tmp_path):
     """Defect: kill -9 of the eval left its workers blocked on the task queue for ever (~390 MB each)."""
     out = tmp_path / "run"
-    proc = subprocess.Popen(EVAL + LONG + ["eval.workers=2", f"hydra.run.dir={out}"], cwd=tmp_path,
-                            start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        EVAL + LONG + ["eval.workers=2", f"hydra.run.dir={out}"],
+        cwd=tmp_path,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     workers: list[int] = []
     try:
         wait_for(lambda: rows_on_disk(out / "episodes.csv") >= 4, proc, what="the workers finished episodes")
@@ -134,8 +150,14 @@ def test_unwritable_output_dir_is_one_line_naming_it(tmp_path, make):
     """Defect: a read-only output directory ended in Hydra's "Unable to configure handler 'file'"."""
     out = make(tmp_path)
     try:
-        res = subprocess.run(EVAL + ["eval.episodes=1", "planner.budget=[10]", f"hydra.run.dir={out}"],
-                             cwd=tmp_path, capture_output=True, text=True, timeout=120, check=False)
+        res = subprocess.run(
+            EVAL + ["eval.episodes=1", "planner.budget=[10]", f"hydra.run.dir={out}"],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            timeout=120,
+            check=False,
+        )
     finally:
         out.parent.chmod(0o755)
     assert res.returncode != 0

@@ -54,8 +54,13 @@ def run_ok(args, cwd):
 def test_kill_eval_run_and_resume(tmp_path):
     full, broken = tmp_path / "full", tmp_path / "broken"
     run_ok(QUICK + [f"hydra.run.dir={full}"], tmp_path)
-    proc = subprocess.Popen(EVAL + QUICK + [f"hydra.run.dir={broken}"], cwd=tmp_path, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        EVAL + QUICK + [f"hydra.run.dir={broken}"],
+        cwd=tmp_path,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     kill_when(proc, lambda: [broken / "episodes.csv"], min_rows=8)
     assert rows_on_disk(broken / "episodes.csv") < rows_on_disk(full / "episodes.csv")
     run_ok(QUICK + [f"hydra.run.dir={broken}"], tmp_path)  # resume
@@ -63,12 +68,23 @@ def test_kill_eval_run_and_resume(tmp_path):
 
 
 def test_kill_sweep_and_resume(tmp_path):
-    sweep = ["-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "planner.budget=50,400",
-             "eval.episodes=6", "eval.progress=false"]
+    sweep = [
+        "-m",
+        "hydra/launcher=joblib",
+        "hydra.launcher.n_jobs=2",
+        "planner.budget=50,400",
+        "eval.episodes=6",
+        "eval.progress=false",
+    ]
     full, broken = tmp_path / "full", tmp_path / "broken"
     run_ok(sweep + [f"hydra.sweep.dir={full}"], tmp_path)
-    proc = subprocess.Popen(EVAL + sweep + [f"hydra.sweep.dir={broken}"], cwd=tmp_path, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        EVAL + sweep + [f"hydra.sweep.dir={broken}"],
+        cwd=tmp_path,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     kill_when(proc, lambda: list(broken.glob("*/episodes.csv")), min_rows=6)
     run_ok(sweep + [f"hydra.sweep.dir={broken}"], tmp_path)  # the same sweep dir: every job resumes
     merge_runs(full)
@@ -79,10 +95,15 @@ def test_kill_sweep_and_resume(tmp_path):
 def test_episodes_file_of_the_previous_version_gains_the_engine_column(tmp_path):
     """A file written before the engine column resumes: its rows get engine "python", on disk too."""
     from hybridsa.experiments.results import COLUMNS, EpisodesFile
+
     path = tmp_path / "episodes.csv"
-    old = COLUMNS[:COLUMNS.index("engine")]
-    path.write_text(",".join(old) + "\n" + "e,tiger,pomcp,CategoricalBelief,{},0,1.5,10,False,0.01,100.0\n"
-                    + "e,tiger,pomcp,CategoricalBelief,{},1,2.5,10,Fa")  # torn last row
+    old = COLUMNS[: COLUMNS.index("engine")]
+    path.write_text(
+        ",".join(old)
+        + "\n"
+        + "e,tiger,pomcp,CategoricalBelief,{},0,1.5,10,False,0.01,100.0\n"
+        + "e,tiger,pomcp,CategoricalBelief,{},1,2.5,10,Fa"
+    )  # torn last row
     f = EpisodesFile(path)
     assert [r["engine"] for r in f.rows] == ["python"] and f.rows[0]["return"] == 1.5
     assert f.rows[0]["reinvigorations"] == 0 and f.rows[0]["update_seconds"] != f.rows[0]["update_seconds"]  # nan

@@ -86,5 +86,11 @@ def test_multirobot_compositions():
     with pytest.raises(ModelError, match="depends on θ"):  # the robot's own success must be known
         RobotSA(3, 1, {(0, 0): {1: lin(0.1, [0.9]), 2: lin(0.9, [-0.9])}}, {(0, 0): 0.0}, {}, name="r")
     with pytest.raises(ModelError):  # a human row that does not sum to 1
-        RobotSA(3, 1, {(0, 0): {1: 1.0}, (0, 1): {1: lin(0.1, [0.9]), 2: lin(0.8, [-0.9])}},
-                {(0, 0): 0.0, (0, 1): 0.0}, {}, name="r")
+        RobotSA(
+            3,
+            1,
+            {(0, 0): {1: 1.0}, (0, 1): {1: lin(0.1, [0.9]), 2: lin(0.8, [-0.9])}},
+            {(0, 0): 0.0, (0, 1): 0.0},
+            {},
+            name="r",
+        )

@@ -66,8 +66,7 @@ def test_impossible_observation_on_the_real_system():
         prior.update(0, LISTEN, 0, 2)
     # In an episode whose world is not the planner's model: the episode goes on with the last
     # belief and says so (belief_lost); planning does not crash.
-    problem = Problem("liar", model, prior, 0, lambda rng: 0, max_steps=3, env=_Liar(model),
-                      timeout_is_failure=False)
+    problem = Problem("liar", model, prior, 0, lambda rng: 0, max_steps=3, env=_Liar(model), timeout_is_failure=False)
     res = run_episode(problem, MCTS(model, max_depth=3, exploration=20), 30, seed=0)
     assert res.belief_lost and res.steps == 3
 

@@ -23,21 +23,102 @@ MiB = 2**20
 LIMIT = 64 * MiB  # the fuzz's max_bytes: any file within it must stay well within memory
 DATA = Path(__file__).parent.parent / "io" / "data"
 
-VOCAB = ["discount:", "values:", "states:", "actions:", "observations:", "start:", "start", "include", "exclude",
-         "T:", "O:", "R:", "T", "O", "R", ":", "*", "uniform", "identity", "reset", "reward", "cost",
-         "a", "b", "left", "mid", "s0", "0", "1", "2", "3", "0.5", "0.25", "1.0", "0.0", "-1", "10", "1e-320",
-         "1e400", "nan", "-nan", "+nan", "inf", "-inf", "+inf", "99999999", "100000000000", "20000", "9" * 30,
-         "\u00b2", "1\u00b2", "\u0661", "0x1", "1_0", "#", "\ufeff", "\x00", "\u2028", "-", ".", "+", "1e5"]
+VOCAB = [
+    "discount:",
+    "values:",
+    "states:",
+    "actions:",
+    "observations:",
+    "start:",
+    "start",
+    "include",
+    "exclude",
+    "T:",
+    "O:",
+    "R:",
+    "T",
+    "O",
+    "R",
+    ":",
+    "*",
+    "uniform",
+    "identity",
+    "reset",
+    "reward",
+    "cost",
+    "a",
+    "b",
+    "left",
+    "mid",
+    "s0",
+    "0",
+    "1",
+    "2",
+    "3",
+    "0.5",
+    "0.25",
+    "1.0",
+    "0.0",
+    "-1",
+    "10",
+    "1e-320",
+    "1e400",
+    "nan",
+    "-nan",
+    "+nan",
+    "inf",
+    "-inf",
+    "+inf",
+    "99999999",
+    "100000000000",
+    "20000",
+    "9" * 30,
+    "\u00b2",
+    "1\u00b2",
+    "\u0661",
+    "0x1",
+    "1_0",
+    "#",
+    "\ufeff",
+    "\x00",
+    "\u2028",
+    "-",
+    ".",
+    "+",
+    "1e5",
+]
 
 # tokens that float() / str.isdigit() accept but the format must not (half of all replacements)
-ODD = ["-nan", "+nan", "nan", "inf", "-inf", "1e400", "-1e400", "\u00b2", "1\u00b2", "\u0661", "9" * 30, "9" * 5000,
-       "-0", "1e-320", "99999999", "*", "1_0"]
+ODD = [
+    "-nan",
+    "+nan",
+    "nan",
+    "inf",
+    "-inf",
+    "1e400",
+    "-1e400",
+    "\u00b2",
+    "1\u00b2",
+    "\u0661",
+    "9" * 30,
+    "9" * 5000,
+    "-0",
+    "1e-320",
+    "99999999",
+    "*",
+    "1_0",
+]
 TOKEN = st.one_of(st.sampled_from(VOCAB), st.sampled_from(ODD))
 
-BASES = [bundled("tiger.pomdp").read_text(), (DATA / "entry_forms.pomdp").read_text(),
-         (DATA / "matrix_forms.pomdp").read_text(),
-         ("discount: 0.9\nstates: 3\nactions: 2\nobservations: 2\nstart: 0\nT: * identity\nT: 1 : 0\n0 0.5 0.5\n"
-         "O: * uniform\nR: * : * : * : * -1\nR: 1 : 0 : 2 : 1 5\n")]
+BASES = [
+    bundled("tiger.pomdp").read_text(),
+    (DATA / "entry_forms.pomdp").read_text(),
+    (DATA / "matrix_forms.pomdp").read_text(),
+    (
+        "discount: 0.9\nstates: 3\nactions: 2\nobservations: 2\nstart: 0\nT: * identity\nT: 1 : 0\n0 0.5 0.5\n"
+        "O: * uniform\nR: * : * : * : * -1\nR: 1 : 0 : 2 : 1 5\n"
+    ),
+]
 
 FUZZ = settings(max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -69,8 +150,9 @@ def check_reads_or_refuses(text: str, dense: bool = True) -> None:
         check_valid(pf)
         if dense:
             t0 = time.perf_counter()
-            check_valid(PomdpFile(build_model(pf.arrays, "auto", max_bytes=LIMIT), pf.start, pf.names,
-                                  pf.values, pf.arrays))
+            check_valid(
+                PomdpFile(build_model(pf.arrays, "auto", max_bytes=LIMIT), pf.start, pf.names, pf.values, pf.arrays)
+            )
             assert time.perf_counter() - t0 < 5.0
 
 
@@ -104,7 +186,7 @@ def edited(draw):
         toks = lines[i].split()
         if op in ("token", "drop_token") and toks:
             k = draw(st.integers(0, len(toks) - 1))
-            toks[k:k + 1] = [draw(TOKEN)] if op == "token" else []
+            toks[k : k + 1] = [draw(TOKEN)] if op == "token" else []
             lines[i] = " ".join(toks)
         elif op == "insert_token":
             toks.insert(draw(st.integers(0, len(toks))), draw(TOKEN))
@@ -131,9 +213,20 @@ def test_edited_valid_files(text):
 
 
 @settings(max_examples=40, deadline=None)
-@given(S=st.integers(1, 10**9), A=st.integers(1, 10**5), Z=st.integers(1, 10**9),
-       body=st.sampled_from(["T: * identity\nO: * uniform\n", "T: * uniform\nO: * uniform\n",
-                             "T: * : * : * 0.5\nO: * : * : 0 1\n", "T: 0\n1 0\n", "start: 0\n"]))
+@given(
+    S=st.integers(1, 10**9),
+    A=st.integers(1, 10**5),
+    Z=st.integers(1, 10**9),
+    body=st.sampled_from(
+        [
+            "T: * identity\nO: * uniform\n",
+            "T: * uniform\nO: * uniform\n",
+            "T: * : * : * 0.5\nO: * : * : 0 1\n",
+            "T: 0\n1 0\n",
+            "start: 0\n",
+        ]
+    ),
+)
 def test_large_declarations_are_refused_or_read_quickly(S, A, Z, body):
     """Declared sizes and wildcard lines are priced before allocation: no size makes the reader
     allocate past its limit or run for long (before: minutes and a MemoryError)."""

@@ -35,6 +35,7 @@ def peak_of(fn):
 
 # ----- item 1: identity / uniform / one-state start never build a dense (S, S) array -----
 
+
 @pytest.mark.parametrize("body", ["T: * identity\nO: * uniform\n", "start: 7\nT: 0 identity\nO: 0 uniform\n"])
 def test_identity_and_start_state_stay_sparse(body):
     # before: np.eye(5000) (200 MB) for 'identity' and for 'start: 7'
@@ -67,8 +68,9 @@ def test_uniform_matrix_beyond_the_limit_is_refused_before_it_is_built():
 def test_matrix_numbers_are_not_allocated_before_they_are_read():
     # a (10^5, 10^5) matrix announced, two numbers given: before, np.empty(10^10) (74.5 GiB)
     text = header(100_000) + "T: 0\n1 0\n"
-    _, peak = peak_of(lambda: pytest.raises(CassandraFormatError, parse_pomdp, text).match(
-        "expected 10000000000 numbers, found 2"))
+    _, peak = peak_of(
+        lambda: pytest.raises(CassandraFormatError, parse_pomdp, text).match("expected 10000000000 numbers, found 2")
+    )
     assert peak < 100 * MiB, peak
 
 
@@ -81,9 +83,11 @@ def test_explicit_dense_form_is_priced():
 
 def test_expected_reward_in_chunks_equals_all_at_once(monkeypatch):
     """R is expected over outcome cells a chunk at a time (a dense T x O has billions)."""
-    text = header(40, 3, 5) + ("T: * uniform\nT: 1 : 3\n0.5 0.5" + " 0" * 38 + "\nO: * uniform\nO: 2 : 7 : 1 0.6\n"
-                               "O: 2 : 7 : 0 0.4\nO: 2 : 7 : 2 0\nO: 2 : 7 : 3 0\nO: 2 : 7 : 4 0\n"
-                               "R: * : * : * : * 2\nR: 1 : * : 0 : * -7\nR: 2 : * : 7 : 1 11\nR: 0 : 3 : * : 4 5\n")
+    text = header(40, 3, 5) + (
+        "T: * uniform\nT: 1 : 3\n0.5 0.5" + " 0" * 38 + "\nO: * uniform\nO: 2 : 7 : 1 0.6\n"
+        "O: 2 : 7 : 0 0.4\nO: 2 : 7 : 2 0\nO: 2 : 7 : 3 0\nO: 2 : 7 : 4 0\n"
+        "R: * : * : * : * 2\nR: 1 : * : 0 : * -7\nR: 2 : * : 7 : 1 11\nR: 0 : 3 : * : 4 5\n"
+    )
     whole = parse_pomdp(text).arrays.R
     monkeypatch.setattr(cassandra_resolve, "CELL_CHUNK", 7)
     chunked = parse_pomdp(text).arrays.R
@@ -94,16 +98,23 @@ def test_expected_reward_in_chunks_equals_all_at_once(monkeypatch):
 
 # ----- item 2: declared counts are priced before anything is allocated -----
 
-@pytest.mark.parametrize("decl, line", [
-    ("states: 100000000\nactions: 1\nobservations: 1\n", 3),
-    ("states: 2\nactions: 1\nobservations: 100000000\n", 5),
-    ("states: 100000\nactions: 100000\n", 4),  # the (S, A) rows, not the names, are too many
-    ("states: 99999999999999999999999999999999999999999\n", 3),
-])
+
+@pytest.mark.parametrize(
+    "decl, line",
+    [
+        ("states: 100000000\nactions: 1\nobservations: 1\n", 3),
+        ("states: 2\nactions: 1\nobservations: 100000000\n", 5),
+        ("states: 100000\nactions: 100000\n", 4),  # the (S, A) rows, not the names, are too many
+        ("states: 99999999999999999999999999999999999999999\n", 3),
+    ],
+)
 def test_huge_declared_counts_are_refused_at_once(decl, line):
     t0 = time.perf_counter()
-    with pytest.raises(CassandraFormatError, match=r"is too large: .* would need about .*GiB, over the reader's "
-                                                   r"limit of 4 GiB") as err:
+    with pytest.raises(
+        CassandraFormatError,
+        match=r"is too large: .* would need about .*GiB, over the reader's "
+        r"limit of 4 GiB",
+    ) as err:
         parse_pomdp("discount: 0.9\nvalues: reward\n" + decl, source="big.pomdp")
     assert err.value.line == line and err.value.text == decl.splitlines()[line - 3]
     assert time.perf_counter() - t0 < 1  # before: 12-26 s, then a bare MemoryError at 5.3 GB
@@ -124,17 +135,20 @@ def test_the_limit_is_a_parameter():
 BASE = header(2, 1, 2)
 
 
-@pytest.mark.parametrize("body, line, fragment", [
-    ("start: 0.5 -nan\nT: * identity\nO: * uniform\n", 6, "'start:' vector: '-nan' is not a finite number"),
-    ("start: 0.5 nan\nT: * identity\nO: * uniform\n", 6, "'start:' vector: 'nan' is not a finite number"),
-    ("T: * identity\nO: *\n-nan 1.0\n0.5 0.5\nR: * : * : * : * 1\n", 8, "O matrix: '-nan' is not a finite"),
-    ("T: * identity\nO: * : 0\n+nan 1.0\n", 8, "O row: '+nan' is not a finite number"),
-    ("T: * : 0\n+inf 0\nO: * uniform\n", 7, "T row: '+inf' is not a finite number"),
-    ("T: 0 : 0 : 0 nan\nO: * uniform\n", 6, "T probability 'nan' is not a finite number"),
-    ("T: * identity\nO: * uniform\nR: * : 0 : 0 : 0 inf\n", 8, "the reward 'inf' is not a finite number"),
-    ("T: * identity\nO: * uniform\nR: * : 0 : 0 : 0 1e400\n", 8, "the reward '1e400' is not a finite"),
-    ("T: * identity\nO: * uniform\nR: * : 0 : 0\n-nan 1\n", 9, "R row: '-nan' is not a finite number"),
-])
+@pytest.mark.parametrize(
+    "body, line, fragment",
+    [
+        ("start: 0.5 -nan\nT: * identity\nO: * uniform\n", 6, "'start:' vector: '-nan' is not a finite number"),
+        ("start: 0.5 nan\nT: * identity\nO: * uniform\n", 6, "'start:' vector: 'nan' is not a finite number"),
+        ("T: * identity\nO: *\n-nan 1.0\n0.5 0.5\nR: * : * : * : * 1\n", 8, "O matrix: '-nan' is not a finite"),
+        ("T: * identity\nO: * : 0\n+nan 1.0\n", 8, "O row: '+nan' is not a finite number"),
+        ("T: * : 0\n+inf 0\nO: * uniform\n", 7, "T row: '+inf' is not a finite number"),
+        ("T: 0 : 0 : 0 nan\nO: * uniform\n", 6, "T probability 'nan' is not a finite number"),
+        ("T: * identity\nO: * uniform\nR: * : 0 : 0 : 0 inf\n", 8, "the reward 'inf' is not a finite number"),
+        ("T: * identity\nO: * uniform\nR: * : 0 : 0 : 0 1e400\n", 8, "the reward '1e400' is not a finite"),
+        ("T: * identity\nO: * uniform\nR: * : 0 : 0\n-nan 1\n", 9, "R row: '-nan' is not a finite number"),
+    ],
+)
 def test_non_finite_numbers_are_refused_with_their_line(body, line, fragment):
     with pytest.raises(CassandraFormatError) as err:
         parse_pomdp(BASE + body, source="nan.pomdp")
@@ -171,6 +185,7 @@ def test_an_overflowing_expected_reward_names_its_row():
 
 # ----- item 4: a leading UTF-8 byte-order mark -----
 
+
 def test_a_utf8_bom_is_accepted(tmp_path):
     text = BASE + "T: * identity\nO: * uniform\nR: * : * : * : * 3\n"
     assert parse_pomdp("\ufeff" + text).model.R.tolist() == [[[3.0], [3.0]]]
@@ -182,6 +197,7 @@ def test_a_utf8_bom_is_accepted(tmp_path):
 
 
 # ----- tokens str.isdigit() takes but int() does not (found by the fuzz suite) -----
+
 
 @pytest.mark.parametrize("token", ["\u00b2", "1\u00b2", "9" * 5000])
 def test_odd_digit_tokens_are_format_errors(token):

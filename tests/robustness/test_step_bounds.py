@@ -33,22 +33,26 @@ def tiny_mdp():
 
 def grid5():
     from hybridsa.domains.grid5 import make_grid5
+
     return make_grid5()
 
 
 def cont():
     from hybridsa.domains.uav_continuous import make_uav_continuous
+
     return make_uav_continuous(5.0)
 
 
 def ba():
     from hybridsa.models.ba_momdp import BAMOMDP, SEED_LEVELS
+
     t = np.asarray(SEED_LEVELS, dtype=float)
     return BAMOMDP(cont(), np.column_stack([1 - t, t]))
 
 
 def joint():
     from hybridsa.domains.sequential_tasks import make_sequential_problem
+
     return make_sequential_problem(2, 3).model
 
 
@@ -95,7 +99,7 @@ def test_tiger_regressions():
 
 @pytest.mark.parametrize("name", list(MODELS))
 @FUZZ
-@given(a=st.integers(-2**40, 2**40))
+@given(a=st.integers(-(2**40), 2**40))
 def test_step_action_range(name, a):
     m, s, x, _S, _X = model(name)
     A = m.num_actions
@@ -109,7 +113,7 @@ def test_step_action_range(name, a):
 
 @pytest.mark.parametrize("name", [n for n, v in MODELS.items() if v[3] is not None])
 @FUZZ
-@given(s=st.integers(-2**40, 2**40))
+@given(s=st.integers(-(2**40), 2**40))
 def test_step_state_range(name, s):
     m, s0, x, S, _X = model(name)
     if 0 <= s < S:
@@ -121,7 +125,7 @@ def test_step_state_range(name, s):
 
 @pytest.mark.parametrize("name", [n for n, v in MODELS.items() if v[4] is not None])
 @FUZZ
-@given(x=st.integers(-2**40, 2**40))
+@given(x=st.integers(-(2**40), 2**40))
 def test_step_hidden_range(name, x):
     m, s, _x, _S, X = model(name)
     if 0 <= x < X:
@@ -134,9 +138,11 @@ def beliefs():
     tiger = make_tiger("reset")
     sparse = SparsePOMDP.from_dense(tiger)
     tag = Tag()
-    return {"categorical": (tiger_prior(tiger), 0, 3, 3),
-            "sparse": (SparseCategoricalBelief.uniform(2, sparse), 0, 3, 3),
-            "outcome": (CategoricalBelief.uniform(tag.num_hidden, tag), 0, 5, tag.num_observations)}
+    return {
+        "categorical": (tiger_prior(tiger), 0, 3, 3),
+        "sparse": (SparseCategoricalBelief.uniform(2, sparse), 0, 3, 3),
+        "outcome": (CategoricalBelief.uniform(tag.num_hidden, tag), 0, 5, tag.num_observations),
+    }
 
 
 BELIEFS = beliefs()
@@ -144,7 +150,7 @@ BELIEFS = beliefs()
 
 @pytest.mark.parametrize("name", list(BELIEFS))
 @FUZZ
-@given(a=st.integers(-2**40, 2**40), o=st.integers(-2**40, 2**40))
+@given(a=st.integers(-(2**40), 2**40), o=st.integers(-(2**40), 2**40))
 def test_update_ranges(name, a, o):
     b, s, A, Z = BELIEFS[name]
     if 0 <= a < A and 0 <= o < Z:

@@ -27,31 +27,37 @@ def test_good_budgets_parse(value):
     assert parse_budget(value, "planner.budget") == list(value) if isinstance(value, list | tuple) else [value]
 
 
-@pytest.mark.parametrize("value, message", [
-    (-5, "planner.budget: -5 simulations is not a budget"),
-    (0, "planner.budget: 0 simulations"),
-    (0.0, "planner.budget: 0.0 seconds"),
-    (float("inf"), "planner.budget: inf seconds"),
-    ("abc", "planner.budget: 'abc' is not a budget"),
-    (True, "planner.budget: True is not a budget"),
-    ([], "planner.budget: an empty list"),
-    ([10, -1], r"planner.budget\[1\]: -1 simulations"),
-])
+@pytest.mark.parametrize(
+    "value, message",
+    [
+        (-5, "planner.budget: -5 simulations is not a budget"),
+        (0, "planner.budget: 0 simulations"),
+        (0.0, "planner.budget: 0.0 seconds"),
+        (float("inf"), "planner.budget: inf seconds"),
+        ("abc", "planner.budget: 'abc' is not a budget"),
+        (True, "planner.budget: True is not a budget"),
+        ([], "planner.budget: an empty list"),
+        ([10, -1], r"planner.budget\[1\]: -1 simulations"),
+    ],
+)
 def test_bad_budgets_name_the_key(value, message):
     with pytest.raises(ConfigError, match=message):
         parse_budget(value, "planner.budget")
 
 
-@pytest.mark.parametrize("override, message", [
-    ("planner.budget=-5", "planner.budget: -5 simulations"),
-    ("planner.budget=abc", "planner.budget: 'abc' is not a budget"),
-    ("planner.budget=[10,0]", r"planner.budget\[1\]: 0 simulations"),
-    ("eval.episodes=-1", "eval.episodes: -1 is out of range; it must be >= 1"),
-    ("eval.workers=0", "eval.workers: 0 is out of range"),
-    ("planner.settings.max_depth=0", "planner.settings.max_depth: 0 is out of range"),
-    ("planner.settings.exploration=-1.0", "planner.settings.exploration: -1.0 is out of range"),
-    ("baselines.exact.settings.root_chunk=0", "baselines.exact.settings.root_chunk: 0"),
-])
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("planner.budget=-5", "planner.budget: -5 simulations"),
+        ("planner.budget=abc", "planner.budget: 'abc' is not a budget"),
+        ("planner.budget=[10,0]", r"planner.budget\[1\]: 0 simulations"),
+        ("eval.episodes=-1", "eval.episodes: -1 is out of range; it must be >= 1"),
+        ("eval.workers=0", "eval.workers: 0 is out of range"),
+        ("planner.settings.max_depth=0", "planner.settings.max_depth: 0 is out of range"),
+        ("planner.settings.exploration=-1.0", "planner.settings.exploration: -1.0 is out of range"),
+        ("baselines.exact.settings.root_chunk=0", "baselines.exact.settings.root_chunk: 0"),
+    ],
+)
 def test_eval_config_rules(override, message):
     cfg = composed("eval", [override])
     with pytest.raises(ConfigError, match=message):
@@ -63,13 +69,16 @@ def test_baseline_budget_none_follows_the_main_planner_and_defaults_pass():
     validate_config(composed("eval", []))
 
 
-@pytest.mark.parametrize("override, message", [
-    ("trainer.selfplay_budget=0", "trainer.selfplay_budget: 0 simulations"),
-    ("trainer.eval_budget=abc", "trainer.eval_budget: 'abc' is not a budget"),
-    ("trainer.iterations=0", "trainer.iterations: 0 is out of range"),
-    ("trainer.lr=0.0", "trainer.lr: 0.0 is out of range; it must be > 0"),
-    ("trainer.heldout_fraction=1.0", "trainer.heldout_fraction: 1.0 is out of range"),
-])
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("trainer.selfplay_budget=0", "trainer.selfplay_budget: 0 simulations"),
+        ("trainer.eval_budget=abc", "trainer.eval_budget: 'abc' is not a budget"),
+        ("trainer.iterations=0", "trainer.iterations: 0 is out of range"),
+        ("trainer.lr=0.0", "trainer.lr: 0.0 is out of range; it must be > 0"),
+        ("trainer.heldout_fraction=1.0", "trainer.heldout_fraction: 1.0 is out of range"),
+    ],
+)
 def test_train_config_rules(override, message):
     cfg = composed("train", [override])
     with pytest.raises(ConfigError, match=message):
@@ -80,18 +89,26 @@ def test_train_config_rules(override, message):
 def test_entry_point_refuses_before_running(tmp_path):
     """``python eval/evaluate.py planner.budget=-5`` fails naming the key, writing no episodes."""
     out = tmp_path / "run"
-    res = subprocess.run([sys.executable, str(ROOT / "eval" / "evaluate.py"), "planner.budget=-5",
-                          f"hydra.run.dir={out}"], capture_output=True, text=True, cwd=tmp_path, check=False)
+    res = subprocess.run(
+        [sys.executable, str(ROOT / "eval" / "evaluate.py"), "planner.budget=-5", f"hydra.run.dir={out}"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        check=False,
+    )
     assert res.returncode != 0
     assert "planner.budget: -5 simulations is not a budget" in res.stderr + res.stdout
     assert not (out / "episodes.csv").exists()
 
 
-@pytest.mark.parametrize("override, message", [
-    ("planner.settings.selection=ucb2", "planner.settings.selection: 'ucb2' is not one of \\['ucb1', 'puct'\\]"),
-    ("planner.settings.final=mean", "planner.settings.final: 'mean' is not one of"),
-    ("backend=gpu", "backend: 'gpu' is not one of \\['auto', 'python', 'compiled'\\]"),
-])
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("planner.settings.selection=ucb2", "planner.settings.selection: 'ucb2' is not one of \\['ucb1', 'puct'\\]"),
+        ("planner.settings.final=mean", "planner.settings.final: 'mean' is not one of"),
+        ("backend=gpu", "backend: 'gpu' is not one of \\['auto', 'python', 'compiled'\\]"),
+    ],
+)
 def test_choice_rules(override, message):
     with pytest.raises(ConfigError, match=message):
         validate_config(composed("eval", [override]))

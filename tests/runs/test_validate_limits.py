@@ -27,18 +27,21 @@ def test_the_ceilings_themselves_are_budgets():
     assert parse_budget([MAX_BUDGET_SECONDS, MAX_BUDGET_SIMULATIONS], "b") == [3600.0, 10**9]
 
 
-@pytest.mark.parametrize("override, message", [
-    # defect: 1e9 is a float, so 10^9 seconds per decision, and the run hung
-    ("planner.budget=1e9", r"planner.budget: 1000000000.0 seconds per decision is above the ceiling of 3600 s"),
-    ("planner.budget=[10,3600.5]", r"planner.budget\[1\]: 3600.5 seconds per decision is above"),
-    ("planner.budget=1000000001", r"planner.budget: 1000000001 simulations per decision is above the ceiling"),
-    ("baselines.exact.budget=1e5", r"baselines.exact.budget: 100000.0 seconds"),
-    # defect: exploration=inf was accepted
-    ("planner.settings.exploration=inf", r"planner.settings.exploration: inf is not a finite number"),
-    ("planner.settings.exploration=nan", r"planner.settings.exploration: nan is not a finite number"),
-    ("baselines.exact.settings.exploration=-inf", r"baselines.exact.settings.exploration: -inf is not a finite"),
-    ("planner.settings.discount=inf", r"planner.settings.discount: inf is not a finite number"),
-])
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        # defect: 1e9 is a float, so 10^9 seconds per decision, and the run hung
+        ("planner.budget=1e9", r"planner.budget: 1000000000.0 seconds per decision is above the ceiling of 3600 s"),
+        ("planner.budget=[10,3600.5]", r"planner.budget\[1\]: 3600.5 seconds per decision is above"),
+        ("planner.budget=1000000001", r"planner.budget: 1000000001 simulations per decision is above the ceiling"),
+        ("baselines.exact.budget=1e5", r"baselines.exact.budget: 100000.0 seconds"),
+        # defect: exploration=inf was accepted
+        ("planner.settings.exploration=inf", r"planner.settings.exploration: inf is not a finite number"),
+        ("planner.settings.exploration=nan", r"planner.settings.exploration: nan is not a finite number"),
+        ("baselines.exact.settings.exploration=-inf", r"baselines.exact.settings.exploration: -inf is not a finite"),
+        ("planner.settings.discount=inf", r"planner.settings.discount: inf is not a finite number"),
+    ],
+)
 def test_budget_ceilings_and_non_finite_settings_name_the_key(override, message):
     with pytest.raises(ConfigError, match=message):
         validate_config(composed([override]))

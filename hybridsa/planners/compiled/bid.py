@@ -80,7 +80,7 @@ class BidSearch:
 
     def actions(self, i: int):
         L = self.lowered
-        return tuple(L.legal[i, :L.legal_count[i]].tolist())
+        return tuple(L.legal[i, : L.legal_count[i]].tolist())
 
     def id_of(self, key) -> int:
         return self._ids[key]
@@ -167,8 +167,9 @@ class CompiledBidSearch(CompiledMCTS):
     def __init__(self, search: BidSearch, settings, expected_rewards: bool = True, autonomy_rollout: bool = True):
         ev = PolicyTableRollout(search.route) if autonomy_rollout else None
         super().__init__(search, settings, evaluator=ev, capacity=256)
-        self._bonus = RowBonus(search.row_bonus, search.row_horizon, search.out_v, search.out_gate,
-                               bool(expected_rewards))
+        self._bonus = RowBonus(
+            search.row_bonus, search.row_horizon, search.out_v, search.out_gate, bool(expected_rewards)
+        )
 
     def _kernel_extras(self) -> tuple:
         """``(bonus, None)``: the kernel's step adds the rows' bonus and θ-expected rewards (kernel.py)."""

@@ -49,8 +49,10 @@ def guided_refusal(model, belief=None) -> str | None:
     except (ValueError, TypeError, KeyError, AttributeError) as err:
         return f"{type(model).__name__} does not lower ({err})"
     if L.hidden != "categorical" or not np.all(L.row_const):
-        return (f"{type(model).__name__} lowers with hidden kind {L.hidden!r}; node beliefs compile only for a "
-                "categorical hidden index with constant rows")
+        return (
+            f"{type(model).__name__} lowers with hidden kind {L.hidden!r}; node beliefs compile only for a "
+            "categorical hidden index with constant rows"
+        )
     if belief is not None and not isinstance(belief, CategoricalBelief):
         return f"node beliefs compile only for CategoricalBelief, not {type(belief).__name__}"
     return None
@@ -115,9 +117,17 @@ class CompiledGuidedMCTS(CompiledMCTS):
         TypeError: a model that does not compile guided (the reason is named).
     """
 
-    def __init__(self, model, settings: MCTSSettings | None = None,
-                 guide: GuideArrays | Callable[[], GuideArrays] | None = None, prior_mix: float = 0.0,
-                 rollout_steps: int = 0, capacity: int | None = None, memo_slots: int = 1 << 18, **overrides):
+    def __init__(
+        self,
+        model,
+        settings: MCTSSettings | None = None,
+        guide: GuideArrays | Callable[[], GuideArrays] | None = None,
+        prior_mix: float = 0.0,
+        rollout_steps: int = 0,
+        capacity: int | None = None,
+        memo_slots: int = 1 << 18,
+        **overrides,
+    ):
         reason = guided_refusal(model)
         if reason is not None:
             raise TypeError(f"compiled guided search: {reason}")
@@ -147,15 +157,19 @@ class CompiledGuidedMCTS(CompiledMCTS):
         L = self.lowered
         D = feats.size(L.num_hidden)
         if net.in_size != D or net.num_actions != L.num_actions or feats.state_table.shape[0] != L.num_states:
-            raise ValueError(f"the guide does not fit the model: the net takes {net.in_size} features and gives "
-                             f"{net.num_actions} logits, its state table has {feats.state_table.shape[0]} rows; the "
-                             f"model needs {D} features, {L.num_actions} actions and {L.num_states} states")
+            raise ValueError(
+                f"the guide does not fit the model: the net takes {net.in_size} features and gives "
+                f"{net.num_actions} logits, its state table has {feats.state_table.shape[0]} rows; the "
+                f"model needs {D} features, {L.num_actions} actions and {L.num_states} states"
+            )
         self._net = tuple(net)
-        self._feats = (np.ascontiguousarray(feats.state_table, dtype=np.float64), int(feats.max_togo),
-                       bool(feats.fixed_togo))
+        self._feats = (
+            np.ascontiguousarray(feats.state_table, dtype=np.float64),
+            int(feats.max_togo),
+            bool(feats.fixed_togo),
+        )
 
-    def plan(self, s: Hashable, belief: Belief, budget: Budget | float,
-             steps_left: int | None = None) -> PlanResult:
+    def plan(self, s: Hashable, belief: Belief, budget: Budget | float, steps_left: int | None = None) -> PlanResult:
         """As :meth:`CompiledMCTS.plan`; ``info`` adds ``net_calls`` (network evaluations so far) and
         ``net_forwards`` (forward passes so far; the rest were memo hits), as the Python guide's."""
         res = super().plan(s, belief, budget, steps_left)
@@ -167,8 +181,10 @@ class CompiledGuidedMCTS(CompiledMCTS):
         L, tree = self.lowered, self.tree
         probs = getattr(belief, "probs", None)
         if not isinstance(belief, CategoricalBelief) or probs.shape != (L.num_hidden,):
-            raise TypeError(f"compiled guided search needs a CategoricalBelief over {L.num_hidden} hidden states, "
-                            f"got {type(belief).__name__}")
+            raise TypeError(
+                f"compiled guided search needs a CategoricalBelief over {L.num_hidden} hidden states, "
+                f"got {type(belief).__name__}"
+            )
         tree.node_belief[0] = probs  # as the Python engine sets the root's belief at every plan
         if tree.fresh_root:
             if self.settings.selection == "puct":
@@ -190,5 +206,6 @@ class CompiledGuidedMCTS(CompiledMCTS):
         """``(None, guide)``: the network, its memo (grown when half full, so it is rebuilt per call) and counters
         (hybridsa/planners/compiled/guided_leaf.py)."""
         self._memo = grown(self._memo, self._memo_max)
-        return None, LoweredGuide(self._net, self._feats, self._memo, self._counts, self._out_p, self.prior_mix,
-                                  self.rollout_steps)
+        return None, LoweredGuide(
+            self._net, self._feats, self._memo, self._counts, self._out_p, self.prior_mix, self.rollout_steps
+        )

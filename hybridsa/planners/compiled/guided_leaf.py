@@ -62,8 +62,14 @@ class LoweredGuide(NamedTuple):
 def guide_scratch(guide, X):
     """The work arrays of one kernel call: ``(feat (D,), h (H,), h2 (H,), out (1 + A,), rb (X,), rb2 (X,))``."""
     W1, Wh = guide.net[0], guide.net[3]
-    return (np.empty(W1.shape[0]), np.empty(W1.shape[1]), np.empty(W1.shape[1]), np.empty(Wh.shape[1]),
-            np.empty(X), np.empty(X))
+    return (
+        np.empty(W1.shape[0]),
+        np.empty(W1.shape[1]),
+        np.empty(W1.shape[1]),
+        np.empty(Wh.shape[1]),
+        np.empty(X),
+        np.empty(X),
+    )
 
 
 @njit(cache=True)
@@ -85,12 +91,22 @@ def net_eval(net, feats, memo, counts, s, b, togo, feat, h, h2, out):
 
 
 @njit(cache=True)
-def net_rollout(guide, scratch, legal, legal_count, row_start, out_s2, out_x2, out_o, out_cum, out_reward, out_done, X,
-                A, bel, s2, x2, togo, depth, max_depth, gamma, rng):
+def net_rollout(guide, scratch, m, bel, s2, x2, togo, depth, max_depth, gamma, rng):
     """``NetValue``'s leaf with ``rollout_steps > 0``: greedy policy-head steps from ``(s2, x2)`` with the belief
     ``bel (X,)`` updated along, then the value head with the steps left (the kernel has just evaluated the net at
-    the new node into ``scratch``'s ``out``).  The model's arrays come one by one (ModelArrays' fields)."""
+    the new node into ``scratch``'s ``out``).  ``m`` is the ModelArrays (a rare call: ``rollout_steps > 0``)."""
     feat, h, h2, out, rb, rb2 = scratch
+    X, A, legal, legal_count, row_start, out_s2, out_x2, out_o = (
+        m.X,
+        m.A,
+        m.legal,
+        m.legal_count,
+        m.row_start,
+        m.out_s2,
+        m.out_x2,
+        m.out_o,
+    )
+    out_cum, out_reward, out_done = m.out_cum, m.out_reward, m.out_done
     net, feats, memo, counts = guide.net, guide.feats, guide.memo, guide.counts
     loc, scale = net[6], net[7]
     fixed = feats[2]
@@ -125,8 +141,9 @@ def net_rollout(guide, scratch, legal, legal_count, row_start, out_s2, out_x2, o
         if out_done[o_k]:
             ended = True
             break
-        if categorical_update(X, A, row_start, out_s2, out_x2, out_o, guide.out_p, rb, rs, ra, out_s2[o_k],
-                              out_o[o_k], rb2):
+        if categorical_update(
+            X, A, row_start, out_s2, out_x2, out_o, guide.out_p, rb, rs, ra, out_s2[o_k], out_o[o_k], rb2
+        ):
             for j in range(X):
                 rb[j] = rb2[j]
         rs, rx = out_s2[o_k], out_x2[o_k]

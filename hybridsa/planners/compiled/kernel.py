@@ -86,10 +86,43 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
     """
     # Fields are read into locals once: helpers take arrays (a NamedTuple handed to a helper at every step measured
     # 2-5x slower here: numba's reference counts of its arrays are not pruned in this loop).
-    (X, A, legal, legal_count, row_start, row_const, out_s2, out_x2, out_o, out_reward, out_done, out_cum,
-     out_term_start, term_coef, term_fac_start, fac_var, fac_pow, drift_act, drift_mu, drift_noise, level_group) = m
-    (node_visits, node_state, node_obs, node_next, edge_n, edge_q, child_head, child_dense, dense, count,
-     node_belief, edge_prior) = t
+    (
+        X,
+        A,
+        legal,
+        legal_count,
+        row_start,
+        row_const,
+        out_s2,
+        out_x2,
+        out_o,
+        out_reward,
+        out_done,
+        out_cum,
+        out_term_start,
+        term_coef,
+        term_fac_start,
+        fac_var,
+        fac_pow,
+        drift_act,
+        drift_mu,
+        drift_noise,
+        level_group,
+    ) = m
+    (
+        node_visits,
+        node_state,
+        node_obs,
+        node_next,
+        edge_n,
+        edge_q,
+        child_head,
+        child_dense,
+        dense,
+        count,
+        node_belief,
+        edge_prior,
+    ) = t
     kind, values, policy, cost, prior, net = ev
     has_prior = prior.shape[0] > 1  # a per-search PUCT prior table (S, K, A) instead of the uniform one
     lazy = kind == NET_TOGO  # values (and prior) computed on first read: NaN until then
@@ -274,8 +307,21 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
             if guide is not None:  # guided search (guided_leaf.py): the new node's belief, the net's prior and value
                 togo = max_depth if g_fixed else max_depth - depth  # fixed: a goal problem's net (Guide.togo)
                 if expanded:
-                    categorical_update(X, A, row_start, out_s2, out_x2, out_o, g_out_p, node_belief[node], s, a, s2, o,
-                                       node_belief[n_new])
+                    categorical_update(
+                        X,
+                        A,
+                        row_start,
+                        out_s2,
+                        out_x2,
+                        out_o,
+                        g_out_p,
+                        node_belief[node],
+                        s,
+                        a,
+                        s2,
+                        o,
+                        node_belief[n_new],
+                    )
                     bel = node_belief[n_new]
                 else:  # the node cap: the value head at the frontier node's belief
                     bel = node_belief[node]
@@ -285,8 +331,7 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
                 if g_rollout == 0:
                     leaf = g_out[0] * g_scale + g_loc
                 else:
-                    leaf = net_rollout(guide, scratch, legal, legal_count, row_start, out_s2, out_x2, out_o, out_cum,
-                                       out_reward, out_done, X, A, bel, s2, x2, togo, depth, max_depth, gamma, rng)
+                    leaf = net_rollout(guide, scratch, m, bel, s2, x2, togo, depth, max_depth, gamma, rng)
                 break
             left = max_depth - depth
             if kind == VALUE:

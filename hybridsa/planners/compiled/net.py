@@ -49,8 +49,9 @@ class LoweredNet(NamedTuple):
     scale: float
 
     @classmethod
-    def from_layers(cls, W: list, b: list, Wh: np.ndarray, bh: np.ndarray, relu: bool, loc: float,
-                    scale: float) -> LoweredNet:
+    def from_layers(
+        cls, W: list, b: list, Wh: np.ndarray, bh: np.ndarray, relu: bool, loc: float, scale: float
+    ) -> LoweredNet:
         """From per-layer weights ``W[l] (in, H)``, biases ``b[l] (H,)`` and the stacked heads
         ``Wh (H, 1 + A)``, ``bh (1 + A,)`` (the layout of ``hybridsa.learn.nets.NumpyNet``).
 
@@ -60,10 +61,17 @@ class LoweredNet(NamedTuple):
         if not W or len(W) != len(b):
             raise ValueError(f"a lowered net needs >= 1 layer and one bias per layer, got {len(W)} and {len(b)}")
         H = W[0].shape[1]
-        if any(w.shape[1] != H for w in W) or any(w.shape != (H, H) for w in W[1:]) or Wh.shape[0] != H \
-                or bh.shape != (Wh.shape[1],):
-            raise ValueError("a lowered net needs hidden layers of one width H and heads of shape (H, 1 + A): got "
-                             f"{[w.shape for w in W]}, heads {Wh.shape}, {bh.shape}")
+        if (
+            any(w.shape[1] != H for w in W)
+            or any(w.shape != (H, H) for w in W[1:])
+            or Wh.shape[0] != H
+            or bh.shape != (Wh.shape[1],)
+        ):
+            raise ValueError(
+                "a lowered net needs hidden layers of one width H and heads of shape (H, 1 + A): got "
+                f"{[w.shape for w in W]}, heads {Wh.shape}, {bh.shape}"
+            )
+
         def f64(v):
             return np.ascontiguousarray(v, dtype=np.float64)
 
@@ -162,8 +170,9 @@ def heads(Wh, bh, h, out, n):
 
 
 @njit(cache=True)
-def frozen_belief_tables(first, Wm, B, Wh, bh, relu, loc, scale, rows_s, rows_k, legal, legal_count, mix,
-                         values, prior, with_prior):
+def frozen_belief_tables(
+    first, Wm, B, Wh, bh, relu, loc, scale, rows_s, rows_k, legal, legal_count, mix, values, prior, with_prior
+):
     """The frozen-belief leaf's tables from each row's first-layer pre-activation (hybridsa/learn/root_leaf.py).
 
     Row r is the entry ``(rows_s[r], rows_k[r])``; ``first (R, H)`` its pre-activation (state, belief and
@@ -174,18 +183,21 @@ def frozen_belief_tables(first, Wm, B, Wh, bh, relu, loc, scale, rows_s, rows_k,
     """
     R, H = first.shape
     h, h2, out = np.empty(H), np.empty(H), np.empty(Wh.shape[1])
+    head = (Wm, B, Wh, bh, relu, loc, scale, mix)
     for r in range(R):
         for j in range(H):
             h[j] = first[r, j]
-        write_entry(h, h2, out, Wm, B, Wh, bh, relu, loc, scale, mix, legal, legal_count, values, prior,
-                    rows_s[r], rows_k[r], with_prior)
+        write_entry(h, h2, out, head, legal, legal_count, values, prior, rows_s[r], rows_k[r], with_prior)
 
 
 @njit(cache=True)
-def write_entry(h, h2, out, Wm, B, Wh, bh, relu, loc, scale, mix, legal, legal_count, values, prior, s, k,
-                with_prior):
+def write_entry(h, h2, out, head, legal, legal_count, values, prior, s, k, with_prior):
     """From the first layer's pre-activation ``h (H,)`` (``h2`` scratch, ``out (1 + A,)``): ``values[s, k]`` in
-    reward units and, ``with_prior``, ``prior[s, k]``, the masked policy softmax (:func:`masked_prior`)."""
+    reward units and, ``with_prior``, ``prior[s, k]``, the masked policy softmax (:func:`masked_prior`).
+
+    ``head`` is ``(Wm, B, Wh, bh, relu, loc, scale, mix)``: the later layers, the heads, the value scale and the
+    prior's uniform share."""
+    Wm, B, Wh, bh, relu, loc, scale, mix = head
     trunk_from_first(Wm, B, relu, h, h2)
     heads(Wh, bh, h, out, Wh.shape[1] if with_prior else 1)
     values[s, k] = out[0] * scale + loc
@@ -230,8 +242,17 @@ class LazyNetTable:
         WB: the first layer's belief rows, shape (B, H) (None: only ``hb`` set directly, no :meth:`begin`).
     """
 
-    def __init__(self, net: LoweredNet, SW: np.ndarray, KW: np.ndarray, hb: np.ndarray, num_actions: int,
-                 prior: bool, mix: float, WB: np.ndarray | None = None):
+    def __init__(
+        self,
+        net: LoweredNet,
+        SW: np.ndarray,
+        KW: np.ndarray,
+        hb: np.ndarray,
+        num_actions: int,
+        prior: bool,
+        mix: float,
+        WB: np.ndarray | None = None,
+    ):
         S, K = SW.shape[0], KW.shape[0]
         self.net, self.SW, self.KW = net, np.ascontiguousarray(SW, dtype=np.float64), np.ascontiguousarray(KW)
         self.hb = np.ascontiguousarray(hb, dtype=np.float64)
@@ -272,12 +293,25 @@ class LazyNetTable:
         """
         B = (2 + quantiles.shape[0]) * particles.shape[1] + 1
         if B != self.WB.shape[0]:
-            raise ValueError(f"particle features of {particles.shape[1]} dimensions and {quantiles.shape[0]} "
-                             f"quantiles have width {B}, the table's first layer takes {self.WB.shape[0]}")
+            raise ValueError(
+                f"particle features of {particles.shape[1]} dimensions and {quantiles.shape[0]} "
+                f"quantiles have width {B}, the table's first layer takes {self.WB.shape[0]}"
+            )
         if self._feat.shape[0] != B:
             self._feat = np.empty(B)
-        begin_search_particles(self.values, self.prior, self.written, self.nw, self.hb, self.net.B[0], self.WB,
-                               particles, weights, quantiles, self._feat)
+        begin_search_particles(
+            self.values,
+            self.prior,
+            self.written,
+            self.nw,
+            self.hb,
+            self.net.B[0],
+            self.WB,
+            particles,
+            weights,
+            quantiles,
+            self._feat,
+        )
 
     def arrays(self) -> tuple:
         """The kernel's tuple (:func:`fill_entry` unpacks it)."""
@@ -286,8 +320,19 @@ class LazyNetTable:
 
 
 #: the kernel's placeholder for evaluators without a lazy net table (the same array types)
-NO_NET = (np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(1), np.zeros((0, 1, 1)), np.zeros((1, 1)), np.zeros((1, 1)),
-          np.zeros(1), np.zeros(4), np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64), np.zeros((3, 1)))
+NO_NET = (
+    np.zeros((1, 1)),
+    np.zeros((1, 1)),
+    np.zeros(1),
+    np.zeros((0, 1, 1)),
+    np.zeros((1, 1)),
+    np.zeros((1, 1)),
+    np.zeros(1),
+    np.zeros(4),
+    np.zeros(1, dtype=np.int64),
+    np.zeros(1, dtype=np.int64),
+    np.zeros((3, 1)),
+)
 
 
 @njit(cache=True)
@@ -298,8 +343,8 @@ def fill_entry(net, values, prior, legal, legal_count, s, k):
     h, h2, out = scratch[0, :H], scratch[1, :H], scratch[2]
     for j in range(H):
         h[j] = SW[s, j] + KW[k, j] + hb[j]
-    write_entry(h, h2, out, Wm, B, Wh, bh, par[0] != 0.0, par[1], par[2], par[3], legal, legal_count, values, prior,
-                s, k, prior.shape[0] > 1)
+    head = (Wm, B, Wh, bh, par[0] != 0.0, par[1], par[2], par[3])
+    write_entry(h, h2, out, head, legal, legal_count, values, prior, s, k, prior.shape[0] > 1)
     if nw[0] < written.shape[0]:
         written[nw[0]] = s * values.shape[1] + k
         nw[0] += 1

@@ -29,8 +29,12 @@ def new_memo(slots: int, num_hidden: int, num_actions: int) -> tuple:
     is a memo that never stores (every evaluation runs the network)."""
     if slots < 1 or slots & (slots - 1):
         raise ValueError(f"memo slots must be a power of two >= 1, got {slots}")
-    return (np.zeros((slots, 2 + num_hidden)), np.zeros((slots, 1 + num_actions)), np.zeros(slots, dtype=np.bool_),
-            np.zeros(1, dtype=np.int64))
+    return (
+        np.zeros((slots, 2 + num_hidden)),
+        np.zeros((slots, 1 + num_actions)),
+        np.zeros(slots, dtype=np.bool_),
+        np.zeros(1, dtype=np.int64),
+    )
 
 
 @njit(cache=True)

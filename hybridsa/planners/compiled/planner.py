@@ -111,8 +111,15 @@ class CompiledMCTS:
         TypeError: a model without ``lower()``, an evaluator or prior without a compiled twin.
     """
 
-    def __init__(self, model, settings: MCTSSettings | None = None, evaluator=None, prior=None,
-                 capacity: int | None = None, **overrides):
+    def __init__(
+        self,
+        model,
+        settings: MCTSSettings | None = None,
+        evaluator=None,
+        prior=None,
+        capacity: int | None = None,
+        **overrides,
+    ):
         if settings is None:
             settings = MCTSSettings(**overrides)
         elif overrides:
@@ -130,8 +137,9 @@ class CompiledMCTS:
         self.evaluator.bind(model, self.discount, self.np_rng)
         ev = lower_evaluator(self.evaluator, self.lowered)
         if ev is None:
-            raise TypeError(f"evaluator {type(self.evaluator).__name__} has no compiled twin for "
-                            f"{type(model).__name__}")
+            raise TypeError(
+                f"evaluator {type(self.evaluator).__name__} has no compiled twin for {type(model).__name__}"
+            )
         self.prior = prior
         self._ev = ev
         self._m = self.lowered.arrays()
@@ -139,8 +147,9 @@ class CompiledMCTS:
         if cap is not None and cap < 1:
             raise ValueError(f"max_nodes must be >= 1 (the root), got {cap}")
         capacity = INITIAL_CAPACITY if capacity is None else int(capacity)
-        self.tree = CompiledTree(self.lowered.num_actions, self.lowered.num_observations,
-                                 capacity if cap is None else min(capacity, cap))
+        self.tree = CompiledTree(
+            self.lowered.num_actions, self.lowered.num_observations, capacity if cap is None else min(capacity, cap)
+        )
         self._max_nodes = _NO_CAP if cap is None else np.int64(cap)
         self._root_state: int | None = None
 
@@ -155,8 +164,7 @@ class CompiledMCTS:
         self.tree.clear()
         self.evaluator.prepare(self.lowered, self.settings.max_depth)
 
-    def plan(self, s: Hashable, belief: Belief, budget: Budget | float,
-             steps_left: int | None = None) -> PlanResult:
+    def plan(self, s: Hashable, belief: Belief, budget: Budget | float, steps_left: int | None = None) -> PlanResult:
         """Search from observable state ``s`` with hidden-state belief ``belief``.
 
         Args:
@@ -242,12 +250,28 @@ class CompiledMCTS:
                     batch = int(min(max(16, rate * min(TIME_SLICE, deadline - now)), 1 << 20))
         return sims
 
-    def _batch(self, s: int, xs: np.ndarray, th: np.ndarray, want: int, depth: int, gamma: float, c: float,
-               puct: bool) -> int:
+    def _batch(
+        self, s: int, xs: np.ndarray, th: np.ndarray, want: int, depth: int, gamma: float, c: float, puct: bool
+    ) -> int:
         """One kernel call: up to ``want`` simulations on root samples ``xs``, ``th``; returns how many ran."""
         bonus, guide = self._kernel_extras()
-        return simulate(self._m, self.tree.arrays(), self._ev, bonus, guide, s, xs, th, want, depth, gamma, c, puct,
-                        self._max_nodes, self._rng)
+        return simulate(
+            self._m,
+            self.tree.arrays(),
+            self._ev,
+            bonus,
+            guide,
+            s,
+            xs,
+            th,
+            want,
+            depth,
+            gamma,
+            c,
+            puct,
+            self._max_nodes,
+            self._rng,
+        )
 
     def _kernel_extras(self) -> tuple:
         """``(bonus, guide)`` of the next kernel call: None, None here; a bid search's RowBonus (bid.py) and guided
@@ -261,7 +285,7 @@ class CompiledMCTS:
             self.reset()
             return
         L = self.lowered
-        legal = L.legal[root_s, :L.legal_count[root_s]].tolist()
+        legal = L.legal[root_s, : L.legal_count[root_s]].tolist()
         try:
             o = L.state_id(o)
         except ValueError:  # not an observation of the lowered model: start afresh
@@ -281,7 +305,14 @@ class CompiledMCTS:
         L, tree = self.lowered, self.tree
         s = self._root_state
         # One compiled call: the dozen small numpy calls it replaces took ~60 µs of a cold decision.
-        action, value, q, visits = root_summary(tree.edge_n[0], tree.edge_q[0], L.legal[s], int(L.legal_count[s]),
-                                                L.num_actions, self.settings.final == "visits")
-        return PlanResult(int(action), q, visits, sims, seconds, float(value),
-                          {"tree_nodes": tree.num_nodes, "engine": "compiled"})
+        action, value, q, visits = root_summary(
+            tree.edge_n[0],
+            tree.edge_q[0],
+            L.legal[s],
+            int(L.legal_count[s]),
+            L.num_actions,
+            self.settings.final == "visits",
+        )
+        return PlanResult(
+            int(action), q, visits, sims, seconds, float(value), {"tree_nodes": tree.num_nodes, "engine": "compiled"}
+        )

@@ -21,6 +21,6 @@ def poly_at(out_term_start, term_coef, term_fac_start, fac_var, fac_pow, k, thet
         for f in range(term_fac_start[t], term_fac_start[t + 1]):
             p = fac_pow[f]
             v = theta[fac_var[f]]
-            c *= v if p == 1 else v ** p
+            c *= v if p == 1 else v**p
         total += c
     return total

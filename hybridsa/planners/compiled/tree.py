@@ -38,10 +38,16 @@ DENSE_MAX = 64
 
 _FIELDS = ("node_visits", "node_state", "node_obs", "node_next", "edge_n", "edge_q", "child_head", "child_dense")
 #: each field's value in a fresh node, and its dtype
-_INITIAL = {"node_visits": (0, np.int64), "node_state": (0, np.int64), "node_obs": (-1, np.int64),
-            "node_next": (-1, np.int32), "edge_n": (0, np.int64), "edge_q": (0.0, np.float64),
-            "child_head": (-1, np.int32), "child_dense": (-1, np.int32)}
-
+_INITIAL = {
+    "node_visits": (0, np.int64),
+    "node_state": (0, np.int64),
+    "node_obs": (-1, np.int64),
+    "node_next": (-1, np.int32),
+    "edge_n": (0, np.int64),
+    "edge_q": (0.0, np.float64),
+    "child_head": (-1, np.int32),
+    "child_dense": (-1, np.int32),
+}
 
 
 class TreeArrays(NamedTuple):
@@ -67,6 +73,7 @@ class TreeArrays(NamedTuple):
 #: the node_belief / edge_prior of a tree without them (never read: the kernel reads them for guided search only)
 NO_NODE_TABLE = np.zeros((1, 1))
 
+
 class CompiledTree:
     """Owns the tree arrays; the kernel works on :meth:`arrays`.
 
@@ -85,8 +92,16 @@ class CompiledTree:
 
     def _alloc(self, n: int) -> None:
         A, Z = self.num_actions, self.num_observations
-        shapes = {"node_visits": (n,), "node_state": (n,), "node_obs": (n,), "node_next": (n,), "edge_n": (n, A),
-                  "edge_q": (n, A), "child_head": (n, A), "child_dense": (n, A, Z) if self.dense else (1, 1, 1)}
+        shapes = {
+            "node_visits": (n,),
+            "node_state": (n,),
+            "node_obs": (n,),
+            "node_next": (n,),
+            "edge_n": (n, A),
+            "edge_q": (n, A),
+            "child_head": (n, A),
+            "child_dense": (n, A, Z) if self.dense else (1, 1, 1),
+        }
         for f in _FIELDS:
             fill, dtype = _INITIAL[f]
             setattr(self, f, np.full(shapes[f], fill, dtype=dtype))
@@ -135,8 +150,19 @@ class CompiledTree:
 
     def arrays(self) -> TreeArrays:
         """The tree's arrays by name (:class:`TreeArrays`), as the kernel reads them."""
-        return TreeArrays(self.node_visits, self.node_state, self.node_obs, self.node_next, self.edge_n, self.edge_q,
-                          self.child_head, self.child_dense, self.dense, self.count, *self._node_tables())
+        return TreeArrays(
+            self.node_visits,
+            self.node_state,
+            self.node_obs,
+            self.node_next,
+            self.edge_n,
+            self.edge_q,
+            self.child_head,
+            self.child_dense,
+            self.dense,
+            self.count,
+            *self._node_tables(),
+        )
 
     def _node_tables(self) -> tuple[np.ndarray, np.ndarray]:
         """``(node_belief, edge_prior)``: placeholders here; GuidedTree's real ones."""
