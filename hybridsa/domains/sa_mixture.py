@@ -26,11 +26,11 @@ Def. 6) and the simplex HP²-MDP.
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Sequence
 
 import numpy as np
 
+from hybridsa.models.memo import per_model
 from hybridsa.models.mixture import dirichlet_hidden, mixture_hppmdp
 from hybridsa.models.momdp import SOSAS, Operator, StateSpace
 from hybridsa.types import ModelError, Problem
@@ -223,11 +223,6 @@ def lincomb_sosas(num_tasks: int = 6, robot_cost: float = 2.0, fail_penalty: flo
     ).compile()
 
 
-# The SO-SAS of a lincomb problem, one per problem model: the planner (``mcts(model=...)``) and its
-# belief (``PlannerConfig.belief``) must share it, and eval builds both every episode.
-_SOSAS_OF: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
 def lincomb_sosas_model(problem: Problem):
     """The SO-SAS (:func:`lincomb_sosas`) of a :func:`make_lincomb_problem` problem, for
     ``planners.factory.mcts(model=...)``: the same chain, the human MC_1 *or* MC_2.
@@ -238,10 +233,9 @@ def lincomb_sosas_model(problem: Problem):
     params = problem.info.get("lincomb")
     if params is None:
         raise ModelError(f"lincomb_sosas_model needs a make_lincomb_problem problem, got {problem.name!r}")
-    model = _SOSAS_OF.get(problem.model)
-    if model is None:
-        model = _SOSAS_OF[problem.model] = lincomb_sosas(**params)
-    return model
+    # One per problem model: the planner (``mcts(model=...)``) and its belief (``PlannerConfig.belief``) must share
+    # it, and eval builds both every episode.
+    return per_model(problem.model, "lincomb_sosas", lambda: lincomb_sosas(**params))
 
 
 def lincomb_sosas_belief(problem: Problem, seed: int = 0):

@@ -23,12 +23,11 @@ state), which is the reference the compiled table is tested against.
 
 from __future__ import annotations
 
-import weakref
-
 import numpy as np
 
 from hybridsa.beliefs.particles import ParticleBelief, quantile_levels
 from hybridsa.learn.guide import Guide
+from hybridsa.models.memo import per_model
 from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
 
 
@@ -332,7 +331,6 @@ def reachable_layers(lowered, s0: int, depth: int) -> list[np.ndarray]:
 # Reachable layers per (lowered model, root, depth): an episode asks the same few roots again; the
 # state-feature table per model: encoding all 10,648 joint states costs ~0.1 s, once.
 _LAYERS: dict = {}
-_STATE_TABLES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _layers(lowered, s0: int, depth: int) -> list[np.ndarray]:
@@ -347,26 +345,18 @@ def _layers(lowered, s0: int, depth: int) -> list[np.ndarray]:
 
 def _state_table(model, lowered, encoder) -> np.ndarray:
     """The encoder's state features of every lowered id, shape (S, S_f), memoised per model."""
-    key = (encoder.state_size, lowered.num_states)
-    try:
-        cached = _STATE_TABLES.get(model)
-    except TypeError:
-        cached = None
-    if cached is not None and cached[0] == key:
-        return cached[1]
-    decode = lowered.state_decoder
-    if lowered.state_encoder is not None and decode is None:
-        raise TypeError(
-            "RootNetValue needs the model states of the lowered ids: this lowered model has a "
-            "state_encoder but no state_decoder"
-        )
-    states = range(lowered.num_states) if decode is None else (decode(i) for i in range(lowered.num_states))
-    table = np.stack([encoder.state_part(s) for s in states])
-    try:
-        _STATE_TABLES[model] = (key, table)
-    except TypeError:
-        pass
-    return table
+
+    def compute() -> np.ndarray:
+        decode = lowered.state_decoder
+        if lowered.state_encoder is not None and decode is None:
+            raise TypeError(
+                "RootNetValue needs the model states of the lowered ids: this lowered model has a "
+                "state_encoder but no state_decoder"
+            )
+        states = range(lowered.num_states) if decode is None else (decode(i) for i in range(lowered.num_states))
+        return np.stack([encoder.state_part(s) for s in states])
+
+    return per_model(model, ("state_table", encoder.state_size, lowered.num_states), compute)
 
 
 _BLAS = None

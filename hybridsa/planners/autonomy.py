@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from hybridsa.models.mdp import TabularMDP
-from hybridsa.planners.memo import per_model
+from hybridsa.models.memo import per_model
 from hybridsa.planners.value_iteration import finite_horizon, value_iteration
 
 

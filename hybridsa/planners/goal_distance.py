@@ -19,8 +19,8 @@ from collections import deque
 
 import numpy as np
 
+from hybridsa.models.memo import per_model
 from hybridsa.planners.evaluators import LeafEvaluator
-from hybridsa.planners.memo import per_model
 
 
 def support_distances(model) -> np.ndarray:

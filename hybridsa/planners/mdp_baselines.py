@@ -14,8 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from hybridsa.models.mdp import TabularMDP
+from hybridsa.models.memo import per_model  # the runner builds a policy per episode: solve once per model
 from hybridsa.models.momdp import CompiledSOSAS
-from hybridsa.planners.memo import per_model  # the runner builds a policy per episode: solve once per model
 from hybridsa.planners.value_iteration import value_iteration
 
 

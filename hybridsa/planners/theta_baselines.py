@@ -26,14 +26,13 @@ Shapes: ``S`` states, ``A`` actions, ``H`` steps (the problem's ``max_steps``), 
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
 
 from hybridsa.models.mdp import TabularMDP
+from hybridsa.models.memo import cached, per_model
 from hybridsa.planners.factory import budgetless
-from hybridsa.planners.memo import per_model
 from hybridsa.planners.value_iteration import finite_horizon
 from hybridsa.types import PlanResult
 
@@ -345,9 +344,6 @@ class _TablePlanner:
         return PlanResult(a, np.full(self.num_actions, np.nan), visits, 0, 0.0)
 
 
-_BLIND: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
 class ThetaBlindPlanner(_TablePlanner):
     """The θ-blind baseline: ignores every observation.
 
@@ -365,19 +361,20 @@ class ThetaBlindPlanner(_TablePlanner):
             raise ValueError(f"ThetaBlindPlanner mode must be 'prior_mean', 'plugin' or 'stationary', got {mode!r}")
         self.mode, self.num_draws, self.seed = mode, int(num_draws), int(seed)
         # The runner may build a planner per episode: solve once per (model, settings).
-        self._key = (mode, self.num_draws, self.seed, self.horizon)
-        self.table = _BLIND.setdefault(problem.model, {}).get(self._key)
+        self._key = ("theta_blind", mode, self.num_draws, self.seed, self.horizon)
+        self.table = cached(problem.model, self._key)  # solved by an earlier planner of this model, or None
 
     def _solve(self) -> np.ndarray:
         # At the first plan, not at construction: the stationary search takes minutes on the SeaGrid
         # strait, and configs are built (e.g. checked) far more often than they are run.
         problem = self.problem
-        if self.mode == "prior_mean":
-            table = optimal_table(problem.model, prior_mean_theta(problem), self.horizon)
-        else:
-            table = best_blind_draws(problem, self.num_draws, self.seed)[1][self.mode]
-        _BLIND[problem.model][self._key] = table
-        return table
+
+        def solve() -> np.ndarray:
+            if self.mode == "prior_mean":
+                return optimal_table(problem.model, prior_mean_theta(problem), self.horizon)
+            return best_blind_draws(problem, self.num_draws, self.seed)[1][self.mode]
+
+        return per_model(problem.model, self._key, solve)
 
     def plan(self, s, belief=None, budget=None, steps_left=None) -> PlanResult:
         if self.table is None:

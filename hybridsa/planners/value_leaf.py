@@ -21,10 +21,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from hybridsa.models.memo import per_model
 from hybridsa.planners.evaluators import ValueTable
 from hybridsa.planners.factory import mcts
 from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.memo import per_model
 from hybridsa.planners.value_iteration import finite_horizon, value_iteration
 from hybridsa.types import Problem
 

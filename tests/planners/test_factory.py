@@ -5,9 +5,9 @@ from dataclasses import replace
 import pytest
 
 from hybridsa.domains.tiger import make_tiger_problem
+from hybridsa.models.memo import cached, per_model
 from hybridsa.planners.factory import mcts
 from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.memo import per_model
 
 
 class Unlowered:
@@ -60,4 +60,5 @@ def test_per_model_memo_computes_once_and_skips_unreferenceable_keys():
     m, calls = M(), []
     assert per_model(m, "k", lambda: calls.append(1) or 7) == 7
     assert per_model(m, "k", lambda: calls.append(1) or 8) == 7 and calls == [1]
+    assert cached(m, "k") == 7 and cached(m, "other") is None and cached(3, "k") is None
     assert per_model(3, "k", lambda: 9) == 9  # an int cannot be weakly referenced: computed, not cached

@@ -22,11 +22,11 @@ in any process, and planners may interleave freely.
 from __future__ import annotations
 
 import time
-import weakref
 from collections.abc import Hashable
 
 import numpy as np
 
+from hybridsa.models.memo import per_model
 from hybridsa.planners.compiled.evaluators import lower_evaluator
 from hybridsa.planners.compiled.kernel import simulate
 from hybridsa.planners.compiled.rng import new_state
@@ -45,26 +45,13 @@ INITIAL_CAPACITY = 4096
 _NO_CAP = np.int64(2**62)
 
 
-# Lowering walks every row in Python (~10 ms for the UAV): do it once per model object.  Models
-# are not mutated after construction, so a cached LoweredModel stays valid; weak keys let
-# models be collected.
-_LOWERED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
 def _lowered(model):
+    """``model.lower()``, once per model object (None without ``lower``).  Why once: lowering walks every row in
+    Python (~10 ms for the UAV); models are not mutated after construction, so the LoweredModel stays valid."""
     lower = getattr(model, "lower", None)
     if lower is None:
         return None
-    try:
-        return _LOWERED[model]
-    except (KeyError, TypeError):  # TypeError: not weak-referenceable or unhashable
-        pass
-    lowered = lower()
-    try:
-        _LOWERED[model] = lowered
-    except TypeError:
-        pass
-    return lowered
+    return per_model(model, "lowered", lower)
 
 
 #: ``model.lower()`` memoised per model object (None for a model without ``lower()``); guided search shares it.
