@@ -158,7 +158,7 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
         while True:
             # --- the action: the tree policy, or the evaluator's rollout policy past the leaf
             i = 0
-            if in_tree:
+            if guide is not None or in_tree:  # guided search never leaves the tree (numba drops the test)
                 st = node_state[node]
                 k = legal_count[st]
                 if puct:
@@ -267,12 +267,12 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
             depth += 1
             s2, x2 = out_s2[o_k], out_x2[o_k]
             # --- hidden dynamics after the step (skipped when nothing follows it)
-            if (drifts or leveled) and not out_done[o_k] and depth < max_depth:
+            if guide is None and (drifts or leveled) and not out_done[o_k] and depth < max_depth:
                 if drifts and drift_act[a]:
                     drift_theta(theta, drift_mu[s, a], drift_noise, z_buf, rng)
                 if leveled and level_group[a] >= 0:
                     x2 = draw_level(theta, (level_group[a] * X + x) * X, X, rng)
-            if not in_tree:  # rollout phase
+            if guide is None and not in_tree:  # rollout phase (never in guided search)
                 leaf += disc * rew
                 if out_done[o_k] or depth >= max_depth:
                     break
