@@ -17,7 +17,7 @@ from omegaconf import DictConfig
 from hybridsa.experiments.config import register_configs
 from hybridsa.experiments.run import run, smallest_zero_regret_budget, zero_regret_margin
 from hybridsa.experiments.run_lock import RunDirInUse, check_not_locked, unwritable_reason
-from hybridsa.runs.validate import ConfigError, validate_config
+from hybridsa.runs.validate import ConfigError, check_domain, validate_config
 
 CONF_DIR = str(Path(__file__).resolve().parents[2] / "conf")
 register_configs()
@@ -30,6 +30,8 @@ def report(cfg: DictConfig, summary: dict, out: str) -> None:
             f"  {row['planner']:>14s} {row['setting']}  mean={row['mean']:9.3f}  "
             f"95% CI [{row['ci95_low']:.3f}, {row['ci95_high']:.3f}]  n={row['n']}"
         )
+    for skip in summary.get("skipped", []):
+        print(f"  {skip['planner']:>14s} skipped: {skip['reason']}")
     print(f"results written to {out} (episodes.csv, summary.json, {summary['experiment']}.png)")
     for ref in summary.get("reference", []):
         print(
@@ -45,13 +47,19 @@ class RunDirCheck(Callback):
     """Refuse an output directory that cannot be written, or that another eval run holds, in one line.
 
     Runs at Hydra's ``on_run_start`` / ``on_multirun_start`` (conf/eval.yaml ``hydra.callbacks``): before
-    Hydra creates the directory, opens its job log there and writes ``.hydra/``. Without it a read-only
+    Hydra creates the directory, opens its job log there and writes ``.hydra/``.  A single run also checks the
+    domain's inputs there (:func:`hybridsa.runs.validate.check_domain`: a missing or malformed ``.pomdp`` file); a
+    sweep's jobs check theirs in :func:`hybridsa.experiments.run.run`, since a sweep may set the file per job. Without it a read-only
     directory ends in Hydra's "Unable to configure handler 'file'" with the cause buried, and a second
     run into a busy directory would overwrite the first one's ``.hydra/`` files before :func:`run` refuses it.
     """
 
     def on_run_start(self, config: DictConfig, **kwargs) -> None:
         _refuse_output_dir("hydra.run.dir", config.hydra.run.dir, locked_too=True)
+        try:  # a missing or malformed domain input (a .pomdp file) is refused before the directory exists too
+            check_domain(config)
+        except ConfigError as err:
+            sys.exit(f"config error: {err}")
 
     def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
         _refuse_output_dir("hydra.sweep.dir", config.hydra.sweep.dir, locked_too=False)

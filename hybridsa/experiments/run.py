@@ -29,9 +29,9 @@ from hybridsa.experiments.results import (
 from hybridsa.experiments.run_lock import lock_run_dir
 from hybridsa.planners.exact import ExactSolver
 from hybridsa.runs.episodes import run_episode
-from hybridsa.runs.factory import build_planner, planner_belief
+from hybridsa.runs.factory import build_planner, has_guard, planner_belief, unfit_reason
 from hybridsa.runs.seeds import eval_episode_seed, init_worker
-from hybridsa.runs.validate import validate_config
+from hybridsa.runs.validate import check_domain, validate_config
 from hybridsa.types import Budget, Problem
 
 log = logging.getLogger(__name__)
@@ -47,11 +47,13 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
         the summary dict (also written to ``summary.json``); the figure goes beside it.
 
     Raises:
-        ConfigError: a bad config value, or a checkpoint a row loads is missing (nothing written yet).
+        ConfigError: a bad config value, a missing or malformed domain input (a ``.pomdp`` file), or a checkpoint
+            a row loads is missing (nothing written yet).
         RunDirInUse: another run holds ``output_dir``.
         ValueError: ``output_dir`` holds episodes of a different config (or checkpoint content).
     """
     validate_config(cfg)
+    check_domain(cfg)  # a missing or malformed input file: a config error, nothing written
     if cfg.experiment.reference not in (None, "exact"):
         raise ValueError(f"experiment.reference must be null or 'exact', got {cfg.experiment.reference!r}")
     checkpoints = checkpoint_hashes(cfg)  # before the lock: a missing net is a config error, nothing written
@@ -65,7 +67,7 @@ def _run_locked(cfg: DictConfig, out: Path, checkpoints: dict) -> dict:
     check_fingerprint(cfg, out, checkpoints)
     episodes = EpisodesFile(out / "episodes.csv")
     exp = cfg.experiment.name
-    jobs, references = [], []
+    jobs, references, skipped = [], [], []
     for point, pcfg_root, named in grid_points(cfg):
         if cfg.experiment.reference == "exact":
             problem = instantiate(pcfg_root.domain.factory)
@@ -78,7 +80,13 @@ def _run_locked(cfg: DictConfig, out: Path, checkpoints: dict) -> dict:
                     "entries": solver.num_entries,
                 }
             )
-        for key, pcfg, budgets in planner_rows(pcfg_root):
+        rows, unfit = runnable_rows(pcfg_root)
+        for key, pcfg, reason in unfit:
+            log.warning("%s (%s) skipped on %s: %s", key, pcfg.name, pcfg_root.domain.name, reason)
+            skipped.append(
+                {"domain": pcfg_root.domain.name, "setting": named, "row": key, "planner": pcfg.name, "reason": reason}
+            )
+        for key, pcfg, budgets in rows:
             for budget in budgets:
                 setting = dict(named, **({"budget": budget} if budget is not None else {}))
                 for i in range(cfg.eval.episodes):
@@ -100,6 +108,8 @@ def _run_locked(cfg: DictConfig, out: Path, checkpoints: dict) -> dict:
     summary["plot"] = OmegaConf.to_container(cfg.experiment.plot)
     if references:
         add_regret(summary, references, episodes.rows)
+    if skipped:
+        summary["skipped"] = skipped
     write_summary(out / "summary.json", summary)
     plot_summary(summary, out / f"{exp}.png")
     return summary
@@ -129,6 +139,37 @@ def worker_count(requested: int, jobs: int, cpus: int | None = None) -> int:
 _PROBLEMS: dict[str, Problem] = {}  # per process: domain config (YAML) -> built Problem
 
 
+def problem_of(root: DictConfig) -> Problem:
+    """The Problem of ``root.domain``, built once per process and domain config."""
+    key = OmegaConf.to_yaml(root.domain)
+    problem = _PROBLEMS.get(key)
+    if problem is None:
+        problem = _PROBLEMS[key] = instantiate(root.domain.factory)
+    return problem
+
+
+def runnable_rows(root: DictConfig) -> tuple[list, list]:
+    """The rows of :func:`~hybridsa.experiments.grid.planner_rows` at one point, split by their size guards.
+
+    Returns:
+        ``(rows, unfit)``: the ``(key, planner config, budgets)`` rows whose guard accepts the problem (or that have
+        none), and ``(key, planner config, reason)`` for the others (hybridsa/planners/factory.py, ``guarded``:
+        the exact solver on a large file).  The problem is built only when some row has a guard.
+    """
+    rows = planner_rows(root)
+    if not any(has_guard(pcfg) for _, pcfg, _ in rows):
+        return rows, []
+    problem = problem_of(root)
+    keep, unfit = [], []
+    for key, pcfg, budgets in rows:
+        reason = unfit_reason(pcfg, problem)
+        if reason is None:
+            keep.append((key, pcfg, budgets))
+        else:
+            unfit.append((key, pcfg, reason))
+    return keep, unfit
+
+
 def episode_row(
     exp: str, root: DictConfig, pcfg: DictConfig, budget, setting: dict, seed: int, max_steps: int | None = None
 ) -> dict:
@@ -137,10 +178,7 @@ def episode_row(
     ``max_steps`` cuts the episode short (the smoke test, hybridsa/experiments/smoke.py): the planner is built for
     the problem as configured, and only the episode it acts in stops earlier.
     """
-    key = OmegaConf.to_yaml(root.domain)
-    problem = _PROBLEMS.get(key)
-    if problem is None:
-        problem = _PROBLEMS[key] = instantiate(root.domain.factory)
+    problem = problem_of(root)
     planner = build_planner(pcfg, problem, seed=seed * 7919 + 1)
     if pcfg.belief is not None:
         problem = _with_prior(problem, planner_belief(pcfg, problem, seed=seed * 7919 + 2))

@@ -4,7 +4,10 @@ A config test that only composes an experiment does not build or run its planner
 first decision (a kernel that fails to type, a checkpoint that is not there) went unseen.  :func:`smoke_experiment`
 runs each row as ``eval/evaluate.py`` does (:func:`hybridsa.experiments.run.episode_row`), at a tiny budget and for a
 few decisions, first on the engine ``backend=auto`` picks, then on ``backend=python`` for every row that ran
-compiled.  A crash names the experiment, the row and the back end.
+compiled.  A crash names the experiment, the row and the back end.  An experiment on the user's own ``.pomdp`` file
+(``domain.factory.path`` left for the command line, ``experiment=pomdp_file``) runs on the bundled Tiger file
+(:data:`SMOKE_FILE`), and a row that its size guard skips on the problem (hybridsa/planners/factory.py, ``guarded``)
+is skipped here too.
 
     python -m hybridsa.experiments.smoke [NAME ...]     # every experiment when no name is given
 """
@@ -17,11 +20,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hydra import compose, initialize_config_dir
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from hybridsa.experiments.config import register_configs
 from hybridsa.experiments.grid import grid_points, planner_rows
-from hybridsa.experiments.run import episode_row
+from hybridsa.experiments.run import episode_row, runnable_rows
 from hybridsa.runs.schema import REPO_ROOT
 from hybridsa.runs.validate import validate_config
 
@@ -30,6 +33,8 @@ CONF_DIR = REPO_ROOT / "conf"
 SIMULATIONS, SECONDS = 4, 0.002
 #: decisions per smoke episode
 DECISIONS = 3
+#: the file an experiment whose ``domain.factory.path`` is left missing runs on
+SMOKE_FILE = "bundled:tiger.pomdp"
 
 
 class SmokeFailure(RuntimeError):
@@ -52,10 +57,16 @@ def experiment_names(conf_dir: Path = CONF_DIR) -> list[str]:
 
 
 def compose_experiment(name: str, overrides: tuple[str, ...] = ()) -> DictConfig:
-    """The eval config of ``experiment=name`` with ``overrides``, validated as ``eval/evaluate.py`` does."""
+    """The eval config of ``experiment=name`` with ``overrides``, validated as ``eval/evaluate.py`` does.
+
+    A ``domain.factory.path`` that neither the experiment nor ``overrides`` sets becomes :data:`SMOKE_FILE`.
+    """
     register_configs()
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose("eval", overrides=[f"experiment={name}", *overrides])
+        factory = cfg.domain.factory
+        if OmegaConf.is_missing(factory, "path"):
+            cfg = compose("eval", overrides=[f"experiment={name}", *overrides, f"domain.factory.path={SMOKE_FILE}"])
     validate_config(cfg)
     return cfg
 
@@ -90,7 +101,7 @@ def smoke_experiment(
     for backend in ("auto", "python"):
         cfg = compose_experiment(name, (*overrides, f"backend={backend}"))
         _, root, named = next(iter(grid_points(cfg)))
-        for key, pcfg, budgets in planner_rows(root):
+        for key, pcfg, budgets in runnable_rows(root)[0]:
             if compiled_rows is not None and key not in compiled_rows:
                 continue  # on python: only the rows that auto lowered
             budget = _tiny(budgets[0])

@@ -192,6 +192,32 @@ def bundled(name: str) -> Path:
     return p
 
 
+def _file_path(path: str) -> Path:
+    """A ``make_file_problem`` path: ``"bundled:NAME"`` is a file of hybridsa/domains/data, anything else a path."""
+    return bundled(path.split(":", 1)[1]) if str(path).startswith("bundled:") else Path(path)
+
+
+def check_file_inputs(path, form: str = "auto", tolerance: float = DEFAULT_TOLERANCE, **_) -> tuple[str, str] | None:
+    """``make_file_problem``'s inputs checked before a run: ``("path", why)`` when the file is missing, unreadable or
+    malformed (the reader's message names the file and the line), else None.
+
+    The file is read in full (a few seconds for the largest published files), so that a malformed one is refused
+    before any run directory is written.
+    """
+    try:
+        p = _file_path(str(path))
+    except FileNotFoundError as err:
+        return "path", str(err)
+    if not p.is_file():
+        full = "" if p.is_absolute() else f" ({p.resolve()})"  # a relative path is read from the working directory
+        return "path", f"no such .pomdp file: {path}{full}"
+    try:
+        read_pomdp(p, tolerance, form)
+    except (OSError, ValueError) as err:  # CassandraFormatError and ModelError are ValueErrors
+        return "path", str(err)
+    return None
+
+
 def make_file_problem(
     path: str,
     max_steps: int = 100,
@@ -205,7 +231,7 @@ def make_file_problem(
         path: a file path, or ``"bundled:NAME"`` for a file in hybridsa/domains/data.
         max_steps: episode cut-off (file POMDPs are continuing; reaching it is no failure).
     """
-    p = bundled(path.split(":", 1)[1]) if path.startswith("bundled:") else Path(path)
+    p = _file_path(path)
     pf = read_pomdp(p, tolerance, form)
     cum = np.cumsum(pf.start)
     cum[-1] = 1.0
@@ -220,3 +246,6 @@ def make_file_problem(
         finite_horizon=finite_horizon,
         info={"file": str(p), "states": len(pf.start)},
     )
+
+
+make_file_problem.check_inputs = check_file_inputs  # hybridsa.runs.validate.check_domain calls it before a run

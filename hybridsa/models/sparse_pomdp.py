@@ -206,6 +206,16 @@ class SparsePOMDP:
         """``(table (1, A), counts (1,))`` of legal actions, for vectorised rollouts."""
         return legal_table(self._actions, self.num_actions)
 
+    def lower(self):
+        """This model as arrays for the compiled search (family "tabular", hidden kind "categorical").
+
+        The rows are :meth:`step`'s joint outcomes in the same order and with the same cumulative
+        probabilities, built with numpy from the CSR tables (hybridsa/models/sparse_lowering.py).
+        """
+        from hybridsa.models.sparse_lowering import lower_sparse
+
+        return lower_sparse(self)
+
     # ----- explicit model (beliefs) -----
     def transition_block(self, a: int) -> sp.csr_matrix:
         """P(x' | x, a) as CSR (X, X) (cached)."""

@@ -6,7 +6,9 @@ under ``factory._target_``; :func:`hybridsa.runs.factory.build_planner` calls it
 the config's typed :class:`~hybridsa.planners.mcts.MCTSSettings` with the planner's seed set.
 
 A factory whose planner ignores budgets (a fixed policy, the exact solver) is marked with
-:func:`budgetless`, so experiments do not sweep budgets over it.
+:func:`budgetless`, so experiments do not sweep budgets over it.  A factory whose planner fits only some problems
+(the exact solver, QMDP) may carry a size guard (:func:`guarded`): an experiment then skips the row, saying why,
+where the guard refuses the problem (``conf/experiment/pomdp_file.yaml``: any file).
 """
 
 from __future__ import annotations
@@ -14,9 +16,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import replace
 
-from hybridsa.planners.exact import ExactPlanner
+from hybridsa.planners.exact import ExactPlanner, ExactSolver, ExactTooLarge, NotExplicit
 from hybridsa.planners.mcts import MCTS, MCTSSettings
 from hybridsa.planners.policies import PolicyPlanner
+from hybridsa.planners.qmdp import MAX_BYTES as QMDP_MAX_BYTES
+from hybridsa.planners.qmdp import QMDPPlanner, mdp_arrays, q_bytes
 from hybridsa.types import Problem
 
 
@@ -24,6 +28,17 @@ def budgetless(factory: Callable) -> Callable:
     """Mark a factory whose planners do not search (they take no budget)."""
     factory.uses_budget = False
     return factory
+
+
+def guarded(check: Callable[..., str | None]) -> Callable[[Callable], Callable]:
+    """Give a factory a size guard: ``check(problem, **factory_kwargs)`` returns why its planner cannot run on
+    ``problem`` (a sentence), or None.  :func:`hybridsa.runs.factory.unfit_reason` calls it."""
+
+    def mark(factory: Callable) -> Callable:
+        factory.fits = check
+        return factory
+
+    return mark
 
 
 BACKENDS = ("auto", "python", "compiled")
@@ -116,7 +131,78 @@ def fixed_policy(problem: Problem, seed: int, settings: MCTSSettings, policy: Ca
     return PolicyPlanner(problem.model, policy(model=problem.model), seed=seed)
 
 
+def _joint_states(model) -> int:
+    return int(getattr(model, "num_states", 1)) * int(getattr(model, "num_hidden", 1))
+
+
+def exact_fits(
+    problem: Problem,
+    max_entries: int = 2_000_000,
+    max_states: int | None = None,
+    max_horizon: int | None = None,
+    **_,
+) -> str | None:
+    """Why :func:`exact` cannot run on ``problem``, or None; only with a guard asked for (``max_states`` or
+    ``max_horizon`` set), so that an unguarded exact row still fails loudly, as before.
+
+    Cheap tests first (joint states S * X <= ``max_states``, horizon ``max_steps <= max_horizon``), then the solve
+    itself up to ``max_entries`` belief-tree entries: a small file can still have a belief tree that does not fit.
+    """
+    if max_states is None and max_horizon is None:
+        return None
+    n, h = _joint_states(problem.model), problem.max_steps
+    if max_states is not None and n > max_states:
+        return f"{n} states, over max_states={max_states}"
+    if max_horizon is not None and h > max_horizon:
+        return f"horizon {h}, over max_horizon={max_horizon}"
+    try:
+        ExactSolver(problem.model, problem.initial_state, problem.prior, h, max_entries)
+    except (ExactTooLarge, NotExplicit) as err:
+        return str(err)
+    return None
+
+
 @budgetless
-def exact(problem: Problem, seed: int, settings: MCTSSettings, max_entries: int = 2_000_000) -> ExactPlanner:
-    """The Bayes-optimal finite-horizon policy (horizon: the problem's ``max_steps``)."""
+@guarded(exact_fits)
+def exact(
+    problem: Problem,
+    seed: int,
+    settings: MCTSSettings,
+    max_entries: int = 2_000_000,
+    max_states: int | None = None,
+    max_horizon: int | None = None,
+) -> ExactPlanner:
+    """The Bayes-optimal finite-horizon policy (horizon: the problem's ``max_steps``).
+
+    ``max_states`` and ``max_horizon`` only feed the size guard (:func:`exact_fits`).
+    """
     return ExactPlanner(problem.model, horizon=problem.max_steps, max_entries=max_entries)
+
+
+def qmdp_horizon(problem: Problem) -> int | None:
+    """QMDP's horizon on ``problem``: its ``max_steps`` when it has a finite horizon (or no discount), else None
+    (the discounted infinite-horizon MDP: a continuing problem cut off at ``max_steps`` is not a finite-horizon one)."""
+    if problem.finite_horizon or problem.model.discount >= 1.0:
+        return problem.max_steps
+    return None
+
+
+def qmdp_fits(problem: Problem, max_bytes: int = QMDP_MAX_BYTES, **_) -> str | None:
+    """Why :func:`qmdp` cannot run on ``problem`` (not a tabular POMDP; Q tables over ``max_bytes``), or None."""
+    try:
+        mdp_arrays(problem.model)
+    except TypeError as err:
+        return str(err)
+    need = q_bytes(problem.model, qmdp_horizon(problem))
+    if need > max_bytes:
+        return f"its Q tables need {need / 2**20:.0f} MiB, over max_bytes={max_bytes / 2**20:.0f} MiB"
+    return None
+
+
+@budgetless
+@guarded(qmdp_fits)
+def qmdp(
+    problem: Problem, seed: int, settings: MCTSSettings, max_bytes: int = QMDP_MAX_BYTES, epsilon: float = 1e-9
+) -> QMDPPlanner:
+    """QMDP on the problem's model (TabularPOMDP or SparsePOMDP; horizon: :func:`qmdp_horizon`)."""
+    return QMDPPlanner(problem.model, qmdp_horizon(problem), epsilon=epsilon, max_bytes=max_bytes)

@@ -53,6 +53,22 @@ def uses_budget(pcfg: Mapping | DictConfig) -> bool:
     return getattr(factory_target(pcfg), "uses_budget", True)
 
 
+def has_guard(pcfg: Mapping | DictConfig) -> bool:
+    """Whether the config's factory carries a size guard (:func:`hybridsa.planners.factory.guarded`)."""
+    return getattr(factory_target(pcfg), "fits", None) is not None
+
+
+def unfit_reason(pcfg: Mapping | DictConfig, problem: Problem) -> str | None:
+    """Why the planner of ``pcfg`` cannot run on ``problem`` (its factory's size guard, called with the factory's
+    keyword arguments as configured), or None: it fits, or its factory has no guard."""
+    guard = getattr(factory_target(pcfg), "fits", None)
+    if guard is None:
+        return None
+    spec = dict(_plain(pcfg["factory"]))
+    spec.pop("_target_")
+    return guard(problem, **spec)
+
+
 def build_planner(pcfg: Mapping | DictConfig, problem: Problem, seed: int, **runtime):
     """Build the planner of config ``pcfg`` for ``problem`` with its own ``seed``.
 

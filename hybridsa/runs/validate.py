@@ -147,3 +147,44 @@ def validate_config(cfg: DictConfig, prefix: str = "") -> None:
 def rule(**meta) -> dict:
     """Field metadata for :func:`validate_config`: ``field(default=20, metadata=rule(ge=1))``."""
     return meta
+
+
+def check_domain(cfg: DictConfig) -> None:
+    """Check the domain's factory arguments before a run writes anything: every mandatory one is given, and the
+    inputs it reads are there and well formed.
+
+    The factory (``domain.factory._target_``) may declare ``check_inputs(**kwargs) -> (argument, problem) | None``
+    (:func:`hybridsa.io.cassandra.check_file_inputs`: the ``.pomdp`` file is read, so a malformed one is refused
+    here, naming its line).  Why here: Hydra creates the run directory before the run builds the problem, so a
+    missing or malformed file would otherwise leave an empty run directory behind.
+
+    Raises:
+        ConfigError: naming the key (``domain.factory.path``) and the problem.
+    """
+    from hydra.utils import get_method
+
+    domain = cfg.get("domain")
+    factory = domain.get("factory") if isinstance(domain, DictConfig) else None
+    if not isinstance(factory, DictConfig):
+        return
+    name = domain.get("name", "?") if not OmegaConf.is_missing(domain, "name") else "?"
+    for key in factory:
+        if OmegaConf.is_missing(factory, key):
+            raise ConfigError(
+                f"domain.factory.{key}: missing; the domain {name!r} needs it (add domain.factory.{key}=...)"
+            )
+    if "_target_" not in factory:
+        return
+    try:
+        target = get_method(factory._target_)
+    except Exception as err:  # Hydra wraps what the import raised; the run would fail on it later, less clearly
+        raise ConfigError(f"domain.factory._target_: cannot import {factory._target_!r}: {err}") from err
+    check = getattr(target, "check_inputs", None)
+    if check is None:
+        return
+    kwargs = OmegaConf.to_container(factory, resolve=True)
+    kwargs.pop("_target_")
+    bad = check(**kwargs)
+    if bad is not None:
+        key, problem = bad
+        raise ConfigError(f"domain.factory.{key}: {problem}")

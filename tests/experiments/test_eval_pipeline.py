@@ -35,11 +35,18 @@ def test_every_domain_and_experiment_config_instantiates():
             built[key] = instantiate(factory)
         return built[key]
 
+    def with_file(overrides):
+        """The config; a domain that reads the user's .pomdp file (pomdp_file) gets the bundled Tiger file."""
+        cfg = compose_eval(overrides)
+        if OmegaConf.is_missing(cfg.domain.factory, "path"):
+            cfg = compose_eval([*overrides, "domain.factory.path=bundled:tiger.pomdp"])
+        return cfg
+
     for domain in sorted(p.stem for p in Path(CONF, "domain").glob("*.yaml")):
-        problem = problem_of(compose_eval([f"domain={domain}"]).domain.factory)
+        problem = problem_of(with_file([f"domain={domain}"]).domain.factory)
         assert problem.max_steps >= 1, domain
     for exp in sorted(p.stem for p in Path(CONF, "experiment").glob("*.yaml")):
-        cfg = compose_eval([f"experiment={exp}"])
+        cfg = with_file([f"experiment={exp}"])
         assert cfg.experiment.name
         problem = problem_of(cfg.domain.factory)
         for pcfg in [cfg.planner, *cfg.baselines.values()]:
