@@ -33,6 +33,11 @@ Measured per (family, N, t):
   the speedup; ``ms/upd`` in the table is that sum / t);
 * sample time: wall time of ``belief.sample(rng, 1000)`` on the belief after t observations.
 
+Both times are, per seed, the smallest of ``--timing-repeats`` identical runs (default 3 with ``--quick``,
+else 1), for the polynomial belief and for the particle beliefs at the M the search settled on (the search
+itself times each M once); then the median over seeds.  The machine's CPU cores are shared, and one
+burst of other work can inflate a ~10 ms polynomial run several times over.
+
 Particles (WeightedParticles = BAMCP-G, ParticleFilter = BAMCP-PF with ESS-triggered resampling)
 search M over a geometric grid for the smallest M whose median error over the seeds is at most
 ``max(polynomial error, 0.01)``.  One run of t_max updates serves every t (the checkpoints are
@@ -42,6 +47,12 @@ search stops after ``--search-budget`` seconds (marked ``budget`` / ``>M``).
 Last line printed: ``speedup_at_N3=<particle time / polynomial time at equal error, separable,
 t = 50>``, where particle time is that of the faster particle belief at its M*; when neither
 reaches the target the largest M run is used and the value is a lower bound (the JSON says so).
+
+Polynomial backends (``--backend``): ``compiled`` (numba kernels, PolynomialBelief's default) or
+``python`` (the numpy reference) for the rows, errors and speedup; ``both`` (default) uses compiled and
+also times the python backend on the same data (table column ``py ms/upd``, the line
+``speedup_at_N3_python=`` and a table of per-update times on a 2-D degree-12 group).  Before any timing
+each backend runs a few warm-up updates, so loading (or compiling) the kernels is not counted.
 
     python benchmarks/belief_scaling.py --quick      # N = 1..4, t = 10, 50, 5 seeds (~2 min)
     python benchmarks/belief_scaling.py              # N = 1..6, t = 10, 50, 200, 20 seeds (~35 min)
@@ -247,6 +258,22 @@ def track(belief, t_run: int, checkpoints, ref: np.ndarray, rng, sample_ok=lambd
     return out
 
 
+def retime(runs: list[dict], make, t_run: int, checkpoints, refs: list, seeds, repeats: int, sample_ok=None) -> None:
+    """Run each seed's track ``repeats - 1`` more times (``make(seed)`` builds a fresh, identically seeded
+    belief) and keep, per seed and checkpoint, the smallest update and sample times.  The two CPU cores of
+    the benchmark machine are shared: a burst of other work inflates one ~10 ms polynomial run several times
+    over; the minimum of a few runs is the time the code itself takes.  Applied alike to every belief."""
+    for _ in range(repeats - 1):
+        for run, seed, ref in zip(runs, seeds, refs):
+            again = track(
+                make(seed), t_run, checkpoints, ref, np.random.default_rng(seed), sample_ok or (lambda b: True)
+            )
+            for t, row in again.items():
+                for key in ("update_s", "sample_s"):
+                    if row[key] is not None and run[t][key] is not None:
+                        run[t][key] = min(run[t][key], row[key])
+
+
 def _median(rows: list[dict], key: str):
     vals = [r[key] for r in rows if r.get(key) is not None]
     return float(np.median(vals)) if vals else None
@@ -258,7 +285,9 @@ def _median(rows: list[dict], key: str):
 MCMC_WORK_LIMIT = 2e10
 
 
-def polynomial_belief(family: str, n: int, data: dict, t_max: int, dense_limit: int) -> tuple[PolynomialBelief, dict]:
+def polynomial_belief(
+    family: str, n: int, data: dict, t_max: int, dense_limit: int, backend: str = "compiled"
+) -> tuple[PolynomialBelief, dict]:
     """The exact belief for ``family`` and how it is configured (cap only where the size demands it)."""
     size = int(np.prod(degrees(family, n, data, t_max) + 1))
     capped = family == "coupled" and size > dense_limit
@@ -275,6 +304,7 @@ def polynomial_belief(family: str, n: int, data: dict, t_max: int, dense_limit: 
         degree_cap=CAP if capped else None,
         reduce_method="ols",
         sampler_settings=settings,
+        backend=backend,
     )
     return b, {
         "capped": capped,
@@ -289,11 +319,17 @@ def poly_sample_ok(b: PolynomialBelief) -> bool:
     return sum(p.coeffs.size for p in signed) * 37_000 <= MCMC_WORK_LIMIT
 
 
-def run_polynomial(family, n, datas, refs, checkpoints, seeds, dense_limit) -> dict:
+def run_polynomial(family, n, datas, refs, checkpoints, seeds, dense_limit, backend="compiled", repeats=1) -> dict:
     per_seed, info = [], None
     for seed in seeds:
-        b, info = polynomial_belief(family, n, datas[seed], checkpoints[-1], dense_limit)
+        b, info = polynomial_belief(family, n, datas[seed], checkpoints[-1], dense_limit, backend)
         per_seed.append(track(b, checkpoints[-1], checkpoints, refs[seed], np.random.default_rng(seed), poly_sample_ok))
+    if repeats > 1 and not info["capped"]:  # (capped runs cost ~1 s per update at N = 6)
+
+        def make(seed):
+            return polynomial_belief(family, n, datas[seed], checkpoints[-1], dense_limit, backend)[0]
+
+        retime(per_seed, make, checkpoints[-1], checkpoints, [refs[s] for s in seeds], seeds, repeats, poly_sample_ok)
     out = {}
     for t in checkpoints:
         rows = [r[t] for r in per_seed]
@@ -306,8 +342,54 @@ def run_polynomial(family, n, datas, refs, checkpoints, seeds, dense_limit) -> d
             "min_coeff": min(r["min_coeff"] for r in rows),
             "sampling": rows[0]["sampling"],
             "seeds": len(rows),
+            "backend": backend,
             **info,
         }
+    return out
+
+
+def warm_up(backend: str) -> float:
+    """Load (or compile) what the timed polynomial runs use: factored and merged updates, an OLS-capped
+    dense group, moments, mixture draws.  Returns its wall time in seconds."""
+    start = time.perf_counter()
+    lik = FactoredPoly([((0, 1), BernsteinPoly.linear(0.1, [0.3, 0.4]))], 3)
+    sep = FactoredPoly([((i,), BernsteinPoly([0.2, 0.7])) for i in range(3)], 3)
+    b = PolynomialBelief("box", 3, groups=[(0,), (1,), (2,)], degree_cap=2, reduce_method="ols", backend=backend)
+    for poly in (sep, sep, lik, lik, lik):
+        b = b.condition(poly)
+        b.mean()
+    PolynomialBelief("box", 3, groups=[(0,), (1,), (2,)], backend=backend).condition(sep).sample(
+        np.random.default_rng(0), 10
+    )
+    return time.perf_counter() - start
+
+
+def backend_times(reps: int = 3, updates: int = 30) -> list[dict]:
+    """Per-update time of both backends on a 2-D degree-12 group (benchmark cap): the product alone
+    (degree 12 -> 13), and with the cap reducing every update by OLS or by the positive NNLS projection."""
+    rng = np.random.default_rng(0)
+    liks = []
+    for i in range(12 + 1 + updates):
+        lin = BernsteinPoly.linear(0.1, rng.uniform(0.1, 0.4, 2))
+        liks.append(lin if i % 2 else 1.0 - lin)
+    out = []
+    for cap, method in ((None, None), (CAP, "ols"), (CAP, "positive")):
+        row = {"case": "2-D degree 12, " + ("product only" if cap is None else f"cap {cap}, {method} reduction")}
+        for backend in ("python", "compiled"):
+            best = math.inf
+            for _ in range(reps):
+                b = PolynomialBelief("box", 2, degree_cap=cap, reduce_method=method or "ols", backend=backend)
+                for poly in liks[:12]:
+                    b = b.condition(poly)
+                if cap is not None:
+                    b = b.condition(liks[12])  # at the cap from here on: every update reduces
+                start = time.perf_counter()
+                for poly in liks[13:]:
+                    nb = b.condition(poly)
+                    b = b if cap is None else nb  # product only: always from the same degree-12 belief
+                best = min(best, (time.perf_counter() - start) / updates)
+            row[f"{backend}_us"] = 1e6 * best
+        out.append(row)
     return out
 
 
@@ -338,7 +420,7 @@ def search_particles(kind, family, n, datas, refs, checkpoints, targets, args) -
     """
     seeds, half = list(range(args.seeds)), args.seeds // 2 + 1
     result, curve, start = {}, [], time.perf_counter()
-    last = {}
+    last, runs_at = {}, {}
     for m in args.grid:
         open_t = [t for t in checkpoints if t not in result]
         if not open_t:
@@ -361,6 +443,7 @@ def search_particles(kind, family, n, datas, refs, checkpoints, targets, args) -
             # More than half the seeds miss every open target: the median cannot reach it at this M.
             if all(sum(r[t]["err"] > targets[t] for r in runs) >= half for t in open_t):
                 break
+        runs_at[m] = (runs, t_run)
         for t in open_t:
             rows = [r[t] for r in runs]
             row = {
@@ -383,6 +466,20 @@ def search_particles(kind, family, n, datas, refs, checkpoints, targets, args) -
     for t in checkpoints:
         if t not in result:
             result[t] = {**last[t], "reached": False, "budget": False}
+    if args.repeats > 1:  # the reported rows' times: the per-seed minimum of repeated runs, as for the polynomial
+        for m in sorted({row["M"] for row in result.values()}):
+            runs, t_run = runs_at[m]
+            if len(runs) != len(seeds):
+                continue
+
+            def make(seed, m=m):
+                return particle_belief(kind, family, datas[seed], m, seed, args)
+
+            retime(runs, make, t_run, checkpoints, [refs[s] for s in seeds], seeds, args.repeats)
+            for t, row in result.items():
+                if row["M"] == m and t <= t_run:
+                    rows = [r[t] for r in runs]
+                    row.update(update_s=_median(rows, "update_s"), sample_s=_median(rows, "sample_s"))
     return result, curve
 
 
@@ -395,19 +492,23 @@ def _fmt(x, spec=".2g", none="-"):
 
 
 def table(rows: list[dict]) -> str:
+    py = any(r.get("polynomial_python") for r in rows)  # --backend both: the reference's time too
     head = (
-        f"{'family':9s} {'N':>2s} {'t':>4s} | {'poly size':>9s} {'err':>8s} {'ms/upd':>8s} {'sum s':>8s} "
-        f"{'smp1k ms':>8s} | "
+        f"{'family':9s} {'N':>2s} {'t':>4s} | {'poly size':>9s} {'err':>8s} {'ms/upd':>8s} "
+        + (f"{'py ms/upd':>9s} " if py else "")
+        + f"{'sum s':>8s} {'smp1k ms':>8s} | "
         + " | ".join(f"{k[:2]}: {'M*':>8s} {'err':>7s} {'ms/upd':>8s} {'sum s':>8s} {'smp1k ms':>8s}" for k in KINDS)
     )
     lines = [head, "-" * len(head)]
     for r in rows:
         p = r["polynomial"]
         size = f"{p['coeffs']}{'c' if p['capped'] else ''}"
+        q = r.get("polynomial_python")
+        pcell = f"{_fmt(None if q is None else 1e3 * q['update_s'] / r['t'], '.3g'):>9s} " if py else ""
         cells = [
             (
                 f"{r['family']:9s} {r['N']:>2d} {r['t']:>4d} | {size:>9s} {_fmt(p['err'], '.1e'):>8s} "
-                f"{_fmt(1e3 * p['update_s'] / r['t'], '.3g'):>8s} {_fmt(p['update_s'], '.3g'):>8s} "
+                f"{_fmt(1e3 * p['update_s'] / r['t'], '.3g'):>8s} {pcell}{_fmt(p['update_s'], '.3g'):>8s} "
                 f"{_fmt(None if p['sample_s'] is None else 1e3 * p['sample_s'], '.3g', 'n/m'):>8s}"
             )
         ]
@@ -425,21 +526,21 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def speedup(rows: list[dict], n: int = 3, t: int = 50) -> tuple[float, str]:
+def speedup(rows: list[dict], n: int = 3, t: int = 50, key: str = "polynomial") -> tuple[float, str]:
+    """Particle time / polynomial time (``rows[...][key]``, the primary backend by default) at equal error."""
     r = next((r for r in rows if r["family"] == "separable" and r["N"] == n and r["t"] == t), None)
-    if r is None:
+    if r is None or not r.get(key):
         return math.nan, f"separable N={n}, t={t} not measured"
     cands = [(r[k]["update_s"], k, r[k]) for k in KINDS if r.get(k)]
     reached = [c for c in cands if c[2]["reached"]]
     if reached:
         best = min(reached)
-        return best[0] / r["polynomial"][
-            "update_s"
-        ], f"{best[1]} at M={best[2]['M']} reaches err<={best[2]['target']:.3g}"
+        return best[0] / r[key]["update_s"], f"{best[1]} at M={best[2]['M']} reaches err<={best[2]['target']:.3g}"
     best = max(cands)  # neither reached: the time at the largest M run, a lower bound on the ratio
-    return best[0] / r["polynomial"][
-        "update_s"
-    ], f"lower bound: no particle belief reached the target; {best[1]} at M={best[2]['M']}"
+    return (
+        best[0] / r[key]["update_s"],
+        f"lower bound: no particle belief reached the target; {best[1]} at M={best[2]['M']}",
+    )
 
 
 def write_json(path: str, payload: dict) -> None:
@@ -542,6 +643,19 @@ def parse(argv=None) -> argparse.Namespace:
     ap.add_argument(
         "--search-budget", type=float, help="seconds per particle M search before its next M starts (default 120)"
     )
+    ap.add_argument(
+        "--backend",
+        choices=("compiled", "python", "both"),
+        default="both",
+        help="PolynomialBelief backend of the rows; 'both' (default): compiled, with the python backend timed too",
+    )
+    ap.add_argument(
+        "--timing-repeats",
+        dest="repeats",
+        type=int,
+        help="runs per seed whose smallest update/sample time is reported, for every belief (default 3 with "
+        "--quick, else 1; the particle search itself times once)",
+    )
     ap.add_argument("--out", help="results JSON (default benchmarks/results/belief_scaling[_quick].json)")
     ap.add_argument("--png", help="figure path (default: --out with .png)")
     ap.add_argument("--report", metavar="JSON", help="only re-print the table and redraw the figure of a results file")
@@ -555,6 +669,7 @@ def parse(argv=None) -> argparse.Namespace:
         "m_max": 1e5 if q else 1e6,
         "m_per_decade": 1 if q else 2,
         "search_budget": 12.0 if q else 120.0,
+        "repeats": 3 if q else 1,
     }
     for k, v in defaults.items():
         if getattr(args, k) is None:
@@ -574,11 +689,17 @@ def main(argv=None) -> dict:
             payload = json.load(f)
         plot(payload["rows"], payload["config"]["t"], os.path.splitext(args.report)[0] + ".png")
         print(table(payload["rows"]))
+        if payload.get("speedup_at_N3_python") is not None:
+            print(f"speedup_at_N3_python={payload['speedup_at_N3_python']:.4g}")
         print(f"speedup_at_N3={payload['speedup_at_N3']:.4g}")
         return payload
     cps, t_max, rows, curves = args.t, args.t[-1], [], []
     wall = time.perf_counter()
     print(f"# belief_scaling: N={args.n} t={cps} seeds={args.seeds} M grid={args.grid}", flush=True)
+    primary = "python" if args.backend == "python" else "compiled"
+    backends = [primary] + (["python"] if args.backend == "both" else [])
+    warm = {b: warm_up(b) for b in backends}
+    print("# warm-up (kernel load or compile) before timing: " + ", ".join(f"{b} {s:.2f}s" for b, s in warm.items()))
     for fam in args.families:
         for n in args.n:
             seeds = list(range(args.seeds))
@@ -588,7 +709,17 @@ def main(argv=None) -> dict:
             ref_s = time.perf_counter() - start
             size = int(np.prod(degrees(fam, n, datas[0], t_max) + 1))
             poly_seeds = seeds[: args.poly_dense_seeds] if fam == "coupled" and size > args.dense_limit else seeds
-            poly = run_polynomial(fam, n, datas, refs, cps, poly_seeds, args.dense_limit)
+            poly = run_polynomial(fam, n, datas, refs, cps, poly_seeds, args.dense_limit, primary, args.repeats)
+            ref_poly = None
+            if args.backend == "both":
+                ref_poly = run_polynomial(
+                    fam, n, datas, refs, cps, poly_seeds, args.dense_limit, "python", args.repeats
+                )
+                print(
+                    f"{fam} N={n}: python backend "
+                    + ", ".join(f"t={t}: {ref_poly[t]['err']:.1e} ({ref_poly[t]['update_s']:.3g}s)" for t in cps),
+                    flush=True,
+                )
             targets = {t: max(poly[t]["err"], 0.01) for t in cps}
             print(
                 f"{fam} N={n}: reference {ref_s:.2f}s, polynomial err "
@@ -607,16 +738,22 @@ def main(argv=None) -> dict:
                         "t": t,
                         "target": targets[t],
                         "polynomial": poly[t],
+                        **({"polynomial_python": ref_poly[t]} if ref_poly else {}),
                         **{k: part[k][t] for k in KINDS},
                     }
                 )
     ratio, note = speedup(rows)
+    ratio_py = speedup(rows, key="polynomial_python")[0] if args.backend == "both" else None
+    btimes = backend_times() if args.backend == "both" else []
     payload = {
         "config": {k: v for k, v in vars(args).items()},
         "rows": rows,
         "curves": curves,
         "speedup_at_N3": ratio,
         "speedup_note": note,
+        "speedup_at_N3_python": ratio_py,
+        "warm_up_s": warm,
+        "backend_times": btimes,
         "wall_s": time.perf_counter() - wall,
         "reference": {
             "separable": "exact rational arithmetic (Python integers / Fractions)",
@@ -633,7 +770,21 @@ def main(argv=None) -> dict:
         f"M* '>M': target not reached up to M ('b>M': search time budget hit first); particle target = max(polynomial error, 0.01); "
         f"wall {payload['wall_s']:.0f}s; {note})"
     )
+    if btimes:
+        print("\nper-update time by PolynomialBelief backend (best of 3 runs of 30 updates):")
+        for r in btimes:
+            print(
+                f"  {r['case']:42s} python {r['python_us']:9.1f} us  compiled {r['compiled_us']:9.1f} us  "
+                f"({r['python_us'] / r['compiled_us']:.1f}x)"
+            )
+        sep = next((r for r in rows if r["family"] == "separable" and r["N"] == 3 and r["t"] == cps[-1]), None)
+        if sep is not None:
+            c, p = (1e6 * sep[k]["update_s"] / sep["t"] for k in ("polynomial", "polynomial_python"))
+            case = f"separable N=3, t={sep['t']} (median of seeds)"
+            print(f"  {case:42s} python {p:9.1f} us  compiled {c:9.1f} us  ({p / c:.1f}x)")
     print(f"wrote {args.out} and {args.png}")
+    if ratio_py is not None:
+        print(f"speedup_at_N3_python={ratio_py:.4g}")
     print(f"speedup_at_N3={ratio:.4g}")
     return payload
 

@@ -5,6 +5,7 @@ defaults:
   - planner: pomcp
   - _self_
   - experiment: tiger   # after _self_, so an experiment may set its own eval.episodes (quick protocol)
+  - belief: null        # belief=particles: the main planner's belief (conf/belief/; null: as the planner says)
 
 # The trained network of every planner that uses one (pomcp_guided, net_greedy): one override,
 # checkpoint=PATH, sets it for all of them.

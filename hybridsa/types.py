@@ -101,9 +101,12 @@ class Model(Protocol):
 class Belief(Protocol):
     """An immutable distribution over the hidden part ``x``; the engines' root sampler.
 
-    Root sampling (both engines) calls ``sample(rng, n)``.  A belief may also offer the compiled engine's fast path
-    ``sample_arrays(rng, n)``: the same draws as kernel arrays, for a model lowered with an ``array_encoder``
-    (hybridsa/models/lowered.py ``sample_root``; the BA-MOMDP belief), so no Python object is built per sample.
+    Root sampling (the Python engine) calls ``sample(rng, n)``.  The compiled engine first asks for
+    ``lower_root()``: the belief as a mixture table (hybridsa/beliefs/mixture_table.py) from which the kernel draws
+    each simulation's hidden index or θ itself (the categorical, particle and polynomial beliefs; None when it has
+    none).  Otherwise it takes ``sample_arrays(rng, n)`` where the model is lowered with an ``array_encoder`` (the
+    BA-MOMDP belief: the same draws as ``sample``, as kernel arrays) or ``sample`` (hybridsa/models/lowered.py
+    ``sample_root``).
     The leaf evaluator and prior plug-ins are in hybridsa/planners/plugins.py.
     """
 

@@ -8,6 +8,7 @@ from hybridsa.beliefs.dirichlet_samples import BAMOMDPSample, TransitionSample
 from hybridsa.beliefs.particles import ParticleFilter, WeightedParticles, project_simplex, systematic_resample
 from hybridsa.beliefs.polynomial import PolynomialBelief, ReductionReport, SamplerSettings
 from hybridsa.beliefs.sparse_categorical import SparseCategoricalBelief
+from hybridsa.beliefs.state_particles import StateParticles
 
 __all__ = [
     "BAMOMDPBelief",
@@ -21,6 +22,7 @@ __all__ = [
     "ReductionReport",
     "SamplerSettings",
     "SparseCategoricalBelief",
+    "StateParticles",
     "TransitionSample",
     "WeightedParticles",
     "certify_range",

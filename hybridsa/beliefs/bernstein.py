@@ -37,7 +37,7 @@ from scipy.special import gammaln, xlog1py, xlogy
 DOMAINS = ("box", "simplex")
 # Above this log-magnitude the scaled (binomial * coefficient) convolution could overflow float64,
 # so the product switches to the hypergeometric-weight shift-add, which never forms binomials.
-_MAX_LOG_SCALE = 600.0
+MAX_LOG_SCALE = 600.0
 _EVAL_CHUNK = 2_000_000  # max elements of the (points x basis) work array per chunk
 
 
@@ -51,7 +51,7 @@ def _check_domain(domain: str, dim: int) -> None:
 
 
 @functools.lru_cache(maxsize=256)
-def _log_scale(domain: str, shape: tuple[int, ...]) -> np.ndarray:
+def log_scale(domain: str, shape: tuple[int, ...]) -> np.ndarray:
     """log of the basis normalisers: sum_i log C(n_i, k_i) (box) or log multinomial (simplex).
 
     Invalid simplex entries (sum of indices > n) are -inf.  Returned array is read-only.
@@ -122,6 +122,18 @@ class BernsteinPoly:
             raise ValueError("Bernstein coefficients must be finite")
         c.setflags(write=False)
         self._c, self.domain, self.dim = c, domain, int(dim)
+
+    @classmethod
+    def _trusted(cls, coeffs: np.ndarray, domain: str, dim: int) -> BernsteinPoly:
+        """Wrap a kernel's output without copying or validating (``backend="compiled"``).
+
+        ``coeffs`` must be a fresh float64 C-contiguous array of this domain's layout, finite, with zero
+        simplex padding, referenced nowhere else (it is made read-only here).
+        """
+        coeffs.setflags(write=False)
+        p = object.__new__(cls)
+        p._c, p.domain, p.dim = coeffs, domain, dim
+        return p
 
     # ------------------------------------------------------------------ constructors
     @classmethod
@@ -292,7 +304,7 @@ class BernsteinPoly:
             logb = logb + term.reshape((len(th),) + tuple(-1 if a == ax else 1 for a in range(len(shape))))
         rest = np.maximum(n - tot, 0)
         logb = logb + xlogy(rest[None], th[:, -1].reshape((-1,) + (1,) * len(shape)))
-        logb = logb + _log_scale("simplex", shape)[None]
+        logb = logb + log_scale("simplex", shape)[None]
         b = np.exp(logb)  # -inf (invalid entries) -> 0
         return np.tensordot(b, c, axes=(list(range(1, c.ndim + 1)), list(range(c.ndim))))
 
@@ -340,7 +352,7 @@ class BernsteinPoly:
         other = self._coerce(other)
         if other is NotImplemented:
             return other
-        return BernsteinPoly(_product(self._c, other._c, self.domain), self.domain, self.dim)
+        return BernsteinPoly(bernstein_product(self._c, other._c, self.domain), self.domain, self.dim)
 
     __rmul__ = __mul__
 
@@ -363,7 +375,7 @@ class BernsteinPoly:
         ones = np.ones(tuple(t - c + 1 for t, c in zip(target, cur)))
         if self.domain == "simplex":
             ones = np.where(valid_mask("simplex", ones.shape), ones, 0.0)
-        return BernsteinPoly(_product(self._c, ones, self.domain), self.domain, self.dim)
+        return BernsteinPoly(bernstein_product(self._c, ones, self.domain), self.domain, self.dim)
 
     def to_monomials(self, tol: float = 0.0) -> dict[tuple[int, ...], float]:
         """Monomial coefficients ``{exponent tuple: beta}`` (seed form; may be ill-conditioned).
@@ -377,7 +389,7 @@ class BernsteinPoly:
             for ax, s in enumerate(a.shape):
                 a = np.moveaxis(np.tensordot(_bern_to_mono(s - 1), a, axes=([1], [ax])), 0, ax)
             return {tuple(int(i) for i in idx): float(a[idx]) for idx in np.ndindex(a.shape) if abs(a[idx]) > tol}
-        ls = _log_scale("simplex", self._c.shape)
+        ls = log_scale("simplex", self._c.shape)
         return {k: v * math.exp(ls[k[:-1]]) for k, v in self.terms() if abs(v) > tol}
 
     def __repr__(self):
@@ -418,7 +430,7 @@ def _bern_to_mono(n: int) -> np.ndarray:
     return out
 
 
-def _product(a: np.ndarray, b: np.ndarray, domain: str) -> np.ndarray:
+def bernstein_product(a: np.ndarray, b: np.ndarray, domain: str) -> np.ndarray:
     """Bernstein coefficients of the product of two polynomials on ``domain``.
 
     With scaled coefficients ``d = c * C(n, k)`` the product is a plain convolution
@@ -433,9 +445,9 @@ def _product(a: np.ndarray, b: np.ndarray, domain: str) -> np.ndarray:
         # the box basis is a tensor product, so the product is the broadcast outer product, exactly.
         return a * b
     out_shape = tuple(x + y - 1 for x, y in zip(a.shape, b.shape))
-    la, lb = _log_scale(domain, a.shape), _log_scale(domain, b.shape)
-    lo = _log_scale(domain, out_shape)
-    if la.max() + lb.max() < _MAX_LOG_SCALE:
+    la, lb = log_scale(domain, a.shape), log_scale(domain, b.shape)
+    lo = log_scale(domain, out_shape)
+    if la.max() + lb.max() < MAX_LOG_SCALE:
         e = convolve(a * np.exp(la), b * np.exp(lb), mode="full", method="direct")
         mask = np.isfinite(lo)
         return np.where(mask, e * np.exp(np.where(mask, -lo, 0.0)), 0.0)
@@ -471,15 +483,23 @@ class FactoredPoly:
     __slots__ = ("_dense", "dim", "domain", "factors")
 
     def __init__(self, factors, dim: int):
-        items = factors.items() if isinstance(factors, Mapping) else factors
+        # Fast paths first (a likelihood builds one FactoredPoly per belief update): a list of pairs, variables
+        # given as a plain int or a tuple of ints.
+        items = (
+            factors if type(factors) in (list, tuple) else factors.items() if isinstance(factors, Mapping) else factors
+        )
         out, seen = [], set()
         for vars_, poly in items:
-            vars_ = (int(vars_),) if np.isscalar(vars_) else tuple(int(v) for v in vars_)
+            if type(vars_) is int:
+                vars_ = (vars_,)
+            elif type(vars_) is not tuple or not all(type(v) is int for v in vars_):
+                vars_ = (int(vars_),) if np.isscalar(vars_) else tuple(int(v) for v in vars_)
             if not isinstance(poly, BernsteinPoly) or poly.domain != "box" or poly.dim != len(vars_):
                 raise ValueError(f"factor over {vars_} must be a box BernsteinPoly of dim {len(vars_)}")
-            if seen & set(vars_) or any(not 0 <= v < dim for v in vars_):
+            vset = set(vars_)
+            if seen & vset or min(vars_) < 0 or max(vars_) >= dim:
                 raise ValueError(f"factor variables {vars_} overlap another factor or leave 0..{dim - 1}")
-            seen |= set(vars_)
+            seen |= vset
             out.append((vars_, poly))
         self.factors: tuple[tuple[tuple[int, ...], BernsteinPoly], ...] = tuple(out)
         self.dim, self.domain = int(dim), "box"

@@ -33,12 +33,12 @@ _FLOAT_GRAM_MAX_DEGREE = 12  # Bernstein Gram cond ~ C(2m+1, m): 5e6 at m=12, fi
 
 
 # ---------------------------------------------------------------------------- Gram matrices
-def _lc(n, k):
+def log_binom(n, k):
     return gammaln(n + 1) - gammaln(k + 1) - gammaln(n - k + 1)
 
 
 @functools.lru_cache(maxsize=256)
-def _box_projection_1d(m: int, n: int) -> np.ndarray:
+def box_projection_1d(m: int, n: int) -> np.ndarray:
     """P (m+1, n+1): Bernstein coefficients at degree m of the L2 projection of B_{k,n} on [0,1].
 
     ``P = G_m^{-1} H_{m,n}`` with ``G_m[i,j] = <B_{i,m}, B_{j,m}>`` and ``H[i,k] = <B_{i,m}, B_{k,n}>``
@@ -48,8 +48,8 @@ def _box_projection_1d(m: int, n: int) -> np.ndarray:
         raise ValueError("projection target must be lower than the source degree")
     if m <= _FLOAT_GRAM_MAX_DEGREE:
         i, j, k = np.arange(m + 1)[:, None], np.arange(m + 1)[None, :], np.arange(n + 1)[None, :]
-        g = np.exp(_lc(m, i) + _lc(m, j) - _lc(2 * m, i + j)) / (2 * m + 1)
-        h = np.exp(_lc(m, i) + _lc(n, k) - _lc(m + n, i + k)) / (m + n + 1)
+        g = np.exp(log_binom(m, i) + log_binom(m, j) - log_binom(2 * m, i + j)) / (2 * m + 1)
+        h = np.exp(log_binom(m, i) + log_binom(n, k) - log_binom(m + n, i + k)) / (m + n + 1)
         return np.linalg.solve(g, h)
     import mpmath  # high degrees: the Gram matrix is too ill-conditioned for float64
 
@@ -72,7 +72,7 @@ def _simplex_indices(m: int, dim: int) -> np.ndarray:
     return np.argwhere(valid_mask("simplex", (m + 1,) * (dim - 1)))
 
 
-def _simplex_gram(m: int, n: int, dim: int) -> np.ndarray:
+def simplex_gram(m: int, n: int, dim: int) -> np.ndarray:
     """<B^m_alpha, B^n_gamma> on the simplex over the valid multi-indices, shape (K_m, K_n)."""
     ia, ig = _simplex_indices(m, dim), _simplex_indices(n, dim)
 
@@ -88,10 +88,10 @@ def _simplex_gram(m: int, n: int, dim: int) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=64)
-def _simplex_projection(m: int, n: int, dim: int) -> np.ndarray:
+def simplex_projection(m: int, n: int, dim: int) -> np.ndarray:
     if m > _FLOAT_GRAM_MAX_DEGREE + 2:
         log.warning("simplex OLS projection to degree %d in float64: Gram matrix is ill-conditioned", m)
-    return np.linalg.solve(_simplex_gram(m, m, dim), _simplex_gram(m, n, dim))
+    return np.linalg.solve(simplex_gram(m, m, dim), simplex_gram(m, n, dim))
 
 
 def to_vec(poly: BernsteinPoly) -> np.ndarray:
@@ -124,17 +124,17 @@ def project_ols(poly: BernsteinPoly, degree) -> BernsteinPoly:
         c = poly.coeffs
         for ax, (t, s) in enumerate(zip(target, c.shape)):
             if t < s - 1:
-                c = np.moveaxis(np.tensordot(_box_projection_1d(t, s - 1), c, axes=([1], [ax])), 0, ax)
+                c = np.moveaxis(np.tensordot(box_projection_1d(t, s - 1), c, axes=([1], [ax])), 0, ax)
         out = BernsteinPoly(c, "box", poly.dim)
         return out.elevate(tuple(max(t, d) for t, d in zip(target, out.degree)))
     m, n = target[0], poly.degree
     if m >= n:
         return poly.elevate(m)
-    v = _simplex_projection(m, n, poly.dim) @ to_vec(poly)
+    v = simplex_projection(m, n, poly.dim) @ to_vec(poly)
     return _from_vec(v, "simplex", poly.dim, (m + 1,) * (poly.dim - 1))
 
 
-def _gram_root(g: np.ndarray, rcond: float = 1e-14) -> tuple[np.ndarray, np.ndarray]:
+def gram_root(g: np.ndarray, rcond: float = 1e-14) -> tuple[np.ndarray, np.ndarray]:
     """``(R, R^{-T})`` with ``R^T R = G`` from ``G = V diag(l) V^T``; tiny eigenvalues are dropped."""
     lam, vec = np.linalg.eigh(g)
     keep = lam > rcond * lam.max()
@@ -162,17 +162,17 @@ def project_positive(poly: BernsteinPoly, degree) -> BernsteinPoly:
         rs, hc = [], poly.coeffs
         for ax, (t, s) in enumerate(zip(tgt, hc.shape)):
             i, k = np.arange(t + 1)[:, None], np.arange(s)[None, :]
-            h = np.exp(_lc(t, i) + _lc(s - 1, k) - _lc(t + s - 1, i + k)) / (t + s)
-            g = np.exp(_lc(t, i) + _lc(t, i.T) - _lc(2 * t, i + i.T)) / (2 * t + 1)
-            root, inv_t = _gram_root(g)
+            h = np.exp(log_binom(t, i) + log_binom(s - 1, k) - log_binom(t + s - 1, i + k)) / (t + s)
+            g = np.exp(log_binom(t, i) + log_binom(t, i.T) - log_binom(2 * t, i + i.T)) / (2 * t + 1)
+            root, inv_t = gram_root(g)
             hc = np.moveaxis(np.tensordot(inv_t @ h, hc, axes=([1], [ax])), 0, ax)
             rs.append(root)
         r = functools.reduce(np.kron, rs)
         shape = tuple(t + 1 for t in tgt)
     else:
         m, n = target[0], poly.degree
-        r, inv_t = _gram_root(_simplex_gram(m, m, poly.dim))
-        hc = inv_t @ (_simplex_gram(m, n, poly.dim) @ to_vec(poly))
+        r, inv_t = gram_root(simplex_gram(m, m, poly.dim))
+        hc = inv_t @ (simplex_gram(m, n, poly.dim) @ to_vec(poly))
         shape = (m + 1,) * (poly.dim - 1)
     x, _ = nnls(r, np.ravel(hc), maxiter=50 * r.shape[1])
     q = _from_vec(x, poly.domain, poly.dim, shape)
@@ -264,7 +264,7 @@ def simplex_to_box(poly: BernsteinPoly) -> BernsteinPoly:
         l = np.arange(n + 1)
         ok = (l >= k) & (l - k <= n - m)
         r = np.zeros(n + 1)
-        r[ok] = np.exp(_lc(m, k) + _lc(n - m, l[ok] - k) - _lc(n, l[ok]))
+        r[ok] = np.exp(log_binom(m, k) + log_binom(n - m, l[ok] - k) - log_binom(n, l[ok]))
         return r
 
     for alpha, cval in poly.terms():

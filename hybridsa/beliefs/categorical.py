@@ -12,6 +12,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from hybridsa.beliefs.mixture_table import MixtureTable, categorical_table
 from hybridsa.types import ImpossibleObservation
 
 
@@ -84,6 +85,10 @@ class CategoricalBelief:
         if n is None:
             return int(np.searchsorted(self._cum, rng.random(), side="right"))
         return np.searchsorted(self._cum, rng.random(n), side="right").tolist()
+
+    def lower_root(self) -> MixtureTable:
+        """The belief as a table the compiled search draws each simulation's hidden index from (mixture_table.py)."""
+        return categorical_table(self.probs)
 
     def mean(self) -> np.ndarray:
         """The probability vector itself (the mean of the one-hot encoding), shape (X,)."""

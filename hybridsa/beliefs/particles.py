@@ -23,6 +23,8 @@ import numpy as np
 from numba import njit
 from scipy.special import logsumexp
 
+from hybridsa.beliefs.mixture_table import MixtureTable, particle_table
+from hybridsa.beliefs.particle_kernels import resample_jitter, reweigh
 from hybridsa.types import ImpossibleObservation, ModelError
 
 Likelihood = Callable[[Any, int, Any, Any, np.ndarray], np.ndarray]
@@ -32,6 +34,8 @@ TransitionSampler = Callable[[np.ndarray, Any, int, np.random.Generator], np.nda
 DEFAULT_QUANTILES = (0.1, 0.5, 0.9)
 _DEPRIVATION = ("raise", "reinvigorate", "keep")
 _JITTER_SCALES = ("var", "std")
+#: "compiled" (default): the update's sums and draws in numba (particle_kernels.py); "python": the numpy reference
+BACKENDS = ("compiled", "python")
 
 
 def _entropy_of(seed) -> int | None:
@@ -165,6 +169,7 @@ class ParticleBelief:
         "_t",
         "_thetas",
         "_w",
+        "backend",
         "deprivations",
         "likelihood",
         "log_evidence",
@@ -182,7 +187,11 @@ class ParticleBelief:
         num_particles: int | None = None,
         seed: int | np.random.Generator | np.random.SeedSequence | None = None,
         on_deprivation: str = "raise",
+        backend: str = "compiled",
     ):
+        if backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+        self.backend = backend
         if on_deprivation not in _DEPRIVATION:
             raise ValueError(f"on_deprivation must be one of {_DEPRIVATION}, got {on_deprivation!r}")
         if on_deprivation == "reinvigorate" and prior_sampler is None:
@@ -257,11 +266,18 @@ class ParticleBelief:
         On deprivation with ``on_deprivation='keep'`` it returns the weights unchanged, d
         log_evidence 0 and ``-1`` as the flag (the caller counts a deprivation, no reinvigoration).
         """
-        with np.errstate(divide="ignore"):
-            logw = self._logw + np.log(self._likelihood(s, a, s2, o, thetas))
-        z = logsumexp(logw)
-        if z > -np.inf:
-            return thetas, logw - z, float(z), 0
+        lik = self._likelihood(s, a, s2, o, thetas)
+        if self.backend == "compiled":  # particle_kernels.py: the same sums without numpy's per-call overhead
+            logw = np.empty(len(lik))
+            z = reweigh(self._logw, lik, logw)
+            if z > -np.inf:
+                return thetas, logw, float(z), 0
+        else:
+            with np.errstate(divide="ignore"):
+                logw = self._logw + np.log(lik)
+            z = logsumexp(logw)
+            if z > -np.inf:
+                return thetas, logw - z, float(z), 0
         obs = (s2, o) if o is not None else s2
         if self.on_deprivation == "raise":
             raise ImpossibleObservation(
@@ -333,6 +349,11 @@ class ParticleBelief:
         out = self._thetas[idx]
         return out[0] if n is None else out
 
+    def lower_root(self) -> MixtureTable:
+        """The particles as a mixture of point masses, for root draws inside the compiled search
+        (hybridsa/beliefs/mixture_table.py)."""
+        return particle_table(self._thetas, self._w)
+
     def features(self, spec: Sequence[float] | dict | None = None, ess: bool = False) -> np.ndarray:
         """Weighted mean, std and quantiles per dimension, flattened.
 
@@ -376,6 +397,8 @@ class WeightedParticles(ParticleBelief):
             whole run, no reinvigoration): skip the observation, keeping the weights it had
             before, so the run goes on.  ``'reinvigorate'``: redraw M particles from the prior,
             weighted by the current likelihood (uniform if that is 0 everywhere).
+        backend: ``'compiled'`` (default: hybridsa/beliefs/particle_kernels.py) or ``'python'`` (the numpy
+            reference); both give the same posterior from the same seed.
 
     Counters (carried along updates, for the results): ``deprivations`` -- updates where every
     particle had zero likelihood (any mode but 'raise'); ``reinvigorations`` -- of those, the
@@ -416,6 +439,7 @@ class ParticleFilter(ParticleBelief):
         drift: ``'before'`` (default) moves θ before weighting, so the likelihood sees θ_{t+1};
             ``'after'`` weights with θ_t and drifts afterwards (the order of Ch.6 Algorithm 1).
         on_deprivation: ``'raise'`` (default) or ``'reinvigorate'`` as for WeightedParticles.
+        backend: as for WeightedParticles.
     """
 
     __slots__ = ("domain", "drift", "jitter_scale", "jitter_var", "resample_threshold", "transition_sampler")
@@ -436,6 +460,7 @@ class ParticleFilter(ParticleBelief):
         on_deprivation: str = "raise",
         jitter: float | None = None,
         jitter_scale: str = "var",
+        backend: str = "compiled",
     ):
         if seed is None:
             raise ValueError("ParticleFilter needs a seed: its update resamples and jitters")
@@ -460,6 +485,7 @@ class ParticleFilter(ParticleBelief):
             num_particles=num_particles,
             seed=seed,
             on_deprivation=on_deprivation,
+            backend=backend,
         )
         self.resample_threshold, self.jitter_var, self.domain = resample_threshold, jitter_var, domain
         self.jitter_scale = jitter_scale
@@ -499,9 +525,13 @@ class ParticleFilter(ParticleBelief):
         w = np.exp(logw)
         ess = 1.0 / np.sum((w / w.sum()) ** 2)
         if self.resample_threshold is None or ess < self.resample_threshold * m:
-            thetas = thetas[systematic_resample(w, rng)]
-            if self.jitter_var > 0:
-                thetas = self.project(thetas + rng.normal(0.0, math.sqrt(self.jitter_var), thetas.shape))
+            if self.backend == "compiled" and self.domain != "simplex":
+                # particle_kernels.py: the same draws in the same order, clipped on the box
+                thetas = resample_jitter(thetas, w, rng, math.sqrt(self.jitter_var), self.domain == "box")
+            else:
+                thetas = thetas[systematic_resample(w, rng)]
+                if self.jitter_var > 0:
+                    thetas = self.project(thetas + rng.normal(0.0, math.sqrt(self.jitter_var), thetas.shape))
             logw = np.full(m, -math.log(m))
         if self.transition_sampler is not None and self.drift == "after":
             thetas = self._drift(thetas, s, a, rng)  # the sampler keeps θ in its own domain

@@ -19,10 +19,18 @@ it), ``'elevated-mixture'`` (signed coefficients made non-negative by bounded de
 (seed Ch.5 Sec. 5.1.1 Metropolis-Hastings on ``max(p, 0)``, last resort).  Several groups with
 different paths give e.g. ``'mixture+mcmc'``.  The draws themselves live in
 :mod:`hybridsa.beliefs.bernstein_sampling`.
+
+Backends: ``backend="compiled"`` (default) runs the per-group products and normalisation, the degree
+reductions, the moments and the mixture draws through the numba kernels of
+:mod:`hybridsa.beliefs.bernstein_kernels` and :mod:`hybridsa.beliefs.bernstein_reduce_kernels`;
+``backend="python"`` is the numpy reference they are tested against (tests/beliefs/test_compiled_polynomial.py:
+same moments to 1e-12, same log-evidence to 1e-10; the mixture draws consume the generator identically).
+Group merging, reduction diagnostics, the signed-coefficient samplers and the features stay numpy in both.
 """
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 from collections.abc import Callable, Hashable, Sequence
@@ -31,12 +39,16 @@ from typing import Any
 
 import numpy as np
 
+from hybridsa.beliefs import bernstein_kernels as bk
+from hybridsa.beliefs import bernstein_reduce_kernels as brk
 from hybridsa.beliefs.bernstein import BernsteinPoly, FactoredPoly, as_factored, embed
 from hybridsa.beliefs.bernstein_ops import certify_range, kl_divergence, project_ols, project_positive, to_vec
 from hybridsa.beliefs.bernstein_sampling import SamplerSettings, cdf_draw, mcmc_draw, mixture_draw
+from hybridsa.beliefs.mixture_table import MixtureTable, polynomial_table
 from hybridsa.types import ImpossibleObservation
 
 log = logging.getLogger(__name__)
+BACKENDS = ("compiled", "python")
 
 
 @dataclass(frozen=True)
@@ -96,6 +108,8 @@ class PolynomialBelief:
             ``reduce_every``-th update reduces to ``reduce_to`` (or ``degree_cap``) with
             ``reduce_method``, whatever the degree.  None (default): only the cap triggers.
             ``reduce_method='nnls'`` is accepted as a name for ``'positive'``.
+        backend: ``'compiled'`` (default: numba kernels) or ``'python'`` (the numpy reference); see the
+            module docstring.  Posteriors, reductions and marginals keep it.
     """
 
     def __init__(
@@ -111,7 +125,10 @@ class PolynomialBelief:
         reduce_to=None,
         log_evidence: float = 0.0,
         reduce_every: int | None = None,
+        backend: str = "compiled",
     ):
+        if backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
         reduce_method = "positive" if reduce_method == "nnls" else reduce_method
         if reduce_method not in ("ols", "positive"):
             raise ValueError(f"reduce_method must be 'ols' or 'positive' ('nnls'), got {reduce_method!r}")
@@ -169,7 +186,7 @@ class PolynomialBelief:
             if not (z > 0 and math.isfinite(z)):
                 raise ValueError(f"prior density over {g} has non-positive integral {z}")
             normed.append((g, p / z))
-        self.domain, self.dim = domain, int(dim)
+        self.domain, self.dim, self.backend = domain, int(dim), backend
         self.likelihood, self.degree_cap, self.reduce_method = likelihood, degree_cap, reduce_method
         self.reduce_to = reduce_to
         self.reduce_every = None if reduce_every is None else int(reduce_every)
@@ -257,19 +274,25 @@ class PolynomialBelief:
             raise ValueError(f"likelihood lives on {poly.domain}/{poly.dim}, belief on box/{self.dim}")
         return list(as_factored(poly, self.dim).factors)
 
+    @staticmethod
+    def _merged(factors: list, lik) -> list:
+        """``factors`` with the groups that a likelihood factor couples merged (outer product, box)."""
+        for vs, _ in lik:
+            hit = [i for i, (g, _) in enumerate(factors) if set(g) & set(vs)]
+            if len(hit) > 1:  # the likelihood couples groups: merge them (outer product)
+                u = tuple(sorted(v for i in hit for v in factors[i][0]))
+                merged = BernsteinPoly.constant(1.0, "box", len(u))
+                for i in hit:
+                    merged = merged * embed(factors[i][1], factors[i][0], u)
+                factors = [f for i, f in enumerate(factors) if i not in hit] + [(u, merged)]
+        return factors
+
     def _multiply(self, poly):
         """Unnormalised per-group products: (factors with merged groups, {group idx: product})."""
         lik = self._coerce_lik(poly)
         factors = list(self._factors)
         if self.domain == "box":
-            for vs, _ in lik:
-                hit = [i for i, (g, _) in enumerate(factors) if set(g) & set(vs)]
-                if len(hit) > 1:  # the likelihood couples groups: merge them (outer product)
-                    u = tuple(sorted(v for i in hit for v in factors[i][0]))
-                    merged = BernsteinPoly.constant(1.0, "box", len(u))
-                    for i in hit:
-                        merged = merged * embed(factors[i][1], factors[i][0], u)
-                    factors = [f for i, f in enumerate(factors) if i not in hit] + [(u, merged)]
+            factors = self._merged(factors, lik)
         per_group: dict[int, BernsteinPoly] = {}
         for vs, f in lik:
             gi = next(i for i, (g, _) in enumerate(factors) if set(vs) <= set(g))
@@ -278,16 +301,72 @@ class PolynomialBelief:
             per_group[gi] = per_group[gi] * f_g if gi in per_group else factors[gi][1] * f_g
         return factors, per_group
 
+    def _products_compiled(self, poly, normalise: bool):
+        """:meth:`_multiply` through the product kernel: ``(factors with merged groups, {group idx: (coefficients,
+        z)})``, z the integral of the unnormalised product; with ``normalise`` the coefficients are divided by z
+        (when it is positive and finite).  Per-update Python overhead matters here (a factored update of small
+        groups costs a few microseconds of kernel time), hence the plain loops and the cached layouts."""
+        lik = self._coerce_lik(poly)
+        factors = list(self._factors)
+        dom = self.domain
+        if dom == "simplex":
+            todo = {0: [f._c for _, f in lik]}
+        else:
+            gmap, gpos = _group_index(tuple([g for g, _ in factors]))
+            hit = [gpos.get(vs) for vs, _ in lik]
+            if None not in hit and len(set(hit)) == len(hit):  # fast path: each factor is exactly one group
+                return factors, {
+                    gi: bk.product(dom, factors[gi][1]._c, f._c, normalise) for gi, (_, f) in zip(hit, lik)
+                }
+            for vs, _ in lik:
+                if len(vs) > 1 and any(gmap[v] != gmap[vs[0]] for v in vs):
+                    factors = self._merged(factors, lik)
+                    gmap, gpos = _group_index(tuple([g for g, _ in factors]))
+                    break
+            todo = {}
+            for vs, f in lik:
+                gi = gmap[vs[0]]
+                fc = f._c
+                if vs != factors[gi][0]:  # a factor over part of the group (or in another order): embed it
+                    perm, shape = _embed_layout(vs, factors[gi][0], fc.shape)
+                    fc = bk.read_only(fc if perm is None else np.transpose(fc, perm)).reshape(shape)
+                if gi in todo:
+                    todo[gi].append(fc)
+                else:
+                    todo[gi] = [fc]
+        out = {}
+        for gi, fcs in todo.items():
+            c, last = factors[gi][1]._c, len(fcs) - 1
+            for k, fc in enumerate(fcs):
+                c, z = bk.product(dom, c, fc, normalise and k == last)
+            out[gi] = (c, z)
+        return factors, out
+
     def _condition(self, poly, transition=None, reduce: bool = True) -> PolynomialBelief:
-        factors, per_group = self._multiply(poly)
         log_z = 0.0
-        for gi, prod in per_group.items():
-            z = prod.integral()
-            if not (z > 0.0 and math.isfinite(z)) or not np.any(prod.coeffs):
-                s, a, obs = transition if transition is not None else (None, None, None)
-                raise ImpossibleObservation(self, s, a, obs, detail=f"evidence {z!r} over parameters {factors[gi][0]}")
-            factors[gi] = (factors[gi][0], prod / z)
-            log_z += math.log(z)
+        if self.backend == "compiled":
+            factors, prods = self._products_compiled(poly, normalise=True)
+            for gi, (c, z) in prods.items():
+                g = factors[gi][0]
+                if not math.isfinite(z):  # an overflow: the reference's BernsteinPoly(product) says the same
+                    raise ValueError("Bernstein coefficients must be finite")
+                if not z > 0.0:  # (z is finite, so every coefficient is)
+                    s, a, obs = transition if transition is not None else (None, None, None)
+                    raise ImpossibleObservation(self, s, a, obs, detail=f"evidence {z!r} over parameters {g}")
+                dim = len(g) if self.domain == "box" else self.dim
+                factors[gi] = (g, BernsteinPoly._trusted(c, self.domain, dim))
+                log_z += math.log(z)
+        else:
+            factors, per_group = self._multiply(poly)
+            for gi, prod in per_group.items():
+                z = prod.integral()
+                if not (z > 0.0 and math.isfinite(z)) or not np.any(prod.coeffs):
+                    s, a, obs = transition if transition is not None else (None, None, None)
+                    raise ImpossibleObservation(
+                        self, s, a, obs, detail=f"evidence {z!r} over parameters {factors[gi][0]}"
+                    )
+                factors[gi] = (factors[gi][0], prod / z)
+                log_z += math.log(z)
         new = self._replace(factors, self.log_evidence + log_z)
         new.num_updates = self.num_updates + 1
         if reduce and self.reduce_every is not None and new.num_updates % self.reduce_every == 0:
@@ -339,6 +418,9 @@ class PolynomialBelief:
 
     def expected(self, poly) -> float:
         """``E_b[poly(theta)]``: the posterior predictive probability of a transition."""
+        if self.backend == "compiled":
+            _, prods = self._products_compiled(poly, normalise=False)
+            return float(np.prod([z for _, z in prods.values()]))
         _, per_group = self._multiply(poly)
         return float(np.prod([p.integral() for p in per_group.values()]))
 
@@ -374,6 +456,14 @@ class PolynomialBelief:
             return self._cache["mom"]
         mean, m2 = np.zeros(self.dim), np.zeros((self.dim, self.dim))
         for g, p in self._factors:
+            if self.backend == "compiled":
+                mu, mm = bk.group_moments(p)
+                if self.domain == "box":
+                    mean[list(g)] = mu
+                    m2[np.ix_(g, g)] = mm
+                else:
+                    mean[:], m2[:] = mu, mm
+                continue
             w = p.weights()
             if self.domain == "box":
                 mus = [(np.arange(s) + 1.0) / (s + 1.0) for s in w.shape]  # Beta(k+1, n-k+1) means
@@ -446,7 +536,13 @@ class PolynomialBelief:
             ai = idx[:, i] if i < self.dim - 1 else n - idx.sum(1)
             c = np.zeros(big + 1)
             np.add.at(c, ai, p.weights()[p.valid_mask()] * (big + 1))
-        return PolynomialBelief("box", 1, density=BernsteinPoly(c, "box", 1), sampler_settings=self.sampler_settings)
+        return PolynomialBelief(
+            "box",
+            1,
+            density=BernsteinPoly(c, "box", 1),
+            sampler_settings=self.sampler_settings,
+            backend=self.backend,
+        )
 
     def cdf(self, x) -> np.ndarray | float:
         """CDF of a 1-D box belief (exact: the antiderivative is Bernstein of degree n+1)."""
@@ -519,7 +615,11 @@ class PolynomialBelief:
         method = "positive" if method == "nnls" else method
         if method not in ("ols", "positive"):
             raise ValueError(f"method must be 'ols' or 'positive' ('nnls'), got {method!r}")
-        proj = project_ols if method == "ols" else project_positive
+        compiled = self.backend == "compiled"
+        if compiled:  # the kernels return the renormalised projection
+            proj = brk.reduce_ols if method == "ols" else brk.reduce_positive
+        else:
+            proj = project_ols if method == "ols" else project_positive
         degs = (int(degree),) * self.dim if np.isscalar(degree) else tuple(degree)
         new_f, kl, pp, qq, pq, neg = [], 0.0, 1.0, 1.0, 1.0, 0.0
         for g, p in self._factors:
@@ -534,7 +634,8 @@ class PolynomialBelief:
             if self.domain == "box":
                 tgt = tuple(min(c, t) for c, t in zip(cur, tgt))
             q = proj(p, tgt)
-            q = q / q.integral()
+            if not compiled:
+                q = q / q.integral()
             if diagnostics:
                 k, ng = kl_divergence(p, q)
                 kl, neg = kl + k, max(neg, ng)
@@ -582,9 +683,10 @@ class PolynomialBelief:
     def _sample_group(self, p: BernsteinPoly, rng, n: int):
         st = self.sampler_settings
         forced = st.method
+        draw = bk.mixture_draw if self.backend == "compiled" and isinstance(rng, np.random.Generator) else mixture_draw
         if forced in ("auto", "mixture", "elevated-mixture"):
             if p.min_coeff() >= 0 and forced != "elevated-mixture":
-                return mixture_draw(p, rng, n), "mixture"
+                return draw(p, rng, n), "mixture"
             if forced == "mixture":
                 raise ValueError(f"mixture sampling needs non-negative coefficients (min {p.min_coeff():.3g})")
             q = self._cache.get(("elev", id(p)))
@@ -599,7 +701,7 @@ class PolynomialBelief:
                         break
                 self._cache[("elev", id(p))] = q
             if q.min_coeff() >= 0:
-                return mixture_draw(q, rng, n), "elevated-mixture"
+                return draw(q, rng, n), "elevated-mixture"
             if forced == "elevated-mixture":
                 raise ValueError("degree elevation did not make the coefficients non-negative")
         if forced in ("auto", "cdf-inversion") and p.domain == "box" and p.dim == 1 and st.cdf_inversion_1d:
@@ -611,8 +713,33 @@ class PolynomialBelief:
             raise ValueError("CDF inversion is available for 1-D box groups only")
         return mcmc_draw(p, rng, n, st), "mcmc"
 
+    def lower_root(self) -> MixtureTable | None:
+        """The posterior as Beta-product / Dirichlet mixture components, for root draws inside the compiled search
+        (hybridsa/beliefs/mixture_table.py); None when a group has signed coefficients (then :meth:`sample` draws)."""
+        if self.sampler_settings.method not in ("auto", "mixture"):
+            return None  # a forced sampler (MCMC, CDF inversion) is what the user asked for
+        return polynomial_table(self._factors, self.domain, self.dim)
+
     def __repr__(self):
         return (
             f"PolynomialBelief(domain={self.domain!r}, dim={self.dim}, degree={self.degree}, "
             f"groups={self.groups}, log_evidence={self.log_evidence:.6g})"
         )
+
+
+@functools.lru_cache(maxsize=1024)
+def _group_index(groups: tuple[tuple[int, ...], ...]) -> tuple[dict[int, int], dict[tuple[int, ...], int]]:
+    """``({variable: index of its group}, {group: its index})`` (read them, never change them: they are shared)."""
+    return {v: gi for gi, g in enumerate(groups) for v in g}, {g: gi for gi, g in enumerate(groups)}
+
+
+@functools.lru_cache(maxsize=4096)
+def _embed_layout(sub_vars: tuple[int, ...], group_vars: tuple[int, ...], shape: tuple[int, ...]):
+    """What :func:`~hybridsa.beliefs.bernstein.embed` does to a coefficient array of ``shape`` over ``sub_vars``:
+    ``(axis permutation or None, shape over group_vars)``."""
+    if not set(sub_vars) <= set(group_vars):
+        raise ValueError(f"variables {sub_vars} are not inside {group_vars}")
+    pos = {v: i for i, v in enumerate(sub_vars)}
+    order = [pos[v] for v in group_vars if v in pos]
+    out = tuple(shape[pos[v]] if v in pos else 1 for v in group_vars)
+    return (None if order == sorted(order) else tuple(order)), out

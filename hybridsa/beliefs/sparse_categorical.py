@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from hybridsa.beliefs.mixture_table import MixtureTable, categorical_table
 from hybridsa.types import ImpossibleObservation, check_indices
 
 
@@ -116,6 +117,10 @@ class SparseCategoricalBelief:
         if n is None:
             return int(self.support[np.searchsorted(self._cum, rng.random(), side="right")])
         return self.support[np.searchsorted(self._cum, rng.random(n), side="right")].tolist()
+
+    def lower_root(self) -> MixtureTable:
+        """The belief as a table the compiled search draws each simulation's hidden index from (mixture_table.py)."""
+        return categorical_table(self.weights, self.support)
 
     def mean(self) -> np.ndarray:
         """The dense probability vector (mean of the one-hot encoding), shape (X,)."""

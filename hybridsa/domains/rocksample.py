@@ -36,8 +36,9 @@ import math
 import numpy as np
 
 from hybridsa.beliefs.categorical import CategoricalBelief
+from hybridsa.beliefs.state_particles import flip_bits
 from hybridsa.models.outcome_model import OutcomeModel
-from hybridsa.types import Problem, check_index
+from hybridsa.types import Problem, check_index, check_indices
 
 NORTH, EAST, SOUTH, WEST, SAMPLE = 0, 1, 2, 3, 4
 NONE, GOOD, BAD = 0, 1, 2
@@ -109,6 +110,7 @@ class RockSample(OutcomeModel):
         self.names = {"actions": ["north", "east", "south", "west", "sample"] + [f"check{i}" for i in range(self.k)]}
         self._init_cache()
         self._tables()
+        self._evidence: dict = {}  # history -> (free rocks, llr): the particle belief's proposals (_rock_evidence)
 
     def _legal(self, s: int) -> tuple[int, ...]:
         if s == self.exit:
@@ -195,6 +197,102 @@ class RockSample(OutcomeModel):
             s2, r, done, o = self._move[s][a]
             return (s2, x, r, done, o)
         return OutcomeModel.step(self, s, x, a, rng)
+
+    # ----- particle belief hooks (hybridsa/beliefs/state_particles.py) -----
+    def propagate_hidden(self, s: int, a: int, s2: int, o, xs: np.ndarray, u: np.ndarray):
+        """The real step ``(s, a, s2, o)`` applied to particles ``xs`` (k,) at once.
+
+        The rock mask moves deterministically (a sample clears its rock's bit), so ``u`` is unused.
+
+        Returns:
+            ``(x2 (k,) int64, w (k,))``: the masks after the step and ``w = P(s2, o | s, x, a)``: 0 or 1 for moves
+            and samples (whether ``s2`` and ``o`` are the ones the step gives), ``acc`` or ``1 - acc`` for a check
+            as the reading agrees with the particle's rock or not (``o = None``: the signal is not conditioned on).
+        """
+        check_indices(
+            "RockSample.propagate_hidden",
+            (s, self.num_states, "state s"),
+            (a, self.num_actions, "action a"),
+            (s2, self.num_states, "next state s2"),
+        )
+        xs = np.asarray(xs, dtype=np.int64)
+        if s == self.exit:  # never updated in an episode (it has ended); the step is a no-op
+            return xs, np.full(len(xs), float(s2 == s and o in (None, s * 3)))
+        if a <= SAMPLE:
+            if a < SAMPLE:
+                t2, _r, _d, want = self._move[s][a]
+            else:
+                t2, want = s, s * 3 + NONE
+            ok = float(s2 == t2 and o in (None, want))
+            i = self.rock_at.get(s) if a == SAMPLE else None
+            x2 = xs if i is None else xs & ~(1 << i)
+            return x2, np.full(len(xs), ok)
+        i = a - 5
+        if s2 != s or (o is not None and (o // 3 != s or o % 3 == NONE)):
+            return xs, np.zeros(len(xs))
+        if o is None:
+            return xs, np.ones(len(xs))
+        acc = self.accuracy[s][i]
+        agree = ((xs >> i) & 1).astype(bool) == (o % 3 == GOOD)
+        return xs, np.where(agree, acc, 1.0 - acc)
+
+    def _rock_evidence(self, history) -> tuple[np.ndarray, np.ndarray]:
+        """``(free (F,), llr (k,))`` after the real steps ``history`` (tuples ``(s, a, s2, o)``): the rocks not yet
+        collected, and per rock the summed log likelihood ratio (good : bad) of its checks (±inf after an exact
+        reading; nan after two exact readings that contradict each other).
+
+        Memoised by history (a belief asks up to three times an update, and the next update's history extends this
+        one's by a step), so an episode costs one pass over each step instead of one per update.
+        """
+        hit = self._evidence.get(history)
+        if hit is not None:
+            return hit
+        prev = self._evidence.get(history[:-1]) if history else None
+        if prev is not None:
+            collected, llr, todo = set(range(self.k)) - set(prev[0].tolist()), prev[1].tolist(), history[-1:]
+        else:
+            collected, llr, todo = set(), [0.0] * self.k, history
+        for s, a, _s2, o in todo:  # Python floats: inf - inf is nan here without a numpy warning
+            if a == SAMPLE and s in self.rock_at:
+                collected.add(self.rock_at[s])
+            elif a >= 5 and s != self.exit and o is not None and o % 3 != NONE:
+                acc = self.accuracy[s][a - 5]
+                sign = 1.0 if o % 3 == GOOD else -1.0
+                llr[a - 5] += sign * (math.inf if acc >= 1.0 else math.log(acc / (1.0 - acc)))
+        out = (np.array([i for i in range(self.k) if i not in collected], dtype=np.int64), np.array(llr))
+        if len(self._evidence) >= 256:  # bounded: a long run of many beliefs must not grow it without end
+            self._evidence.clear()
+        self._evidence[history] = out
+        return out
+
+    def _flip(self, history, x: np.ndarray, rng: np.random.Generator, invariant: bool) -> np.ndarray:
+        """Each mask of ``x`` (k,) with one random uncollected rock flipped; with ``invariant`` the flip is a
+        Metropolis-Hastings move on the posterior after ``history`` (see :meth:`propose_hidden`)."""
+        free, llr = self._rock_evidence(history)
+        if len(free) == 0:
+            return x
+        return flip_bits(x, free, llr, invariant, rng)
+
+    def propose_hidden(self, history, particles: np.ndarray, k: int, rng: np.random.Generator, invariant: bool):
+        """``k`` reinvigoration candidates: rock masks after the real steps ``history``, which ``particles`` (n,)
+        have been conditioned on (the state belief then moves them through the latest step and keeps those
+        consistent with its observation).
+
+        POMCP's local move on RockSample: a random particle with one random rock flipped, among the rocks not
+        collected (a collected rock is known bad).  With ``invariant`` the flip is a Metropolis-Hastings move on the
+        posterior after ``history``: the rocks are independent and good with probability 1/2 a priori, so its odds
+        for rock i are ``exp(llr_i)``, ``llr_i`` the summed log likelihood ratio of the checks of rock i, and the
+        flip is accepted with probability ``min(1, exp(±llr_i))`` (rejected: the particle unchanged).  The move
+        leaves that posterior invariant, so reinvigorating with it does not bias the belief; without ``invariant``
+        (a deprivation refill) every flip is kept.
+        """
+        x = np.asarray(particles, dtype=np.int64)[rng.integers(len(particles), size=k)]
+        return self._flip(history, x, rng, invariant)
+
+    def move_hidden(self, history, particles: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """One Metropolis-Hastings flip (:meth:`propose_hidden`) of every particle (n,), shape (n,), run by the state
+        belief after each update: the rocks never change, so resampling alone only ever loses distinct masks."""
+        return self._flip(history, np.asarray(particles, dtype=np.int64), rng, True)
 
     def lower(self):
         """This model as arrays for the compiled search, built with numpy (no per-row Python).

@@ -29,6 +29,8 @@ from hybridsa.beliefs.bernstein import BernsteinPoly, FactoredPoly
 from hybridsa.beliefs.bernstein_ops import validate_transition_polys
 from hybridsa.beliefs.particles import ParticleFilter, WeightedParticles
 from hybridsa.beliefs.polynomial import PolynomialBelief
+from hybridsa.models.memo import per_model
+from hybridsa.models.outcome_poly import transition_likelihood
 from hybridsa.types import FastRNG, ModelError, bad_indices
 
 Poly = BernsteinPoly | FactoredPoly
@@ -252,7 +254,35 @@ class HPPMDP:
         return p if p is not None else BernsteinPoly.constant(0.0, self.domain, self.dim)
 
     def particle_likelihood(self, s: int, a: int, s2: int, o, thetas: np.ndarray) -> np.ndarray:
-        """Vectorised ``T(s, a, s2)(θ_m)``: thetas (M, N) -> (M,)."""
+        """Vectorised ``T(s, a, s2)(θ_m)``: thetas (M, N) -> (M,), compiled from the lowered rows' monomial terms.
+
+        Why not the Bernstein polynomial (:meth:`particle_likelihood_reference`, the same polynomial in another
+        basis): evaluating it costs numpy's per-call overhead several times per update, most of a 500-particle
+        BAMCP-PF update; tests/models/test_hppmdp_particle_likelihood.py holds the two to 1e-12.
+        """
+        if s2 not in self.rows.get((s, a), {}):
+            return np.zeros(len(thetas))
+        L = per_model(self, "lowered", self.lower)
+        out = np.empty(len(thetas))
+        transition_likelihood(
+            L.row_start,
+            L.row_const,
+            L.out_s2,
+            L.out_cum,
+            L.out_term_start,
+            L.term_coef,
+            L.term_fac_start,
+            L.fac_var,
+            L.fac_pow,
+            int(s) * L.num_actions + int(a),
+            int(s2),
+            np.ascontiguousarray(thetas, dtype=np.float64),
+            out,
+        )
+        return out
+
+    def particle_likelihood_reference(self, s: int, a: int, s2: int, o, thetas: np.ndarray) -> np.ndarray:
+        """:meth:`particle_likelihood` through the Bernstein polynomial ``T(s, a, s2)`` (the Python reference)."""
         p = self.rows.get((s, a), {}).get(s2)
         if p is None:
             return np.zeros(len(thetas))

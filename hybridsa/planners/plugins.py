@@ -1,8 +1,8 @@
 """The plug-in contract of both search engines, in one place: leaf evaluators and action priors.
 
 The Python engine (hybridsa/planners/mcts.py) and the compiled one (hybridsa/planners/compiled/planner.py) are
-configured by three plug-ins: a **root sampler** (any belief's ``sample``; ``sample_arrays`` is its compiled fast
-path, documented with the Belief contract in hybridsa/types.py), a **leaf evaluator** and an **action prior**
+configured by three plug-ins: a **root sampler** (any belief's ``sample``; its compiled twin is the mixture table
+its ``lower_root`` declares, drawn inside the kernel, or ``sample_arrays``: the Belief contract in hybridsa/types.py), a **leaf evaluator** and an **action prior**
 (PUCT).  The last two subclass :class:`LeafEvaluator` and :class:`ActionPrior` below, whose methods are every hook
 the engines call, each documented here once, with a default that does nothing.  The engines call the hooks
 directly: a plug-in overrides what it needs.

@@ -22,7 +22,8 @@ class EpisodeResult:
     belief_lost: the real belief met an observation it ruled out (approximate beliefs only).
     engine: the search back end that ran ("python", "compiled"; "none" for planners that do not
         search), from the planners' ``PlanResult.info["engine"]``.
-    reinvigorations: times the real belief redrew its particles after deprivation (particle beliefs).
+    reinvigorations: times the real belief redrew its particles after deprivation (the θ particle beliefs); for
+        StateParticles, the fresh particles it drew from its proposal in all (n/16 a step, n on a refill).
     deprivations: real observations no particle could explain (skipped or reinvigorated).
     update_seconds: mean wall time of the real belief update per decision.
     sampling_seconds: mean wall time of the root sampling inside the search per decision (when

@@ -8,7 +8,7 @@ import pytest
 from hybridsa.domains.tiger import make_tiger
 from hybridsa.models.lowered import build_lowered
 from hybridsa.models.mdp import TabularMDP
-from hybridsa.planners.compiled.poly import poly_at
+from hybridsa.models.outcome_poly import poly_at
 from hybridsa.types import ModelError
 
 

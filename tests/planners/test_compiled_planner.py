@@ -169,8 +169,12 @@ def test_a_cleared_tree_is_a_fresh_one(make):
         np.testing.assert_array_equal(getattr(used.tree, f), getattr(fresh, f), err_msg=f)
     assert used.tree.num_nodes == 0
     used.reset()
-    again, new = used.plan(0, b, 500), CompiledMCTS(m, max_depth=12, exploration=5.0, seed=4).plan(0, b, 500)
-    assert again.visits.sum() == new.visits.sum() == 500 and again.info["tree_nodes"] == new.info["tree_nodes"]
+    new = CompiledMCTS(m, max_depth=12, exploration=5.0, seed=4)
+    new.np_rng.bit_generator.state = used.np_rng.bit_generator.state  # the same stream from here on
+    again, fresh_res = used.plan(0, b, 500), new.plan(0, b, 500)
+    assert again.visits.sum() == 500 and again.info["tree_nodes"] == fresh_res.info["tree_nodes"]
+    np.testing.assert_array_equal(again.visits, fresh_res.visits)
+    np.testing.assert_array_equal(again.q_values, fresh_res.q_values)
 
 
 def test_root_summary_is_numpys_argmax_and_nanmax():

@@ -13,6 +13,8 @@ VALUE          ValueTable                       ``values[s, x]`` (0 when depth_l
 GOAL           GoalDistance                     ``-cost * min(dist[s], depth_left)``
 VALUE_TOGO     a per-search table               ``values[s, min(depth_left, V - 1)]``
 NET_TOGO       a lazy per-search table          the same, each entry computed on first read
+THETA_VALUE    SampledThetaValue                ``V*_θ(s)`` of the simulation's θ, interpolated
+                                                multilinearly in ``values (S, g^D)`` on a grid
 =============  ===============================  ===============================================
 
 ``VALUE_TOGO`` is the protocol for evaluators whose table changes with each search (the frozen-belief
@@ -41,10 +43,11 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 from hybridsa.planners.compiled.net import NO_NET
 
-RANDOM, POLICY, VALUE, GOAL, VALUE_TOGO, NET_TOGO = 0, 1, 2, 3, 4, 5
+RANDOM, POLICY, VALUE, GOAL, VALUE_TOGO, NET_TOGO, THETA_VALUE = 0, 1, 2, 3, 4, 5, 6
 #: the unused tables of a kind (never read)
 _ONES_F, _ONES_I = np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
 
@@ -138,3 +141,38 @@ def togo_twin(V: np.ndarray, lowered, P: np.ndarray | None = None) -> LoweredEva
     if P.ndim != 3 or P.shape[0] != S or P.shape[2] != lowered.num_actions:
         raise ValueError(f"a VALUE_TOGO prior must have shape ({S}, K, {lowered.num_actions}), got {P.shape}")
     return LoweredEvaluator(VALUE_TOGO, V, _ONES_I, 0.0, P)
+
+
+def theta_value_twin(grid_values: np.ndarray, lowered) -> LoweredEvaluator | None:
+    """SampledThetaValue's: ``grid_values (S, g^D)``, V*_θ at the grid points (hybridsa/planners/theta_leaf.py), read
+    at the simulation's θ (None: the model's hidden part is not θ of D parameters, or the table does not fit)."""
+    S, D = lowered.num_states, lowered.theta_dim
+    if lowered.hidden != "theta" or D < 1 or grid_values.ndim != 2 or grid_values.shape[0] != S:
+        return None
+    g = round(grid_values.shape[1] ** (1.0 / D))
+    if g < 2 or g**D != grid_values.shape[1]:
+        return None
+    return LoweredEvaluator(THETA_VALUE, kernel_array(grid_values), _ONES_I, 0.0)
+
+
+@njit(cache=True)
+def grid_value(values, s, theta):
+    """``values[s]`` (g^D grid values, C order: the last parameter fastest, points ``k / (g - 1)``) interpolated
+    multilinearly at ``theta`` (D,) in [0, 1]^D; the same sum as :func:`hybridsa.planners.theta_leaf.grid_interpolate`."""
+    D = theta.shape[0]
+    g = 2
+    while g**D < values.shape[1]:
+        g += 1
+    total = 0.0
+    for corner in range(1 << D):
+        w, idx, stride = 1.0, 0, 1
+        for d in range(D - 1, -1, -1):
+            t = min(max(theta[d], 0.0), 1.0) * (g - 1)
+            i0 = min(int(t), g - 2)
+            f = t - i0
+            bit = (corner >> d) & 1
+            w *= f if bit else 1.0 - f
+            idx += (i0 + bit) * stride
+            stride *= g
+        total += w * values[s, idx]
+    return total

@@ -72,10 +72,10 @@ class GuidedTree(CompiledTree):
         self.node_belief = np.zeros((n, self.num_hidden))
         self.edge_prior = np.zeros((n, self.num_actions))
 
-    def _reset_nodes(self, n: int) -> None:
-        super()._reset_nodes(n)
-        self.node_belief[:n] = 0.0
-        self.edge_prior[:n] = 0.0
+    def _reset_nodes(self, lo: int, hi: int) -> None:
+        super()._reset_nodes(lo, hi)
+        self.node_belief[lo:hi] = 0.0
+        self.edge_prior[lo:hi] = 0.0
 
     def new_root(self, s: int) -> None:
         super().new_root(s)
@@ -92,7 +92,7 @@ class GuidedTree(CompiledTree):
     def reroot(self, new_root: int) -> None:
         order = subtree_order(self.child_head, self.node_next, int(new_root), self.num_nodes)
         b, p = self.node_belief[order], self.edge_prior[order]
-        super().reroot(new_root)
+        super().reroot(new_root)  # resets the freed nodes' tables too
         k = len(order)
         self.node_belief[:k], self.edge_prior[:k] = b, p
         self.fresh_root = False  # the kept root keeps the prior it got at expansion (as in Python)

@@ -53,17 +53,18 @@ import math
 import numpy as np
 from numba import njit
 
+from hybridsa.models.outcome_poly import poly_at
 from hybridsa.planners.compiled.belief import categorical_update
-from hybridsa.planners.compiled.evaluators import GOAL, NET_TOGO, RANDOM, VALUE, VALUE_TOGO
+from hybridsa.planners.compiled.evaluators import GOAL, NET_TOGO, RANDOM, THETA_VALUE, VALUE, VALUE_TOGO, grid_value
 from hybridsa.planners.compiled.guided_leaf import guide_scratch, net_eval, net_rollout
 from hybridsa.planners.compiled.hidden import draw_level, drift_theta
 from hybridsa.planners.compiled.net import fill_entry, masked_prior
-from hybridsa.planners.compiled.poly import poly_at
 from hybridsa.planners.compiled.rng import uniform
+from hybridsa.planners.compiled.root import draw_root
 
 
 @njit(cache=True)
-def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct, max_nodes, rng):
+def simulate(m, t, ev, bonus, guide, root, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct, max_nodes, rng):
     """Run simulations; see the module docstring.
 
     Args:
@@ -73,8 +74,11 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
         guide: guided search: its :class:`~hybridsa.planners.compiled.guided_leaf.LoweredGuide` (the node's prior
             ``t.edge_prior`` and the network at the leaf); else None.  numba compiles one loop per combination and
             drops the code of a None argument (module docstring).
+        root: the belief's :class:`~hybridsa.beliefs.mixture_table.MixtureTable`: each simulation draws its θ or its
+            hidden index from it (root.py), and ``root_x`` is empty; else None.
         s0: the root's observable state.
-        root_x: (n,) int64 hidden indices; root_theta: (n, D) float64 parameters; n >= n_sims.
+        root_x: (n,) int64 hidden indices; root_theta: (n, D) float64 parameters; n >= n_sims (n = 0 with
+            ``root``, whose ``root_theta`` still gives D).
         n_sims: simulations to run at most.
         max_depth: steps per simulation (tree + leaf evaluation).
         gamma: discount; c: exploration constant; puct: PUCT instead of UCB1.
@@ -134,6 +138,8 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
     # The optional arguments' fields are read once too (numba drops these lines for a None argument).
     if bonus is not None:
         row_bonus, row_horizon, out_v, out_gate, expected = bonus
+    if root is not None:
+        r_kind, r_cum, r_seg, r_var, r_width, r_deg, r_comp, r_points = root
     if guide is not None:
         g_net, g_feats, g_memo, g_counts, g_out_p, g_mix, g_rollout = guide
         g_loc, g_scale, g_fixed = g_net[6], g_net[7], g_feats[2]
@@ -147,11 +153,15 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
     while sims < n_sims:
         if count[0] >= capacity and count[0] < max_nodes:
             break  # a simulation may add one node: grow first
-        x = root_x[sims]
-        theta = root_theta[sims]
-        if drifts:  # --- hidden dynamics: a fresh copy per simulation
-            theta_buf[:] = theta
+        if root is not None:  # --- one draw of the belief per simulation (root.py)
+            x = draw_root(r_kind, r_cum, r_seg, r_var, r_width, r_deg, r_comp, r_points, theta_buf, rng)
             theta = theta_buf
+        else:
+            x = root_x[sims]
+            theta = root_theta[sims]
+            if drifts:  # --- hidden dynamics: a fresh copy per simulation
+                theta_buf[:] = theta
+                theta = theta_buf
         s, node, depth, plen = s0, 0, 0, 0
         in_tree = True
         leaf, disc = 0.0, 1.0  # in the rollout phase: its discounted return so far, and the discount
@@ -334,6 +344,9 @@ def simulate(m, t, ev, bonus, guide, s0, root_x, root_theta, n_sims, max_depth, 
                     leaf = net_rollout(guide, scratch, m, bel, s2, x2, togo, depth, max_depth, gamma, rng)
                 break
             left = max_depth - depth
+            if kind == THETA_VALUE:  # V*_θ of this simulation's θ (theta_leaf.py)
+                leaf = grid_value(values, s2, theta)
+                break
             if kind == VALUE:
                 leaf = values[s2, x2 if wide_values else 0]
                 break

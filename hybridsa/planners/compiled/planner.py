@@ -26,10 +26,12 @@ from collections.abc import Hashable
 
 import numpy as np
 
+from hybridsa.beliefs.mixture_table import MixtureTable
 from hybridsa.models.memo import per_model
 from hybridsa.planners.compiled.evaluators import lower_evaluator
 from hybridsa.planners.compiled.kernel import simulate
 from hybridsa.planners.compiled.rng import new_state
+from hybridsa.planners.compiled.root import lower_root
 from hybridsa.planners.compiled.tree import CompiledTree, root_summary
 from hybridsa.planners.evaluators import RandomRollout
 from hybridsa.planners.mcts import MCTSSettings
@@ -130,6 +132,8 @@ class CompiledMCTS:
         self.prior = prior
         self._ev = ev
         self._m = self.lowered.arrays()
+        self._m_plain = tuple(self._m)  # the kernel's argument outside guided search (see _batch)
+        self._rng = new_state(0)  # the kernel's stream, reseeded at each plan
         cap = settings.max_nodes
         if cap is not None and cap < 1:
             raise ValueError(f"max_nodes must be >= 1 (the root), got {cap}")
@@ -181,18 +185,50 @@ class CompiledMCTS:
         searched = self.evaluator.lower_search(self.lowered)  # a per-search table (hybridsa/planners/plugins.py)
         if searched is not None:
             self._ev = searched
-        self._rng = new_state(int(self.np_rng.integers(0, 2**63 - 1)))
+        # The kernel's stream is reseeded from the planner's numpy stream at every plan (one raw 64-bit draw: the
+        # same sequence in any process; Generator.integers cost 2.7 µs, random_raw 0.5 µs).
+        self._rng[0] = self.np_rng.bit_generator.random_raw()
         sims = self._run(s, belief, budget, t0, depth)
         res = self._result(sims, time.perf_counter() - t0)
         res.info["sampling_seconds"] = self._sampling_seconds
         return res
 
     def _run(self, s: int, belief, budget: Budget, t0: float, depth: int) -> int:
-        st, tree = self.settings, self.tree
+        st = self.settings
         nsims = budget.simulations if budget.simulations is not None else 1 << 62
         deadline = t0 + budget.seconds if budget.seconds is not None else None
         puct = st.selection == "puct"
         c, gamma = float(st.exploration), float(self.discount)
+        ts = time.perf_counter()
+        table = lower_root(belief, self.lowered)
+        if table is not None:  # the kernel draws each simulation's θ from the belief's mixture (root.py)
+            self._sampling_seconds = time.perf_counter() - ts
+            return self._run_drawn(s, table, nsims, deadline, depth, gamma, c, puct)
+        return self._run_sampled(s, belief, nsims, deadline, depth, gamma, c, puct)
+
+    def _run_drawn(self, s, table, nsims: int, deadline, depth: int, gamma: float, c: float, puct: bool) -> int:
+        """Simulations with root samples drawn in the kernel: batches sized to the time slice, no sample arrays."""
+        none_x, none_th = np.zeros(0, dtype=np.int64), np.zeros((0, self.lowered.theta_dim))
+        sims, batch = 0, 64
+        while sims < nsims:
+            want = nsims - sims if deadline is None else min(nsims - sims, batch)
+            tb = time.perf_counter()
+            k = self._batch(s, none_x, none_th, want, depth, gamma, c, puct, table)
+            sims += k
+            if k < want:
+                self.tree.grow()
+            if deadline is not None:
+                now = time.perf_counter()
+                if now >= deadline:
+                    break
+                if k:
+                    rate = k / max(now - tb, 1e-7)
+                    batch = int(min(max(16, rate * min(TIME_SLICE, deadline - now)), 1 << 20))
+        return sims
+
+    def _run_sampled(self, s: int, belief, nsims: int, deadline, depth: int, gamma: float, c: float, puct: bool):
+        """Simulations on root samples drawn in Python (``LoweredModel.sample_root``), in chunks."""
+        st, tree = self.settings, self.tree
         xs = th = None
         pos, sims = 0, 0
         self._sampling_seconds = 0.0
@@ -238,16 +274,35 @@ class CompiledMCTS:
         return sims
 
     def _batch(
-        self, s: int, xs: np.ndarray, th: np.ndarray, want: int, depth: int, gamma: float, c: float, puct: bool
+        self,
+        s: int,
+        xs: np.ndarray,
+        th: np.ndarray,
+        want: int,
+        depth: int,
+        gamma: float,
+        c: float,
+        puct: bool,
+        table: MixtureTable | None = None,
     ) -> int:
-        """One kernel call: up to ``want`` simulations on root samples ``xs``, ``th``; returns how many ran."""
+        """One kernel call: up to ``want`` simulations on root samples ``xs``, ``th`` (or drawn from ``table``);
+        returns how many ran."""
         bonus, guide = self._kernel_extras()
+        if guide is None:
+            # Plain tuples: numba's dispatch types a NamedTuple argument field by field in Python, ~2.5x the time of a
+            # plain tuple (measured: ~12 µs against ~5 µs for these three, most of a 1-simulation decision).  The
+            # kernel unpacks them by position; guided search's helpers read the model's fields by name.
+            m, t, ev = self._m_plain, self.tree.plain_arrays(), tuple(self._ev)
+            table = None if table is None else tuple(table)
+        else:
+            m, t, ev = self._m, self.tree.arrays(), self._ev
         return simulate(
-            self._m,
-            self.tree.arrays(),
-            self._ev,
+            m,
+            t,
+            ev,
             bonus,
             guide,
+            table,
             s,
             xs,
             th,

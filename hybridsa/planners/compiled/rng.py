@@ -29,14 +29,35 @@ def new_state(seed: int) -> np.ndarray:
 
 
 @njit(cache=True, inline="always")
-def uniform(state):
-    """One float uniform on [0, 1); advances ``state`` (shape (1,), uint64)."""
+def raw64(state):
+    """The next 64 random bits (uint64); advances ``state`` (shape (1,), uint64)."""
     z = state[0] + _GOLDEN
     state[0] = z
     z = (z ^ (z >> _S30)) * _M1
     z = (z ^ (z >> _S27)) * _M2
-    z = z ^ (z >> _S31)
-    return np.float64(z >> _S11) * _TO_UNIT
+    return z ^ (z >> _S31)
+
+
+@njit(cache=True, inline="always")
+def uniform(state):
+    """One float uniform on [0, 1); advances ``state`` (shape (1,), uint64)."""
+    return np.float64(raw64(state) >> _S11) * _TO_UNIT
+
+
+_S32 = np.uint64(32)
+_LOW32 = np.uint64(0xFFFFFFFF)
+_TO_UNIT32 = 1.0 / 4294967296.0  # 2**-32
+
+
+@njit(cache=True, inline="always")
+def open_uniform_pair(state):
+    """Two uniforms on (0, 1) from one 64-bit draw, 32 bits each (never 0: ``(k + 0.5) / 2**32``).
+
+    For products of many uniforms (a Gamma variate, hybridsa/planners/compiled/root.py), where a 2**-32 grid is far
+    finer than anything the product resolves and half the draws halve the cost.
+    """
+    z = raw64(state)
+    return (np.float64(z >> _S32) + 0.5) * _TO_UNIT32, (np.float64(z & _LOW32) + 0.5) * _TO_UNIT32
 
 
 _TWO_PI = 2.0 * np.pi

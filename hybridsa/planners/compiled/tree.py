@@ -106,6 +106,7 @@ class CompiledTree:
             fill, dtype = _INITIAL[f]
             setattr(self, f, np.full(shapes[f], fill, dtype=dtype))
         self.count = np.zeros(1, dtype=np.int64)
+        self._views = None  # (TreeArrays, the same as a plain tuple), built on first use after each allocation
 
     @property
     def capacity(self) -> int:
@@ -122,14 +123,14 @@ class CompiledTree:
         has counted it, so every node at or past the count is still as allocated.  Why: reallocating
         the whole capacity took ~35 µs, a fifth of a 3-simulation decision.
         """
-        self._reset_nodes(self.num_nodes)
+        self._reset_nodes(0, self.num_nodes)
         self.count[0] = 0
 
-    def _reset_nodes(self, n: int) -> None:
-        """Give nodes ``0 .. n - 1`` the values :meth:`_alloc` gives (a subclass with more arrays extends it)."""
+    def _reset_nodes(self, lo: int, hi: int) -> None:
+        """Give nodes ``lo .. hi - 1`` the values :meth:`_alloc` gives (a subclass with more arrays extends it)."""
         for f in _FIELDS:
             if f != "child_dense" or self.dense:
-                getattr(self, f)[:n] = _INITIAL[f][0]
+                getattr(self, f)[lo:hi] = _INITIAL[f][0]
 
     def new_root(self, s: int) -> None:
         """Clear the tree and add the root (node 0) in observable state ``s``."""
@@ -149,20 +150,31 @@ class CompiledTree:
         self.count[0] = count
 
     def arrays(self) -> TreeArrays:
-        """The tree's arrays by name (:class:`TreeArrays`), as the kernel reads them."""
-        return TreeArrays(
-            self.node_visits,
-            self.node_state,
-            self.node_obs,
-            self.node_next,
-            self.edge_n,
-            self.edge_q,
-            self.child_head,
-            self.child_dense,
-            self.dense,
-            self.count,
-            *self._node_tables(),
-        )
+        """The tree's arrays by name (:class:`TreeArrays`), as the kernel reads them (the same object until the
+        arrays are reallocated)."""
+        return self._cached_views()[0]
+
+    def plain_arrays(self) -> tuple:
+        """:meth:`arrays` as a plain tuple (numba dispatches on a plain tuple faster: planner.py, ``_batch``)."""
+        return self._cached_views()[1]
+
+    def _cached_views(self) -> tuple:
+        if self._views is None:
+            named = TreeArrays(
+                self.node_visits,
+                self.node_state,
+                self.node_obs,
+                self.node_next,
+                self.edge_n,
+                self.edge_q,
+                self.child_head,
+                self.child_dense,
+                self.dense,
+                self.count,
+                *self._node_tables(),
+            )
+            self._views = (named, tuple(named))
+        return self._views
 
     def _node_tables(self) -> tuple[np.ndarray, np.ndarray]:
         """``(node_belief, edge_prior)``: placeholders here; GuidedTree's real ones."""
@@ -173,19 +185,24 @@ class CompiledTree:
         return int(_find_child(self.arrays(), node, slot, o))
 
     def reroot(self, new_root: int) -> None:
-        """Keep only the subtree of ``new_root``, renumbered breadth-first from 0 (same capacity)."""
-        order = subtree_order(self.child_head, self.node_next, int(new_root), self.num_nodes)
-        remap = np.full(self.capacity + 1, -1, dtype=np.int32)  # index -1 (no child) stays -1
-        remap[order] = np.arange(len(order), dtype=np.int32)
-        old = {f: getattr(self, f) for f in _FIELDS}
-        self._alloc(self.capacity)
+        """Keep only the subtree of ``new_root``, renumbered breadth-first from 0, in place (same capacity).
+
+        Why in place: reallocating the capacity and copying it cost ~3 ms a decision on a grown tree (the SeaGrid
+        strait at 0.05 s); this moves the kept nodes down and resets the ones it frees, O(nodes in use).
+        """
+        used = self.num_nodes
+        order = subtree_order(self.child_head, self.node_next, int(new_root), used)
         k = len(order)
+        remap = np.full(used + 1, -1, dtype=np.int32)  # index -1 (no child) reads the last entry: stays -1
+        remap[order] = np.arange(k, dtype=np.int32)
         for f in ("node_visits", "node_state", "node_obs", "edge_n", "edge_q"):
-            getattr(self, f)[:k] = old[f][order]
-        self.node_next[:k] = remap[old["node_next"][order]]
-        self.child_head[:k] = remap[old["child_head"][order]]
+            arr = getattr(self, f)
+            arr[:k] = arr[order]  # the fancy index copies first, so the overlap is safe
+        self.node_next[:k] = remap[self.node_next[order]]
+        self.child_head[:k] = remap[self.child_head[order]]
         if self.dense:
-            self.child_dense[:k] = remap[old["child_dense"][order]]
+            self.child_dense[:k] = remap[self.child_dense[order]]
+        self._reset_nodes(k, used)
         self.node_next[0], self.node_obs[0] = -1, -1
         self.count[0] = k
 
