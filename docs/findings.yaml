@@ -32,10 +32,10 @@ rows:
     seed: "UAV Fig. 2: SO-SAS uses less petrol than both Feng et al. MDPs"
     command: >-
       python eval/evaluate.py experiment=ch4_uav_fig2 eval.episodes=2000 planner.budget=10000
-      planner.settings.max_depth=12 eval.workers=2 hydra.run.dir=RUN; python benchmarks/ch4_optimality_bound.py --horizon 20;
-      python benchmarks/ch4_fig2_gap.py --budgets 1000 10000 100000 300000 1000000 3000000 --episodes 300 300 200 100 50 20;
-      python benchmarks/ch4_fig2_gap.py --n-f N --budgets 100000 --episodes 50 --out benchmarks/results/ch4_fig2_gap_nfN.json
-      (N = 1, 3, 5, 7, 10, 13) && python benchmarks/ch4_fig2_gap_by_nf.py --budget 100000 ...
+      planner.settings.max_depth=12 eval.workers=2 hydra.run.dir=RUN; python benchmarks/chapters/ch4_optimality_bound.py --horizon 20;
+      python benchmarks/chapters/ch4_fig2_gap.py --budgets 1000 10000 100000 300000 1000000 3000000 --episodes 300 300 200 100 50 20;
+      python benchmarks/chapters/ch4_fig2_gap.py --n-f N --budgets 100000 --episodes 50 --out benchmarks/results/ch4_fig2_gap_nfN.json
+      (N = 1, 3, 5, 7, 10, 13) && python benchmarks/chapters/ch4_fig2_gap_by_nf.py --budget 100000 ...
     values:
       gap: {json: benchmarks/results/ch4_fig2_gap.json, key: saving_points}
       gnf: {json: benchmarks/results/ch4_fig2_gap_by_nf.json, key: points}
@@ -70,7 +70,7 @@ rows:
     seed: "UAV Fig. 3: with n_f^m = 7 the deterministic MDP is much worse than SO-SAS when n_f^d < 7"
     command: >-
       python eval/evaluate.py experiment=ch4_uav_fig3 'experiment.sweep={domain.factory.n_f_d:[1,2,3],domain.factory.n_f_m:[7]}'
-      hydra.run.dir=RUN && python benchmarks/paired.py RUN sosas_pomcp@n_f_m=7 det_human_mdp@n_f_m=7 --x n_f_d
+      hydra.run.dir=RUN && python -m hybridsa.experiments.paired RUN sosas_pomcp@n_f_m=7 det_human_mdp@n_f_m=7 --x n_f_d
       (and n_f_d 4, 5, 6); at 30×: the command in docs/ch4/uav_fig3_3e4/README.md
     values:
       f3:
@@ -194,7 +194,7 @@ rows:
     chapter: "5"
     seed: "(beyond the seed) how much learning θ is worth, and how much of it BAMCP takes"
     command: >-
-      python benchmarks/ch5_value_of_learning.py --worlds 200; the ch5_hp2 runs and
+      python benchmarks/chapters/ch5_value_of_learning.py --worlds 200; the ch5_hp2 runs and
       python eval/evaluate.py experiment=ch5_weather hydra.run.dir=RUN && python eval/ch5_report.py field RUN
       (and experiment=ch5_sa_simplex)
     values:
@@ -220,7 +220,7 @@ rows:
     seed: "§4.1: an SO-SAS cannot represent a human who is 0.625·MC₁ + 0.375·MC₂; the simplex HP²-MDP can"
     command: >-
       python eval/evaluate.py experiment=ch5_lincomb_41 hydra.run.dir=RUN && python eval/ch5_report.py field RUN;
-      python benchmarks/ch5_lincomb_41.py
+      python benchmarks/chapters/ch5_lincomb_41.py
     values:
       d: {md: docs/ch5/lincomb_41_table.md, where: {0: '^SO-SAS$', 3: '±'}, x: 1, interval: 4, n: 2}
       col: {json: benchmarks/results/ch5_lincomb_41.json, list: collapse, where: {n: 100}, field: sosas_P_collapsed}
@@ -236,7 +236,7 @@ rows:
   - id: ch5_scaling
     chapter: "5 ([docs](docs/beliefs.md))"
     seed: "particles need exponentially many samples in N"
-    command: python benchmarks/belief_scaling.py
+    command: python benchmarks/speed/belief_scaling.py
     values:
       m1: {json: benchmarks/results/belief_scaling.json, list: rows, where: {family: separable, N: 1, t: 200}, field: WeightedParticles.M}
       m3: {json: benchmarks/results/belief_scaling.json, list: rows, where: {family: separable, N: 3, t: 200}, field: WeightedParticles.M}
@@ -322,7 +322,7 @@ rows:
     seed: "bidding beats Dahiya et al. on fixed-path navigation (−132 vs −200 per robot)"
     command: >-
       python eval/evaluate.py experiment=ch7_nav_fixed_wide eval.episodes=2
-      'experiment.sweep={domain.factory.map_seed:[0,1,...,99]}' hydra.run.dir=RUN && python benchmarks/ch7_pooled.py RUN
+      'experiment.sweep={domain.factory.map_seed:[0,1,...,99]}' hydra.run.dir=RUN && python benchmarks/chapters/ch7_pooled.py RUN
       (and ch7_nav_fixed_hard, ch7_nav_fixed)
     values:
       r: {json: docs/ch7/ch7_findings.json, key: nav_fixed.regimes}
@@ -353,7 +353,7 @@ rows:
     command: >-
       python eval/evaluate.py experiment=ch7_nav_general_wide eval.episodes=4 eval.workers=2
       'experiment.sweep={domain.factory.num_robots:[2,3,4,5,6,7,8],domain.factory.map_seed:[0,...,14]}' (maps 15–29,
-      30–44 likewise; episodes.csv concatenated) && python benchmarks/ch7_pooled.py RUN
+      30–44 likewise; episodes.csv concatenated) && python benchmarks/chapters/ch7_pooled.py RUN
     values:
       w: {json: docs/ch7/ch7_findings.json, key: nav_grid.wide_45_maps}
       h: {json: docs/ch7/ch7_findings.json, key: nav_grid.hard}
@@ -373,8 +373,8 @@ rows:
     seed: "guided search at 10 % of the simulations matches pure search"
     command: >-
       python train/train.py domain=DOMAIN hydra.run.dir=TRAIN && python eval/evaluate.py experiment=guided_vs_pure
-      domain=DOMAIN checkpoint=TRAIN/checkpoint.pt eval.episodes=500 hydra.run.dir=RUN && python
-      benchmarks/paired.py RUN GUIDED@budget=100 POMCP@budget=1000 (raw paired episodes not committed)
+      domain=DOMAIN checkpoint=TRAIN/checkpoint.pt eval.episodes=500 hydra.run.dir=RUN && python -m
+      hybridsa.experiments.paired RUN GUIDED@budget=100 POMCP@budget=1000 (raw paired episodes not committed)
     values:
       d: {json: docs/learned/guided_vs_pure.json, key: tenth_of_the_simulations}
       vt: {json: docs/learned/guided_vs_pure.json, key: v_star.tiger}
@@ -401,8 +401,8 @@ rows:
     seed: "(beyond the seed) guided search at 1/100 of the simulations is no worse than pure search by more than 2 %, and beats it at equal wall time"
     command: >-
       python eval/evaluate.py experiment=hundredth_DOMAIN checkpoint=docs/learned/hundredth/DOMAIN_net.pt
-      hydra.run.dir=RUN && python benchmarks/hundredth.py --domain DOMAIN --out docs/learned/hundredth --arm ... &&
-      python benchmarks/hundredth_points.py (uav_h12 and Tag: docs/learned/hundredth.md)
+      hydra.run.dir=RUN && python -m hybridsa.experiments.hundredth --domain DOMAIN --out docs/learned/hundredth --arm ... &&
+      python -m hybridsa.experiments.hundredth_points (uav_h12 and Tag: docs/learned/hundredth.md)
     values:
       h: {json: docs/learned/hundredth/points.json, key: hundredth}
       e: {json: docs/learned/hundredth/points.json, key: equal_time}
@@ -448,7 +448,7 @@ rows:
     seed: "guided beats pure at equal wall time"
     command: >-
       python eval/evaluate.py experiment=guided_vs_pure_time domain=DOMAIN checkpoint=CKPT
-      hydra.run.dir=RUN && python benchmarks/paired.py RUN GUIDED@budget=T POMCP@budget=T (raw paired episodes not committed)
+      hydra.run.dir=RUN && python -m hybridsa.experiments.paired RUN GUIDED@budget=T POMCP@budget=T (raw paired episodes not committed)
     values:
       d: {json: docs/learned/guided_vs_pure.json, key: equal_wall_time}
     ours: "paired guided − pure: {d:+.3g} (UAV-h12 at 5 ms: tied, both reach V*; Tiger: reported as better, no numbers kept)"

@@ -12,8 +12,6 @@ import difflib
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
 from hybridsa.experiments.findings import readme_section, render, render_details, render_summary, replace_section
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -25,9 +25,17 @@ def load_eval_module(name: str):
 BENCH_DIR = Path(__file__).resolve().parents[1] / "benchmarks"
 
 
+def benchmark_path(name: str) -> Path:
+    """The one ``benchmarks/**/<name>.py`` (its folder: speed/, peers/, chapters/, probes/ or tools/)."""
+    found = sorted(p for p in BENCH_DIR.rglob(f"{name}.py") if "results" not in p.relative_to(BENCH_DIR).parts)
+    if len(found) != 1:
+        raise FileNotFoundError(f"{len(found)} scripts named {name}.py under {BENCH_DIR}: {found}")
+    return found[0]
+
+
 def load_benchmark(name: str):
-    """Import ``benchmarks/<name>.py`` (the benchmarks are scripts, not a package)."""
-    spec = importlib.util.spec_from_file_location(name, BENCH_DIR / f"{name}.py")
+    """Import the script ``benchmarks/**/<name>.py`` by its name (the benchmarks are scripts, not a package)."""
+    spec = importlib.util.spec_from_file_location(name, benchmark_path(name))
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

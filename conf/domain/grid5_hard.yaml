@@ -1,5 +1,5 @@
 # Grid5 where θ matters (issue #17): the seed's slip pattern stretched to [0, 1]; value of
-# learning θ ~40 % of the clairvoyant cost (benchmarks/ch5_value_of_learning.py) vs ~10 % for grid5.
+# learning θ ~40 % of the clairvoyant cost (benchmarks/chapters/ch5_value_of_learning.py) vs ~10 % for grid5.
 defaults:
   - domain_schema
   - _self_

@@ -1,4 +1,4 @@
-# Continuing Tiger with 60 decisions: the scoreboard's Tiger (benchmarks/scoreboard.py, tiger60).
+# Continuing Tiger with 60 decisions: the scoreboard's Tiger (hybridsa/experiments/scoreboard.py, tiger60).
 defaults:
   - domain_schema
   - _self_

@@ -3,7 +3,7 @@
 # (belief over {MC_1, MC_2}: it collapses onto one MC) and as the simplex HP²-MDP (exact Bernstein posterior
 # on the 1-simplex), beside the θ-blind (prior mean θ = (0.5, 0.5)) and clairvoyant (θ = (0.625, 0.375))
 # rows. Random rollouts for both (the chain is short); equal total time.
-# Exact Bayes-optimal costs of both models: python benchmarks/ch5_lincomb_41.py.
+# Exact Bayes-optimal costs of both models: python benchmarks/chapters/ch5_lincomb_41.py.
 #   python eval/evaluate.py experiment=ch5_lincomb_41 hydra.run.dir=RUN && python eval/ch5_report.py field RUN
 defaults:
   - /planner@baselines.theta_blind: theta_blind

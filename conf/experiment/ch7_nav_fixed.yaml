@@ -2,7 +2,7 @@
 # Seed Ch.7 Fig. 5-6: fixed-path navigation, 4 robots x 8 segments, bidding (alpha 0.99, horizon one
 # segment) vs Dahiya et al.'s Whittle-index allocation, over random maps (a sweep of map_seed) with a
 # hidden human θ drawn per episode. Returns are the 4 robots' total: divide by 4 for the seed's
-# "average reward per robot"; benchmarks/ch7_pooled.py pools the maps.
+# "average reward per robot"; benchmarks/chapters/ch7_pooled.py pools the maps.
 # Quick (default): 25 maps x 4 episodes, 0.02 s per decision (~3 min).
 # Full:  python eval/evaluate.py experiment=ch7_nav_fixed eval.episodes=10 planner.budget=0.2 \
 #          'experiment.sweep={domain.factory.map_seed:[0,1,...,99]}' (write the list out)

@@ -1,6 +1,6 @@
 # @package _global_
 # Seed Ch.7 Fig. 7: generalised 5 x 5 grid navigation, k = 2..8 robots, bidding vs Dahiya et al.
-# Returns are the k robots' total (benchmarks/ch7_pooled.py divides by k and pools the maps).
+# Returns are the k robots' total (benchmarks/chapters/ch7_pooled.py divides by k and pools the maps).
 # Quick (default): k = 2..8, 6 maps x 2 episodes each, 0.02 s per decision (~4 min).
 # Full:  python eval/evaluate.py experiment=ch7_nav_general eval.episodes=10 planner.budget=0.2 \
 #          'experiment.sweep={domain.factory.num_robots:[2,3,4,5,6,7,8],domain.factory.map_seed:[0,1,...,29]}'

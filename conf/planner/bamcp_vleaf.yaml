@@ -1,6 +1,6 @@
 # bamcp.yaml with the prior-mean value leaf (issue #17): the leaf is V* of the MDP at the prior-mean θ
 # (hybridsa/planners/value_leaf.py), θ-free and the same for every belief. On the SeaGrid strait the
-# goal-distance leaf times out (benchmarks/ch5_strait_leaf_probe.py, docs/ch5.md).
+# goal-distance leaf times out (benchmarks/probes/ch5_strait_leaf_probe.py, docs/ch5.md).
 defaults:
   - bamcp
   - _self_

@@ -1,6 +1,6 @@
 # The PPO baseline (hybridsa/envs/ppo.py): torchrl's ClipPPOLoss + GAE on the belief features,
 # played as a fixed policy (most probable legal action). Trained by
-#   PYTHONPATH=. nice -n 10 python benchmarks/train_ppo.py --domain rocksample_7_8
+#   PYTHONPATH=. nice -n 10 python benchmarks/peers/train_ppo.py --domain rocksample_7_8
 # (docs/standard_problems/ppo_rocksample_7_8_train.json records frames and training time).
 defaults:
   - planner_schema

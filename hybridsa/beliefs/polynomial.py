@@ -382,7 +382,7 @@ class PolynomialBelief:
         if reduce and self.degree_cap is not None and new._exceeds(self.degree_cap):
             target = self.reduce_to if self.reduce_to is not None else self.degree_cap
             # diagnostics=False: the report's KL quadrature and squared densities cost ~1000x the
-            # update on dense N-D groups (benchmarks/belief_scaling.py), and only a DEBUG line reads them.
+            # update on dense N-D groups (benchmarks/speed/belief_scaling.py), and only a DEBUG line reads them.
             new, report = new.reduce_degree(target, self.reduce_method, diagnostics=False)
             log.debug(
                 "PolynomialBelief: degree cap %s exceeded, reduced (%s): %s",

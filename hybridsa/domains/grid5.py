@@ -178,7 +178,7 @@ def make_grid5_problem(
 # The seed's pattern (slips growing eastward with θ1 and southward with θ2) stretched to the full
 # [0, 1] range: the two routes then meet near-certain slips or none, depending on θ, and the
 # value of learning θ rises from ~10 % of the clairvoyant cost (defaults) to ~40 %
-# (benchmarks/ch5_value_of_learning.py; issue #17).
+# (benchmarks/chapters/ch5_value_of_learning.py; issue #17).
 HARD_ALPHA = (0.0, 0.1, 0.3, 0.9, 1.0)
 HARD_BETA = (1.0, 0.9, 0.3, 0.1, 0.0)
 

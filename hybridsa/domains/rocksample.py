@@ -300,7 +300,7 @@ class RockSample(OutcomeModel):
         The same rows, outcomes and order as :meth:`OutcomeModel.lower` (tested equal): a move
         or a sample has one outcome, a check two (right reading first, as :meth:`outcomes`
         lists them) unless it is exact.  RockSample(11, 11) has 4.0M rows and 6.6M outcomes;
-        :mod:`benchmarks.standard_problems_memory` reports the bytes.
+        ``benchmarks/speed/standard_problems_memory.py`` reports the bytes.
         """
         from hybridsa.models.lowered import LoweredModel
 

@@ -69,8 +69,15 @@ def push_cells(speed: float) -> int:
     return max(1, int(np.ceil(abs(speed) - 1e-12)))
 
 
-def _axis_factor(speed: float, pushed: bool) -> BernsteinPoly:
-    """``(|speed|/K) θ`` (pushed) or ``1 - (|speed|/K) θ``, K = push_cells(speed): a degree-1 poly."""
+def _axis_factor(speed: float, pushed: bool, response=None) -> BernsteinPoly:
+    """``(|speed|/K) θ`` (pushed) or ``1 - (|speed|/K) θ``, K = push_cells(speed): a degree-1 poly.
+
+    With ``response`` (shape (n+1,), the Bernstein coefficients of a push probability ``ρ(θ)`` of degree n)
+    the factor is ``ρ(θ)`` or ``1 - ρ(θ)`` instead of the seed's linear effect.
+    """
+    if response is not None:
+        r = np.asarray(response, dtype=float)
+        return BernsteinPoly(r if pushed else 1.0 - r, "box", 1)
     c = abs(speed) / push_cells(speed)
     return BernsteinPoly([0.0, c] if pushed else [1.0, 1.0 - c], "box", 1)
 
@@ -99,10 +106,26 @@ class SeaGrid:
         failure_cost: the grounding penalty (default 75, the cost of a run that times out).
         max_push_cells: the largest push allowed (1: the seed's model, |current| <= 1; 2: jets up
             to twice the glider's speed, pushing two cells, see :func:`push_cells`).
+        response_h, response_v: optional ``{(x, y): coeffs (n+1,)}``: in those cells the probability
+            that the current pushes the glider along x (y) is the degree-n Bernstein polynomial
+            ``coeffs`` of θ_h (θ_v), replacing the seed's linear ``(|c|/K) θ``
+            (:mod:`hybridsa.domains.seagrid_fields`, ``ripple``); the current's sign and
+            :func:`push_cells` still give the push's direction and length.  Cells not listed (and
+            None, the default) keep the seed's linear effect.
     """
 
     def __init__(
-        self, u, v, land, start=START, goal=GOAL, shoal=None, failure_cost: float = 75.0, max_push_cells: int = 1
+        self,
+        u,
+        v,
+        land,
+        start=START,
+        goal=GOAL,
+        shoal=None,
+        failure_cost: float = 75.0,
+        max_push_cells: int = 1,
+        response_h=None,
+        response_v=None,
     ):
         self.u, self.v = np.asarray(u, dtype=float), np.asarray(v, dtype=float)
         self.land = np.asarray(land, dtype=bool)
@@ -130,6 +153,18 @@ class SeaGrid:
             raise ModelError(f"cell (x={x}, y={y}) is both land and shoal")
         if not (math.isfinite(self.failure_cost) and self.failure_cost >= 0):
             raise ModelError(f"failure_cost must be finite and >= 0, got {failure_cost}")
+        self.response: list[dict] = []
+        for name, resp in (("response_h", response_h), ("response_v", response_v)):
+            table = {}
+            for (x, y), c in (resp or {}).items():
+                c = np.asarray(c, dtype=float)
+                if not (0 <= x < self.nx and 0 <= y < self.ny) or c.ndim != 1 or c.size < 2:
+                    raise ModelError(
+                        f"{name}[{(x, y)}]: needs a cell of the {self.nx}x{self.ny} grid and 1-D Bernstein "
+                        f"coefficients of degree >= 1, got shape {c.shape}"
+                    )
+                table[(int(x), int(y))] = c
+            self.response.append(table)
         self.start, self.goal = tuple(start), tuple(goal)
         for name, (x, y) in (("start", self.start), ("goal", self.goal)):
             if not (0 <= x < self.nx and 0 <= y < self.ny) or self.land[y, x] or self.shoal[y, x]:
@@ -167,6 +202,7 @@ class SeaGrid:
     def outcome_polys(self, x: int, y: int, a: int) -> dict[int, BernsteinPoly | FactoredPoly]:
         """``{s2: T((x, y), a, s2)(θ)}``: FactoredPoly where the outcome is a product."""
         u, v = self.u[y, x], self.v[y, x]
+        rh, rv = (None if speed == 0.0 else r.get((x, y)) for r, speed in zip(self.response, (u, v)))
         acc: dict[int, list] = {}
         for cell, ph, pv in self.outcomes(x, y, a):
             acc.setdefault(self.cell_id(*cell), []).append((ph, pv))
@@ -174,12 +210,12 @@ class SeaGrid:
         for s2, parts in acc.items():
             if len(parts) == 1:
                 ph, pv = parts[0]
-                row[s2] = FactoredPoly({(0,): _axis_factor(u, ph), (1,): _axis_factor(v, pv)}, 2)
+                row[s2] = FactoredPoly({(0,): _axis_factor(u, ph, rh), (1,): _axis_factor(v, pv, rv)}, 2)
             else:
                 dense = BernsteinPoly.constant(0.0, "box", 2)
                 for ph, pv in parts:
                     dense = dense + BernsteinPoly(
-                        np.outer(_axis_factor(u, ph).coeffs, _axis_factor(v, pv).coeffs), "box", 2
+                        np.outer(_axis_factor(u, ph, rh).coeffs, _axis_factor(v, pv, rv).coeffs), "box", 2
                     )
                 row[s2] = _as_factored(dense)
         return row
@@ -269,8 +305,10 @@ def make_seagrid_field_problem(
     """SeaGrid on an analytic field of :mod:`hybridsa.domains.seagrid_fields` (issue #17).
 
     Args:
-        field: ``'gyre'`` (today's field: the same model as :func:`make_seagrid_problem`) or
-            ``'strait'`` (a reef with a jet faster than the glider; shoals end a run as a failure).
+        field: ``'gyre'`` (today's field: the same model as :func:`make_seagrid_problem`),
+            ``'strait'`` (a reef with a jet faster than the glider; shoals end a run as a failure) or
+            ``'ripple'`` (push probabilities of degree up to 12 in θ, so a small error in θ changes them
+            a lot: the seed's account of why particles fail on SeaGrid).
         failure_cost: reward ``-failure_cost`` on grounding (default 75, a timed-out run's cost).
         reduce_every, reduce_to: the seed's scheduled reduction (every k updates down to
             ``reduce_to``, see :class:`~hybridsa.beliefs.PolynomialBelief`); None: cap only.
@@ -293,6 +331,8 @@ def make_seagrid_field_problem(
         shoal=f["shoal"],
         failure_cost=failure_cost,
         max_push_cells=f["max_push_cells"],
+        response_h=f.get("response_h"),
+        response_v=f.get("response_v"),
     )
     model = grid.model(degree_cap, reduce_method)
     model.reduce_every, model.reduce_to = reduce_every, reduce_to

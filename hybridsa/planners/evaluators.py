@@ -34,7 +34,7 @@ class RandomRollout(LeafEvaluator):
     returns are drawn in vectorised batches per ``(s, x, depth_left)`` and handed out one at a
     time.  Each is an independent sample of the same random-policy return, so the estimator is
     unchanged while the per-rollout cost drops from ~depth Python steps to well under one
-    (benchmarks/peer_pomdp_py.py measures it).  The batch per key starts small and doubles, so
+    (benchmarks/peers/peer_pomdp_py.py measures it).  The batch per key starts small and doubles, so
     rarely-seen keys cost little.
 
     Args:

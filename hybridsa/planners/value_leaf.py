@@ -3,7 +3,7 @@
 On the SeaGrid strait the goal-distance leaf (``goal_distance.py``) is blind to the currents: it
 counts steps of the support graph, where a jet the glider cannot stem is one step like any other,
 so the search takes the strait for the short way home and times out against it (see
-``benchmarks/ch5_strait_leaf_probe.py``).  The tables here know the currents *on average over the
+``benchmarks/probes/ch5_strait_leaf_probe.py``).  The tables here know the currents *on average over the
 prior* and nothing about the true θ, so every belief (exact, weighted particles, particle filter)
 gets the same leaf and a comparison stays about beliefs.  Each is a ``ValueTable`` (it lowers to
 the compiled kernel) and is memoised per model.

@@ -1,4 +1,4 @@
-"""Regressions found by benchmarks/belief_scaling.py (dense coupled beliefs with a degree cap)."""
+"""Regressions found by benchmarks/speed/belief_scaling.py (dense coupled beliefs with a degree cap)."""
 
 from __future__ import annotations
 

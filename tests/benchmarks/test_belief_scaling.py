@@ -1,21 +1,17 @@
-"""Tests of benchmarks/belief_scaling.py: its references are exact, its search and report are sound."""
+"""Tests of benchmarks/speed/belief_scaling.py: its references are exact, its search and report are sound."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import pathlib
 
 import mpmath
 import numpy as np
 import pytest
 
 from hybridsa.beliefs import PolynomialBelief
+from tests.eval_modules import load_benchmark
 
-_PATH = pathlib.Path(__file__).resolve().parents[2] / "benchmarks" / "belief_scaling.py"
-_spec = importlib.util.spec_from_file_location("belief_scaling", _PATH)
-bs = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(bs)
+bs = load_benchmark("belief_scaling")
 
 
 def test_separable_reference_by_hand():

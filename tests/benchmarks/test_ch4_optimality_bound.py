@@ -1,14 +1,10 @@
 """The Ch.4 exact bound: V* >= both MDP baselines, with equality for Feng's policy at n_f = 1."""
 
-import importlib.util
-import pathlib
-
 import pytest
 
-_PATH = pathlib.Path(__file__).resolve().parents[2] / "benchmarks" / "ch4_optimality_bound.py"
-_spec = importlib.util.spec_from_file_location("ch4_optimality_bound", _PATH)
-bound = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(bound)
+from tests.eval_modules import load_benchmark
+
+bound = load_benchmark("ch4_optimality_bound")
 
 
 def test_feng_policy_is_bayes_optimal_at_nf1_and_dominated_at_nf3():

@@ -1,18 +1,13 @@
-"""benchmarks/ch5_lincomb_41.py: its exact collapse table and true-world costs, checked by hand."""
+"""benchmarks/chapters/ch5_lincomb_41.py: its exact collapse table and true-world costs, checked by hand."""
 
 from __future__ import annotations
-
-import importlib.util
-import pathlib
 
 import pytest
 
 from hybridsa.domains.sa_mixture import lincomb_sosas, make_lincomb_problem
+from tests.eval_modules import load_benchmark
 
-_PATH = pathlib.Path(__file__).resolve().parents[2] / "benchmarks" / "ch5_lincomb_41.py"
-_spec = importlib.util.spec_from_file_location("ch5_lincomb_41", _PATH)
-lc = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(lc)
+lc = load_benchmark("ch5_lincomb_41")
 
 
 def test_collapse_table_one_attempt_by_hand():

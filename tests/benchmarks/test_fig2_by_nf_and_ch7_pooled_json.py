@@ -1,4 +1,4 @@
-"""benchmarks/ch4_fig2_gap_by_nf.py (collecting per-n_f runs) and ch7_pooled.py --json, worked by hand."""
+"""benchmarks/chapters/ch4_fig2_gap_by_nf.py (collecting per-n_f runs) and ch7_pooled.py --json, worked by hand."""
 
 import csv
 import json

@@ -1,12 +1,12 @@
-"""benchmarks/hundredth.py: paired difference, TOST margin and step-weighted decision time, worked by hand."""
+"""hybridsa.experiments.hundredth: paired difference, TOST margin and step-weighted decision time, worked by hand."""
 
 import json
 
 import pytest
 
+from hybridsa.experiments import hundredth
+from hybridsa.experiments import hundredth_points as points
 from tests.eval_modules import load_benchmark
-
-hundredth = load_benchmark("hundredth")
 
 
 def _row(ret, steps=1, sec=0.0, sims=0.0):
@@ -53,8 +53,7 @@ def test_describe_drops_the_first_episode_and_weights_by_steps():
 
 
 def test_points_read_a_comparison_from_its_own_file_or_another(tmp_path, monkeypatch):
-    """benchmarks/hundredth_points.py: (a, b) reads the domain's file, (stem, a, b) the stem's; a missing pair is named."""
-    points = load_benchmark("hundredth_points")
+    """hybridsa.experiments.hundredth_points: (a, b) reads the domain's file, (stem, a, b) the stem's; a missing pair is named."""
 
     def comp(a, b, mean):
         return {"a": a, "b": b, "mean": mean, "ci95": [mean - 1, mean + 1], "n": 7, "margin": 0.5}
@@ -74,7 +73,7 @@ def test_points_read_a_comparison_from_its_own_file_or_another(tmp_path, monkeyp
 
 
 def test_guided_overhead_benchmark_times_both_planners(tmp_path):
-    """benchmarks/guided_overhead.py builds the guided and pure rows of a hundredth experiment and times them."""
+    """benchmarks/speed/guided_overhead.py builds the guided and pure rows of a hundredth experiment and times them."""
     overhead = load_benchmark("guided_overhead")
     out = tmp_path / "o.json"
     assert overhead.main(["--domains", "sa_simplex", "--reps", "3", "--per-planner", "2", "--out", str(out)]) == 0

@@ -1,14 +1,10 @@
-"""benchmarks/paired.py: differences on common seeds only, worked by hand."""
+"""hybridsa.experiments.paired: differences on common seeds only, worked by hand."""
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
 
-_spec = importlib.util.spec_from_file_location("paired", Path(__file__).resolve().parents[2] / "benchmarks/paired.py")
-paired_mod = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(paired_mod)
+from hybridsa.experiments import paired as paired_mod
 
 
 def _row(planner, p_d, p_m, seed, ret):

@@ -1,9 +1,10 @@
-"""benchmarks/scoreboard.py group ``guided`` and benchmarks/export_guided.py."""
+"""hybridsa.experiments.scoreboard group ``guided`` and benchmarks/peers/export_guided.py."""
 
 from pathlib import Path
 
 import pytest
 
+from hybridsa.experiments import scoreboard as sb
 from hybridsa.learn.checkpoint import load_checkpoint, save_checkpoint
 from tests.eval_modules import load_benchmark as _load
 
@@ -41,7 +42,6 @@ def test_export_refuses_an_untrained_run(tmp_path):
 
 
 def test_guided_row_runs_the_committed_tiger_net_compiled():
-    sb = _load("scoreboard")
     (row,) = sb.rows_for("tiger60", "guided", 2, budgets=[20])
     assert row["episodes"] == 2 and row["engines"] == ["compiled"] and row["sims_per_decision"] == 20
     assert row["train_iterations"] == 6 and row["train_seconds"] > 0
@@ -49,6 +49,5 @@ def test_guided_row_runs_the_committed_tiger_net_compiled():
 
 
 def test_guided_row_names_another_checkpoint():
-    sb = _load("scoreboard")
     (row,) = sb.rows_for("tiger60", "guided", 2, budgets=[10], checkpoint=str(sb.OUT / "guided_tiger60.pt"))
     assert row["planner"] == "guided (trained net, guided_tiger60)" and row["episodes"] == 2

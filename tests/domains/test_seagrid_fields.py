@@ -126,3 +126,129 @@ def test_goal_distance_heuristic_does_not_aim_at_shoals():
     g = SeaGrid(np.zeros((2, 3)), np.zeros((2, 3)), np.zeros((2, 3), bool), start=(0, 0), goal=(2, 0), shoal=shoal)
     d = support_distances(g.model(degree_cap=None))
     assert d[g.cell_id(0, 0)] == 4.0 and d[g.cell_id(1, 0)] == np.inf and d[g.cell_id(2, 0)] == 0.0
+
+
+# --------------------------------------------------------------------------- the seed-like ripple field
+def test_chebyshev_bernstein_is_cos_k_arccos():
+    from hybridsa.beliefs.bernstein import BernsteinPoly
+
+    th = np.linspace(0.0, 1.0, 101)
+    for k in range(1, 13):
+        b = seagrid_fields.chebyshev_bernstein(k)
+        assert b.shape == (k + 1,) and b[0] == (-1) ** k and b[-1] == 1.0
+        vals = BernsteinPoly(b, "box", 1)(th[:, None])
+        assert np.allclose(vals, np.cos(k * np.arccos(2 * th - 1)), atol=1e-11)
+
+
+def test_ripple_response_range_floor_and_sign():
+    r = seagrid_fields.ripple_response(12, 1, amplitude=0.9, floor=0.02)
+    from hybridsa.beliefs.bernstein import BernsteinPoly
+
+    vals = BernsteinPoly(r, "box", 1)(np.linspace(0, 1, 2001)[:, None])
+    assert vals.min() >= 0.9 * 0.02 - 1e-12 and vals.max() <= 0.9 * 0.98 + 1e-12
+    # the extremes sit where T_12(2θ - 1) = ±1, i.e. 2θ - 1 = cos(jπ/12): 13 alternating floors and peaks
+    ext = BernsteinPoly(r, "box", 1)((0.5 * (1 + np.cos(np.arange(13) * np.pi / 12)))[:, None])
+    assert np.allclose(ext, np.where(np.arange(13) % 2 == 0, 0.9 * 0.98, 0.9 * 0.02), atol=1e-10)
+    flipped = BernsteinPoly(seagrid_fields.ripple_response(12, -1, 0.9, 0.02), "box", 1)
+    assert float(flipped(np.array([1.0]))) == pytest.approx(0.9 * 0.02)  # T_12(1) = 1: the minus sign sits at the floor
+    with pytest.raises(ModelError, match="sign"):
+        seagrid_fields.ripple_response(5, 0)
+    with pytest.raises(ModelError, match="degrees must lie in 1..12"):
+        seagrid_fields.ripple(k_centre=13)
+
+
+@pytest.fixture(scope="module")
+def ripple_problem():
+    return make_seagrid_field_problem("ripple")
+
+
+def test_ripple_rows_are_valid_probability_rows(ripple_problem):
+    from hybridsa.beliefs.bernstein_ops import validate_transition_polys
+
+    m = ripple_problem.model
+    assert (m.info["nx"], m.info["ny"], ripple_problem.max_steps) == (17, 13, 75)  # the seed's grid and limit
+    assert ripple_problem.timeout_is_failure and not m.info["failure_states"]
+    assert m.degree_cap == 12
+    validate_transition_polys(m.rows)  # sums to 1 identically, each outcome certified in [0, 1]
+    rng = np.random.default_rng(0)
+    # The monomial form the search and the particle likelihoods evaluate: rows sum to 1 and stay >= 0 (the
+    # floor) at random θ and at the corners, despite its large coefficients at degree 12.
+    thetas = np.vstack([rng.random((20, 2)), [[0, 0], [0, 1], [1, 0], [1, 1]]])
+    for th in thetas:
+        for s, a in list(m.rows)[::7]:
+            p = m.outcome_probs(s, a, th)
+            assert sum(p.values()) == pytest.approx(1.0, abs=1e-7)
+            assert min(p.values()) > 0.0
+    lik = m.particle_likelihood(*next((s, a, s2) for (s, a), row in m.rows.items() for s2 in row), None, thetas)
+    assert np.all(lik > 0)
+
+
+def test_ripple_degrees_are_as_designed(ripple_problem):
+    f = seagrid_fields.ripple()
+    m = ripple_problem.model
+    nx = m.info["nx"]
+    # channels: centre 12 and west 9 in θ_v, east 11 in θ_h, on every reef row; probes on the way north
+    for y in (5, 6, 7):
+        assert (f["degree_v"][y, 8], f["degree_v"][y, 2], f["degree_h"][y, 14]) == (12, 9, 11)
+    assert [f["degree_h"][1, 8], f["degree_v"][2, 8], f["degree_h"][3, 8], f["degree_v"][4, 8]] == [7, 12, 10, 9]
+    assert f["degree_h"].max() == f["degree_v"].max() == 12
+    both = (f["degree_h"] > 0) & (f["degree_v"] > 0)
+    assert not both.any()  # one current component per cell
+    sea = ~f["land"]
+    assert np.all((f["degree_h"] > 0) | (f["degree_v"] > 0) | ~sea)  # every sea cell has a current
+    checked = 0
+    for (s, a), row in m.rows.items():
+        x, y = s % nx, s // nx
+        for p in row.values():
+            assert isinstance(p, FactoredPoly)
+            # the θ-dependent factors (a constant factor, e.g. the axis without current, carries no θ)
+            deg = {vars_[0]: poly.degree[0] for vars_, poly in p.factors if np.ptp(poly.coeffs) > 1e-12}
+            want = {0: f["degree_h"][y, x]} if f["degree_h"][y, x] else {1: f["degree_v"][y, x]}
+            # {}: both outcomes of the push end in the same cell (e.g. both moves blocked), a θ-free row
+            assert deg in ({}, want), (s, a, deg, want)
+            checked += bool(deg)
+    assert checked > 1000
+
+
+def test_ripple_is_sharp_where_the_strait_is_linear(ripple_problem):
+    # Centre channel (8, 6), north: the push probability moves from its floor to its peak when θ_v moves by
+    # 1/24 (T_12 between -1 and 1); on the strait the same row changes by at most |c|/K per unit θ.
+    m, nx = ripple_problem.model, ripple_problem.model.info["nx"]
+    s = 6 * nx + 8
+    pushed = 5 * nx + 8  # one net cell south
+    th0 = 0.5 * (1 + np.cos(5 * np.pi / 12))  # T_12 = -1: the channel open
+    th1 = 0.5 * (1 + np.cos(6 * np.pi / 12))  # T_12 = +1: closed, 0.13 away
+    lo, hi = m.outcome_probs(s, NORTH, [0.5, th0])[pushed], m.outcome_probs(s, NORTH, [0.5, th1])[pushed]
+    assert lo == pytest.approx(0.9 * 0.02) and hi == pytest.approx(0.9 * 0.98)
+    mid = 0.5 * (1 + np.cos(5.5 * np.pi / 12))  # half way in angle: about 0.065 from th0
+    assert abs(mid - th0) < 0.07 and m.outcome_probs(s, NORTH, [0.5, mid])[pushed] == pytest.approx(0.45, abs=1e-6)
+    strait = make_seagrid_field_problem("strait").model
+    row = lambda th: strait.outcome_probs(s, NORTH, th)
+    assert max(abs(row([0.5, 0.6])[k] - row([0.5, 0.5])[k]) for k in row([0.5, 0.5])) <= 0.1 + 1e-12
+
+
+def test_ripple_route_flips_with_theta_v(ripple_problem):
+    open_c = _visits(ripple_problem, [0.5, 0.5 * (1 + np.cos(5 * np.pi / 12))])
+    closed_c = _visits(ripple_problem, [0.5, 0.5])
+    assert open_c[6, 8] > 0.9 and open_c[6, 14] < 0.1  # through the centre channel
+    assert closed_c[6, 8] < 0.1 and closed_c[6, 14] > 0.9  # round by the east channel
+
+
+def test_ripple_yaml_builds_the_field():
+    import pathlib
+
+    from hydra.utils import instantiate
+    from omegaconf import OmegaConf
+
+    cfg = OmegaConf.load(pathlib.Path(__file__).resolve().parents[2] / "conf" / "domain" / "seagrid_ripple.yaml")
+    p = instantiate(cfg.factory)
+    assert p.name == cfg.name == "seagrid_ripple"
+    assert p.model.info["field"] == seagrid_fields.ripple()["params"]
+
+
+@pytest.mark.slow
+def test_ripple_value_of_learning_at_least_20_percent(ripple_problem):
+    from hybridsa.planners.theta_baselines import value_of_learning
+
+    r = value_of_learning(ripple_problem, 60, 16, np.random.default_rng(0))
+    assert min(v["ratio"] for v in r["value_of_learning"].values()) >= 0.2

@@ -1,21 +1,15 @@
-"""The recorded episode rows of benchmarks/behaviour_snapshot.py still come out the same.
+"""The recorded episode rows of benchmarks/tools/behaviour_snapshot.py still come out the same.
 
 The rows were recorded before the architecture refactor (engine in parts, one planner factory);
 a change that alters any seeded episode of these cases (returns, steps, simulations) fails here.
-The full set of cases runs with ``python benchmarks/behaviour_snapshot.py``.
+The full set of cases runs with ``python benchmarks/tools/behaviour_snapshot.py``.
 """
-
-import importlib.util
 
 import pytest
 
-from tests.eval_modules import EVAL_DIR
+from tests.eval_modules import load_benchmark
 
-_spec = importlib.util.spec_from_file_location(
-    "behaviour_snapshot", EVAL_DIR.parent / "benchmarks" / "behaviour_snapshot.py"
-)
-snapshot = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(snapshot)
+snapshot = load_benchmark("behaviour_snapshot")
 
 
 @pytest.mark.parametrize("case", ["tiger", "grid5"])

@@ -124,3 +124,28 @@ def test_bad_specs_are_refused(tmp_path):
         src.value({"csv": "x"})
     with pytest.raises(ValueError):
         point_verdict("equal", Point(1, 0.0, -1.0, 1.0, 10))  # no margin
+
+
+def _tracked_files() -> set[str] | None:
+    """The repository's tracked files (None outside a git checkout)."""
+    import subprocess
+
+    out = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=False)
+    return set(out.stdout.splitlines()) if out.returncode == 0 else None
+
+
+def test_every_file_a_findings_row_cites_is_committed():
+    """A row's numbers come from files in the repository: an ignored run directory (outputs/) or a file not added
+    to git passes on the machine that made it and fails on a clean clone, so this reads git's list, not the disk."""
+    from hybridsa.experiments.findings import cited_files
+
+    tracked = _tracked_files()
+    if tracked is None:
+        pytest.skip("not a git checkout")
+    spec = yaml.safe_load((ROOT / "docs" / "findings.yaml").read_text())
+    cited = {(row["id"], path) for row in spec["rows"] for path in cited_files(row.get("values", {}))}
+    assert len(cited) > 20  # the rows cite their sources at all
+    missing = sorted((rid, path) for rid, path in cited if path not in tracked)
+    assert not missing, f"findings rows cite files that are not committed: {missing}"
+    # the control: a path that is not committed is reported
+    assert "outputs/hundredth/episodes.csv" not in tracked

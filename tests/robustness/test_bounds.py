@@ -33,7 +33,7 @@ def test_time_budget_stops_the_search():
     tiger = make_tiger()
     res = MCTS(tiger, max_depth=10, exploration=50).plan(0, tiger_prior(tiger), Budget(seconds=0.05))
     # The deadline is checked every 16 simulations; the overshoot is reported by
-    # benchmarks/throughput.py rather than asserted here (machines are noisy).
+    # benchmarks/speed/throughput.py rather than asserted here (machines are noisy).
     assert res.seconds >= 0.05 and res.simulations > 16
 
 

@@ -9,7 +9,7 @@
 # whole sweep in every job. Split by sweeping experiment.sweep itself, one dict per job (as below); each
 # job's rows then carry their setting and `python eval/merge.py multirun/<name>` joins them.
 #
-# Ch.4 Fig. 2 (2000 runs per point, 3e6 trials per decision; regret by exact Q*: benchmarks/ch4_fig2_gap.py):
+# Ch.4 Fig. 2 (2000 runs per point, 3e6 trials per decision; regret by exact Q*: benchmarks/chapters/ch4_fig2_gap.py):
 #   python eval/evaluate.py -m hydra/launcher=slurm_seed hydra.launcher.partition=<p> \
 #       experiment=ch4_uav_fig2 eval.episodes=2000 planner.budget=3000000 planner.settings.max_depth=12 eval.workers=16 \
 #       'experiment.sweep={domain.factory.n_f_d:[1]},{domain.factory.n_f_d:[2]},{domain.factory.n_f_d:[3]},{domain.factory.n_f_d:[5]},{domain.factory.n_f_d:[7]},{domain.factory.n_f_d:[10]},{domain.factory.n_f_d:[13]}' \
@@ -47,7 +47,7 @@
 #       planner.factory.workers=4 eval.workers=4 \
 #       'experiment.sweep={domain.factory.map_seed:[0,1,2,3,4,5,6,7,8,9]},{domain.factory.map_seed:[10,...,19]},...,{domain.factory.map_seed:[90,...,99]}' \
 #       hydra.sweep.dir=multirun/ch7_navf_seed   (write the lists out; ~42 h per job; then
-#                                                 python benchmarks/ch7_pooled.py multirun/ch7_navf_seed/merged)
+#                                                 python benchmarks/chapters/ch7_pooled.py multirun/ch7_navf_seed/merged)
 # Ch.7 general grid Fig. 7 (k = 2..8 robots, 2 min per bid), one job per k and block of 5 maps:
 #   python eval/evaluate.py -m hydra/launcher=slurm_seed hydra.launcher.partition=<p> \
 #       experiment=ch7_nav_general_wide eval.episodes=10 planner.budget=120.0 planner.factory.parallel=true \

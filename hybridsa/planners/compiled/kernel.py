@@ -1,7 +1,8 @@
 """The one compiled search loop: select, step, expand, evaluate, back up (the Python engine's loop).
 
 One call runs up to ``n_sims`` simulations from root node 0, one per root sample
-``(root_x[i], root_theta[i])``, and returns how many it ran.  It stops early only when the
+``(root_x[i], root_theta[i])``, or each drawn from the belief's mixture table ``root`` (root.py), and returns how many
+it ran.  It stops early only when the
 tree is full and may still grow (``count == capacity < max_nodes``): the planner then doubles
 the arrays and calls again, so no simulation is ever truncated.  Past ``max_nodes`` a
 simulation that leaves the tree evaluates at the frontier without expanding, as in
@@ -29,7 +30,7 @@ the leaf        once per simulation that     the network at the new node's belie
 Selection, the step, the leaf and the backup are written out here once; what is called is the network's forward
 pass and memo, the belief update, a policy-head rollout, a lazy table entry :func:`~.net.fill_entry` and the seed
 Ch.6 hidden dynamics.  Why (docs/compiled.md,
-"One loop"; measured on this loop against the three loops it replaced, ``benchmarks/kernel_ab.py``):
+"One loop"; measured on this loop against the three loops it replaced, ``benchmarks/speed/kernel_ab.py``):
 
 * a "site" NamedTuple whose class picks its hooks through ``numba.extending.overload`` gave one loop per site, but
   hooks that received the model, tree or evaluator NamedTuple ran 2-5x slower, and even ``inline="always"`` helpers
@@ -37,7 +38,7 @@ Ch.6 hidden dynamics.  Why (docs/compiled.md,
   reference count of every array argument of an inlined call, and in this loop its pruning pass does not remove them;
 * a jitted function passed as an argument is not cached by numba (every process would compile the loop anew);
 * data flags read at run time (the second version) cost the plain loop 5-9 % and guided search 16-24 % (a noisy
-  cross-process A/B).  ``benchmarks/kernel_ab.py`` times this loop against the three it replaced in one process.
+  cross-process A/B).  ``benchmarks/speed/kernel_ab.py`` times this loop against the three it replaced in one process.
 
 numba's cache keys the compiled loop on this file alone: after editing a helper in another file, clear
 ``__pycache__`` (or touch this file) so that the loop is compiled again.

@@ -11,12 +11,13 @@ Budgets.  The kernel has no clock, so the planner runs it in batches and checks
 samples; a time budget sizes each batch to about ``TIME_SLICE`` seconds from the rate measured
 so far, so a decision overshoots its deadline by about one slice.
 
-Randomness.  Root samples come from ``belief.sample(np_rng, n)`` on the planner's seeded numpy
-stream, as in the Python engine (or ``belief.sample_arrays``, the same draws as arrays, where the
-lowered model takes them: ``LoweredModel.sample_root``).  Each plan call then draws one integer from that stream to
-seed the kernel's own stream (outcomes, rollouts; hybridsa/planners/compiled/rng.py), whose
-state the planner owns.  A fixed seed and simulation budget therefore give the same PlanResult
-in any process, and planners may interleave freely.
+Randomness.  A belief with a mixture table (``lower_root``: the categorical, particle and polynomial beliefs) is
+drawn from inside the kernel, one root sample per simulation (hybridsa/planners/compiled/root.py).  Other root
+samples come from ``belief.sample(np_rng, n)`` on the planner's seeded numpy stream, as in the Python engine (or
+``belief.sample_arrays``, the same draws as arrays, where the lowered model takes them: ``LoweredModel.sample_root``).
+Each plan call draws one raw 64-bit number from that stream to seed the kernel's own stream (root draws,
+outcomes, rollouts; hybridsa/planners/compiled/rng.py), whose state the planner owns.  A fixed seed and simulation
+budget therefore give the same PlanResult in any process, and planners may interleave freely.
 """
 
 from __future__ import annotations

@@ -1,0 +1,30 @@
+"""The repository around the package, for the analysis tools and the scripts under benchmarks/.
+
+An editable install (the README's set-up command) keeps conf/, docs/ and benchmarks/ beside the package, so
+these paths are absolute and a script finds them from any working directory and from any folder of benchmarks/
+(no path computed from the script's own file, no ``sys.path`` edit).
+"""
+
+from __future__ import annotations
+
+from hybridsa.runs.schema import REPO_ROOT
+
+__all__ = ["BENCHMARK_RESULTS", "CONF_DIR", "REPO_ROOT", "STANDARD_PROBLEMS", "load_problem"]
+
+#: the Hydra configs (conf/eval.yaml, conf/domain/, conf/planner/, ...)
+CONF_DIR = REPO_ROOT / "conf"
+#: where the scripts under benchmarks/ write their committed results
+BENCHMARK_RESULTS = REPO_ROOT / "benchmarks" / "results"
+#: the scoreboard's summaries and its PPO and guided checkpoints (hybridsa.experiments.scoreboard)
+STANDARD_PROBLEMS = REPO_ROOT / "docs" / "standard_problems"
+
+
+def load_problem(domain: str):
+    """The problem of ``conf/domain/<domain>.yaml``, composed as an eval run would (the Tiger experiment's
+    defaults otherwise). Call :func:`hybridsa.experiments.config.register_configs` first."""
+    from hydra import compose, initialize_config_dir
+    from hydra.utils import instantiate
+
+    with initialize_config_dir(version_base="1.3", config_dir=str(CONF_DIR)):
+        cfg = compose("eval", overrides=[f"domain={domain}", "experiment=tiger", f"domain={domain}"])
+    return instantiate(cfg.domain.factory)
