@@ -1,8 +1,8 @@
 """A leaf that knows θ: the optimal value ``V*_θ(s)`` of the simulation's own sampled MDP (BAMCP's natural leaf).
 
 BAMCP samples one θ per simulation at the root (root sampling), so past the tree the simulation lives in a known MDP.
-The best rollout there is the MDP's optimal policy, and its expected return is ``V*_θ(s)``: this leaf returns it
-exactly, without a rollout's noise.  Solving the MDP per simulation would cost milliseconds, so the values are
+The best rollout there is the MDP's optimal policy, and its expected return is ``V*_θ(s)`` (over the problem's step
+limit): this leaf returns it exactly, without a rollout's noise.  Solving the MDP per simulation would cost milliseconds, so the values are
 solved once per model on a grid of θ (``points_per_axis`` per parameter of the box) and interpolated multilinearly
 (:func:`grid_interpolate`; the kernel's twin is ``grid_value``, hybridsa/planners/compiled/evaluators.py).
 
@@ -20,7 +20,7 @@ from hybridsa.models.memo import per_model
 from hybridsa.planners.factory import mcts
 from hybridsa.planners.mcts import MCTSSettings
 from hybridsa.planners.plugins import LeafEvaluator
-from hybridsa.planners.value_iteration import value_iteration
+from hybridsa.planners.value_iteration import finite_horizon
 from hybridsa.types import Problem
 
 
@@ -31,7 +31,7 @@ def grid_points(dim: int, points_per_axis: int) -> np.ndarray:
 
 
 def theta_grid_values(problem: Problem, points_per_axis: int = 9) -> np.ndarray:
-    """``V*_θ(s)`` at every grid θ, shape (S, g^D), read-only and memoised per model.
+    """``V*_θ(s)`` with the problem's ``max_steps`` to go at every grid θ, shape (S, g^D), read-only, memoised per model.
 
     Raises:
         ValueError: a model on the simplex (the grid is of the box), or fewer than 2 points per axis.
@@ -42,13 +42,17 @@ def theta_grid_values(problem: Problem, points_per_axis: int = 9) -> np.ndarray:
     if int(points_per_axis) < 2:
         raise ValueError(f"points_per_axis must be >= 2, got {points_per_axis}")
 
+    H = int(problem.max_steps)
+
     def solve() -> np.ndarray:
+        # The problem's step limit H, not the infinite-horizon V*: at a grid corner (θ = 0 or 1) some policies of a
+        # shortest-path MDP never reach the goal, and value iteration does not converge there (Grid5-hard).
         pts = grid_points(model.dim, int(points_per_axis))
-        V = np.stack([value_iteration(model.mdp_at(t)).V for t in pts], axis=1)
+        V = np.stack([finite_horizon(model.mdp_at(t), H).V[H] for t in pts], axis=1)
         V.setflags(write=False)
         return V
 
-    return per_model(model, ("theta_grid_values", int(points_per_axis)), solve)
+    return per_model(model, ("theta_grid_values", int(points_per_axis), H), solve)
 
 
 def grid_interpolate(values: np.ndarray, s: int, theta: np.ndarray) -> float:

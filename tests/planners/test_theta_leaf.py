@@ -9,7 +9,7 @@ from hybridsa.domains.grid5 import make_grid5_problem
 from hybridsa.planners.compiled.evaluators import grid_value
 from hybridsa.planners.mcts import MCTSSettings
 from hybridsa.planners.theta_leaf import grid_interpolate, grid_points, mcts_theta_leaf, theta_grid_values
-from hybridsa.planners.value_iteration import value_iteration
+from hybridsa.planners.value_iteration import finite_horizon
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3])
@@ -33,11 +33,18 @@ def test_the_kernel_and_python_interpolations_agree_and_are_exact_on_multilinear
 
 
 def test_grid_values_are_the_optimal_values_at_the_grid_points():
-    problem = make_grid5_problem()
+    """Grid5-hard's corners have improper policies (infinite-horizon value iteration fails there): the step limit's
+    values are defined everywhere."""
+    from hydra.utils import instantiate
+
+    from hybridsa.experiments.smoke import compose_experiment
+
+    problem = instantiate(compose_experiment("ch5_grid5_hard").domain.factory)
     V = theta_grid_values(problem, 3)
     pts = grid_points(problem.model.dim, 3)
     k = len(pts) // 2
-    np.testing.assert_allclose(V[:, k], value_iteration(problem.model.mdp_at(pts[k])).V)
+    H = problem.max_steps
+    np.testing.assert_allclose(V[:, k], finite_horizon(problem.model.mdp_at(pts[k]), H).V[H])
     th = pts[k]
     s = problem.initial_state
     assert abs(grid_interpolate(V, s, th) - V[s, k]) < 1e-12
