@@ -148,63 +148,59 @@ rows:
     chapter: "5 ([docs](docs/ch5.md))"
     seed: "HP² beats BAMCP-G / BAMCP-PF on Grid5 and SeaGrid at equal time"
     command: >-
-      python eval/evaluate.py experiment=ch5_seagrid_strait eval.workers=2 hydra.run.dir=RUN && python
-      eval/ch5_report.py field RUN (and experiment=ch5_grid5_hard)
+      python eval/evaluate.py experiment=ch5_seagrid_strait_leaves planner.budget=0.05 eval.episodes=100
+      eval.workers=2 hydra.run.dir=RUN && python eval/ch5_report.py field RUN (and experiment=ch5_grid5_hard_leaves);
+      the 1.5 s point: docs/ch5/strait_30x/README.md
     values:
-      sg: {md: docs/ch5/strait_table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      sp: {md: docs/ch5/strait_table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      gg: {md: docs/ch5/grid5_hard_table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      gp: {md: docs/ch5/grid5_hard_table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      hs: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: hp2}, field: sims}
-      ps: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: bamcp_pf_seed_M300}, field: sims}
-      hf: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: hp2}, field: failure_rate}
-      hc: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
-      bc: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: theta_blind}, field: cost}
-      cc: {json: docs/ch5/ch5_seagrid_strait_field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
+      sg: {md: docs/ch5/compiled_005/ch5_seagrid_strait/table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
+      sp: {md: docs/ch5/compiled_005/ch5_seagrid_strait/table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
+      gg: {md: docs/ch5/compiled_005/ch5_grid5_hard/table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
+      gp: {md: docs/ch5/compiled_005/ch5_grid5_hard/table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
+      hs: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: sims}
+      ps: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: bamcp_pf_seed_M500}, field: sims}
+      hf: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: failure_rate}
+      hc: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
+      bc: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: theta_blind}, field: cost}
+      cc: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
       tg: {md: docs/ch5/strait_30x/table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
       tp: {md: docs/ch5/strait_30x/table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
       th: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: sims}
       tps: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: bamcp_pf_seed_M500}, field: sims}
-      thc: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
-      tbc: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: theta_blind}, field: cost}
-      tcc: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
-      dh: {json: docs/ch5/strait_30x/paired_hp2_1.5s_minus_0.05s.json, key: points}
     ours: >-
       On fields where learning θ is worth 26 % (SeaGrid strait) and 45 % (Grid5-hard) of the clairvoyant cost; 100
-      paired runs per point, the seed's BAMCP-G / -PF, equal total time (0.05 s per decision for update + sampling +
-      search, compiled engine), the same θ-free value leaf. Particle cost − HP² cost, strait: BAMCP-G
-      {sg.min:+.2f} … {sg.max:+.2f}, BAMCP-PF {sp.min:+.2f} … {sp.max:+.2f}; Grid5-hard: BAMCP-G {gg.min:+.2f} …
-      {gg.max:+.2f}, BAMCP-PF {gp.min:+.2f} … {gp.max:+.2f}. On the strait HP² fails {hf:.0%} of runs (cost
-      {hc:.1f}; θ-blind {bc:.1f}, clairvoyant {cc:.1f}): its exact update and sampling leave it {hs:.0f} simulations
-      per decision against {ps:.0f} for PF M = 300. At 30× the time (1.5 s per decision, M = 500, 31 paired runs):
-      particle − HP² cost, BAMCP-G {tg[500]}, BAMCP-PF {tp[500]}; HP² costs {thc:.1f} (θ-blind {tbc:.1f}, clairvoyant
-      {tcc:.1f}) with {th:.0f} simulations per decision against {tps:.0f} for PF; against its own 0.05 s runs on the
-      same seeds HP²'s cost fell by {dh[all]}
+      paired runs per point, the seed's BAMCP-G / -PF at every M, equal total time (0.05 s per decision for update +
+      sampling + search), the same θ-free value leaf, compiled beliefs (root samples drawn inside the search).
+      Particle cost − HP² cost, strait: BAMCP-G {sg.min:+.2f} … {sg.max:+.2f}, BAMCP-PF {sp.min:+.2f} …
+      {sp.max:+.2f}; Grid5-hard: BAMCP-G {gg.min:+.2f} … {gg.max:+.2f}, BAMCP-PF {gp.min:+.2f} … {gp.max:+.2f}. On
+      the strait HP² fails {hf:.0%} of runs (cost {hc:.1f}; θ-blind {bc:.1f}, clairvoyant {cc:.1f}) with {hs:.0f}
+      simulations per decision against {ps:.0f} for PF M = 500. The 1.5 s point predates the compiled beliefs (31
+      paired runs, M = 500, HP² with {th:.0f} simulations per decision against {tps:.0f} for PF): BAMCP-G
+      {tg[500]}, BAMCP-PF {tp[500]}
     verdict:
       findings:
         - {claim: better, points: sg, label: "strait G"}
         - {claim: better, points: sp, label: "strait PF"}
-        - {claim: better, points: tg, label: "strait G at 1.5 s"}
-        - {claim: better, points: tp, label: "strait PF at 1.5 s"}
+        - {claim: better, points: tg, label: "strait G at 1.5 s (Python-side sampling)"}
+        - {claim: better, points: tp, label: "strait PF at 1.5 s (Python-side sampling)"}
         - {claim: better, points: gg, label: "Grid5-hard G"}
         - {claim: better, points: gp, label: "Grid5-hard PF"}
-      note: "The comparison falls against HP² on the strait at 0.05 s: at equal total time its exact update and root sampling take about half of each decision. At 1.5 s HP² is level with both within noise (31 runs), still with about half the particle rows' simulations (root sampling 0.5 s of each 1.5 s)"
+      note: "With the exact belief compiled, HP² gets 0.9x the particle rows' simulations per decision on the strait and is level with every particle row at 0.05 s, ahead of BAMCP-G at M = 100; no particle row is ahead of it. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
 
   - id: ch5_value
     chapter: "5"
     seed: "(beyond the seed) how much learning θ is worth, and how much of it BAMCP takes"
     command: >-
-      python benchmarks/chapters/ch5_value_of_learning.py --worlds 200; the ch5_hp2 runs and
+      python benchmarks/chapters/ch5_value_of_learning.py --worlds 200; the ch5_hp2 runs (compiled beliefs, 0.05 s) and
       python eval/evaluate.py experiment=ch5_weather hydra.run.dir=RUN && python eval/ch5_report.py field RUN
       (and experiment=ch5_sa_simplex)
     values:
       vs: {json: benchmarks/results/ch5_value_of_learning.json, key: seagrid_strait.value_of_learning.blind_stationary.ratio}
       vg: {json: benchmarks/results/ch5_value_of_learning.json, key: grid5_hard.value_of_learning.blind_stationary.ratio}
-      gh: {json: docs/ch5/ch5_grid5_hard_field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
-      gc: {json: docs/ch5/ch5_grid5_hard_field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
-      gb: {json: docs/ch5/ch5_grid5_hard_field.json, list: [points, "{}", rows], where: {planner: theta_blind_best}, field: cost}
-      glearn: {md: docs/ch5/grid5_hard_table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
-      slearn: {md: docs/ch5/strait_table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
+      gh: {json: docs/ch5/compiled_005/ch5_grid5_hard/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
+      gc: {json: docs/ch5/compiled_005/ch5_grid5_hard/field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
+      gb: {json: docs/ch5/compiled_005/ch5_grid5_hard/field.json, list: [points, "{}", rows], where: {planner: theta_blind_best}, field: cost}
+      glearn: {md: docs/ch5/compiled_005/ch5_grid5_hard/table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
+      slearn: {md: docs/ch5/compiled_005/ch5_seagrid_strait/table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
       wlearn: {md: docs/ch5/weather_table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
       alearn: {md: docs/ch5/sa_simplex_table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
     ours: >-
