@@ -424,7 +424,7 @@ rows:
       value below; 25 net evaluations per decision on average, at most 64), and in that run pure search at 10⁴ took
       as long per decision (29.3 against 28.8 ms), so its one comparison is both parts. uav_continuous_wide is the
       Ch.6 UAV with a tiredness drift σ = 0.3, where the clairvoyant beats the θ-blind reference by +9.96 [+4.39,
-      +15.53]; at our default σ = 0.1 (the seed gives none) they tie (−2.76 [−7.85, +2.33]). uav_continuous_wide6 is
+      +15.53]; at our default σ = 0.1 (the seed gives none) they are not separated (−2.76 [−7.85, +2.33]; not shown equal: TOST p = 0.052). uav_continuous_wide6 is
       that UAV on 6 waypoints (our variant), where pure search is slow to reach its plateau; its net reads the
       particle moments only (features.quantiles=[], 32 hidden units, trained in 68 s); the clairvoyant beats the
       θ-blind reference by +10.4 [+7.6, +13.3] and pure at 10⁴ by +9.7 [+7.0, +12.4], while pure at 10⁴ and guided
