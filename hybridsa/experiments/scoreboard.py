@@ -21,7 +21,8 @@ Rows (``--group``):
   comparison with the published POMCP; not pure POMCP).
 
 Every row plays the same episode seeds ``0 .. episodes-1`` (common random numbers). The return is
-the discounted return from the start; the interval is mean +- 1.96 standard errors.
+the discounted return from the start; the interval is the 95 % t interval of the mean (n = 20-40 episodes here,
+where a normal 1.96 would be 3-6 % too narrow).
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from scipy import stats
 
 from hybridsa.domains.rocksample import make_rocksample_problem
 from hybridsa.domains.tag import make_tag_problem
@@ -83,7 +85,7 @@ def summarise(results, label: str, budget, wall: float) -> dict:
     steps = np.array([e.steps for e in results])
     dec = np.array([e.mean_decision_seconds * e.steps for e in results])
     sims = np.array([e.simulations * e.steps for e in results])
-    half = 1.96 * r.std(ddof=1) / math.sqrt(len(r)) if len(r) > 1 else float("nan")
+    half = float(stats.t.ppf(0.975, len(r) - 1)) * r.std(ddof=1) / math.sqrt(len(r)) if len(r) > 1 else float("nan")
     return {
         "planner": label,
         "budget": budget,
