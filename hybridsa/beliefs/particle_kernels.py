@@ -41,22 +41,31 @@ def reweigh(logw, lik, out):
 
 
 @njit(cache=True)
-def systematic_indices(w, rng):
-    """Low-variance resampling of weights ``w`` (M,), not all 0: M sorted indices (M,) from one uniform of ``rng``."""
-    m = w.shape[0]
+def systematic_draw(w, k, u0):
+    """Low-variance resampling: ``k`` indices (sorted, int64) into ``w`` (M,) (not all 0), from one uniform ``u0``.
+
+    Index ``i`` appears ``floor(k w_i / Σw)`` or ``ceil(k w_i / Σw)`` times; pointer ``(u0 + i) / k`` takes the first
+    cumulative weight above it (``searchsorted(side="right")``), the last index absorbing round-off.
+    """
     tot = 0.0
-    for i in range(m):
+    for i in range(w.shape[0]):
         tot += w[i]
-    u0 = rng.random()
-    idx = np.empty(m, dtype=np.int64)
+    out = np.empty(k, dtype=np.int64)
     j, acc = 0, w[0] / tot
-    for i in range(m):
-        p = (u0 + i) / m
-        while j < m - 1 and not p < acc:  # the first cumulative above p (searchsorted side="right")
+    last = w.shape[0] - 1
+    for i in range(k):
+        p = (u0 + i) / k
+        while j < last and not p < acc:
             j += 1
             acc += w[j] / tot
-        idx[i] = j
-    return idx
+        out[i] = j
+    return out
+
+
+@njit(cache=True)
+def systematic_indices(w, rng):
+    """Low-variance resampling of weights ``w`` (M,), not all 0: M sorted indices (M,) from one uniform of ``rng``."""
+    return systematic_draw(w, w.shape[0], rng.random())
 
 
 @njit(cache=True)

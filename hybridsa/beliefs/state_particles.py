@@ -63,6 +63,7 @@ import scipy.sparse as sp
 from numba import njit
 
 from hybridsa.beliefs.mixture_table import MixtureTable, categorical_table
+from hybridsa.beliefs.particle_kernels import systematic_draw
 from hybridsa.types import ModelError
 
 #: POMCP's share of reinvigorated particles per real step (LIBRARIES.md: n/16)
@@ -114,27 +115,6 @@ def propagate_rows(indptr, indices, data, xs, u, x2, w):
                 pick = indices[j]
                 break
         x2[i] = pick
-
-
-@njit(cache=True)
-def systematic_draw(w, k, u0):
-    """Low-variance resampling: ``k`` indices (sorted, int64) into ``w`` (M,) (not all 0), from one uniform ``u0``.
-
-    Particle ``i`` appears ``floor(k w_i / Σw)`` or ``ceil(k w_i / Σw)`` times.
-    """
-    tot = 0.0
-    for i in range(w.shape[0]):
-        tot += w[i]
-    out = np.empty(k, dtype=np.int64)
-    j, acc = 0, w[0] / tot
-    last = w.shape[0] - 1
-    for i in range(k):
-        p = (u0 + i) / k
-        while j < last and not p < acc:
-            j += 1
-            acc += w[j] / tot
-        out[i] = j
-    return out
 
 
 @njit(cache=True)

@@ -48,6 +48,19 @@ INITIAL_CAPACITY = 4096
 _NO_CAP = np.int64(2**62)
 
 
+def _next_batch(k: int, started: float, deadline: float, batch: int, rate: float) -> tuple[int, float]:
+    """After a kernel call of ``k`` simulations begun at ``started``, under a time budget: ``(next batch, rate)``, the
+    batch sized to about TIME_SLICE (or the time left) at the measured rate, 0 once the deadline has passed; the
+    previous batch and rate when nothing ran."""
+    now = time.perf_counter()
+    if now >= deadline:
+        return 0, rate
+    if k:
+        rate = k / max(now - started, 1e-7)
+        batch = int(min(max(16, rate * min(TIME_SLICE, deadline - now)), 1 << 20))
+    return batch, rate
+
+
 def _lowered(model):
     """``model.lower()``, once per model object (None without ``lower``).  Why once: lowering walks every row in
     Python (~10 ms for the UAV); models are not mutated after construction, so the LoweredModel stays valid."""
@@ -219,12 +232,9 @@ class CompiledMCTS:
             if k < want:
                 self.tree.grow()
             if deadline is not None:
-                now = time.perf_counter()
-                if now >= deadline:
+                batch, _ = _next_batch(k, tb, deadline, batch, 0.0)
+                if batch == 0:
                     break
-                if k:
-                    rate = k / max(now - tb, 1e-7)
-                    batch = int(min(max(16, rate * min(TIME_SLICE, deadline - now)), 1 << 20))
         return sims
 
     def _run_sampled(self, s: int, belief, nsims: int, deadline, depth: int, gamma: float, c: float, puct: bool):
@@ -266,12 +276,9 @@ class CompiledMCTS:
             if k < want:
                 tree.grow()  # the kernel stops early only when the tree is full and may grow
             if deadline is not None:
-                now = time.perf_counter()
-                if now >= deadline:
+                batch, rate = _next_batch(k, tb, deadline, batch, rate)
+                if batch == 0:
                     break
-                if k:
-                    rate = k / max(now - tb, 1e-7)
-                    batch = int(min(max(16, rate * min(TIME_SLICE, deadline - now)), 1 << 20))
         return sims
 
     def _batch(
