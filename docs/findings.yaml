@@ -184,7 +184,7 @@ rows:
         - {claim: better, points: tp, label: "strait PF at 1.5 s (Python-side sampling)"}
         - {claim: better, points: gg, label: "Grid5-hard G"}
         - {claim: better, points: gp, label: "Grid5-hard PF"}
-      note: "With the exact belief compiled, HP² gets 0.9x the particle rows' simulations per decision on the strait and is level with every particle row at 0.05 s, ahead of BAMCP-G at M = 100; no particle row is ahead of it. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
+      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision on the strait; at 0.05 s it is ahead of BAMCP-G at M = 100 and not separated from every other particle row; no particle row is ahead of it. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
 
   - id: ch5_value
     chapter: "5"
