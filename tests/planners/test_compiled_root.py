@@ -81,3 +81,16 @@ def test_particle_draws_follow_the_weights():
 def test_signed_coefficients_do_not_lower():
     c = np.array([1.0, -0.2, 1.0])
     assert PolynomialBelief("box", 1, density=BernsteinPoly(c, "box", 1)).lower_root() is None
+
+
+def test_a_belief_of_the_wrong_dimension_is_refused_naming_both():
+    from hybridsa.domains.grid5 import make_grid5_problem
+    from hybridsa.planners.compiled.planner import lowered_of
+    from hybridsa.planners.compiled.root import lower_root
+
+    problem = make_grid5_problem()
+    lowered = lowered_of(problem.model)
+    assert lower_root(problem.prior, lowered) is not None  # the right dimension lowers
+    wrong = PolynomialBelief("box", lowered.theta_dim + 1)
+    with pytest.raises(ValueError, match=rf"{lowered.theta_dim + 1} parameters.*θ of {lowered.theta_dim}"):
+        lower_root(wrong, lowered)

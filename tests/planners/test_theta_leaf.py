@@ -57,3 +57,15 @@ def test_the_search_runs_on_both_engines(backend):
     res = planner.plan(problem.initial_state, problem.prior, 300)
     assert res.simulations == 300 and np.isfinite(res.value)
     assert res.info.get("engine", "python") == ("compiled" if backend == "compiled" else "python")
+
+
+def test_bad_grid_settings_are_refused():
+    problem = make_grid5_problem()
+    with pytest.raises(ValueError, match="points_per_axis must be >= 2"):
+        theta_grid_values(problem, 1)
+    from hybridsa.domains.sa_mixture import make_sa_simplex_problem
+
+    with pytest.raises(ValueError, match="simplex"):
+        theta_grid_values(make_sa_simplex_problem(), 3)
+    with pytest.raises(ValueError, match="builds its own leaf"):
+        mcts_theta_leaf(problem, seed=0, settings=MCTSSettings(), evaluator=object())
