@@ -277,17 +277,7 @@ def make_seagrid_problem(
     u, v, land = seagrid_currents.load(currents or seagrid_currents.DATA)
     grid = SeaGrid(u, v, land, start, goal)
     model = grid.model(degree_cap, reduce_method)
-    return Problem(
-        name="seagrid",
-        model=model,
-        prior=model.exact_belief(),
-        initial_state=grid.cell_id(*grid.start),
-        sample_hidden=lambda rng: rng.random(2).tolist(),
-        max_steps=max_steps,
-        timeout_is_failure=True,
-        finite_horizon=False,
-        info=dict(model.info),
-    )
+    return _problem("seagrid", model, grid, max_steps)
 
 
 def make_seagrid_field_problem(
@@ -337,8 +327,13 @@ def make_seagrid_field_problem(
     model = grid.model(degree_cap, reduce_method)
     model.reduce_every, model.reduce_to = reduce_every, reduce_to
     model.info["field"] = dict(f["params"])
+    return _problem(f"seagrid_{field}", model, grid, max_steps)
+
+
+def _problem(name: str, model, grid, max_steps: int) -> Problem:
+    """The SeaGrid Problem: exact prior, start cell, θ uniform on the box, a timeout is a failure."""
     return Problem(
-        name=f"seagrid_{field}",
+        name=name,
         model=model,
         prior=model.exact_belief(),
         initial_state=grid.cell_id(*grid.start),
