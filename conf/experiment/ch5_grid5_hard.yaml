@@ -29,6 +29,7 @@ experiment:
 eval:
   episodes: 100
   equal_total_time: true
+  interleave: true       # seed by seed: every row meets the same machine load (seconds budgets)
 
 planner:
   budget: 0.05           # seconds per decision, search + root sampling + the previous belief update

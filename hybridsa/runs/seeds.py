@@ -13,6 +13,7 @@ import threading
 import time
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 
 def eval_episode_seed(base: int, index: int, setting: dict | None = None) -> int:
@@ -55,6 +56,10 @@ def init_worker(parent_pid: int | None = None) -> None:
             ``initargs``); None: this process's parent now.
     """
     os.environ["OMP_NUM_THREADS"] = "1"
+    # The variable above is read only when a BLAS or OpenMP library loads, and a spawned worker has loaded
+    # numpy's BLAS already (it re-imports the parent's main module): cap the loaded pools too, or each worker
+    # runs one BLAS thread per core beside its siblings.
+    threadpool_limits(limits=1)
     try:
         import torch
 
