@@ -27,7 +27,23 @@ Value specs (``values:`` of a row), all paths relative to the repository root:
 * ``{concat: [SPEC, SPEC, ...]}``: the points of several specs, ordered by x if every x is a number;
 * ``{md: PATH, where: {COL: regex}, x: COL, interval: COL, n: COL}``: points from the rows
   of the markdown tables in PATH whose cells match (``re.search``; cells counted from 0; the interval cell reads
-  ``+1.2 [-0.3, +2.7]`` or ``[-0.3, +2.7]``).
+  ``+1.2 [-0.3, +2.7]`` or ``[-0.3, +2.7]``).  Older rows only: a markdown table is an output, and new rows
+  read the episodes instead;
+* ``{episodes: PATH, paired: [A, B], x: LABEL}``: the paired difference return(A) − return(B) over the seeds both
+  arms ran, with its 95 % t-interval, computed from the committed per-episode file (``episodes.csv`` or
+  ``episodes.csv.gz``) by :func:`hybridsa.experiments.paired.paired`, the one computation every paired interval
+  uses; A and B are ``planner`` or ``planner@key=value,...``.  One point, x = LABEL (default ``all``); with
+  ``by: KEY`` instead, one point per value of the swept setting KEY; a ``*`` in B's planner name
+  (``bamcp_g_seed_M*``) gives one point per matching planner, x = what the ``*`` stands for (a number where it
+  is one);
+* ``{episodes: PATH, mean: A}``: arm A's mean return;
+* ``{episodes: PATH, headroom: [HI, LO], share: 0.02}``: a margin that is a share of the headroom,
+  share × |mean return(HI) − mean return(LO)| over their common seeds (issue: "2 % of the headroom, not of
+  |return|").
+
+A ``noninferior`` finding may name ``control: POINTS``: for each x, a comparison that must fail against the same
+margin (pure search at the small budget against the large one).  Where the control passes too, the margin cannot
+separate the budgets, and the point is **cannot tell** (counted as not shown).
 
 The README section between ``<!-- findings:begin -->`` and ``<!-- findings:end -->`` is the output
 of :func:`render`; ``eval/findings_table.py --check`` fails when it differs.
@@ -35,14 +51,20 @@ of :func:`render`; ``eval/findings_table.py --check`` fails when it differs.
 
 from __future__ import annotations
 
+import csv
+import fnmatch
+import gzip
+import io
 import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from hybridsa.experiments.equivalence import sem_from_ci, tost
+from hybridsa.experiments.paired import arm_returns, paired
 
 BEGIN, END = "<!-- findings:begin -->", "<!-- findings:end -->"
 MINUS = "\u2212"
@@ -100,6 +122,8 @@ class Points(list):
             for p in self:
                 if str(p.x) == str(key):
                     return p
+            if isinstance(key, str):
+                raise KeyError(f"no point with x = {key!r} (have {[p.x for p in self]})")
         return list.__getitem__(self, key)
 
     def __format__(self, spec: str) -> str:
@@ -175,13 +199,62 @@ class Sources:
                 out = _dig(data, spec.get("key"))
         elif "md" in spec:
             return self._md_points(spec)
+        elif "episodes" in spec:
+            return self._episodes_value(spec)
         else:
-            raise ValueError(f"a value spec needs 'json' or 'md': {spec}")
+            raise ValueError(f"a value spec needs 'json', 'md' or 'episodes': {spec}")
         if isinstance(out, list) and out and isinstance(out[0], dict):
             return _as_points(out)
         if isinstance(out, (int, float)) and not isinstance(out, bool):
             return Num(out * spec.get("scale", 1.0))
         return out
+
+    def episode_rows(self, path: str) -> list[dict]:
+        """The rows of a committed episodes file (``.csv`` or ``.csv.gz``), as dicts, cached."""
+        key = ("episodes", path)
+        if key not in self._cache:
+            raw = (self.root / path).read_bytes()
+            text = gzip.decompress(raw).decode() if path.endswith(".gz") else raw.decode()
+            self._cache[key] = list(csv.DictReader(io.StringIO(text)))
+        return self._cache[key]
+
+    def _episodes_value(self, spec: dict):
+        rows = self.episode_rows(spec["episodes"])
+        if "paired" in spec:
+            a, b = spec["paired"]
+            if "*" in b:  # one point per planner the pattern matches, x = what the * stands for
+                return self._paired_each(rows, spec)
+            pts = paired(rows, a, b, spec.get("by"))
+            if not pts:
+                raise KeyError(f"{spec['episodes']}: no seeds common to {a} and {b}")
+            if "by" not in spec:
+                pts[0]["x"] = spec.get("x", "all")
+            return _as_points(pts)
+        if "mean" in spec:
+            return Num(float(np.mean(list(arm_returns(rows, spec["mean"]).values()))))
+        if "headroom" in spec:
+            hi, lo = (arm_returns(rows, arm) for arm in spec["headroom"])
+            seeds = sorted(set(hi) & set(lo))
+            if len(seeds) < 2:
+                raise KeyError(f"{spec['episodes']}: {len(seeds)} seeds common to {spec['headroom']}")
+            gap = np.mean([hi[k] for k in seeds]) - np.mean([lo[k] for k in seeds])
+            return Num(float(spec.get("share", 0.02)) * abs(float(gap)))
+        raise ValueError(f"an episodes spec needs 'paired', 'mean' or 'headroom': {spec}")
+
+    def _paired_each(self, rows: list[dict], spec: dict) -> Points:
+        a, b = spec["paired"]
+        planner, at, where = b.partition("@")
+        head, _, tail = planner.partition("*")
+        names = sorted({r["planner"] for r in rows if fnmatch.fnmatchcase(r["planner"], planner)})
+        out = Points()
+        for name in names:
+            (p,) = paired(rows, a, name + at + where) or [None]
+            if p is not None:
+                x = name[len(head) : len(name) - len(tail)]
+                out.append(Point(int(x) if x.isdigit() else x, p["mean"], p["lo"], p["hi"], p["n"]))
+        if not out:
+            raise KeyError(f"{spec['episodes']}: no planner matching {b} shares seeds with {a}")
+        return Points(sorted(out, key=lambda p: (isinstance(p.x, str), p.x)))
 
     def _md_points(self, spec: dict) -> Points:
         pts = Points()
@@ -207,7 +280,7 @@ def cited_files(value_specs: dict) -> list[str]:
     def walk(spec: dict) -> None:
         for part in spec.get("concat", []):
             walk(part)
-        path = spec.get("json") or spec.get("md")
+        path = spec.get("json") or spec.get("md") or spec.get("episodes")
         if path and path not in out:
             out.append(path)
 
@@ -266,6 +339,7 @@ def finding_verdict(f: dict, values: dict) -> tuple[str, str]:
     """Verdict and a short account (``label: k/n points yes; ...``) of one finding of a row."""
     pts = values[f["points"]]
     margins = f.get("margins", {})
+    controls = values[f["control"]] if "control" in f else None
     labels, notes = [], []
     for p in pts:
         margin = None
@@ -274,6 +348,8 @@ def finding_verdict(f: dict, values: dict) -> tuple[str, str]:
             margin = float(values[m]) * f.get("margin_rel", 1.0) if isinstance(m, str) else m
             margin = abs(margin) if margin is not None else None
         v, detail = point_verdict(f["claim"], p, margin)
+        if controls is not None and point_verdict(f["claim"], controls[str(p.x)], margin)[0] == YES:
+            v, detail = NOT_SHOWN, f"cannot tell: the control passes the same margin ({detail})"
         labels.append(v)
         if f["claim"] in ("equal", "noninferior") and detail:
             notes.append(f"{p.x}: {detail}")

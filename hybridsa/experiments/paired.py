@@ -27,6 +27,17 @@ def _arm(text: str) -> tuple[str, dict[str, str]]:
     return planner, where
 
 
+def arm_returns(rows: list[dict], arm: str) -> dict[int, float]:
+    """``{seed: return}`` of arm ``planner`` or ``planner@key=value,...`` in episodes.csv rows (the last row of a
+    seed wins, as a resumed run appends)."""
+    planner, where = _arm(arm)
+    out = {}
+    for r in rows:
+        if r["planner"] == planner and all(str(json.loads(r["setting"]).get(k)) == v for k, v in where.items()):
+            out[int(r["seed"])] = float(r["return"])
+    return out
+
+
 def paired(rows: list[dict], a: str, b: str, x: str | None = None) -> list[dict]:
     """Points ``{x, mean, lo, hi, n}`` of return(A) − return(B) over common seeds, per value of ``x``.
 

@@ -4,8 +4,10 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
+from scipy import stats
 
 from hybridsa.experiments import findings
 from hybridsa.experiments.findings import (
@@ -149,3 +151,64 @@ def test_every_file_a_findings_row_cites_is_committed():
     assert not missing, f"findings rows cite files that are not committed: {missing}"
     # the control: a path that is not committed is reported
     assert "outputs/hundredth/episodes.csv" not in tracked
+
+
+def _episodes_file(tmp_path: Path, returns: dict[str, list[float]]) -> str:
+    """A gzipped episodes.csv with one row per (planner, seed), the returns given per planner."""
+    import csv
+    import gzip
+    import io
+
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=["planner", "setting", "seed", "return"])
+    w.writeheader()
+    for planner, rets in returns.items():
+        for seed, r in enumerate(rets):
+            w.writerow({"planner": planner, "setting": json.dumps({"budget": 100}), "seed": seed, "return": r})
+    (tmp_path / "episodes.csv.gz").write_bytes(gzip.compress(buf.getvalue().encode()))
+    return "episodes.csv.gz"
+
+
+def test_episodes_specs_recompute_from_the_per_episode_file(tmp_path):
+    rng = np.random.default_rng(3)
+    base = rng.normal(10.0, 3.0, 60)
+    rets = {"guided": base + 1.0 + rng.normal(0, 0.5, 60), "pure_100x": base + 1.0, "pure_same": base - 4.0}
+    path = _episodes_file(tmp_path, {k: list(v) for k, v in rets.items()})
+    src = findings.Sources(tmp_path)
+    (p,) = src.value({"episodes": path, "paired": ["guided", "pure_100x"], "x": "dom"})
+    d = rets["guided"] - rets["pure_100x"]
+    half = stats.t.ppf(0.975, 59) * d.std(ddof=1) / np.sqrt(60)
+    assert p.x == "dom" and p.n == 60
+    assert p.mean == pytest.approx(d.mean()) and p.lo == pytest.approx(d.mean() - half)
+    assert src.value({"episodes": path, "mean": "pure_same"}) == pytest.approx(rets["pure_same"].mean())
+    margin = src.value({"episodes": path, "headroom": ["pure_100x", "pure_same"], "share": 0.1})
+    assert margin == pytest.approx(0.1 * 5.0)
+    assert src.value({"episodes": path, "paired": ["guided@budget=100", "pure_100x"]})[0].x == "all"
+    with pytest.raises(KeyError):
+        src.value({"episodes": path, "paired": ["guided", "nobody"]})
+    assert "episodes.csv.gz" in findings.cited_files({"h": {"episodes": path, "mean": "guided"}})
+
+
+def test_a_control_that_passes_the_margin_makes_the_point_cannot_tell():
+    values = {
+        "h": findings.Points([Point("a", 0.0, -0.1, 0.1, 500), Point("b", 0.0, -0.1, 0.1, 500)]),
+        # the small budget against the large one: far below -margin at a, as good at b (no headroom there)
+        "c": findings.Points([Point("a", -5.0, -5.5, -4.5, 500), Point("b", 0.0, -0.1, 0.1, 500)]),
+    }
+    f = {"claim": "noninferior", "points": "h", "margin": 0.5}
+    assert findings.finding_verdict(f, values)[0] == "yes"
+    verdict, account = findings.finding_verdict(dict(f, control="c"), values)
+    assert verdict == "partly" and "cannot tell" in account
+    values["c"] = findings.Points([Point("a", -5.0, -5.5, -4.5, 500), Point("b", -5.0, -5.5, -4.5, 500)])
+    assert findings.finding_verdict(dict(f, control="c"), values)[0] == "yes"
+
+
+def test_a_pattern_gives_one_point_per_matching_planner(tmp_path):
+    rng = np.random.default_rng(4)
+    base = rng.normal(-30.0, 5.0, 40)
+    rets = {"hp2": base, "pf_M10": base - 1.0, "pf_M500": base + 2.0 + rng.normal(0, 1, 40), "other": base}
+    path = _episodes_file(tmp_path, {k: list(v) for k, v in rets.items()})
+    pts = findings.Sources(tmp_path).value({"episodes": path, "paired": ["hp2", "pf_M*"]})
+    assert [p.x for p in pts] == [10, 500]
+    assert pts[10].mean == pytest.approx(1.0)
+    assert pts[500].mean == pytest.approx(np.mean(rets["hp2"] - rets["pf_M500"]))
