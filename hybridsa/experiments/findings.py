@@ -36,7 +36,8 @@ Value specs (``values:`` of a row), all paths relative to the repository root:
   ``by: KEY`` instead, one point per value of the swept setting KEY; a ``*`` in B's planner name
   (``bamcp_g_seed_M*``) gives one point per matching planner, x = what the ``*`` stands for (a number where it
   is one);
-* ``{episodes: PATH, mean: A}``: arm A's mean return;
+* ``{episodes: PATH, mean: A, column: COL}``: arm A's mean of column COL (default ``return``; ``failed`` counts as
+  0/1, so its mean is the failure rate);
 * ``{episodes: PATH, headroom: [HI, LO], share: 0.02}``: a margin that is a share of the headroom,
   share × |mean return(HI) − mean return(LO)| over their common seeds (issue: "2 % of the headroom, not of
   |return|").
@@ -231,7 +232,7 @@ class Sources:
                 pts[0]["x"] = spec.get("x", "all")
             return _as_points(pts)
         if "mean" in spec:
-            return Num(float(np.mean(list(arm_returns(rows, spec["mean"]).values()))))
+            return Num(float(np.mean(list(arm_returns(rows, spec["mean"], spec.get("column", "return")).values()))))
         if "headroom" in spec:
             hi, lo = (arm_returns(rows, arm) for arm in spec["headroom"])
             seeds = sorted(set(hi) & set(lo))

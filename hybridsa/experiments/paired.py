@@ -27,14 +27,17 @@ def _arm(text: str) -> tuple[str, dict[str, str]]:
     return planner, where
 
 
-def arm_returns(rows: list[dict], arm: str) -> dict[int, float]:
-    """``{seed: return}`` of arm ``planner`` or ``planner@key=value,...`` in episodes.csv rows (the last row of a
-    seed wins, as a resumed run appends)."""
+def arm_returns(rows: list[dict], arm: str, column: str = "return") -> dict[int, float]:
+    """``{seed: value}`` of one column (the return by default; ``failed`` reads as 0/1) for arm ``planner`` or
+    ``planner@key=value,...`` in episodes.csv rows (the last row of a seed wins, as a resumed run appends)."""
     planner, where = _arm(arm)
     out = {}
     for r in rows:
         if r["planner"] == planner and all(str(json.loads(r["setting"]).get(k)) == v for k, v in where.items()):
-            out[int(r["seed"])] = float(r["return"])
+            v = r[column]
+            out[int(r["seed"])] = float(v == "True") if v in ("True", "False") else float(v)
+    if not out:
+        raise KeyError(f"no episode of arm {arm!r}")
     return out
 
 

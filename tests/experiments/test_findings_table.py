@@ -186,6 +186,8 @@ def test_episodes_specs_recompute_from_the_per_episode_file(tmp_path):
     assert src.value({"episodes": path, "paired": ["guided@budget=100", "pure_100x"]})[0].x == "all"
     with pytest.raises(KeyError):
         src.value({"episodes": path, "paired": ["guided", "nobody"]})
+    with pytest.raises(KeyError):
+        src.value({"episodes": path, "mean": "nobody"})
     assert "episodes.csv.gz" in findings.cited_files({"h": {"episodes": path, "mean": "guided"}})
 
 
