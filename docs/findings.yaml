@@ -201,8 +201,8 @@ rows:
       gb: {json: docs/ch5/compiled_005/ch5_grid5_hard/field.json, list: [points, "{}", rows], where: {planner: theta_blind_best}, field: cost}
       glearn: {md: docs/ch5/compiled_005/ch5_grid5_hard/table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
       slearn: {md: docs/ch5/compiled_005/ch5_seagrid_strait/table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
-      wlearn: {md: docs/ch5/weather_table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
-      alearn: {md: docs/ch5/sa_simplex_table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
+      wlearn: {episodes: docs/ch5/ch5_weather_episodes.csv.gz, paired: [hp2, theta_blind_best]}
+      alearn: {episodes: docs/ch5/ch5_sa_simplex_episodes.csv.gz, paired: [hp2, theta_blind_best]}
     ours: >-
       Value of learning θ (best θ-blind − clairvoyant cost, over the clairvoyant cost; exact, 200 prior draws):
       SeaGrid strait {vs:.1%}, Grid5-hard {vg:.1%}. θ-blind cost − HP² cost, 100 paired runs: Grid5-hard
@@ -218,13 +218,13 @@ rows:
       python eval/evaluate.py experiment=ch5_lincomb_41 hydra.run.dir=RUN && python eval/ch5_report.py field RUN;
       python benchmarks/chapters/ch5_lincomb_41.py
     values:
-      d: {md: docs/ch5/lincomb_41_table.md, where: {0: '^SO-SAS$', 3: '±'}, x: 1, interval: 4, n: 2}
+      d: {episodes: docs/ch5/ch5_lincomb_41_episodes.csv.gz, paired: [hp2, sosas], by: robot_cost}
       col: {json: benchmarks/results/ch5_lincomb_41.json, list: collapse, where: {n: 100}, field: sosas_P_collapsed}
       mean: {json: benchmarks/results/ch5_lincomb_41.json, list: collapse, where: {n: 100}, field: simplex_E_mean_theta1}
     ours: >-
       Exact: after 100 observations the SO-SAS belief has collapsed (max B > 0.99) in {col:.0%} of runs while the
       simplex posterior mean of θ₁ is {mean:.3f} (true 0.625). BAMCP with each model, 200 paired runs, 0.02 s per
-      decision: SO-SAS cost − simplex HP² cost {d}
+      decision: SO-SAS cost − simplex HP² cost at robot_cost 2.0 {d[2.0]}, at 3.2 {d[3.2]}
     verdict:
       findings:
         - {claim: better, points: d, label: "simplex HP² vs SO-SAS"}
