@@ -1,0 +1,40 @@
+# @package _global_
+# Table 1 (strait) at long budgets: HP² against the best M of each particle method, with the θ-blind and clairvoyant
+# rows, equal total time, on seeds the choice of M never saw (eval.seed: 1, i.e. seeds 1,000,000 + i).
+# The best M is the lowest mean cost at 0.2 s per decision on seeds 0-99 (docs/ch5/compiled_020/ch5_seagrid_strait:
+# BAMCP-G M = 200 at 35.59, BAMCP-PF M = 400 at 35.42), fixed before these runs.
+#   python eval/evaluate.py experiment=ch5_seagrid_strait_long planner.budget=1.5 eval.episodes=60 eval.workers=2 hydra.run.dir=RUN
+#   python eval/evaluate.py experiment=ch5_seagrid_strait_long planner.budget=5 eval.episodes=30 eval.workers=2 hydra.run.dir=RUN
+#   python eval/ch5_report.py field RUN
+defaults:
+  - /planner@baselines.theta_blind: theta_blind
+  - /planner@baselines.clairvoyant: clairvoyant
+  - /planner@baselines.bamcp_g_best: bamcp_g_seed_vleaf
+  - /planner@baselines.bamcp_pf_best: bamcp_pf_seed_vleaf
+  - override /domain: seagrid_strait
+  - override /planner: bamcp_vleaf
+
+experiment:
+  name: ch5_seagrid_strait_long
+  sweep: {}
+
+eval:
+  episodes: 60
+  seed: 1                # fresh seeds: the best M was chosen on eval.seed 0
+  equal_total_time: true
+  interleave: true
+
+planner:
+  budget: 1.5            # seconds per decision: search + root sampling + the previous belief update
+  settings:
+    exploration: 2.0     # UCB1 c, the same for every planner (as ch5_seagrid_strait)
+
+baselines:
+  bamcp_g_best:
+    name: bamcp_g_seed_M200
+    settings: {exploration: 2.0}
+    belief: {num_particles: 200}
+  bamcp_pf_best:
+    name: bamcp_pf_seed_M400
+    settings: {exploration: 2.0}
+    belief: {num_particles: 400}
