@@ -96,8 +96,10 @@ def main(argv: list[str] | None = None) -> int:
         "rows": rows,
     }
     lines = [
-        "| field | our budget | HP² sims / decision (compiled) | the seed's budget | seed sims / decision at our "
-        "Python engine's rate | ours / seed |",
+        (
+            "| field | our budget | HP² sims / decision (compiled) | the seed's budget | seed sims / decision at our "
+            "Python engine's rate | ours / seed |"
+        ),
         "| --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
