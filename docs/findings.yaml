@@ -148,43 +148,53 @@ rows:
     chapter: "5 ([docs](docs/ch5.md))"
     seed: "HP² beats BAMCP-G / BAMCP-PF on Grid5 and SeaGrid at equal time"
     command: >-
-      python eval/evaluate.py experiment=ch5_seagrid_strait_leaves planner.budget=0.05 eval.episodes=100
-      eval.workers=2 hydra.run.dir=RUN && python eval/ch5_report.py field RUN (and experiment=ch5_grid5_hard_leaves);
-      the 1.5 s point: docs/ch5/strait_30x/README.md
+      python eval/evaluate.py experiment=ch5_seagrid_strait_leaves planner.budget=B eval.episodes=100
+      eval.workers=2 hydra.run.dir=RUN && python eval/ch5_report.py field RUN (B = 0.05, 0.2; and
+      experiment=ch5_grid5_hard_leaves); the long budgets: docs/ch5/compiled_150/README.md;
+      python benchmarks/chapters/ch5_seed_budgets.py
     values:
-      sg: {md: docs/ch5/compiled_005/ch5_seagrid_strait/table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      sp: {md: docs/ch5/compiled_005/ch5_seagrid_strait/table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      gg: {md: docs/ch5/compiled_005/ch5_grid5_hard/table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      gp: {md: docs/ch5/compiled_005/ch5_grid5_hard/table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      hs: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: sims}
-      ps: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: bamcp_pf_seed_M500}, field: sims}
-      hf: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: failure_rate}
-      hc: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
-      bc: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: theta_blind}, field: cost}
-      cc: {json: docs/ch5/compiled_005/ch5_seagrid_strait/field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
-      tg: {md: docs/ch5/strait_30x/table.md, where: {0: '^BAMCP-G', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      tp: {md: docs/ch5/strait_30x/table.md, where: {0: '^BAMCP-PF', 3: '±', 5: '\['}, x: 1, interval: 4, n: 2}
-      th: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: sims}
-      tps: {json: docs/ch5/strait_30x/field.json, list: [points, "{}", rows], where: {planner: bamcp_pf_seed_M500}, field: sims}
+      s1g: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
+      s1p: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      s2g: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
+      s2p: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      g1g: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
+      g1p: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      s1h: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
+      s1q: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
+      s2h: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
+      s2q: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
+      s2f: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: failed}
+      s2c: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2}
+      s2b: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: theta_blind}
+      s2k: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: clairvoyant}
+      tg: {episodes: docs/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_g_seed_M*"]}
+      tp: {episodes: docs/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_pf_seed_M*"]}
+      seedb: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: seagrid_strait, budget_s: 0.2}, field: seed_sims_per_decision_at_python_rate}
+      seedg: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 0.05}, field: seed_sims_per_decision_at_python_rate}
     ours: >-
-      On fields where learning θ is worth 26 % (SeaGrid strait) and 45 % (Grid5-hard) of the clairvoyant cost; 100
-      paired runs per point, the seed's BAMCP-G / -PF at every M, equal total time (0.05 s per decision for update +
-      sampling + search), the same θ-free value leaf, compiled beliefs (root samples drawn inside the search).
-      Particle cost − HP² cost, strait: BAMCP-G {sg.min:+.2f} … {sg.max:+.2f}, BAMCP-PF {sp.min:+.2f} …
-      {sp.max:+.2f}; Grid5-hard: BAMCP-G {gg.min:+.2f} … {gg.max:+.2f}, BAMCP-PF {gp.min:+.2f} … {gp.max:+.2f}. On
-      the strait HP² fails {hf:.0%} of runs (cost {hc:.1f}; θ-blind {bc:.1f}, clairvoyant {cc:.1f}) with {hs:.0f}
-      simulations per decision against {ps:.0f} for PF M = 500. The 1.5 s point predates the compiled beliefs (31
-      paired runs, M = 500, HP² with {th:.0f} simulations per decision against {tps:.0f} for PF): BAMCP-G
-      {tg[500]}, BAMCP-PF {tp[500]}
+      On fields where learning θ is worth 26 % (SeaGrid strait) and 45 % (Grid5-hard) of the clairvoyant cost; equal
+      total time per decision (belief update + root sampling + search), the seed's BAMCP-G / -PF at every M, the same
+      θ-free value leaf, compiled beliefs (root samples drawn inside the search), 100 paired runs per point.
+      Particle cost − HP² cost (positive: HP² cheaper), strait at 0.05 s: BAMCP-G {s1g.min:+.2f} … {s1g.max:+.2f},
+      BAMCP-PF {s1p.min:+.2f} … {s1p.max:+.2f}; at 0.2 s: BAMCP-G {s2g.min:+.2f} … {s2g.max:+.2f}, BAMCP-PF
+      {s2p.min:+.2f} … {s2p.max:+.2f}; Grid5-hard at 0.05 s: BAMCP-G {g1g.min:+.2f} … {g1g.max:+.2f}, BAMCP-PF
+      {g1p.min:+.2f} … {g1p.max:+.2f}. HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
+      on the strait, against {s1q:,.0f} and {s2q:,.0f} for PF M = 500; at 0.2 s it fails {s2f:.0%} of runs (cost
+      {s2c.abs:.1f}; θ-blind {s2b.abs:.1f}, clairvoyant {s2k.abs:.1f}). The seed's 90 s (SeaGrid) and 20 s (Grid5) are
+      about {seedb:,.0f} and {seedg:,.0f} simulations per decision at our Python engine's rate (the seed gives no
+      counts). An older 1.5 s point, root samples drawn in Python (31 paired runs, M = 500): BAMCP-G {tg[500]},
+      BAMCP-PF {tp[500]}
     verdict:
       findings:
-        - {claim: better, points: sg, label: "strait G"}
-        - {claim: better, points: sp, label: "strait PF"}
+        - {claim: better, points: s1g, label: "strait G, 0.05 s"}
+        - {claim: better, points: s1p, label: "strait PF, 0.05 s"}
+        - {claim: better, points: s2g, label: "strait G, 0.2 s"}
+        - {claim: better, points: s2p, label: "strait PF, 0.2 s"}
+        - {claim: better, points: g1g, label: "Grid5-hard G, 0.05 s"}
+        - {claim: better, points: g1p, label: "Grid5-hard PF, 0.05 s"}
         - {claim: better, points: tg, label: "strait G at 1.5 s (Python-side sampling)"}
         - {claim: better, points: tp, label: "strait PF at 1.5 s (Python-side sampling)"}
-        - {claim: better, points: gg, label: "Grid5-hard G"}
-        - {claim: better, points: gp, label: "Grid5-hard PF"}
-      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision on the strait; at 0.05 s it is ahead of BAMCP-G at M = 100 and not separated from every other particle row; no particle row is ahead of it. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
+      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision; it is ahead of BAMCP-G at M = 100 on the strait at 0.05 s and not separated from any other particle row at any budget so far; no particle row is ahead of it. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
 
   - id: ch5_value
     chapter: "5"
