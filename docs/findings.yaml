@@ -206,18 +206,19 @@ rows:
     values:
       vs: {json: benchmarks/results/ch5_value_of_learning.json, key: seagrid_strait.value_of_learning.blind_stationary.ratio}
       vg: {json: benchmarks/results/ch5_value_of_learning.json, key: grid5_hard.value_of_learning.blind_stationary.ratio}
-      gh: {json: docs/ch5/compiled_005/ch5_grid5_hard/field.json, list: [points, "{}", rows], where: {planner: hp2}, field: cost}
-      gc: {json: docs/ch5/compiled_005/ch5_grid5_hard/field.json, list: [points, "{}", rows], where: {planner: clairvoyant}, field: cost}
-      gb: {json: docs/ch5/compiled_005/ch5_grid5_hard/field.json, list: [points, "{}", rows], where: {planner: theta_blind_best}, field: cost}
-      glearn: {md: docs/ch5/compiled_005/ch5_grid5_hard/table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
-      slearn: {md: docs/ch5/compiled_005/ch5_seagrid_strait/table.md, where: {0: '^HP²', 3: '±'}, x: 1, interval: 4, n: 2}
+      gh: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: hp2}
+      gc: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: clairvoyant}
+      gb: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: theta_blind_best}
+      glearn: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, theta_blind_best]}
+      slearn: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
+      slearn2: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
       wlearn: {episodes: docs/ch5/ch5_weather_episodes.csv.gz, paired: [hp2, theta_blind_best]}
       alearn: {episodes: docs/ch5/ch5_sa_simplex_episodes.csv.gz, paired: [hp2, theta_blind_best]}
     ours: >-
       Value of learning θ (best θ-blind − clairvoyant cost, over the clairvoyant cost; exact, 200 prior draws):
       SeaGrid strait {vs:.1%}, Grid5-hard {vg:.1%}. θ-blind cost − HP² cost, 100 paired runs: Grid5-hard
-      {glearn[0]} (HP² {gh:.1f}, best θ-blind {gb:.1f}, clairvoyant {gc:.1f}); strait (prior-mean θ-blind)
-      {slearn[0]} (every planner costs more than the θ-blind policy there); weather {wlearn[0]} (every planner
+      {glearn[0]} (HP² {gh.abs:.1f}, best θ-blind {gb.abs:.1f}, clairvoyant {gc.abs:.1f}); strait (prior-mean θ-blind)
+      {slearn[0]} at 0.05 s and {slearn2[0]} at 0.2 s (every planner costs more than the θ-blind policy there); weather {wlearn[0]} (every planner
       takes the θ-blind route); §5.2 simplex {alearn[0]}
     verdict: {label: new, text: "beyond the seed; see the intervals: BAMCP beats the θ-blind policy only where its interval is above 0"}
 
