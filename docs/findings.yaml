@@ -75,13 +75,13 @@ rows:
     values:
       f3:
         concat:
-          - {json: docs/ch4/uav_fig3_nfd123/paired_sosas7_minus_det7.json, key: points}
-          - {json: docs/ch4/uav_fig3_nfd456/paired_sosas7_minus_det7.json, key: points}
-      d7: {json: docs/ch4/uav_fig3_nfd123/summary.json, list: rows, where: {planner: det_human_mdp, setting: {n_f_d: 1}}, field: mean}
-      s7: {json: docs/ch4/uav_fig3_nfd123/summary.json, list: rows, where: {planner: sosas_pomcp, setting: {n_f_d: 1}}, field: mean}
+          - {episodes: docs/ch4/uav_fig3_nfd123/episodes.csv, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
+          - {episodes: docs/ch4/uav_fig3_nfd456/episodes.csv, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
+      d7: {episodes: docs/ch4/uav_fig3_nfd123/episodes.csv, mean: det_human_mdp@n_f_d=1}
+      s7: {episodes: docs/ch4/uav_fig3_nfd123/episodes.csv, mean: sosas_pomcp@n_f_d=1}
       sc: {json: docs/ch4/ch4_findings.json, key: fig3.n_f_d_1.sosas_correct_petrol}
-      f30: {json: docs/ch4/uav_fig3_3e4/paired_claimed.json, key: points}
-      f30all: {json: docs/ch4/uav_fig3_3e4/paired_sosas7_minus_det7.json, key: points}
+      f30: {episodes: docs/ch4/uav_fig3_3e4/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d, x_in: [1, 2, 3, 4, 5, 6]}
+      f30all: {episodes: docs/ch4/uav_fig3_3e4/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
     ours: >-
       200 paired runs per point, 10³ simulations; petrol saved by SO-SAS(7) over det(7), by n_f^d: {f3:+.1f}.
       At n_f^d = 1: det(7) {d7:.1f}, SO-SAS(7) {s7:.1f}, SO-SAS with the correct model −{sc:.1f}.
@@ -102,8 +102,8 @@ rows:
       b:
         concat:
           - {json: docs/ch4/ch4_findings.json, key: skill_fig4.better_at_25_50}
-          - {json: docs/ch4/skill_fig4_75/paired_sosas_minus_mdp.json, key: points}
-      e: {json: docs/ch4/skill_fig5_extremes/paired_sosas_pd_minus_mdp_pd.json, key: points}
+          - {episodes: docs/ch4/skill_fig4_75/episodes.csv, paired: [sosas_pomcp, mdp], by: p_d}
+      e: {episodes: docs/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=same, mdp@p_m=same], by: p_d}
     ours: >-
       **Simulated stand-in**, 300 games, 10³ simulations; paired SO-SAS − MDP pigs hit: 25 % {b[25]},
       50 % {b[50]}, 75 % {b[75]}; 0 % {e[0]:.3f}, 100 % {e[100]}
@@ -123,8 +123,8 @@ rows:
       b:
         concat:
           - {json: docs/ch4/ch4_findings.json, key: skill_fig5.sosas50_minus_mdp50}
-          - {json: docs/ch4/skill_fig5_extremes/paired_sosas50_minus_mdp50.json, key: points}
-      e: {json: docs/ch4/skill_fig5_extremes/paired_sosas50_minus_sosas_pd.json, key: points}
+          - {episodes: docs/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, mdp@p_m=50], by: p_d}
+      e: {episodes: docs/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, sosas_pomcp@p_m=same], by: p_d}
     ours: >-
       **Simulated stand-in**, 300 games; paired SO-SAS(50) − MDP(50): {b}. SO-SAS(50) − SO-SAS(p_d):
       0 % {e[0]}, 100 % {e[100]}: the wrong prior costs a shot at the extremes
@@ -272,9 +272,9 @@ rows:
       nt3lo: {json: docs/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: ci95_low}
       nt3hi: {json: docs/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: ci95_high}
       n23: {json: docs/ch6/summary.json, list: rows, where: {planner: cont_momdp_n2, setting: {n_t: 3}}, field: mean}
-      bc: {json: docs/ch6/budget_curve/paired_nt_minus_n2_a.json, key: points}
-      bc2: {json: docs/ch6/budget_curve/paired_nt_minus_n2_b.json, key: points}
-      bc3: {json: docs/ch6/budget_curve/paired_nt_minus_n2_c.json, key: points}
+      bc: {episodes: docs/ch6/budget_curve/episodes_a.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
+      bc2: {episodes: docs/ch6/budget_curve/episodes_b.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
+      bc3: {episodes: docs/ch6/budget_curve/episodes_c.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
       k500: {json: docs/ch6/budget_check.json, key: trials_500.mean}
       k5000: {json: docs/ch6/budget_check.json, key: trials_5000.mean}
     ours: >-
@@ -309,9 +309,9 @@ rows:
       jl: {json: docs/ch7/ch7_findings.json, key: seq_alpha.joint_low}
       jh: {json: docs/ch7/ch7_findings.json, key: seq_alpha.joint_high}
       d: {json: docs/ch7/ch7_findings.json, key: seq_alpha.bidding_minus_joint}
-      ds: {json: docs/ch7/seed_budget/paired_bidding_minus_joint.json, key: points}
-      bs: {json: docs/ch7/seed_budget/summary.json, list: rows, where: {planner: bidding}, field: mean}
-      js: {json: docs/ch7/seed_budget/summary.json, list: rows, where: {planner: joint_bamcp}, field: mean}
+      ds: {episodes: docs/ch7/seed_budget/episodes.csv.gz, paired: [bidding, joint_bamcp]}
+      bs: {episodes: docs/ch7/seed_budget/episodes.csv.gz, mean: bidding}
+      js: {episodes: docs/ch7/seed_budget/episodes.csv.gz, mean: joint_bamcp}
     ours: >-
       60 episodes per point, 0.02 s per decision: bidding {b4:.3f} / {b5:.3f} / {b6:.3f} at α = 0.4 / 0.5 / 0.6 (± {hw:.2f}), the joint model
       {jl:.2f}–{jh:.2f}. The joint model, which should be at least as good as bidding when searched enough, is

@@ -33,7 +33,8 @@ Value specs (``values:`` of a row), all paths relative to the repository root:
   arms ran, with its 95 % t-interval, computed from the committed per-episode file (``episodes.csv`` or
   ``episodes.csv.gz``) by :func:`hybridsa.experiments.paired.paired`, the one computation every paired interval
   uses; A and B are ``planner`` or ``planner@key=value,...``.  One point, x = LABEL (default ``all``); with
-  ``by: KEY`` instead, one point per value of the swept setting KEY; a ``*`` in B's planner name
+  ``by: KEY`` instead, one point per value of the swept setting KEY (``x_in: [...]`` keeps those x only); a ``*`` in
+  B's planner name
   (``bamcp_g_seed_M*``) gives one point per matching planner, x = what the ``*`` stands for (a number where it
   is one);
 * ``{episodes: PATH, mean: A, column: COL}``: arm A's mean of column COL (default ``return``; ``failed`` counts as
@@ -226,8 +227,13 @@ class Sources:
             if "*" in b:  # one point per planner the pattern matches, x = what the * stands for
                 return self._paired_each(rows, spec)
             pts = paired(rows, a, b, spec.get("by"))
+            if "x_in" in spec:  # the points a claim is about (the seed's claimed settings), by x
+                keep = {str(x) for x in spec["x_in"]}
+                pts = [p for p in pts if str(p["x"]) in keep]
             if not pts:
                 raise KeyError(f"{spec['episodes']}: no seeds common to {a} and {b}")
+            if all(isinstance(p["x"], (int, float)) for p in pts):  # paired() orders x as text: 1, 10, 2
+                pts.sort(key=lambda p: p["x"])
             if "by" not in spec:
                 pts[0]["x"] = spec.get("x", "all")
             return _as_points(pts)
