@@ -26,6 +26,25 @@ rule: >-
   seed's own, with fewer runs, as each row says; each chapter's page has the full commands and the reasons for
   every difference.
 
+# What each cited file is (hybridsa/experiments/findings.py, source_kind): per-episode files (episodes*.csv[.gz]) are
+# recomputed at render time, benchmarks/results/ files are committed benchmark outputs with their commands; every
+# other cited file is listed here, as derived from committed episodes (with the command) or transcribed (the raw
+# episodes are not in the repository; why). The table's "data" column says which rows rest on transcribed files.
+sources:
+  derived:
+    docs/ch7/seed_budget_nav/pooled.json: >-
+      python benchmarks/chapters/ch7_pooled.py docs/ch7/seed_budget_nav --by-theta --json docs/ch7/seed_budget_nav/pooled.json,
+      from the committed episodes.csv beside it
+  transcribed:
+    docs/ch4/ch4_findings.json: F1's 2000-run intervals, F3 at 25/50 %, F4 at 25–75 % and F5, copied from docs/ch4.md's tables; their runs' episodes were not committed
+    docs/ch4/ch4_uav_fig2_1e4_summary.json: the summary of the 2000-run Fig. 2 run at 10⁴ simulations; its episodes were not committed
+    docs/ch6/findings.md: Fig. 3a–c's paired intervals (a markdown table); their runs' episodes were not committed
+    docs/ch6/summary.json: the summary of the main Ch.6 run; its episodes were not committed
+    docs/ch6/budget_check.json: a later run's budget check at n_t = 3, quoted as reported; not re-measured, episodes not committed
+    docs/ch7/ch7_findings.json: F11's α sweep, F12's three regimes and F13, copied from docs/ch7.md's tables; their runs' episodes were not committed
+    docs/learned/guided_vs_pure.json: F14's and F16's paired differences as reported; episodes not kept, n not recorded for Tiger, seq_2x3 and the UAV
+    docs/learned/hundredth/points.json: collected from docs/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
+
 rows:
   - id: ch4_fig2
     chapter: "4 ([docs](docs/ch4.md))"

@@ -214,3 +214,18 @@ def test_a_pattern_gives_one_point_per_matching_planner(tmp_path):
     assert [p.x for p in pts] == [10, 500]
     assert pts[10].mean == pytest.approx(1.0)
     assert pts[500].mean == pytest.approx(np.mean(rets["hp2"] - rets["pf_M500"]))
+
+
+def test_each_cited_file_says_how_it_can_be_rechecked():
+    spec = {"sources": {"derived": {"docs/x/pooled.json": "cmd"}, "transcribed": {"docs/x/old.json": "why"}}}
+    assert findings.source_kind("docs/ch5/run/episodes.csv.gz", spec) == "episodes"
+    assert findings.source_kind("docs/ch6/budget_curve/episodes_a.csv.gz", spec) == "episodes"
+    assert findings.source_kind("benchmarks/results/x.json", spec) == "benchmark"
+    assert findings.source_kind("docs/x/pooled.json", spec) == "derived"
+    assert findings.source_kind("docs/x/old.json", spec) == "transcribed"
+    with pytest.raises(ValueError, match="sources"):
+        findings.source_kind("docs/x/new_summary.json", spec)
+    row = {"values": {"a": {"episodes": "e/episodes.csv"}, "b": {"json": "docs/x/old.json", "key": "k"}}}
+    assert findings.data_cell(row, spec) == "in part transcribed, not recomputable"
+    row["values"].pop("b")
+    assert findings.data_cell(row, spec) == "recomputable"
