@@ -213,7 +213,7 @@ rows:
         - {claim: better, points: g1p, label: "Grid5-hard PF, 0.05 s"}
         - {claim: better, points: tg, label: "strait G at 1.5 s (Python-side sampling)"}
         - {claim: better, points: tp, label: "strait PF at 1.5 s (Python-side sampling)"}
-      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision; it is ahead of BAMCP-G at M = 100 on the strait at 0.05 s and not separated from any other particle row at any budget so far; no particle row is ahead of it. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
+      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the 30 compiled points so far, two intervals lie above 0 (strait BAMCP-G M = 100 at 0.05 s, Grid5-hard BAMCP-PF M = 200 at 0.05 s), about what chance gives at 2.5 % per point with no difference (0.75 expected), and none lies below 0. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
 
   - id: ch5_value
     chapter: "5"
