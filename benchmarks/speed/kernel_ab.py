@@ -95,7 +95,23 @@ def plain_case(domain: str, sims: int):
     def new(loop):
         t = _fresh(pl, s0)
         return loop(
-            pl._m, t.arrays(), pl._ev, None, None, None, s0, xs, th, sims, 20, gamma, 1.0, False, _NO_CAP, new_state(7)
+            pl._m,
+            t.arrays(),
+            pl._ev,
+            None,
+            None,
+            None,
+            None,
+            s0,
+            xs,
+            th,
+            sims,
+            20,
+            gamma,
+            1.0,
+            False,
+            _NO_CAP,
+            new_state(7),
         )
 
     def old(loop):
@@ -161,6 +177,7 @@ def guided_case(domain: str, sims: int):
             pl._ev,
             None,
             guide,
+            None,
             None,
             s0,
             xs,
@@ -236,7 +253,7 @@ def bid_case(sims: int):
     def new(loop):
         t = _fresh(pl, 0)
         return loop(
-            pl._m, t.arrays(), pl._ev, b, None, None, 0, xs, th, sims, 2, gamma, c, False, _NO_CAP, new_state(7)
+            pl._m, t.arrays(), pl._ev, b, None, None, None, 0, xs, th, sims, 2, gamma, c, False, _NO_CAP, new_state(7)
         )
 
     def old(loop):
@@ -274,7 +291,7 @@ def main(argv=None) -> None:
     lines = [
         f"# python benchmarks/speed/kernel_ab.py --baseline {args.baseline} --sims {args.sims} --reps {args.reps}",
         (
-            f"# new: {head} (kernel.py's one loop); old: {args.baseline}'s kernel.py / guided_kernel.py / "
+            f"# new: {head} (kernel.py's one loop, know=None); old: {args.baseline}'s kernel.py / guided_kernel.py / "
             "bid_kernel.py, alternated rep by rep in one process"
         ),
         (

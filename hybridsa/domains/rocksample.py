@@ -22,7 +22,10 @@ Source: T. Smith and R. Simmons, "Heuristic Search Value Iteration for POMDPs", 
 
 Instances: rock cells and start for (7, 8) and (11, 11) are those of the standard files
 (``RockSample_7_8.pomdpx``, ``RockSample_11_11.pomdp``) as listed in Silver & Veness's POMCP
-source (``ROCKSAMPLE::Init_7_8``, ``Init_11_11``): start (0, 3) and (0, 5).  Other (n, k) use
+source (``ROCKSAMPLE::Init_7_8``, ``Init_11_11``): start (0, 3) and (0, 5).  (15, 15) has no fixed layout
+there (``InitGeneral`` draws the rocks from the C library's ``rand`` seeded 0, so its cells depend on the platform);
+its cells and start (0, 9) are DESPOT.jl's ``init_15_15`` (the Julia port of DESPOT's RockSample, whose (7, 8) and
+(11, 11) layouts are the standard ones), read from its (row, column) with row 0 at the north edge.  Other (n, k) use
 seeded random distinct rock cells (documented in :func:`rock_positions`) and start (0, n // 2).
 
 The flat POMDP of the classic files (robot cell x rocks + one exit state: 12,545 states for
@@ -38,22 +41,31 @@ import numpy as np
 from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.beliefs.state_particles import flip_bits
 from hybridsa.models.outcome_model import OutcomeModel
-from hybridsa.types import Problem, check_index, check_indices
+from hybridsa.types import ModelError, Problem, check_index, check_indices
 
 NORTH, EAST, SOUTH, WEST, SAMPLE = 0, 1, 2, 3, 4
 NONE, GOOD, BAD = 0, 1, 2
 MOVES = ((0, 1), (1, 0), (0, -1), (-1, 0))  # (dx, dy) of N, E, S, W
 
+#: the most rows (s, x, a) :meth:`RockSample.lower` builds (each costs ~100 bytes; (11, 11) has 4.0M)
+MAX_LOWERED_ROWS = 20_000_000
+
 STANDARD = {
     (7, 8): ([(2, 0), (0, 1), (3, 1), (6, 3), (2, 4), (3, 4), (5, 5), (1, 6)], (0, 3)),
     (11, 11): ([(0, 3), (0, 7), (1, 8), (2, 4), (3, 3), (3, 8), (4, 3), (5, 8), (6, 1), (9, 3), (9, 9)], (0, 5)),
+    # DESPOT.jl's init_15_15 (the module docstring), (x, y) = (column, 14 - row), in its rock order
+    (15, 15): (
+        [(0, 7), (0, 11), (1, 12), (2, 8), (3, 7), (3, 12), (4, 7), (5, 12)]
+        + [(6, 5), (9, 7), (9, 13), (11, 6), (13, 4), (14, 5), (12, 12)],
+        (0, 9),
+    ),
 }
 
 
 def rock_positions(n: int, k: int, seed: int = 0) -> tuple[list[tuple[int, int]], tuple[int, int]]:
     """Rock cells ``[(x, y)] * k`` and the start cell of RockSample(n, k).
 
-    The standard instances (7, 8) and (11, 11) return the published layouts; any other (n, k)
+    The standard instances (7, 8), (11, 11) and (15, 15) return the published layouts; any other (n, k)
     draws k distinct cells with ``np.random.default_rng(seed)`` and starts at (0, n // 2).
     """
     if (n, k) in STANDARD:
@@ -306,6 +318,11 @@ class RockSample(OutcomeModel):
 
         n = self.n
         S, X, A = self.num_states, self.num_hidden, self.num_actions
+        if S * X * A > MAX_LOWERED_ROWS:  # (15, 15): 148M rows, tens of GB; the Python engine runs it
+            raise ModelError(
+                f"RockSample({n}, {self.k}) has {S * X * A:,} rows (s, x, a), over the {MAX_LOWERED_ROWS:,} that "
+                "lower: it plans on the Python engine"
+            )
         cells = n * n
         legal = np.zeros((S, A), dtype=bool)
         for s in range(cells):

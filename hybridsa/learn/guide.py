@@ -91,6 +91,7 @@ class Guide:
         self.net, self.encoder, self.cache_size = net, encoder, cache_size
         self.meta = meta or {}
         self.root_togo = 1
+        self.togo_offset = 0  # steps left in the episode beyond the search depth (start_search)
         self.calls = self.forwards = 0
         self._memo: dict = {}
         self._last = (None, None, None, None)
@@ -150,16 +151,31 @@ class Guide:
         start = int(self.meta.get("togo_start", 1)) if start is None else int(start)
         return start if not self.meta.get("finite_horizon", True) else max(start - t, 1)
 
+    def start_search(self, depth: int, steps_left: int | None = None) -> None:
+        """Count steps to go for a search of ``depth`` steps from a root with ``steps_left`` decisions left in the
+        episode (None: a continuing problem, or unknown): :meth:`togo` then answers for the episode, not the search.
+
+        Sets ``root_togo = depth`` and ``togo_offset = steps_left - depth`` (0 without ``steps_left``): the
+        search depth is the simulation's limit, ``min(max_depth, steps_left)``, while a finite-horizon net was
+        trained on the steps left *in the episode* (hybridsa/learn/selfplay.py records each target with them).
+        """
+        self.root_togo = int(depth)
+        self.togo_offset = 0 if steps_left is None else int(steps_left) - int(depth)
+        if self.togo_offset < 0:
+            raise ValueError(f"a search of depth {depth} does not fit in {steps_left} steps left")
+
     def togo(self, k: int) -> int:
         """The steps-to-go input for a node with ``k`` steps of search left.
 
-        On a finite-horizon problem that is ``k``.  On a goal problem (meta ``finite_horizon`` False)
-        the trainer records every target with the root's search depth (there is no horizon to count
-        down), so the net has only seen that one value: a leaf asks it with the root's ``root_togo``
-        too, the value to go of a problem whose end is the goal, not a step count.  (Asked with
-        ``k`` instead, the steps-to-go one-hot reaches slots no target ever set.)
+        On a finite-horizon problem that is ``k + togo_offset``: the steps left in the episode after the
+        node, when the search was started with them (:meth:`start_search`; the search depth may stop short
+        of the episode's end, ``max_depth < steps_left``), else ``k``.  On a goal problem (meta
+        ``finite_horizon`` False) the trainer records every target with the root's search depth (there is
+        no horizon to count down), so the net has only seen that one value: a leaf asks it with the root's
+        ``root_togo`` too, the value to go of a problem whose end is the goal, not a step count.  (Asked
+        with ``k`` instead, the steps-to-go one-hot reaches slots no target ever set.)
         """
-        return int(k) if self.meta.get("finite_horizon", True) else int(self.root_togo)
+        return int(k) + self.togo_offset if self.meta.get("finite_horizon", True) else int(self.root_togo)
 
     def policy(self, s, belief, togo: int, actions) -> np.ndarray:
         """Policy-head probabilities over ``actions`` (legal ones), shape (len(actions),)."""

@@ -7,9 +7,13 @@
 * :class:`~hybridsa.learn.guide.Guide` (hybridsa/learn/guide.py): the one forward pass both share.
 
 Guided search is the engine composed with these two plug-ins (:func:`guided_mcts`), not a
-subclass of it. Steps to go: the engine passes the evaluator ``depth_left`` and the prior the
-node's depth; the plug-ins' ``start_search`` hook sets the guide's ``root_togo`` (the search depth
-of this ``plan``), so both become ``root_togo - depth``.
+subclass of it. Steps to go: the engine passes the evaluator ``depth_left`` (search steps left) and
+the prior the node's depth; the plug-ins' ``start_search`` hook gives the guide the search depth of
+this ``plan`` and the episode's ``steps_left`` (:meth:`~hybridsa.learn.guide.Guide.start_search`), so
+both ask the net with ``steps_left - depth``, the steps left in the episode after the node, as the
+targets were recorded (the search depth ``min(max_depth, steps_left)`` only limits the simulation).
+Without ``steps_left`` (a continuing problem) that is ``search depth - depth``; a goal problem's net
+(``finite_horizon`` False) is asked with the search depth at every node (``Guide.togo``).
 
 Checkpoints are loaded lazily, at the first ``plan``, so planners build without one; a missing or
 incompatible checkpoint then fails naming the checkpoint's domain and feature size and the problem's.
@@ -39,10 +43,11 @@ class NetPrior(ActionPrior):
             raise ValueError(f"prior mix must lie in [0, 1], got {mix}")
         self.guide, self.mix = guide, mix
 
-    def start_search(self, s, belief, steps_to_go: int) -> None:
-        """Engine hook: load the net if needed and count steps to go from this root."""
+    def start_search(self, s, belief, depth: int, steps_left: int | None = None) -> None:
+        """Engine hook: load the net if needed and count steps to go from this root (:meth:`Guide.start_search`:
+        the episode's ``steps_left``, when given, not the search ``depth``)."""
         self.guide.ensure()
-        self.guide.root_togo = steps_to_go
+        self.guide.start_search(depth, steps_left)
 
     def probabilities(self, s, actions, belief, depth: int) -> list[float]:
         p = self.guide.policy(s, belief, self.guide.togo(self.guide.root_togo - depth), actions)
@@ -66,10 +71,11 @@ class NetValue(LeafEvaluator):
             raise ValueError(f"rollout_steps must be >= 0, got {rollout_steps}")
         self.guide, self.rollout_steps = guide, rollout_steps
 
-    def start_search(self, s, belief, steps_to_go: int) -> None:
-        """Engine hook: load the net if needed and count steps to go from this root."""
+    def start_search(self, s, belief, depth: int, steps_left: int | None = None) -> None:
+        """Engine hook: load the net if needed and count steps to go from this root (:meth:`Guide.start_search`:
+        the episode's ``steps_left``, when given, not the search ``depth``)."""
         self.guide.ensure()
-        self.guide.root_togo = steps_to_go
+        self.guide.start_search(depth, steps_left)
 
     def search_info(self) -> dict:
         """Engine hook: the network calls so far (merged into ``PlanResult.info``)."""

@@ -76,7 +76,9 @@ class NetLookahead:
         t0 = time.perf_counter()
         self.guide.ensure()
         k = self._steps_to_go(steps_left)
-        self.guide.root_togo = k  # what a continuing problem's net is asked at every leaf (Guide.togo)
+        # k counts the episode's decisions already (not a search depth): no offset (Guide.start_search); a continuing
+        # problem's net is asked with k at every leaf (Guide.togo).
+        self.guide.root_togo, self.guide.togo_offset = k, 0
         self._t += 1
         self._leaves, self._evals = {}, 0
         A = self.model.num_actions

@@ -7,8 +7,10 @@ coefficients, particle statistics, Dirichlet counts) those updates are Python, a
 net, bound the search at about 10³ simulations per second (Grid5: 800/s).
 
 :class:`RootNetValue` keeps the search compiled for every family by freezing the belief at the
-root: the leaf value of a node with observable state ``s`` and ``k`` steps left is
-``V_net(s, b_root, k)``.  Before each search it evaluates the value head once for every
+root: the leaf value of a node with observable state ``s`` and ``k`` steps of search left is
+``V_net(s, b_root, togo(k))``, ``togo(k) = k + steps_left - depth``: the steps left in the episode after the
+node, when the engine passes the episode's ``steps_left`` (the search depth may stop short of the episode's end;
+``Guide.start_search``).  Before each search it evaluates the value head once for every
 observable state and every ``k`` up to the search depth, one batched forward of ``S·(depth+1)``
 rows, and hands the table ``(S, depth + 1)`` to the compiled kernel (evaluator kind
 ``VALUE_TOGO``, hybridsa/planners/compiled/evaluators.py).  What the belief learns inside the tree
@@ -32,7 +34,7 @@ from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
 
 
 class RootNetValue(LeafEvaluator):
-    """Leaf value ``V_net(s, b_root, depth_left)`` (module docstring).
+    """Leaf value ``V_net(s, b_root, togo(depth_left))`` (module docstring: the episode's steps left after the node).
 
     Args:
         guide: the :class:`Guide` with the net and its feature encoder (it may load lazily).
@@ -79,11 +81,12 @@ class RootNetValue(LeafEvaluator):
             )
         return got[2]
 
-    def start_search(self, s, belief, steps_to_go: int) -> None:
-        """Engine hook: load the net if needed and freeze ``belief`` (and the root ``s``) for this search."""
+    def start_search(self, s, belief, depth: int, steps_left: int | None = None) -> None:
+        """Engine hook: load the net if needed and freeze ``belief`` (and the root ``s``) for this search; a leaf
+        ``k`` search steps from the end is asked with ``k + steps_left - depth`` steps to go (Guide.start_search)."""
         self.guide.ensure()
-        self.guide.root_togo = int(steps_to_go)
-        self.root_belief, self._depth, self._root_state = belief, int(steps_to_go), s
+        self.guide.start_search(depth, steps_left)
+        self.root_belief, self._depth, self._root_state = belief, int(depth), s
 
     def search_info(self) -> dict:
         return {"net_tables": self.tables}
@@ -204,8 +207,13 @@ class RootNetValue(LeafEvaluator):
             return None
         enc, net = self.guide.encoder, self.guide.net
         lazy = self._table(lowered, self._depth)
-        # Which steps-to-go inputs KW holds: k itself (finite horizon), or the root's for every k (Guide.togo).
-        togo_key = "k" if self.guide.meta.get("finite_horizon", True) else ("root", self.guide.togo(1))
+        # Which steps-to-go inputs KW holds: k plus the steps the episode goes on past the search (finite horizon:
+        # Guide.start_search), or the root's for every k (Guide.togo).
+        togo_key = (
+            ("k", self.guide.togo_offset)
+            if self.guide.meta.get("finite_horizon", True)
+            else ("root", self.guide.togo(1))
+        )
         if lazy.togo_key != togo_key:
             cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
             ks = np.minimum([self.guide.togo(k) for k in range(lazy.shape[1])], cap)
@@ -227,7 +235,7 @@ class RootNetValue(LeafEvaluator):
         and the net as compiled arrays (a LoweredNet), memoised."""
         depth = self._depth
         s0 = lowered.state_id(self._root_state)
-        key = (id(lowered), s0, depth, id(net), self.guide.togo(1))
+        key = (id(lowered), s0, depth, id(net), self.guide.togo(1))  # togo(1): the offset, or a goal net's root_togo
         got = _ROWS.get(key)
         if got is not None and got[0] is lowered and got[1] is net:
             return got[2]
@@ -237,7 +245,7 @@ class RootNetValue(LeafEvaluator):
         rows_s = np.concatenate([layers[d] for d in range(depth)])
         rows_k = np.concatenate([np.full(len(layers[d]), depth - d) for d in range(depth)]).astype(np.int64)
         cap, sf, B = enc.spec.max_togo, enc.state_size, enc.belief_size
-        ks = np.minimum(rows_k if self.guide.togo(1) == 1 else np.full_like(rows_k, self.guide.togo(1)), cap)
+        ks = np.minimum(np.array([self.guide.togo(k) for k in range(depth + 1)], dtype=np.int64)[rows_k], cap)
         togo = _togo_features(ks, cap)
         st = _state_table(self.model, lowered, enc)
         W1 = net.W[0]

@@ -16,6 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import replace
 
+from hybridsa.models.knowledge import ActionKnowledge
 from hybridsa.planners.exact import ExactPlanner, ExactSolver, ExactTooLarge, NotExplicit
 from hybridsa.planners.mcts import MCTS, MCTSSettings
 from hybridsa.planners.policies import PolicyPlanner
@@ -52,6 +53,8 @@ def mcts(
     prior=None,
     model: Callable[[Problem], object] | None = None,
     backend: str = "auto",
+    knowledge=None,
+    auto_exploration: bool = False,
 ):
     """The engine on the problem's model (POMCP, BAMCP, BAMCP-G/-PF: the belief is the config's).
 
@@ -61,22 +64,35 @@ def mcts(
         model: ``problem -> planning model`` when the planner plans with a model other than the
             problem's (Ch.6's cont-MOMDP with its own n_m); default ``problem.model``.
         backend: see :func:`engine`.
+        knowledge: a domain's legal and preferred actions (:class:`~hybridsa.models.knowledge.ActionKnowledge`),
+            or a callable ``knowledge(model=planning model)`` that makes one (a config's ``_partial_``, e.g.
+            :func:`hybridsa.domains.knowledge.published_knowledge`); None: none.
+        auto_exploration: the exploration constant becomes the knowledge's ``reward_range`` (POMCP's
+            ``AutoExploration``: 20 on RockSample, 10 on Tag); needs knowledge.
 
     Returns:
         an :class:`~hybridsa.planners.mcts.MCTS` or a
         :class:`~hybridsa.planners.compiled.CompiledMCTS` (the same public API).
     """
     m = problem.model if model is None else model(problem)
-    return engine(m, replace(settings, seed=seed), evaluator, prior, backend)
+    if knowledge is not None and not isinstance(knowledge, ActionKnowledge):
+        knowledge = knowledge(model=m)
+    settings = replace(settings, seed=seed)
+    if auto_exploration:
+        if knowledge is None:
+            raise ValueError("auto_exploration takes the knowledge's reward range: give knowledge")
+        settings = replace(settings, exploration=float(knowledge.reward_range))
+    return engine(m, settings, evaluator, prior, backend, knowledge)
 
 
-def engine(model, settings: MCTSSettings, evaluator=None, prior=None, backend: str = "auto"):
+def engine(model, settings: MCTSSettings, evaluator=None, prior=None, backend: str = "auto", knowledge=None):
     """The search engine on ``model``.
 
     Args:
         backend: "python" (the reference engine), "compiled" (the numba kernel; refuses a
-            configuration that does not lower) or "auto" (compiled where the model, evaluator
-            and prior lower, else Python). ``PlanResult.info["engine"]`` says which ran.
+            configuration that does not lower) or "auto" (compiled where the model, evaluator,
+            prior and knowledge lower, else Python). ``PlanResult.info["engine"]`` says which ran.
+        knowledge: None or an :class:`~hybridsa.models.knowledge.ActionKnowledge` (both engines take it).
     """
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
@@ -86,19 +102,19 @@ def engine(model, settings: MCTSSettings, evaluator=None, prior=None, backend: s
         except ImportError as err:  # no numba: the Python engine runs everything
             if backend == "compiled":
                 raise ValueError(f"backend 'compiled' needs numba ({err})") from err
-            return MCTS(model, settings, evaluator=evaluator, prior=prior)
-        if can_compile(model, evaluator, prior):
-            return CompiledMCTS(model, settings, evaluator=evaluator, prior=prior)
+            return MCTS(model, settings, evaluator=evaluator, prior=prior, knowledge=knowledge)
+        if can_compile(model, evaluator, prior, knowledge):
+            return CompiledMCTS(model, settings, evaluator=evaluator, prior=prior, knowledge=knowledge)
         if backend == "compiled":
             raise ValueError(
                 f"backend 'compiled': {type(model).__name__} with evaluator "
                 f"{type(evaluator).__name__} and prior {type(prior).__name__} does not lower; "
                 "use backend=auto or python"
             )
-    return MCTS(model, settings, evaluator=evaluator, prior=prior)
+    return MCTS(model, settings, evaluator=evaluator, prior=prior, knowledge=knowledge)
 
 
-def make_planner(target, backend: str = "auto", seed: int = 0, evaluator=None, prior=None, **settings):
+def make_planner(target, backend: str = "auto", seed: int = 0, evaluator=None, prior=None, knowledge=None, **settings):
     """The search engine for a problem, a ``.pomdp`` file or a model: the one-call API (``hybridsa.make_planner``).
 
     Args:
@@ -108,6 +124,7 @@ def make_planner(target, backend: str = "auto", seed: int = 0, evaluator=None, p
             "compiled" (refuses what does not lower, naming it) or "python".
         seed: the planner's seed (its randomness is this seed's alone).
         evaluator, prior: plug-ins (hybridsa/planners/plugins.py); default a random rollout and, under PUCT, uniform.
+        knowledge: a domain's legal and preferred actions (hybridsa/models/knowledge.py), or None.
         settings: :class:`~hybridsa.planners.mcts.MCTSSettings` fields (``max_depth``, ``exploration``, ...).
 
     Returns:
@@ -122,7 +139,7 @@ def make_planner(target, backend: str = "auto", seed: int = 0, evaluator=None, p
     if unknown:
         raise ValueError(f"unknown settings {sorted(unknown)}; the settings are {sorted(fields)}")
     model = getattr(target, "model", target)
-    return engine(model, MCTSSettings(seed=seed, **settings), evaluator, prior, backend)
+    return engine(model, MCTSSettings(seed=seed, **settings), evaluator, prior, backend, knowledge)
 
 
 @budgetless

@@ -6,7 +6,7 @@ tree keyed by the history of ``(a, o)`` with a selection function (UCB1 or PUCT,
 (rollout, value table or network) and backs the discounted return up the path. The tree is a
 struct of arrays (:mod:`hybridsa.planners.tree`).
 
-Plug-ins (the evaluator and the prior) may define ``start_search(s, belief, steps_to_go)``,
+Plug-ins (the evaluator and the prior) may define ``start_search(s, belief, depth, steps_left)``,
 called at the start of every ``plan``, and ``search_info() -> dict``, merged into the
 ``PlanResult.info``; guided search uses them to know the root's steps to go and to report its
 network calls, so it is the engine composed with a network prior and value, not a subclass.
@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hybridsa.planners.evaluators import LeafEvaluator, RandomRollout, UniformPrior
-from hybridsa.planners.plugins import check_plugins
-from hybridsa.planners.selection import SELECTIONS
+from hybridsa.planners.plugins import check_knowledge, check_plugins
+from hybridsa.planners.selection import SELECTIONS, ucb1_knowledge
 from hybridsa.planners.tree import Tree
 from hybridsa.types import Belief, Budget, ImpossibleObservation, PlanResult, make_rngs
 
@@ -82,6 +82,10 @@ class MCTS:
         evaluator: a :class:`~hybridsa.planners.plugins.LeafEvaluator` (default: random rollout).
         prior: an :class:`~hybridsa.planners.plugins.ActionPrior` for PUCT (default uniform); the hooks of both
             are documented in hybridsa/planners/plugins.py.
+        knowledge: None or a domain's legal and preferred actions (:class:`~hybridsa.models.knowledge.ActionKnowledge`,
+            UCB1 only): at each new node illegal actions are never selected and preferred ones start at the prior
+            count and value; selection is POMCP's UCB (:func:`~hybridsa.planners.selection.ucb1_knowledge`); a random
+            rollout draws from the preferred actions, else the legal ones (the compiled kernel's twin).
     """
 
     def __init__(
@@ -90,6 +94,7 @@ class MCTS:
         settings: MCTSSettings | None = None,
         evaluator: LeafEvaluator | None = None,
         prior=None,
+        knowledge=None,
         **overrides,
     ):
         if settings is None:
@@ -97,6 +102,9 @@ class MCTS:
         elif overrides:
             raise TypeError("pass either settings or keyword overrides, not both")
         self.model, self.settings = model, settings
+        check_knowledge(knowledge, settings)
+        self.knowledge = knowledge
+        self._counters = None if knowledge is None else list(knowledge.initial())  # the real history's
         self.discount = model.discount if settings.discount is None else settings.discount
         self.np_rng, self.rng = make_rngs(settings.seed)
         self.evaluator = evaluator if evaluator is not None else RandomRollout()
@@ -105,13 +113,24 @@ class MCTS:
         self.prior = prior
         if prior is None and settings.selection == "puct":
             self.prior = UniformPrior()
-        self.select = SELECTIONS[settings.selection]
+        self.select = SELECTIONS[settings.selection] if knowledge is None else ucb1_knowledge
+        # the knowledge's rollout replaces a random one only (as in the kernel: RANDOM rollouts)
+        self._know_rollout = (
+            knowledge is not None and knowledge.rollout > 0 and self.evaluator.evaluates_as(RandomRollout)
+        )
         self.tree = Tree()
         self._drop_tree()  # not reset(): the evaluator's prepare hook may load a checkpoint, which waits for use
 
     def reset(self) -> None:
-        """Drop the tree (the random streams continue), and let the evaluator prepare an episode (its
-        ``prepare(lowered=None, max_depth)`` hook: what its first search would otherwise load)."""
+        """Drop the tree (the random streams continue), let the evaluator prepare an episode (its
+        ``prepare(lowered=None, max_depth)`` hook: what its first search would otherwise load), and start the
+        knowledge's counters afresh."""
+        if self.knowledge is not None:
+            self._counters = list(self.knowledge.initial())
+        self._new_search()
+
+    def _new_search(self) -> None:
+        """:meth:`reset` without the knowledge's counters (a plan that cannot keep the tree, mid-episode)."""
         self._drop_tree()
         self.evaluator.prepare(None, self.settings.max_depth)
 
@@ -125,10 +144,20 @@ class MCTS:
     def num_nodes(self) -> int:
         return len(self.tree)
 
-    def _new_node(self, s, parent=None, a=None, o=None, depth: int = 0, belief=None) -> int:
-        """Append a node; ``belief`` is given for the root (children derive theirs lazily)."""
+    def _new_node(self, s, parent=None, a=None, o=None, depth: int = 0, belief=None, counters=None) -> int:
+        """Append a node; ``belief`` is given for the root (children derive theirs lazily); ``counters`` are the
+        knowledge's after the node's history (its slots' prior)."""
         acts = tuple(self.model.actions(s))
         node = self.tree.add(s, acts, (parent, a, s, o), belief)
+        K = self.knowledge
+        if K is not None and K.tree > 0:
+            lv = K.levels(s, counters)
+            n, q = self.tree.child_n[node], self.tree.child_q[node]
+            for j, b in enumerate(acts):
+                if lv[b] == 0:
+                    q[j] = -_inf  # never selected (ucb1_knowledge skips it)
+                elif lv[b] == 2 and K.tree == 2:
+                    n[j], q[j] = K.prior_count, K.prior_value
         if self.prior is not None:
             b = self._node_belief(node) if self.prior.needs_belief else None
             self.tree.prior[node] = list(self.prior.probabilities(s, acts, b, depth))
@@ -173,11 +202,11 @@ class MCTS:
         depth = self.settings.max_depth if steps_left is None else min(steps_left, self.settings.max_depth)
         plugins = (self.evaluator,) if self.prior is None else (self.evaluator, self.prior)
         for plug in plugins:  # before the root is made: the prior is asked about it
-            plug.start_search(s, belief, depth)
+            plug.start_search(s, belief, depth, steps_left=steps_left)
         tree = self.tree
         if tree.root is None or not self.settings.reuse_tree or tree.state[tree.root] != s:
-            self.reset()
-            tree.root = self._new_node(s, belief=belief)
+            self._new_search()
+            tree.root = self._new_node(s, belief=belief, counters=self._counters)
         tree.belief[tree.root] = belief
         sims = self._simulate(s, belief, budget, t0, depth)
         res = self._result(sims, time.perf_counter() - t0)
@@ -186,7 +215,10 @@ class MCTS:
         return res
 
     def advance(self, a: int, o: Hashable) -> None:
-        """Re-root the tree on the real step ``(a, o)``, keeping that subtree (if reuse_tree)."""
+        """Re-root the tree on the real step ``(a, o)``, keeping that subtree (if reuse_tree); the knowledge's
+        counters take the step."""
+        if self.knowledge is not None:
+            self.knowledge.step(self._counters, a, o)
         tree = self.tree
         if tree.root is None or not self.settings.reuse_tree:
             tree.root = None
@@ -209,12 +241,18 @@ class MCTS:
             tree.prior,
         )
         step, rng, np_rng, select = self.model.step, self.rng, self.np_rng, self.select
-        evaluate, gamma, c = self.evaluator.evaluate, self.discount, st.exploration
+        evaluate, gamma, cexp = self.evaluator.evaluate, self.discount, st.exploration
+        know_roll = self._know_rollout
+        if know_roll:
+            evaluate = self._rollout_with(self.knowledge)
         needs_b = self.evaluator.needs_belief
         cap = st.max_nodes if st.max_nodes is not None else _inf
         nsims = budget.simulations if budget.simulations is not None else 1 << 62
         deadline = t0 + budget.seconds if budget.seconds is not None else None
         root, chunk = tree.root, st.root_chunk
+        know = self.knowledge
+        know_step = know.step if know is not None else None
+        c = None  # this simulation's knowledge counters
         samples: list = []
         sims, sampling = 0, 0.0
         path: list[tuple] = []  # (node, its counts list, its values list, child index, reward)
@@ -229,11 +267,16 @@ class MCTS:
                 sampling += time.perf_counter() - ts
             x = samples.pop()
             s, node, depth, leaf = s0, root, 0, 0.0
+            if know is not None:
+                c = list(self._counters)
             del path[:]
             while True:
                 n = n_l[node]
-                i = select(n, q_l[node], visits[node], prior_l[node], c)
-                s2, x2, r, done, o = step(s, x, acts_l[node][i], rng)
+                i = select(n, q_l[node], visits[node], prior_l[node], cexp)
+                a = acts_l[node][i]
+                s2, x2, r, done, o = step(s, x, a, rng)
+                if know is not None:
+                    know_step(c, a, o)
                 path.append((node, n, q_l[node], i, r))
                 depth += 1
                 if done or depth >= max_depth:
@@ -244,14 +287,17 @@ class MCTS:
                     if len(visits) < cap:
                         if kd is None:
                             kd = kids_l[node][i] = {}
-                        child = kd[o] = self._new_node(s2, node, acts_l[node][i], o, depth)
+                        child = kd[o] = self._new_node(s2, node, a, o, depth, counters=c)
                         if needs_b:
                             leaf = evaluate(s2, x2, max_depth - depth, rng, self._node_belief(child))
                             break
                     elif needs_b:
                         leaf = evaluate(s2, x2, max_depth - depth, rng, self._node_belief(node))
                         break
-                    leaf = evaluate(s2, x2, max_depth - depth, rng)
+                    if know_roll:
+                        leaf = evaluate(s2, x2, max_depth - depth, rng, c)
+                    else:
+                        leaf = evaluate(s2, x2, max_depth - depth, rng)
                     break
                 node, s, x = child, s2, x2
             g = leaf
@@ -265,6 +311,34 @@ class MCTS:
                 break
         self._sampling_seconds = sampling
         return sims
+
+    def _rollout_with(self, know):
+        """The knowledge's random rollout ``f(s, x, depth_left, rng, counters)``: uniform over its rollout actions
+        (preferred, else legal) for ``depth_left`` steps, updating ``counters`` (the kernel's RANDOM twin)."""
+        step, gamma, actions, pick, update = (
+            self.model.step,
+            self.discount,
+            self.model.actions,
+            know.rollout_actions,
+            know.step,
+        )
+
+        def rollout(s, x, depth_left, rng, counters):
+            ret, disc = 0.0, 1.0
+            for _ in range(depth_left):
+                acts = pick(s, counters)
+                if not acts:
+                    acts = actions(s)
+                a = acts[int(rng.random() * len(acts))]
+                s, x, r, done, o = step(s, x, a, rng)
+                ret += disc * r
+                if done:
+                    break
+                update(counters, a, o)
+                disc *= gamma
+            return ret
+
+        return rollout
 
     def _result(self, sims: int, seconds: float) -> PlanResult:
         tree = self.tree

@@ -144,6 +144,8 @@ class CompiledGuidedMCTS(CompiledMCTS):
         self.tree = GuidedTree(L.num_actions, L.num_observations, L.num_hidden, self.tree.capacity)
         self._guide, self.prior_mix = guide, float(prior_mix)
         self._net = self._feats = None
+        self._steps_left: int | None = None  # the episode's, of the search in progress (plan)
+        self._offset = 0  # steps to go beyond the search depth of that search (_run)
         self._memo_max = int(memo_slots)
         if self._memo_max < 1 or self._memo_max & (self._memo_max - 1):
             raise ValueError(f"memo_slots must be a power of two >= 1, got {memo_slots}")
@@ -171,7 +173,14 @@ class CompiledGuidedMCTS(CompiledMCTS):
 
     def plan(self, s: Hashable, belief: Belief, budget: Budget | float, steps_left: int | None = None) -> PlanResult:
         """As :meth:`CompiledMCTS.plan`; ``info`` adds ``net_calls`` (network evaluations so far) and
-        ``net_forwards`` (forward passes so far; the rest were memo hits), as the Python guide's."""
+        ``net_forwards`` (forward passes so far; the rest were memo hits), as the Python guide's.
+
+        A finite-horizon net is asked with the steps left in the episode after each node, ``steps_left - depth``
+        (the search depth ``min(max_depth, steps_left)`` only limits the simulation), as the Python engine's
+        NetValue / NetPrior (Guide.start_search): the kernel passes ``max_depth - depth`` and the guide's
+        ``feats`` carry the offset ``steps_left - max_depth`` (guided_leaf.py); a continuing problem (no
+        ``steps_left``) or a goal problem's net (``fixed_togo``) has offset 0."""
+        self._steps_left = steps_left
         res = super().plan(s, belief, budget, steps_left)
         res.info["net_calls"], res.info["net_forwards"] = int(self._counts[0]), int(self._counts[1])
         return res
@@ -186,9 +195,11 @@ class CompiledGuidedMCTS(CompiledMCTS):
                 f"got {type(belief).__name__}"
             )
         tree.node_belief[0] = probs  # as the Python engine sets the root's belief at every plan
+        fixed = self._feats[2]
+        self._offset = 0 if self._steps_left is None or fixed else int(self._steps_left) - int(depth)
         if tree.fresh_root:
             if self.settings.selection == "puct":
-                self._root_prior(s, depth)
+                self._root_prior(s, depth + self._offset)  # the root's steps left in the episode (NetPrior's)
             tree.fresh_root = False
         return super()._run(s, belief, budget, t0, depth)
 
@@ -203,9 +214,11 @@ class CompiledGuidedMCTS(CompiledMCTS):
         masked_prior(out, L.legal[s], L.legal_count[s], self.prior_mix, self.tree.edge_prior[0])
 
     def _kernel_extras(self) -> tuple:
-        """``(None, guide)``: the network, its memo (grown when half full, so it is rebuilt per call) and counters
+        """``(None, guide)``: the network, its features with this search's steps-to-go offset (``(state_table,
+        max_togo, fixed_togo, offset)``), its memo (grown when half full, so it is rebuilt per call) and counters
         (hybridsa/planners/compiled/guided_leaf.py)."""
         self._memo = grown(self._memo, self._memo_max)
+        feats = (*self._feats, int(self._offset))
         return None, LoweredGuide(
-            self._net, self._feats, self._memo, self._counts, self._out_p, self.prior_mix, self.rollout_steps
+            self._net, feats, self._memo, self._counts, self._out_p, self.prior_mix, self.rollout_steps
         )

@@ -8,9 +8,12 @@ the tree, its leaf code does what the Python engine's ``NetValue`` / ``NetPrior`
 * every node carries its categorical belief ``node_belief[n] (X,)``, computed at expansion from
   the parent's by :func:`~hybridsa.planners.compiled.belief.categorical_update` (the Python
   engine's ``_node_belief``; an impossible observation keeps the parent's belief, as there);
-* a new node's features ``(s', b', togo = max_depth - depth)`` (``max_depth`` on a goal problem: Guide.togo) go
-  through the MLP once (:mod:`hybridsa.planners.compiled.net`): the value head is the leaf value and, under PUCT,
-  the masked softmax of the policy head mixed with uniform is stored per edge (``edge_prior``);
+* a new node's features ``(s', b', togo)`` go through the MLP once (:mod:`hybridsa.planners.compiled.net`): the
+  value head is the leaf value and, under PUCT, the masked softmax of the policy head mixed with uniform is stored
+  per edge (``edge_prior``).  ``togo`` is the steps left in the episode after the node, ``steps_left - depth``, as
+  the Python engine's (Guide.start_search): the kernel passes ``max_depth - depth`` (``max_depth`` on a goal
+  problem: Guide.togo) and :func:`net_eval` adds ``feats``' offset ``steps_left - max_depth`` (0 on a continuing
+  or goal problem), before the memo lookup and the features;
 * past the node cap a simulation evaluates at the frontier with the value head at the *parent's*
   belief, as the Python engine does;
 * network outputs are memoised by ``(s', togo, b')`` (hybridsa/planners/compiled/net_memo.py), as
@@ -26,7 +29,8 @@ head with the steps left.
 field           shape          meaning
 ==============  =============  ===================================================================
 net             tuple          ``tuple(LoweredNet)``: W1 (D, H), Wm, B, Wh (H, 1 + A), bh, relu, loc, scale
-feats           tuple          ``(state_table (S, S_f), max_togo, fixed_togo)`` (``LoweredFeatures``)
+feats           tuple          ``(state_table (S, S_f), max_togo, fixed_togo, offset)``: ``LoweredFeatures``
+                               and this search's steps-to-go offset ``steps_left - max_depth`` (guided.py)
 memo            tuple          ``(keys, outs, used, fill)`` of net_memo.py (persists across calls)
 counts          (2,) int64     ``[network evaluations, forward passes]``, advanced in place
 out_p           (K,)           outcome probabilities of the lowered rows
@@ -74,10 +78,13 @@ def guide_scratch(guide, X):
 
 @njit(cache=True)
 def net_eval(net, feats, memo, counts, s, b, togo, feat, h, h2, out):
-    """The network's outputs at ``(s, b, togo)`` into ``out (1 + A,)``: from the memo, else one
-    forward pass (then memoised); counts ``[evaluations, forward passes]``."""
+    """The network's outputs at ``(s, b, togo + offset)`` into ``out (1 + A,)``: from the memo, else one
+    forward pass (then memoised); counts ``[evaluations, forward passes]``.  ``togo`` is the kernel's search
+    steps left (``max_depth - depth``), ``offset = feats[3]`` the steps the episode goes on past the search
+    (the memo is keyed by the sum: the net's input)."""
     W1, Wm, B, Wh, bh, relu, _, _ = net
     memo_keys, memo_outs, memo_used, memo_fill = memo
+    togo = togo + feats[3]
     counts[0] += 1
     slot, hit = memo_find(memo_keys, memo_used, s, togo, b)
     if hit:

@@ -10,22 +10,35 @@ simulation that leaves the tree evaluates at the frontier without expanding, as 
 
 Every compiled search runs this loop: plain search (any leaf evaluator), guided search (the network at each node's
 belief) and a robot's bid search (θ-expected rewards).  The last two pass one argument more, and numba's dispatch on
-its type does the rest: ``guide`` (guided search's :class:`~.guided_leaf.LoweredGuide`) and ``bonus`` (the bid
-search's :class:`~.bid.RowBonus`) are None for every other search, and numba drops the branches of a None argument
-(``if guide is not None:``) before it compiles, so the plain loop carries neither, and no loop is written twice:
+its type does the rest: ``guide`` (guided search's :class:`~.guided_leaf.LoweredGuide`), ``bonus`` (the bid
+search's :class:`~.bid.RowBonus`) and ``know`` (a domain's legal and preferred actions,
+:class:`~hybridsa.models.knowledge.LoweredKnowledge`) are None for every other search, and numba drops the branches
+of a None argument (``if guide is not None:``) before it compiles, so the plain loop carries none of them, and no
+loop is written twice:
 
 ==============  ===========================  ==========================================================================
 place           how often                    the choice
 ==============  ===========================  ==========================================================================
 selection       every tree step              UCB1; PUCT with the node's own prior ``t.edge_prior`` (``guide``), the
                                              evaluator's per-search table ``ev.prior`` (a lazy net table fills its entry
-                                             on first read) or uniform
+                                             on first read) or uniform; with ``know`` POMCP's UCB (below)
 the step        every step (tree, rollout)   the sampled outcome's reward; with ``bonus`` also the row's bonus and
                                              θ-expected reward, in the same sums
 the leaf        once per simulation that     the network at the new node's belief (``guide``, guided_leaf.py), or
                 leaves the tree              ``ev.kind``'s (evaluators.py): a table value, or a rollout with the
-                                             evaluator's policy
+                                             evaluator's policy (RANDOM with ``know``: the knowledge's, below)
 ==============  ===========================  ==========================================================================
+
+Knowledge (``know``, Silver & Veness's levels; hybridsa/models/knowledge.py).  Each simulation copies the root's
+counters and updates them after every step from the sparse table of (action, observation id); the domain's rule
+(``action_levels``, numba's overload for the rule's type) gives each action's level from the state and counters:
+
+* at a node's expansion: an illegal slot gets q = -inf (never selected); a preferred one n = prior count and q =
+  prior value (tree level "preferred");
+* selection is POMCP's UCB (mcts.cpp ``GreedyUCB``): an unvisited legal slot first (its bonus is infinite), else
+  argmax ``q + c sqrt(ln(N + 1) / n)``.  ``ln(N + 1)``, not the plain loop's ``ln N``: with prior counts a node's
+  slots can all have n > 0 while N = 0, and ln 0 is undefined;
+* a RANDOM rollout draws uniformly from the preferred actions (rollout level "preferred"), else the legal ones.
 
 Selection, the step, the leaf and the backup are written out here once; what is called is the network's forward
 pass and memo, the belief update, a policy-head rollout, a lazy table entry :func:`~.net.fill_entry` and the seed
@@ -54,6 +67,7 @@ import math
 import numpy as np
 from numba import njit
 
+from hybridsa.models.knowledge import action_levels
 from hybridsa.models.outcome_poly import poly_at
 from hybridsa.planners.compiled.belief import categorical_update
 from hybridsa.planners.compiled.evaluators import GOAL, NET_TOGO, RANDOM, THETA_VALUE, VALUE, VALUE_TOGO, grid_value
@@ -65,7 +79,9 @@ from hybridsa.planners.compiled.root import draw_root
 
 
 @njit(cache=True)
-def simulate(m, t, ev, bonus, guide, root, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct, max_nodes, rng):
+def simulate(
+    m, t, ev, bonus, guide, root, know, s0, root_x, root_theta, n_sims, max_depth, gamma, c, puct, max_nodes, rng
+):
     """Run simulations; see the module docstring.
 
     Args:
@@ -77,6 +93,8 @@ def simulate(m, t, ev, bonus, guide, root, s0, root_x, root_theta, n_sims, max_d
             drops the code of a None argument (module docstring).
         root: the belief's :class:`~hybridsa.beliefs.mixture_table.MixtureTable`: each simulation draws its θ or its
             hidden index from it (root.py), and ``root_x`` is empty; else None.
+        know: a domain's legal and preferred actions, :class:`~hybridsa.models.knowledge.LoweredKnowledge` (UCB1
+            only; the module docstring); else None.
         s0: the root's observable state.
         root_x: (n,) int64 hidden indices; root_theta: (n, D) float64 parameters; n >= n_sims (n = 0 with
             ``root``, whose ``root_theta`` still gives D).
@@ -141,6 +159,11 @@ def simulate(m, t, ev, bonus, guide, root, s0, root_x, root_theta, n_sims, max_d
         row_bonus, row_horizon, out_v, out_gate, expected = bonus
     if root is not None:
         r_kind, r_cum, r_seg, r_var, r_width, r_deg, r_comp, r_points = root
+    if know is not None:
+        k_rule, k_data, k_start, k_index, k_keep, k_add, k_root, k_count, k_value, k_tree, k_roll = know
+        k_z = (k_start.shape[0] - 1) // A  # observation ids per action in the update table
+        kc = np.empty_like(k_root)  # this simulation's counters
+        lv = np.zeros(A, dtype=np.int64)  # the rule's levels of every action
     if guide is not None:
         g_net, g_feats, g_memo, g_counts, g_out_p, g_mix, g_rollout = guide
         g_loc, g_scale, g_fixed = g_net[6], g_net[7], g_feats[2]
@@ -164,6 +187,8 @@ def simulate(m, t, ev, bonus, guide, root, s0, root_x, root_theta, n_sims, max_d
                 theta_buf[:] = theta
                 theta = theta_buf
         s, node, depth, plen = s0, 0, 0, 0
+        if know is not None:
+            kc[:] = k_root
         in_tree = True
         leaf, disc = 0.0, 1.0  # in the rollout phase: its discounted return so far, and the discount
         while True:
@@ -195,6 +220,22 @@ def simulate(m, t, ev, bonus, guide, root, s0, root_x, root_theta, n_sims, max_d
                             v = edge_q[node, j] + sq * pj / (1.0 + edge_n[node, j])
                             if v > best:
                                 i, best = j, v
+                elif know is not None:  # POMCP's UCB: an unvisited legal slot first, else q + c sqrt(ln(N+1) / n)
+                    i = -1
+                    k2 = c * c * math.log(node_visits[node] + 1.0)
+                    best = -np.inf
+                    for j in range(k):
+                        q = edge_q[node, j]
+                        if q == -np.inf:  # illegal here (knowledge)
+                            continue
+                        nj = edge_n[node, j]
+                        if nj == 0:
+                            i = j
+                            break
+                        v = q + math.sqrt(k2 / nj)
+                        if v > best:
+                            i, best = j, v
+                    i = max(i, 0)  # no legal slot (a rule that allows nothing): the first
                 else:  # UCB1: an unvisited slot first, else q + c sqrt(ln N / n)
                     i = -1
                     for j in range(k):
@@ -210,7 +251,24 @@ def simulate(m, t, ev, bonus, guide, root, s0, root_x, root_theta, n_sims, max_d
                                 i, best = j, v
                 a = legal[st, i]
             elif kind == RANDOM:
-                a = legal[s, int(uniform(rng) * legal_count[s])]
+                if know is not None and k_roll > 0:  # the knowledge's rollout: preferred, else legal, uniformly
+                    n_ok = action_levels(k_rule, s, kc, k_data, lv)  # the preferred ones
+                    want = 2
+                    if n_ok == 0 or k_roll == 1:
+                        want, n_ok = 1, 0
+                        for b in range(A):
+                            if lv[b] >= 1:
+                                n_ok += 1
+                    pick = int(uniform(rng) * n_ok)
+                    a = legal[s, int(uniform(rng) * legal_count[s])] if n_ok == 0 else 0  # none: the model's
+                    for b in range(A):
+                        if lv[b] >= want:
+                            if pick == 0:
+                                a = b
+                                break
+                            pick -= 1
+                else:
+                    a = legal[s, int(uniform(rng) * legal_count[s])]
             else:
                 a = policy[s, x if wide_policy else 0]
             # --- the step: an outcome of row (s, x, a) and its reward
@@ -277,6 +335,11 @@ def simulate(m, t, ev, bonus, guide, root, s0, root_x, root_theta, n_sims, max_d
                 rew = out_reward[o_k]
             depth += 1
             s2, x2 = out_s2[o_k], out_x2[o_k]
+            if know is not None:  # --- the counters after (a, o)
+                kr = a * k_z + out_o[o_k]
+                for e in range(k_start[kr], k_start[kr + 1]):
+                    ki = k_index[e]
+                    kc[ki] = k_keep[e] * kc[ki] + k_add[e]
             # --- hidden dynamics after the step (skipped when nothing follows it)
             if guide is None and (drifts or leveled) and not out_done[o_k] and depth < max_depth:
                 if drifts and drift_act[a]:
@@ -314,6 +377,14 @@ def simulate(m, t, ev, bonus, guide, root, s0, root_x, root_theta, n_sims, max_d
                 child_head[node, i] = n_new
                 if dense:
                     child_dense[node, i, o] = n_new
+                if know is not None and k_tree > 0:  # --- the knowledge's prior on the new node's slots
+                    action_levels(k_rule, s2, kc, k_data, lv)
+                    for j in range(legal_count[s2]):
+                        lj = lv[legal[s2, j]]
+                        if lj == 0:
+                            edge_q[n_new, j] = -np.inf
+                        elif lj == 2 and k_tree == 2:
+                            edge_n[n_new, j], edge_q[n_new, j] = k_count, k_value
             # --- the leaf: the network's (guided), a rollout (RANDOM, POLICY), or a table value
             if guide is not None:  # guided search (guided_leaf.py): the new node's belief, the net's prior and value
                 togo = max_depth if g_fixed else max_depth - depth  # fixed: a goal problem's net (Guide.togo)

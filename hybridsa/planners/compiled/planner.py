@@ -36,7 +36,7 @@ from hybridsa.planners.compiled.root import lower_root
 from hybridsa.planners.compiled.tree import CompiledTree, root_summary
 from hybridsa.planners.evaluators import RandomRollout
 from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.plugins import check_plugins
+from hybridsa.planners.plugins import check_knowledge, check_plugins
 from hybridsa.types import Belief, Budget, PlanResult, make_rngs
 
 #: Target seconds per kernel batch under a time budget (the deadline overshoot is about this).
@@ -74,17 +74,23 @@ def _lowered(model):
 lowered_of = _lowered
 
 
-def can_compile(model, evaluator=None, prior=None) -> bool:
-    """Whether ``CompiledMCTS(model, evaluator=evaluator, prior=prior)`` would lower.
+def can_compile(model, evaluator=None, prior=None, knowledge=None) -> bool:
+    """Whether ``CompiledMCTS(model, evaluator=evaluator, prior=prior, knowledge=knowledge)`` would lower.
 
     True when the model has ``lower()``, the evaluator is None or declares a compiled twin for the model (its
-    ``lower`` hook, hybridsa/planners/plugins.py), and the prior is None or lowers to the kernel's uniform prior.
+    ``lower`` hook, hybridsa/planners/plugins.py), the prior is None or lowers to the kernel's uniform prior, and the
+    knowledge is None or lowers (its ``rule``).
     Lowering the evaluator needs it bound; a copy is bound here so that the caller's object is untouched.
     """
     import copy
 
     if prior is not None and prior.lower() != "uniform":
         return False
+    if knowledge is not None:
+        try:
+            knowledge.lower(knowledge.initial())
+        except NotImplementedError:
+            return False
     try:
         lowered = _lowered(model)
     except (ValueError, TypeError, KeyError, AttributeError):  # ModelError is a ValueError
@@ -109,9 +115,13 @@ class CompiledMCTS:
         prior: None or a prior that lowers to the uniform one (UniformPrior: PUCT with a uniform prior).
         capacity: initial tree capacity in nodes (default INITIAL_CAPACITY, at most max_nodes);
             it only changes memory and speed, never results (the tree doubles when full).
+        knowledge: None or a domain's legal and preferred actions
+            (:class:`~hybridsa.models.knowledge.ActionKnowledge`, UCB1 only): POMCP's knowledge levels in the tree
+            and in random rollouts (kernel.py).
 
     Raises:
         TypeError: a model without ``lower()``, an evaluator or prior without a compiled twin.
+        ValueError: knowledge with a selection other than UCB1.
     """
 
     def __init__(
@@ -121,6 +131,7 @@ class CompiledMCTS:
         evaluator=None,
         prior=None,
         capacity: int | None = None,
+        knowledge=None,
         **overrides,
     ):
         if settings is None:
@@ -128,6 +139,9 @@ class CompiledMCTS:
         elif overrides:
             raise TypeError("pass either settings or keyword overrides, not both")
         self.model, self.settings = model, settings
+        check_knowledge(knowledge, settings)
+        self.knowledge = knowledge
+        self._counters = None if knowledge is None else list(knowledge.initial())  # the real history's
         if not hasattr(model, "lower"):
             raise TypeError(f"{type(model).__name__} has no lower(): it runs on the Python engine only")
         if prior is not None and prior.lower() != "uniform":
@@ -163,8 +177,14 @@ class CompiledMCTS:
         return self.tree.num_nodes if self._root_state is not None else 0
 
     def reset(self) -> None:
-        """Drop the tree (the random streams continue), and let the evaluator prepare an episode (its ``prepare``
-        hook: what its first search would otherwise load)."""
+        """Drop the tree (the random streams continue), let the evaluator prepare an episode (its ``prepare``
+        hook: what its first search would otherwise load), and start the knowledge's counters afresh."""
+        if self.knowledge is not None:
+            self._counters = list(self.knowledge.initial())
+        self._drop_tree()
+
+    def _drop_tree(self) -> None:
+        """:meth:`reset` without the knowledge's counters (``advance`` drops a tree it cannot keep mid-episode)."""
         self._root_state = None
         self.tree.clear()
         self.evaluator.prepare(self.lowered, self.settings.max_depth)
@@ -187,15 +207,18 @@ class CompiledMCTS:
         t0 = time.perf_counter()
         L = self.lowered
         s_model, s = s, L.state_id(s)
+        self._s_model = s_model
         if not 0 <= s < L.num_states:
             raise ValueError(f"state {s} is outside 0..{L.num_states - 1} of the lowered model")
         if self._root_state is None or not self.settings.reuse_tree or self._root_state != s:
             self.tree.new_root(s)
             self._root_state = s
+            if self.knowledge is not None:
+                self._prime_root(s)
         depth = self.settings.max_depth if steps_left is None else min(steps_left, self.settings.max_depth)
         if depth < 1:
             raise ValueError(f"the search depth must be >= 1, got {depth} (steps_left {steps_left})")
-        self.evaluator.start_search(s_model, belief, depth)
+        self.evaluator.start_search(s_model, belief, depth, steps_left=steps_left)
         searched = self.evaluator.lower_search(self.lowered)  # a per-search table (hybridsa/planners/plugins.py)
         if searched is not None:
             self._ev = searched
@@ -206,6 +229,19 @@ class CompiledMCTS:
         res = self._result(sims, time.perf_counter() - t0)
         res.info["sampling_seconds"] = self._sampling_seconds
         return res
+
+    def _prime_root(self, s: int) -> None:
+        """The knowledge's prior on a new root's slots (the kernel sets every other node's at its expansion)."""
+        K, L, t = self.knowledge, self.lowered, self.tree
+        if K.tree == 0:
+            return
+        lv = K.levels(self._s_model, self._counters)  # the Python rule (tested equal to the compiled one)
+        for j in range(int(L.legal_count[s])):
+            level = lv[int(L.legal[s, j])]
+            if level == 0:
+                t.edge_q[0, j] = -np.inf
+            elif level == 2 and K.tree == 2:
+                t.edge_n[0, j], t.edge_q[0, j] = K.prior_count, K.prior_value
 
     def _run(self, s: int, belief, budget: Budget, t0: float, depth: int) -> int:
         st = self.settings
@@ -296,6 +332,9 @@ class CompiledMCTS:
         """One kernel call: up to ``want`` simulations on root samples ``xs``, ``th`` (or drawn from ``table``);
         returns how many ran."""
         bonus, guide = self._kernel_extras()
+        know = None
+        if self.knowledge is not None:  # the root's counters are the real history's (hybridsa/models/knowledge.py)
+            know = tuple(self.knowledge.lower(self._counters))
         if guide is None:
             # Plain tuples: numba's dispatch types a NamedTuple argument field by field in Python, ~2.5x the time of a
             # plain tuple (measured: ~12 µs against ~5 µs for these three, most of a 1-simulation decision).  The
@@ -311,6 +350,7 @@ class CompiledMCTS:
             bonus,
             guide,
             table,
+            know,
             s,
             xs,
             th,
@@ -329,24 +369,27 @@ class CompiledMCTS:
         return None, None
 
     def advance(self, a: int, o: Hashable) -> None:
-        """Re-root the tree on the real step ``(a, o)``, keeping that subtree (if reuse_tree)."""
+        """Re-root the tree on the real step ``(a, o)``, keeping that subtree (if reuse_tree); the knowledge's
+        counters take the step."""
+        if self.knowledge is not None:
+            self.knowledge.step(self._counters, a, o)
         root_s = self._root_state
         if root_s is None or not self.settings.reuse_tree:
-            self.reset()
+            self._drop_tree()
             return
         L = self.lowered
         legal = L.legal[root_s, : L.legal_count[root_s]].tolist()
         try:
             o = L.state_id(o)
         except ValueError:  # not an observation of the lowered model: start afresh
-            self.reset()
+            self._drop_tree()
             return
         if a not in legal or not 0 <= o < L.num_observations:
-            self.reset()
+            self._drop_tree()
             return
         child = self.tree.child(0, legal.index(a), o)
         if child < 0:
-            self.reset()
+            self._drop_tree()
             return
         self.tree.reroot(child)
         self._root_state = int(self.tree.node_state[0])

@@ -1,0 +1,17 @@
+defaults:
+  - domain_schema
+  - _self_
+
+# RockSample(15, 15), Smith & Simmons 2004 (HSVI): sensor half-efficiency distance 20, discount 0.95.
+# Rock layout and start (0, 9): DESPOT.jl's init_15_15 (the Julia port of DESPOT's RockSample), because Silver &
+# Veness's POMCP source has no fixed 15x15 layout (it draws the rocks from libc rand seeded 0) and RockSample.jl
+# (BetaZero.jl's) draws them with Julia's RNG (hybridsa/domains/rocksample.py, STANDARD).
+# 2^15 rock masks: the model does not lower (148M rows), so it plans on the Python engine.
+name: rocksample_15_15
+factory:
+  _target_: hybridsa.domains.rocksample.make_rocksample_problem
+  n: 15
+  k: 15
+  half_efficiency: 20.0
+  discount: 0.95
+  max_steps: 100
