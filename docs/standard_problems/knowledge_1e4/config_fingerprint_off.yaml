@@ -1,0 +1,40 @@
+backend: auto
+baselines: {}
+checkpoint: outputs/train/${domain.name}/checkpoint.pt
+domain:
+  factory:
+    _target_: hybridsa.domains.rocksample.make_rocksample_problem
+    discount: 0.95
+    half_efficiency: 20.0
+    k: 8
+    max_steps: 100
+    'n': 7
+  name: rocksample_7_8
+eval:
+  equal_total_time: false
+  seed: 0
+  seed_per_setting: false
+experiment:
+  name: standard_published
+  reference: null
+planner:
+  belief: null
+  factory:
+    _target_: hybridsa.planners.factory.mcts
+    auto_exploration: false
+    backend: ${backend}
+    evaluator:
+      _target_: hybridsa.planners.evaluators.RandomRollout
+      batched: false
+    knowledge: null
+  name: pomcp_no_knowledge
+  settings:
+    discount: null
+    exploration: 20.0
+    final: q
+    max_depth: 90
+    max_nodes: null
+    reuse_tree: true
+    root_chunk: 256
+    seed: 0
+    selection: ucb1
