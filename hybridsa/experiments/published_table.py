@@ -1,0 +1,107 @@
+"""The standard problems at the published protocol (1 s per step): ours beside the published values, from episodes.
+
+    python -m hybridsa.experiments.published_table [--write]
+
+Each row reads the committed episodes of one ``experiment=standard_published`` run at 1 s per decision
+(``docs/standard_problems/published_1s/<domain>/episodes.csv.gz``; the command is in that folder's README) and
+prints the mean discounted return of POMCP as published (``pomcp_published``: knowledge levels, c = reward range,
+horizon 90) with its 95 % t-interval, the simulations per decision, and the published values beside it. The target
+is the issue's: met when the mean reaches it, and the interval says how sure that is. ``--write`` replaces the
+section between the markers of docs/standard_problems.md; tests/experiments/test_published_table.py fails when the
+section differs from what the committed files give.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from hybridsa.experiments.paired import arm_returns
+from hybridsa.experiments.repo import REPO_ROOT
+
+BEGIN, END = "<!-- published-1s:begin -->", "<!-- published-1s:end -->"
+DOC = "docs/standard_problems.md"
+ARM = "pomcp_published"
+#: problem -> (folder under docs/standard_problems/published_1s, target or None, the published values in words)
+ROWS = {
+    "RockSample(7,8)": ("rocksample_7_8", 20.0, "POMCP 20.71 ± 0.21; SARSOP 21.39 ± 0.01"),
+    "RockSample(11,11)": ("rocksample_11_11", 19.5, "POMCP 20.01 ± 0.23; SARSOP 21.56 ± 0.11"),
+    "RockSample(15,15)": ("rocksample_15_15", 15.0, "POMCP 15.32 ± 0.28; AdaOPS 17.16 ± 0.21"),
+    "Tag": ("tag", None, "QMDP −16.77; PBVI −9.18; Perseus −6.17"),
+}
+SOURCES = (
+    "Published values: POMCP and SARSOP from Silver & Veness 2010, Table 1 (1 s per step for the online planners); "
+    "AdaOPS from BetaZero.jl's RockSample script; Tag from the PBVI and Perseus papers. All are secondary "
+    'transcripts (section "Published values" above says where each was read); ± is a standard error.'
+)
+
+
+def row_of(root: Path, folder: str) -> dict | None:
+    """Mean, 95 % t-interval, episodes and mean simulations per decision of ``pomcp_published`` in ``folder``'s
+    committed episodes, or None when the run is not committed."""
+    from hybridsa.experiments.findings import Sources
+
+    path = f"docs/standard_problems/published_1s/{folder}/episodes.csv.gz"
+    if not (root / path).is_file():
+        return None
+    rows = Sources(root).episode_rows(path)
+    ret = np.array(list(arm_returns(rows, ARM).values()))
+    sims = np.array(list(arm_returns(rows, ARM, "simulations").values()))
+    n = len(ret)
+    half = float(stats.t.ppf(0.975, n - 1) * ret.std(ddof=1) / math.sqrt(n))
+    return {"n": n, "mean": float(ret.mean()), "lo": float(ret.mean() - half), "hi": float(ret.mean() + half)} | {
+        "sims": float(sims.mean()),
+        "source": path,
+    }
+
+
+def render(root: Path = REPO_ROOT) -> str:
+    """The section, markers included."""
+    lines = [
+        BEGIN,
+        "",
+        "| problem | POMCP as published here, 1 s per step [95 % CI] | episodes | sims / decision | target | published |",
+        "| --- | --- | ---: | ---: | --- | --- |",
+    ]
+    for problem, (folder, target, published) in ROWS.items():
+        r = row_of(root, folder)
+        if r is None:
+            ours, n, sims = "not run yet", "", ""
+            verdict = "" if target is None else f"≥ {target:g}: not run"
+        else:
+            ours = f"{r['mean']:.2f} [{r['lo']:.2f}, {r['hi']:.2f}]"
+            n, sims = str(r["n"]), f"{r['sims']:,.0f}"
+            verdict = "" if target is None else f"≥ {target:g}: {'met' if r['mean'] >= target else 'missed'}"
+        lines.append(f"| {problem} | {ours} | {n} | {sims} | {verdict} | {published} |")
+    lines += ["", SOURCES, "", END]
+    return "\n".join(lines) + "\n"
+
+
+def section(text: str) -> str:
+    i, j = text.find(BEGIN), text.find(END)
+    if i < 0 or j < i:
+        raise ValueError(f"{DOC} has no {BEGIN} ... {END} section")
+    return text[i : j + len(END)] + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--write", action="store_true", help=f"replace the section of {DOC}")
+    args = ap.parse_args(argv)
+    new = render()
+    if args.write:
+        doc = REPO_ROOT / DOC
+        text = doc.read_text()
+        old = section(text)
+        doc.write_text(text.replace(old.rstrip("\n"), new.rstrip("\n")))
+    print(new, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,31 @@
+"""docs/standard_problems.md's 1 s per step table is what the committed episodes give."""
+
+import gzip
+import json
+import shutil
+from pathlib import Path
+
+from hybridsa.experiments import published_table as pt
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_the_docs_table_equals_the_rendered_one():
+    assert pt.section((ROOT / pt.DOC).read_text()) == pt.render(ROOT)
+
+
+def test_a_run_enters_the_table_with_its_interval_and_target(tmp_path):
+    folder = tmp_path / "docs/standard_problems/published_1s/rocksample_7_8"
+    folder.mkdir(parents=True)
+    lines = ["planner,setting,seed,return,simulations"]
+    lines += [
+        f"pomcp_published,{json.dumps(json.dumps({'budget': 1.0}))[1:-1]},{i},{19 + i % 3},5000" for i in range(10)
+    ]
+    text = "\n".join(lines).replace('\\"', '""') + "\n"
+    (folder / "episodes.csv.gz").write_bytes(gzip.compress(text.encode()))
+    out = pt.render(tmp_path)
+    row = next(line for line in out.splitlines() if line.startswith("| RockSample(7,8)"))
+    assert "19.90 [" in row and "| 10 |" in row and "5,000" in row and "≥ 20: missed" in row
+    assert "| RockSample(11,11) | not run yet |" in out
+    shutil.rmtree(folder)
+    assert "| RockSample(7,8) | not run yet |" in pt.render(tmp_path)
