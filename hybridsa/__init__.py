@@ -21,12 +21,12 @@ from hybridsa.io.cassandra import read_pomdp
 from hybridsa.models.hppmdp import HPPMDP
 from hybridsa.models.mdp import TabularMDP
 from hybridsa.models.pomdp import TabularPOMDP
-from hybridsa.planners.evaluators import PolicyRollout, RandomRollout, UniformPrior, ValueFunction, ValueTable
-from hybridsa.planners.exact import ExactPlanner, ExactSolver, ExactTooLarge
-from hybridsa.planners.factory import make_planner
-from hybridsa.planners.mcts import MCTS, MCTSSettings
-from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
-from hybridsa.planners.value_iteration import finite_horizon, value_iteration
+from hybridsa.planners.make import make_planner
+from hybridsa.planners.search.evaluators import PolicyRollout, RandomRollout, UniformPrior, ValueFunction, ValueTable
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.plugins import ActionPrior, LeafEvaluator
+from hybridsa.planners.solvers.exact import ExactPlanner, ExactSolver, ExactTooLarge
+from hybridsa.planners.solvers.value_iteration import finite_horizon, value_iteration
 from hybridsa.runs.episodes import EpisodeResult, run_episode
 from hybridsa.types import (
     Belief,
@@ -48,7 +48,7 @@ __version__ = "0.1.0"
 def __getattr__(name: str):
     """``hybridsa.CompiledMCTS``, imported on first use (it loads numba, which ``import hybridsa`` does not need)."""
     if name == "CompiledMCTS":
-        from hybridsa.planners.compiled import CompiledMCTS
+        from hybridsa.planners.search.compiled import CompiledMCTS
 
         return CompiledMCTS
     raise AttributeError(f"module 'hybridsa' has no attribute {name!r}")

@@ -107,7 +107,7 @@ class Belief(Protocol):
     none).  Otherwise it takes ``sample_arrays(rng, n)`` where the model is lowered with an ``array_encoder`` (the
     BA-MOMDP belief: the same draws as ``sample``, as kernel arrays) or ``sample`` (hybridsa/models/lowered.py
     ``sample_root``).
-    The leaf evaluator and prior plug-ins are in hybridsa/planners/plugins.py.
+    The leaf evaluator and prior plug-ins are in hybridsa/planners/search/plugins.py.
     """
 
     log_evidence: float

@@ -39,11 +39,11 @@ from hybridsa.domains.uav import make_uav_problem
 from hybridsa.experiments.mdp_baseline_values import deterministic_value  # Feng's policy, exact H-step value
 from hybridsa.experiments.repo import BENCHMARK_RESULTS
 from hybridsa.experiments.results import atomic_write_text
-from hybridsa.planners.exact import ExactSolver
-from hybridsa.planners.factory import mcts
-from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.mdp_baselines import DeterministicHumanPolicy
-from hybridsa.planners.policies import PolicyPlanner
+from hybridsa.planners.baselines.mdp_baselines import DeterministicHumanPolicy
+from hybridsa.planners.baselines.policies import PolicyPlanner
+from hybridsa.planners.make import mcts
+from hybridsa.planners.search.mcts import MCTSSettings
+from hybridsa.planners.solvers.exact import ExactSolver
 from hybridsa.runs.episodes import run_episode
 from hybridsa.types import truncate_problem
 

@@ -31,7 +31,7 @@ from hybridsa.domains.uav import make_uav_problem
 from hybridsa.experiments.mdp_baseline_values import deterministic_value, stochastic_value
 from hybridsa.experiments.repo import BENCHMARK_RESULTS
 from hybridsa.experiments.results import atomic_write_text
-from hybridsa.planners.exact import ExactSolver
+from hybridsa.planners.solvers.exact import ExactSolver
 
 OUT = BENCHMARK_RESULTS / "ch4_optimality_bound.json"
 

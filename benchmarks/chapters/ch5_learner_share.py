@@ -2,7 +2,7 @@
 
 Runs ``--episodes`` seeded episodes (``run_episode``, common random numbers) of the clairvoyant,
 the θ-blind (prior-mean) and the certainty-equivalent learner (exact posterior mean plugged in
-every step; :class:`hybridsa.planners.theta_baselines.CertaintyEquivalentPlanner`), and prints
+every step; :class:`hybridsa.planners.baselines.theta_baselines.CertaintyEquivalentPlanner`), and prints
 mean cost ± s.e. and the learner's share ``(blind - learner) / (blind - clairvoyant)``.
 
     python benchmarks/chapters/ch5_learner_share.py [--domain seagrid_strait] [--episodes 40]
@@ -17,7 +17,11 @@ import numpy as np
 
 from hybridsa.domains.grid5 import make_grid5_hard_problem, make_grid5_problem
 from hybridsa.domains.seagrid import make_seagrid_field_problem
-from hybridsa.planners.theta_baselines import CertaintyEquivalentPlanner, ClairvoyantPlanner, ThetaBlindPlanner
+from hybridsa.planners.baselines.theta_baselines import (
+    CertaintyEquivalentPlanner,
+    ClairvoyantPlanner,
+    ThetaBlindPlanner,
+)
 from hybridsa.runs.episodes import run_episode
 
 DOMAINS = {

@@ -23,7 +23,7 @@ directly, without any search: for each field and seeded episode it
    * ``g{M}``: BAMCP-G (``WeightedParticles``) and ``pf{M}``: BAMCP-PF (``ParticleFilter``), built
      from ``conf/planner/bamcp_g_seed.yaml`` / ``bamcp_pf_seed.yaml`` (no reinvigoration; PF
      resamples every update with jitter N(0, 0.01) read as a variance) through
-     :func:`hybridsa.runs.factory.planner_belief` with the runner's belief seed ``7919 s + 2``.
+     :func:`hybridsa.runs.build_planner.planner_belief` with the runner's belief seed ``7919 s + 2``.
 
 Columns of the per-step CSV (one row per seed, field and step ``t`` = updates so far; θ axes 0, 1 are
 (θ_h, θ_v) on SeaGrid and (θ1, θ2) on Grid5):
@@ -78,8 +78,8 @@ from scipy.special import gammaln, xlog1py, xlogy
 from hybridsa.beliefs.bernstein import BernsteinPoly, FactoredPoly
 from hybridsa.experiments.repo import BENCHMARK_RESULTS, CONF_DIR, REPO_ROOT
 from hybridsa.experiments.results import atomic_write_text
-from hybridsa.planners.theta_baselines import optimal_table, prior_mean_theta
-from hybridsa.runs.factory import planner_belief
+from hybridsa.planners.baselines.theta_baselines import optimal_table, prior_mean_theta
+from hybridsa.runs.build_planner import planner_belief
 from hybridsa.types import make_rngs
 
 ROOT = REPO_ROOT

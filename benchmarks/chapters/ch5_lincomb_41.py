@@ -28,8 +28,8 @@ import numpy as np
 from hybridsa.domains.sa_mixture import H_FAIL, H_OK, HUMAN, LINCOMB_TRUE, READY, lincomb_sosas, make_lincomb_problem
 from hybridsa.experiments.repo import BENCHMARK_RESULTS
 from hybridsa.experiments.results import atomic_write_text
-from hybridsa.planners.exact import ExactSolver
-from hybridsa.planners.theta_baselines import evaluate_policy, optimal_table
+from hybridsa.planners.baselines.theta_baselines import evaluate_policy, optimal_table
+from hybridsa.planners.solvers.exact import ExactSolver
 
 OUT = BENCHMARK_RESULTS / "ch5_lincomb_41.json"
 

@@ -33,7 +33,7 @@ from hybridsa.beliefs.polynomial import PolynomialBelief
 from hybridsa.domains.seagrid import make_seagrid_field_problem
 from hybridsa.experiments.repo import BENCHMARK_RESULTS
 from hybridsa.experiments.results import atomic_write_text
-from hybridsa.planners.theta_baselines import optimal_table
+from hybridsa.planners.baselines.theta_baselines import optimal_table
 
 OUT = BENCHMARK_RESULTS / "ch5_reduction_error.json"
 

@@ -30,7 +30,7 @@ from hybridsa.domains.grid5 import make_grid5_problem
 from hybridsa.domains.seagrid import make_seagrid_problem
 from hybridsa.experiments.repo import BENCHMARK_RESULTS
 from hybridsa.experiments.results import atomic_write_text
-from hybridsa.planners.value_iteration import value_iteration
+from hybridsa.planners.solvers.value_iteration import value_iteration
 
 OUT = BENCHMARK_RESULTS / "ch5_theta_sensitivity.json"
 

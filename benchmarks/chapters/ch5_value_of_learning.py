@@ -10,10 +10,10 @@ times out pays every step, a grounding pays ``failure_cost``):
   ``--train`` *other* prior draws;
 * ``blind_stationary``: the best θ-independent stationary policy found by local search on those
   draws (costs of both are upper bounds on the best blind cost; see
-  :mod:`hybridsa.planners.theta_baselines`);
+  :mod:`hybridsa.planners.baselines.theta_baselines`);
 * ``north`` (SeaGrid only): "always north".
 
-The computation is :func:`hybridsa.planners.theta_baselines.value_of_learning`.
+The computation is :func:`hybridsa.planners.baselines.theta_baselines.value_of_learning`.
 
 Printed per domain: mean cost ± s.e. over the worlds, failure rate, and the value of learning
 ``(cost_blind - cost_clairvoyant) / cost_clairvoyant`` for each blind policy, with the s.e. of
@@ -39,7 +39,7 @@ from hybridsa.domains.skill_chain import make_skill_chain_problem
 from hybridsa.domains.weather import make_weather_problem
 from hybridsa.experiments.repo import BENCHMARK_RESULTS
 from hybridsa.experiments.results import atomic_write_text
-from hybridsa.planners.theta_baselines import value_of_learning
+from hybridsa.planners.baselines.theta_baselines import value_of_learning
 
 OUT = BENCHMARK_RESULTS / "ch5_value_of_learning.json"
 

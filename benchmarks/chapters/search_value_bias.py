@@ -17,7 +17,7 @@ import numpy as np
 from hybridsa.domains.tiger import make_tiger_problem
 from hybridsa.learn.checkpoint import load_checkpoint
 from hybridsa.learn.selfplay import play_episodes
-from hybridsa.planners.exact import ExactSolver
+from hybridsa.planners.solvers.exact import ExactSolver
 
 
 def main() -> None:

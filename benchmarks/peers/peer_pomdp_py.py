@@ -11,7 +11,7 @@ exploration constant and uniformly random rollout policy.  pomdp_py keeps a part
    the same Tiger simulated by one seeded stream per episode, shared by both sides.
 
 Our side runs on both back ends: the Python engine (``MCTS``) and the compiled one
-(``CompiledMCTS``, hybridsa/planners/compiled/); the compiled engine's first call (loading or
+(``CompiledMCTS``, hybridsa/planners/search/compiled/); the compiled engine's first call (loading or
 compiling the kernel) is timed on its own and kept out of the speed.
 
 Last lines printed: ``ratio_compiled_sims_per_s=<compiled / pomdp_py>`` and then
@@ -35,8 +35,8 @@ import pomdp_py
 from pomdp_py.problems.tiger.tiger_problem import TigerAction, TigerObservation, TigerProblem, TigerState
 
 from hybridsa.domains.tiger import make_tiger, tiger_prior
-from hybridsa.planners.compiled import CompiledMCTS
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.compiled import CompiledMCTS
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 
 ACTION_NAMES = {0: "listen", 1: "open-left", 2: "open-right"}
 NAME_TO_ACTION = {v: k for k, v in ACTION_NAMES.items()}

@@ -16,11 +16,11 @@ from multiprocessing import Pool
 import numpy as np
 
 from hybridsa.domains.uav import make_uav_problem
-from hybridsa.planners.evaluators import RandomRollout, ValueTable
-from hybridsa.planners.factory import mcts
-from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.mdp_baselines import observable_profile_mdp
-from hybridsa.planners.value_iteration import value_iteration
+from hybridsa.planners.baselines.mdp_baselines import observable_profile_mdp
+from hybridsa.planners.make import mcts
+from hybridsa.planners.search.evaluators import RandomRollout, ValueTable
+from hybridsa.planners.search.mcts import MCTSSettings
+from hybridsa.planners.solvers.value_iteration import value_iteration
 from hybridsa.runs.episodes import run_episode
 
 BACKEND = "python"  # the numbers in docs/ch4.md came from the Python engine

@@ -4,7 +4,7 @@ BAMCP on the exact HP² belief, compiled back end, the Table 1 budget (seconds p
 belief update charged to the next decision: equal total time), depth 40, tree re-use. Leaves:
 
 * ``goal``   -- GoalDistance (the Ch.5 configs before issue #17): -steps to the goal in the support graph;
-* ``value``  -- ValueTable of the prior-mean-θ MDP (``hybridsa/planners/value_leaf.py``), θ-free;
+* ``value``  -- ValueTable of the prior-mean-θ MDP (``hybridsa/planners/search/value_leaf.py``), θ-free;
 * ``blind``  -- ValueTable of the best θ-blind stationary policy, averaged over 64 prior draws;
 * ``meanclair`` -- ValueTable of E_θ[V*_θ] over the same draws (optimistic);
 * ``rollout``-- uniformly random rollouts (the seed's BAMCP).
@@ -30,11 +30,11 @@ import time
 import numpy as np
 
 from hybridsa.domains.seagrid import make_seagrid_field_problem
-from hybridsa.planners.evaluators import RandomRollout, ValueTable
-from hybridsa.planners.factory import mcts
-from hybridsa.planners.goal_distance import GoalDistance
-from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.value_leaf import theta_free_values
+from hybridsa.planners.make import mcts
+from hybridsa.planners.search.evaluators import RandomRollout, ValueTable
+from hybridsa.planners.search.goal_distance import GoalDistance
+from hybridsa.planners.search.mcts import MCTSSettings
+from hybridsa.planners.search.value_leaf import theta_free_values
 from hybridsa.runs.episodes import run_episode
 
 

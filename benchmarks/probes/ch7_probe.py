@@ -14,10 +14,10 @@ import time
 import numpy as np
 
 from hybridsa.domains.navigation import make_navigation_problem
-from hybridsa.planners.bidding import make_bidding_planner
-from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.policies import PolicyPlanner
-from hybridsa.planners.whittle import WhittlePolicy
+from hybridsa.planners.baselines.policies import PolicyPlanner
+from hybridsa.planners.baselines.whittle import WhittlePolicy
+from hybridsa.planners.search.bidding import make_bidding_planner
+from hybridsa.planners.search.mcts import MCTSSettings
 from hybridsa.runs.episodes import run_episode
 from hybridsa.types import Budget
 

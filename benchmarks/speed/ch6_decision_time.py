@@ -26,8 +26,8 @@ from hybridsa.domains.uav_continuous import (
     make_uav_continuous_problem,
 )
 from hybridsa.experiments.repo import CONF_DIR
-from hybridsa.planners.compiled import CompiledMCTS
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.compiled import CompiledMCTS
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 
 CONF = CONF_DIR / "planner"
 

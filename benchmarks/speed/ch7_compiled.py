@@ -22,9 +22,9 @@ import time
 import tracemalloc
 
 from hybridsa.models.joint_lowering import estimate_joint_lowering, lower_joint
-from hybridsa.planners.bidding import BiddingPlanner, BiddingSettings, _search
-from hybridsa.planners.compiled import CompiledMCTS
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.bidding import BiddingPlanner, BiddingSettings, _search
+from hybridsa.planners.search.compiled import CompiledMCTS
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 from hybridsa.types import Budget, ModelError
 
 SEED_BUDGET = 150_000
@@ -74,7 +74,7 @@ def lowering(p) -> dict:
     lower_joint(p.model)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    from hybridsa.planners.compiled.planner import _LOWERED
+    from hybridsa.planners.search.compiled.planner import _LOWERED
 
     _LOWERED[p.model] = L  # the planners below reuse this lowering
     return {
@@ -153,8 +153,8 @@ def main(argv=None):
             )
         planner = BiddingPlanner(p.model, BiddingSettings(backend="compiled", **BID[kind]))
         bm = planner.bonus_models[0]
-        from hybridsa.planners.autonomy import autonomy_policy
-        from hybridsa.planners.compiled.bid import lower_bid_search
+        from hybridsa.planners.search.compiled.bid import lower_bid_search
+        from hybridsa.planners.solvers.autonomy import autonomy_policy
 
         t = time.perf_counter()
         bm.set_root(p.prior)

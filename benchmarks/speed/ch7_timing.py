@@ -13,9 +13,9 @@ import time
 
 from hybridsa.domains.navigation import make_navigation_problem
 from hybridsa.domains.sequential_tasks import make_sequential_problem
-from hybridsa.planners.bidding import make_bidding_planner
-from hybridsa.planners.factory import mcts
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.make import mcts
+from hybridsa.planners.search.bidding import make_bidding_planner
+from hybridsa.planners.search.mcts import MCTSSettings
 from hybridsa.types import Budget
 
 

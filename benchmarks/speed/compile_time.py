@@ -23,7 +23,7 @@ ROOT = REPO_ROOT
 PROBE = """
 import json, time
 from hybridsa.domains.tiger import make_tiger, tiger_prior
-from hybridsa.planners.compiled import CompiledMCTS
+from hybridsa.planners.search.compiled import CompiledMCTS
 m = make_tiger(); b = tiger_prior(m)
 t = time.perf_counter(); CompiledMCTS(m, max_depth=10).plan(0, b, 10); first = time.perf_counter() - t
 t = time.perf_counter(); CompiledMCTS(m, max_depth=10).plan(0, b, 10); second = time.perf_counter() - t

@@ -33,7 +33,7 @@ from hydra.utils import instantiate
 from hybridsa.experiments.config import register_configs
 from hybridsa.experiments.repo import REPO_ROOT
 from hybridsa.experiments.results import atomic_write_text
-from hybridsa.runs.factory import build_planner
+from hybridsa.runs.build_planner import build_planner
 from hybridsa.types import Budget
 
 ROOT = REPO_ROOT

@@ -3,7 +3,7 @@
 Guided search is the engine with the network's value head at new leaves and its policy head as
 PUCT prior (hybridsa/learn/guided.py); ``backend="python"`` runs it on the Python engine with
 NetValue / NetPrior (NumpyNet forwards, a memo of equal beliefs, node beliefs updated in Python),
-``backend="compiled"`` on the numba kernel with hybridsa/planners/compiled/guided_leaf.py (node
+``backend="compiled"`` on the numba kernel with hybridsa/planners/search/compiled/guided_leaf.py (node
 beliefs, features, MLP forward and prior in the kernel).  For each domain it reports the median
 sims/s over ``--reps`` fresh searches from the start state (a fresh Guide each, as eval builds one
 per episode), the ratio, the network forward passes per simulation of each back end, and the
@@ -35,7 +35,7 @@ from hybridsa.learn.features import FeatureEncoder, FeatureSpec
 from hybridsa.learn.guide import Guide, load_guide
 from hybridsa.learn.guided import guided_mcts
 from hybridsa.learn.nets import BeliefNet, NetConfig, NumpyNet
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.search.mcts import MCTSSettings
 
 ROOT = REPO_ROOT
 
@@ -65,8 +65,8 @@ def speeds(problem, make_guide, settings: MCTSSettings, sims: int, reps: int, st
     "python", "compiled" and "no memo" (compiled with its network-output memo off); the engines
     alternate rep by rep, so a change in the machine's load hits all alike."""
     from hybridsa.learn.guided import lower_guide
-    from hybridsa.planners.compiled.guided import CompiledGuidedMCTS
-    from hybridsa.planners.compiled.planner import lowered_of
+    from hybridsa.planners.search.compiled.guided import CompiledGuidedMCTS
+    from hybridsa.planners.search.compiled.planner import lowered_of
 
     def no_memo(seed, guide):
         return CompiledGuidedMCTS(

@@ -8,7 +8,7 @@ Prints the targets of the compiled-belief work as measured ratios and costs (not
    M = 500 on the same seeds, interleaved seed by seed.  Targets: HP²'s update + sampling <= 1 ms; HP²'s
    simulations >= 0.9x BAMCP-PF M = 500's.
 2. **A root sample's share of a simulation** on the strait: the kernel draws each simulation's θ from the belief's
-   mixture table (hybridsa/planners/compiled/root.py).  The same search runs alternately with the posterior's table
+   mixture table (hybridsa/planners/search/compiled/root.py).  The same search runs alternately with the posterior's table
    and with a one-point table at its mean (a draw that costs nothing); the share is the extra time per simulation
    over the time per simulation.  Target: < 5 %.
 3. **The fixed cost of a decision at 1 simulation** on Tiger and the particle UAV (``uav_continuous_wide6``): in the
@@ -92,9 +92,9 @@ def draw_share(reps: int, sims: int, log) -> dict:
     from hydra.utils import instantiate
 
     from hybridsa.beliefs.mixture_table import particle_table
-    from hybridsa.planners.compiled import CompiledMCTS
-    from hybridsa.planners.compiled.rng import new_state
-    from hybridsa.planners.compiled.root import draw_many
+    from hybridsa.planners.search.compiled import CompiledMCTS
+    from hybridsa.planners.search.compiled.rng import new_state
+    from hybridsa.planners.search.compiled.root import draw_many
 
     root, pcfg, _ = _rows("ch5_seagrid_strait", ("hp2",))["hp2"]
     problem = instantiate(root.domain.factory)
@@ -119,7 +119,7 @@ def draw_share(reps: int, sims: int, log) -> dict:
         def lower_root(self):
             return self.t
 
-    from hybridsa.runs.factory import build_planner
+    from hybridsa.runs.build_planner import build_planner
 
     pl = build_planner(pcfg, problem, seed=1)
     assert isinstance(pl, CompiledMCTS), type(pl)
@@ -153,7 +153,7 @@ def fixed_cost(experiment: str, row: str, episodes: int, loops: int, log) -> dic
     from hydra.utils import instantiate
 
     from hybridsa.experiments.run import episode_row
-    from hybridsa.runs.factory import build_planner, planner_belief
+    from hybridsa.runs.build_planner import build_planner, planner_belief
 
     root, pcfg, _ = _rows(experiment, (row,))[row]
     episode_row(experiment, root, pcfg, 1, {}, 10_000)

@@ -15,8 +15,8 @@ import sys
 from hybridsa.experiments.config import register_configs
 from hybridsa.experiments.repo import load_problem
 from hybridsa.models import hppmdp
-from hybridsa.planners.factory import mcts
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.make import mcts
+from hybridsa.planners.search.mcts import MCTSSettings
 
 
 def polynomial_step(self, s, theta, a, rng):

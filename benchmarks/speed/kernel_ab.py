@@ -1,6 +1,6 @@
 """The one compiled search loop against the three loops it replaced, alternated in one process.
 
-A restructuring of the kernel (hybridsa/planners/compiled/kernel.py) must not cost speed.  This script loads the old
+A restructuring of the kernel (hybridsa/planners/search/compiled/kernel.py) must not cost speed.  This script loads the old
 loops from a git commit (``kernel.py``, ``guided_kernel.py``, ``bid_kernel.py`` as they were there, imported under
 other module names beside today's package: their helpers, ``hidden``, ``net``, ``poly``, ``rng``, ``belief``,
 ``net_memo``, are today's and unchanged), builds each search with today's planner, and times the loop itself: the
@@ -46,13 +46,13 @@ def old_loops(commit: str, folder: Path) -> dict:
     loops = {}
     for kind, name in _OLD.items():
         src = subprocess.run(
-            ["git", "-C", str(ROOT), "show", f"{commit}:hybridsa/planners/compiled/{name}"],
+            ["git", "-C", str(ROOT), "show", f"{commit}:hybridsa/planners/search/compiled/{name}"],
             capture_output=True,
             text=True,
             check=True,
         ).stdout
         # poly_at moved to hybridsa/models/outcome_poly.py (the particle likelihood shares it), unchanged
-        src = src.replace("hybridsa.planners.compiled.poly", "hybridsa.models.outcome_poly")
+        src = src.replace("hybridsa.planners.search.compiled.poly", "hybridsa.models.outcome_poly")
         path = folder / f"baseline_{name}"
         path.write_text(src)
         spec = importlib.util.spec_from_file_location(f"baseline_{kind}_loop", path)
@@ -82,9 +82,9 @@ def _fresh(planner, s0):
 
 def plain_case(domain: str, sims: int):
     """``(new_call, old_call)`` closures: one search of ``sims`` simulations each, on fresh trees."""
-    from hybridsa.planners.compiled import CompiledMCTS
-    from hybridsa.planners.compiled.rng import new_state
-    from hybridsa.planners.mcts import MCTSSettings
+    from hybridsa.planners.search.compiled import CompiledMCTS
+    from hybridsa.planners.search.compiled.rng import new_state
+    from hybridsa.planners.search.mcts import MCTSSettings
 
     p = _problem(domain)
     pl = CompiledMCTS(p.model, MCTSSettings(max_depth=20, exploration=1.0, seed=0), capacity=sims + 2)
@@ -142,9 +142,9 @@ def guided_case(domain: str, sims: int):
     from hybridsa.learn.guide import Guide
     from hybridsa.learn.guided import guided_mcts
     from hybridsa.learn.nets import BeliefNet, NetConfig, NumpyNet
-    from hybridsa.planners.compiled.net_memo import new_memo
-    from hybridsa.planners.compiled.rng import new_state
-    from hybridsa.planners.mcts import MCTSSettings
+    from hybridsa.planners.search.compiled.net_memo import new_memo
+    from hybridsa.planners.search.compiled.rng import new_state
+    from hybridsa.planners.search.mcts import MCTSSettings
 
     p = _problem(domain)
     steps_left = p.max_steps if p.finite_horizon else None
@@ -221,10 +221,10 @@ def guided_case(domain: str, sims: int):
 
 def bid_case(sims: int):
     from hybridsa.domains.sequential_tasks import make_sequential_problem
-    from hybridsa.planners.bidding import BiddingPlanner, BiddingSettings, _search
-    from hybridsa.planners.compiled import bid
-    from hybridsa.planners.compiled.rng import new_state
-    from hybridsa.planners.mcts import MCTSSettings
+    from hybridsa.planners.search.bidding import BiddingPlanner, BiddingSettings, _search
+    from hybridsa.planners.search.compiled import bid
+    from hybridsa.planners.search.compiled.rng import new_state
+    from hybridsa.planners.search.mcts import MCTSSettings
     from hybridsa.types import Budget
 
     p = make_sequential_problem(num_robots=3, num_tasks=10)
@@ -283,7 +283,7 @@ def main(argv=None) -> None:
     ap.add_argument("--workloads", nargs="+", default=WORKLOADS, choices=WORKLOADS)
     ap.add_argument("--out", type=Path)
     args = ap.parse_args(argv)
-    from hybridsa.planners.compiled.kernel import simulate
+    from hybridsa.planners.search.compiled.kernel import simulate
 
     head = subprocess.run(
         ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True

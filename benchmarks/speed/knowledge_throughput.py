@@ -33,9 +33,9 @@ _NO_CAP = np.int64(2**62)
 
 
 def baseline_loop(commit: str, folder: Path):
-    """``simulate`` of hybridsa/planners/compiled/kernel.py as it was at ``commit`` (no ``know`` argument)."""
+    """``simulate`` of hybridsa/planners/search/compiled/kernel.py as it was at ``commit`` (no ``know`` argument)."""
     src = subprocess.run(
-        ["git", "-C", str(REPO_ROOT), "show", f"{commit}:hybridsa/planners/compiled/kernel.py"],
+        ["git", "-C", str(REPO_ROOT), "show", f"{commit}:hybridsa/planners/search/compiled/kernel.py"],
         capture_output=True,
         text=True,
         check=True,
@@ -50,9 +50,9 @@ def baseline_loop(commit: str, folder: Path):
 
 def plain_case(problem, sims: int):
     """``(call(loop, with_know))``: one search of ``sims`` simulations of the loop alone, on a fresh tree."""
-    from hybridsa.planners.compiled import CompiledMCTS
-    from hybridsa.planners.compiled.rng import new_state
-    from hybridsa.planners.mcts import MCTSSettings
+    from hybridsa.planners.search.compiled import CompiledMCTS
+    from hybridsa.planners.search.compiled.rng import new_state
+    from hybridsa.planners.search.mcts import MCTSSettings
 
     pl = CompiledMCTS(problem.model, MCTSSettings(max_depth=20, exploration=1.0, seed=0), capacity=sims + 2)
     s0 = pl.lowered.state_id(problem.initial_state)
@@ -71,8 +71,8 @@ def plain_case(problem, sims: int):
 
 def planner_case(problem, knowledge, sims: int):
     """One search of ``sims`` simulations through today's planner (fresh tree), with or without ``knowledge``."""
-    from hybridsa.planners.compiled import CompiledMCTS
-    from hybridsa.planners.mcts import MCTSSettings
+    from hybridsa.planners.search.compiled import CompiledMCTS
+    from hybridsa.planners.search.mcts import MCTSSettings
 
     pl = CompiledMCTS(problem.model, MCTSSettings(max_depth=90, exploration=20.0, seed=0), knowledge=knowledge)
 
@@ -106,7 +106,7 @@ def main(argv=None) -> None:
     from hybridsa.domains.knowledge import published_knowledge
     from hybridsa.domains.rocksample import make_rocksample_problem
     from hybridsa.domains.tiger import make_tiger_problem
-    from hybridsa.planners.compiled.kernel import simulate
+    from hybridsa.planners.search.compiled.kernel import simulate
 
     lines = [
         (

@@ -83,9 +83,9 @@ def main(argv=None) -> None:
         os.environ["NUMBA_CACHE_DIR"] = cache  # read when numba compiles the kernel, i.e. at the first plan below
 
     from hybridsa.io import read_pomdp, write_pomdp
-    from hybridsa.planners.compiled import CompiledMCTS
-    from hybridsa.planners.evaluators import RandomRollout
-    from hybridsa.planners.mcts import MCTS, MCTSSettings
+    from hybridsa.planners.search.compiled import CompiledMCTS
+    from hybridsa.planners.search.evaluators import RandomRollout
+    from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 
     flags = (" --cold" if args.cold else "") + (" --append" if args.append else "")
     lines = [f"# python benchmarks/speed/sparse_file_throughput.py --reps {args.reps}{flags}"]

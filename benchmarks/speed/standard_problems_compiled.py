@@ -17,9 +17,9 @@ import time
 from hybridsa.domains.rocksample import make_rocksample_problem
 from hybridsa.domains.tag import make_tag_problem
 from hybridsa.experiments.repo import BENCHMARK_RESULTS
-from hybridsa.planners.compiled import CompiledMCTS
-from hybridsa.planners.evaluators import RandomRollout
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.compiled import CompiledMCTS
+from hybridsa.planners.search.evaluators import RandomRollout
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 
 FIELDS = (
     "legal",

@@ -27,8 +27,8 @@ from hybridsa.beliefs.sparse_categorical import SparseCategoricalBelief
 from hybridsa.domains.rocksample import make_rocksample_problem
 from hybridsa.domains.tag import make_tag_problem
 from hybridsa.io import read_pomdp, write_pomdp
-from hybridsa.planners.evaluators import RandomRollout
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.evaluators import RandomRollout
+from hybridsa.planners.search.mcts import MCTS
 
 
 def read_peak_rss(path: str) -> int:

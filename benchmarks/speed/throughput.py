@@ -8,7 +8,7 @@ prior; for HP²-MDP domains also BAMCP-G / BAMCP-PF particles), it reports:
   node beliefs, rollout buffers);
 * time per real belief update along a random trajectory;
 * the overshoot of a seconds budget (how far past the deadline the search returned);
-* the compiled back end (hybridsa/planners/compiled/) on the same search where the model lowers:
+* the compiled back end (hybridsa/planners/search/compiled/) on the same search where the model lowers:
   its simulations per second (median of ``--reps``, after one untimed call that loads the
   kernel), the ratio to the Python engine and its overshoot; "n/a" where it does not lower.
   Its first-call costs (cold compile, load from numba's cache) are measured once, in fresh
@@ -37,8 +37,8 @@ import numpy as np
 
 from hybridsa.experiments.config import register_configs
 from hybridsa.experiments.repo import CONF_DIR, load_problem
-from hybridsa.planners.compiled import CompiledMCTS, can_compile
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.compiled import CompiledMCTS, can_compile
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 from hybridsa.types import Budget, ImpossibleObservation
 
 

@@ -26,10 +26,10 @@ planner:
   budget: 0.02
   factory:
     evaluator:
-      _target_: hybridsa.planners.evaluators.RandomRollout
+      _target_: hybridsa.planners.search.evaluators.RandomRollout
 
 baselines:
   sosas:
     factory:
       evaluator:
-        _target_: hybridsa.planners.evaluators.RandomRollout
+        _target_: hybridsa.planners.search.evaluators.RandomRollout

@@ -30,7 +30,7 @@ planner:
     # sequential rollouts: the batched ones cache per (s, x, depth) key, which rarely recurs in a file of many
     # states (conf/experiment/standard.yaml)
     evaluator:
-      _target_: hybridsa.planners.evaluators.RandomRollout
+      _target_: hybridsa.planners.search.evaluators.RandomRollout
       batched: false
 
 baselines:

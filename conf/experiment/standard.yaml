@@ -22,5 +22,5 @@ planner:
     exploration: 10.0    # rewards span [-10, 10] (Tag, RockSample)
   factory:
     evaluator:
-      _target_: hybridsa.planners.evaluators.RandomRollout
+      _target_: hybridsa.planners.search.evaluators.RandomRollout
       batched: false

@@ -30,5 +30,5 @@ baselines:
       exploration: 10.0
     factory:
       evaluator:
-        _target_: hybridsa.planners.evaluators.RandomRollout
+        _target_: hybridsa.planners.search.evaluators.RandomRollout
         batched: false

@@ -15,8 +15,8 @@ settings:
   final: q
   root_chunk: 256
 factory:
-  _target_: hybridsa.planners.factory.mcts
+  _target_: hybridsa.planners.make.mcts
   backend: ${backend}     # eval.yaml: auto (compiled where the configuration lowers) | python | compiled
   evaluator:
-    _target_: hybridsa.planners.goal_distance.GoalDistance   # same θ-free leaf heuristic for all three
+    _target_: hybridsa.planners.search.goal_distance.GoalDistance   # same θ-free leaf heuristic for all three
 belief: null            # null: the problem's exact prior (PolynomialBelief)

@@ -1,5 +1,5 @@
 # bamcp.yaml (HP²: BAMCP on the exact belief) with the sampled-θ leaf: V*_θ(s) of each simulation's own root-sampled
-# MDP, solved on a grid of θ once per model and interpolated (hybridsa/planners/theta_leaf.py). The θ-free leaves
+# MDP, solved on a grid of θ once per model and interpolated (hybridsa/planners/search/theta_leaf.py). The θ-free leaves
 # (bamcp_vleaf.yaml) give every simulation the prior-mean value; this one tells the search what knowing θ is worth.
 defaults:
   - bamcp
@@ -7,6 +7,6 @@ defaults:
 
 name: hp2_theta_leaf
 factory:
-  _target_: hybridsa.planners.theta_leaf.mcts_theta_leaf
+  _target_: hybridsa.planners.search.theta_leaf.mcts_theta_leaf
   evaluator: null         # the factory builds the leaf (it needs the problem's model)
   points_per_axis: 9

@@ -13,7 +13,7 @@ settings:
   reuse_tree: false
   final: q
 factory:
-  _target_: hybridsa.planners.bidding.make_bidding_planner
+  _target_: hybridsa.planners.search.bidding.make_bidding_planner
   alpha: 0.99
   horizon: 1
   expected_rewards: true

@@ -6,4 +6,4 @@ defaults:
 
 name: clairvoyant
 factory:
-  _target_: hybridsa.planners.theta_baselines.clairvoyant_planner
+  _target_: hybridsa.planners.baselines.theta_baselines.clairvoyant_planner

@@ -16,7 +16,7 @@ settings:
   final: q
   root_chunk: 256
 factory:
-  _target_: hybridsa.planners.factory.mcts
+  _target_: hybridsa.planners.make.mcts
   backend: ${backend}     # eval.yaml: auto (compiled where the configuration lowers) | python | compiled
   model:
     _target_: hybridsa.domains.uav_continuous.cont_momdp_model

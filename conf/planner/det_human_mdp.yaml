@@ -5,7 +5,7 @@ defaults:
 
 name: det_human_mdp
 factory:
-  _target_: hybridsa.planners.factory.fixed_policy   # budgetless: no budget sweep
+  _target_: hybridsa.planners.make.fixed_policy   # budgetless: no budget sweep
   policy:
-    _target_: hybridsa.planners.mdp_baselines.DeterministicHumanPolicy
+    _target_: hybridsa.planners.baselines.mdp_baselines.DeterministicHumanPolicy
     _partial_: true     # called with model=<the planning model>

@@ -6,5 +6,5 @@ defaults:
 
 name: exact
 factory:
-  _target_: hybridsa.planners.factory.exact   # budgetless
+  _target_: hybridsa.planners.make.exact   # budgetless
   max_entries: 2000000

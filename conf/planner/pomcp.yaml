@@ -13,7 +13,7 @@ settings:
   reuse_tree: true
   final: q
 factory:
-  _target_: hybridsa.planners.factory.mcts
+  _target_: hybridsa.planners.make.mcts
   backend: ${backend}     # eval.yaml: auto (compiled where the configuration lowers) | python | compiled
   evaluator:
-    _target_: hybridsa.planners.evaluators.RandomRollout
+    _target_: hybridsa.planners.search.evaluators.RandomRollout

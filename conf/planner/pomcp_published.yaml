@@ -18,11 +18,11 @@ settings:
   reuse_tree: true
   final: q
 factory:
-  _target_: hybridsa.planners.factory.mcts
+  _target_: hybridsa.planners.make.mcts
   backend: ${backend}
   auto_exploration: true  # POMCP's AutoExploration: c = the simulator's RewardRange
   evaluator:
-    _target_: hybridsa.planners.evaluators.RandomRollout
+    _target_: hybridsa.planners.search.evaluators.RandomRollout
     batched: false        # the knowledge's rollout replaces the random one (both engines)
   knowledge:
     _target_: hybridsa.domains.knowledge.published_knowledge

@@ -7,6 +7,6 @@ defaults:
 
 name: qmdp
 factory:
-  _target_: hybridsa.planners.factory.qmdp   # budgetless
+  _target_: hybridsa.planners.make.qmdp   # budgetless
   max_bytes: 1073741824    # size guard: the Q tables (8 x horizon x states x actions bytes) must fit in 1 GiB
   epsilon: 1.0e-9

@@ -4,7 +4,7 @@ defaults:
 
 name: random
 factory:
-  _target_: hybridsa.planners.factory.fixed_policy   # budgetless: no budget sweep
+  _target_: hybridsa.planners.make.fixed_policy   # budgetless: no budget sweep
   policy:
-    _target_: hybridsa.planners.policies.RandomPolicy
+    _target_: hybridsa.planners.baselines.policies.RandomPolicy
     _partial_: true     # called with model=<the planning model>

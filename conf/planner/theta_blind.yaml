@@ -1,5 +1,5 @@
 # θ-blind baseline (issue #17): the optimal policy at the prior-mean θ (mode prior_mean), or the
-# best θ-independent policy found (mode stationary / plugin; hybridsa/planners/theta_baselines.py).
+# best θ-independent policy found (mode stationary / plugin; hybridsa/planners/baselines/theta_baselines.py).
 # Budgetless (a policy table, no search).
 defaults:
   - planner_schema
@@ -7,6 +7,6 @@ defaults:
 
 name: theta_blind
 factory:
-  _target_: hybridsa.planners.theta_baselines.theta_blind_planner
+  _target_: hybridsa.planners.baselines.theta_baselines.theta_blind_planner
   mode: prior_mean        # prior_mean | plugin | stationary
   num_draws: 64           # prior draws for plugin / stationary (seeded, the same every episode)

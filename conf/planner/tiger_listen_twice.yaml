@@ -5,7 +5,7 @@ defaults:
 
 name: listen_twice
 factory:
-  _target_: hybridsa.planners.factory.fixed_policy   # budgetless: no budget sweep
+  _target_: hybridsa.planners.make.fixed_policy   # budgetless: no budget sweep
   policy:
     _target_: hybridsa.domains.tiger.ListenTwicePolicy
     _partial_: true     # called with model=<the planning model>

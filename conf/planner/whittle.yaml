@@ -6,7 +6,7 @@ defaults:
 
 name: dahiya_whittle
 factory:
-  _target_: hybridsa.planners.factory.fixed_policy   # budgetless: no budget sweep
+  _target_: hybridsa.planners.make.fixed_policy   # budgetless: no budget sweep
   policy:
-    _target_: hybridsa.planners.whittle.WhittlePolicy
+    _target_: hybridsa.planners.baselines.whittle.WhittlePolicy
     _partial_: true     # called with model=<the planning model>

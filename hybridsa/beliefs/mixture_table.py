@@ -10,7 +10,7 @@ Both θ-beliefs of BAMCP are mixtures:
   is one over the indices themselves: the draw is the hidden index ``x`` of the simulation, and θ is empty.
 
 A :class:`MixtureTable` holds either as flat arrays; the search kernel draws from it with
-:func:`hybridsa.planners.compiled.root.draw_root` (pick a component of each group by its cumulative weight, then draw
+:func:`hybridsa.planners.search.compiled.root.draw_root` (pick a component of each group by its cumulative weight, then draw
 it), so root samples cost a fraction of a simulation and no sample array crosses from Python.  Why a table and not
 ``belief.sample(rng, n)`` (the Python path, kept as the reference): a draw from 500 particles cost 0.65 µs and one from
 a degree-12 polynomial 4.4 µs on the Python side, 10-50 % of a decision at 0.05 s (issue measurements, docs/ch5.md).

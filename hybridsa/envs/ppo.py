@@ -25,7 +25,7 @@ from torch import nn
 from hybridsa.envs.batched_env import BatchedBeliefEnv
 from hybridsa.learn.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from hybridsa.learn.features import FeatureEncoder, FeatureSpec
-from hybridsa.planners.factory import budgetless
+from hybridsa.planners.make import budgetless
 from hybridsa.types import PlanResult, Problem
 
 

@@ -6,7 +6,7 @@ import itertools
 
 from omegaconf import DictConfig, OmegaConf
 
-from hybridsa.runs.factory import uses_budget
+from hybridsa.runs.build_planner import uses_budget
 from hybridsa.runs.validate import ConfigError, parse_budget
 
 

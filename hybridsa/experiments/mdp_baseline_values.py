@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hybridsa.planners.mdp_baselines import DeterministicHumanPolicy, StochasticHumanPolicy
+from hybridsa.planners.baselines.mdp_baselines import DeterministicHumanPolicy, StochasticHumanPolicy
 
 
 def chain_value(start, horizon: int, transitions, terminal) -> tuple[float, float]:

@@ -27,9 +27,9 @@ from hybridsa.experiments.results import (
     write_summary,
 )
 from hybridsa.experiments.run_lock import lock_run_dir
-from hybridsa.planners.exact import ExactSolver
+from hybridsa.planners.solvers.exact import ExactSolver
+from hybridsa.runs.build_planner import build_planner, has_guard, planner_belief, unfit_reason
 from hybridsa.runs.episodes import run_episode
-from hybridsa.runs.factory import build_planner, has_guard, planner_belief, unfit_reason
 from hybridsa.runs.seeds import eval_episode_seed, init_worker
 from hybridsa.runs.validate import check_domain, validate_config
 from hybridsa.types import Budget, Problem
@@ -153,7 +153,7 @@ def runnable_rows(root: DictConfig) -> tuple[list, list]:
 
     Returns:
         ``(rows, unfit)``: the ``(key, planner config, budgets)`` rows whose guard accepts the problem (or that have
-        none), and ``(key, planner config, reason)`` for the others (hybridsa/planners/factory.py, ``guarded``:
+        none), and ``(key, planner config, reason)`` for the others (hybridsa/planners/make.py, ``guarded``:
         the exact solver on a large file).  The problem is built only when some row has a guard.
     """
     rows = planner_rows(root)

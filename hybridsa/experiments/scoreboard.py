@@ -42,10 +42,10 @@ from hybridsa.domains.rocksample import make_rocksample_problem
 from hybridsa.domains.tag import make_tag_problem
 from hybridsa.domains.tiger import make_tiger_problem
 from hybridsa.experiments.repo import STANDARD_PROBLEMS
-from hybridsa.planners.evaluators import RandomRollout
-from hybridsa.planners.factory import exact, mcts
-from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.policies import PolicyPlanner, RandomPolicy
+from hybridsa.planners.baselines.policies import PolicyPlanner, RandomPolicy
+from hybridsa.planners.make import exact, mcts
+from hybridsa.planners.search.evaluators import RandomRollout
+from hybridsa.planners.search.mcts import MCTSSettings
 from hybridsa.runs.episodes import run_episode
 
 OUT = STANDARD_PROBLEMS
@@ -135,7 +135,7 @@ def rows_for(domain: str, group: str, episodes: int, budgets=None, depth=None, c
         ]
     if group == "east":  # RockSample: rollouts that head for the exit (a domain heuristic, not pure POMCP)
         from hybridsa.domains.rocksample import EAST
-        from hybridsa.planners.policy_table import PolicyTableRollout
+        from hybridsa.planners.search.policy_table import PolicyTableRollout
 
         table = np.full(problem.model.num_states, EAST, dtype=np.int64)
         table[problem.model.exit] = problem.model.actions(problem.model.exit)[0]
@@ -185,7 +185,7 @@ def rows_for(domain: str, group: str, episodes: int, budgets=None, depth=None, c
             row["train_iterations"], row["train_seconds"] = train["iterations"], train["seconds"]
         return rows
     if group == "exact":
-        from hybridsa.planners.exact import ExactSolver
+        from hybridsa.planners.solvers.exact import ExactSolver
 
         row = play(problem, lambda: exact(problem, 0, st), None, episodes, "exact (finite horizon)")
         row["value"] = ExactSolver(problem.model, problem.initial_state, problem.prior, problem.max_steps).value

@@ -6,7 +6,7 @@ runs each row as ``eval/evaluate.py`` does (:func:`hybridsa.experiments.run.epis
 few decisions, first on the engine ``backend=auto`` picks, then on ``backend=python`` for every row that ran
 compiled.  A crash names the experiment, the row and the back end.  An experiment on the user's own ``.pomdp`` file
 (``domain.factory.path`` left for the command line, ``experiment=pomdp_file``) runs on the bundled Tiger file
-(:data:`SMOKE_FILE`), and a row that its size guard skips on the problem (hybridsa/planners/factory.py, ``guarded``)
+(:data:`SMOKE_FILE`), and a row that its size guard skips on the problem (hybridsa/planners/make.py, ``guarded``)
 is skipped here too.
 
     python -m hybridsa.experiments.smoke [NAME ...]     # every experiment when no name is given

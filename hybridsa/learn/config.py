@@ -14,7 +14,7 @@ from omegaconf import MISSING
 
 from hybridsa.learn.features import FeatureSpec
 from hybridsa.learn.nets import NetConfig
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.search.mcts import MCTSSettings
 from hybridsa.runs.schema import DomainConfig, register_run_schemas
 from hybridsa.runs.validate import ConfigError, rule, validate_config
 

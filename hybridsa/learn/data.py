@@ -6,7 +6,7 @@ Two sources:
 
 * :func:`exact_targets`: every entry of the exact solver's de-duplicated belief tree
   (``planners/exact.py``): V* and the greedy distribution of Q* (ties split), where the instance
-  is small enough (:class:`~hybridsa.planners.exact.ExactTooLarge` otherwise);
+  is small enough (:class:`~hybridsa.planners.solvers.exact.ExactTooLarge` otherwise);
 * :func:`search_targets`: the root of each decision of self-play episodes (see
   :mod:`hybridsa.learn.selfplay`): the root value (or the return that followed) and the root's
   visit distribution, as in AlphaZero/BetaZero policy iteration.
@@ -24,7 +24,7 @@ from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import RandomSampler
 
 from hybridsa.learn.features import FeatureEncoder
-from hybridsa.planners.exact import ExactSolver
+from hybridsa.planners.solvers.exact import ExactSolver
 
 
 def make_buffer(capacity: int, batch_size: int) -> TensorDictReplayBuffer:

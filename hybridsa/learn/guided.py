@@ -25,11 +25,11 @@ import numpy as np
 
 from hybridsa.learn.guide import Guide, load_guide
 from hybridsa.learn.root_leaf import RootNetPrior, RootNetValue
-from hybridsa.planners.evaluators import UniformPrior
-from hybridsa.planners.factory import budgetless
-from hybridsa.planners.mcts import MCTS, MCTSSettings
-from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
-from hybridsa.planners.policies import PolicyPlanner
+from hybridsa.planners.baselines.policies import PolicyPlanner
+from hybridsa.planners.make import budgetless
+from hybridsa.planners.search.evaluators import UniformPrior
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.plugins import ActionPrior, LeafEvaluator
 from hybridsa.types import ImpossibleObservation
 
 
@@ -115,13 +115,13 @@ def lower_guide(guide: Guide, lowered) -> tuple:
         lowered: the problem model's ``lower()`` (a categorical hidden index).
 
     Returns:
-        ``(LoweredNet, LoweredFeatures)`` (hybridsa/planners/compiled/net.py): the NumpyNet's float64
+        ``(LoweredNet, LoweredFeatures)`` (hybridsa/planners/search/compiled/net.py): the NumpyNet's float64
         weights, and the encoder's state part tabulated for every observable state.
 
     Raises:
         CheckpointError: as :meth:`Guide.ensure`; TypeError: a guide trained on another belief type.
     """
-    from hybridsa.planners.compiled.net import LoweredFeatures, LoweredNet
+    from hybridsa.planners.search.compiled.net import LoweredFeatures, LoweredNet
 
     guide.ensure()
     net, enc = guide.net, guide.encoder
@@ -139,10 +139,10 @@ def compiled_refusal(problem, rollout_steps: int = 0) -> str | None:
     """Why guided search on ``problem`` does not run compiled (None: it does).
 
     It compiles for a model lowering with a categorical hidden index and a CategoricalBelief prior
-    (hybridsa/planners/compiled/guided.py says why the other beliefs do not).
+    (hybridsa/planners/search/compiled/guided.py says why the other beliefs do not).
     """
     try:
-        from hybridsa.planners.compiled.guided import guided_refusal  # numba: imported only here
+        from hybridsa.planners.search.compiled.guided import guided_refusal  # numba: imported only here
     except ImportError as err:
         return f"needs numba ({err})"
     return guided_refusal(problem.model, problem.prior)
@@ -174,7 +174,7 @@ def guided_mcts(
         rollout_steps, prior_mix: see :class:`NetValue`, :class:`NetPrior`.
         guide: an already loaded :class:`Guide` (then ``checkpoint`` is ignored; self-play passes one).
         backend: "python" (the engine with NetValue / NetPrior), "compiled" (the network in the numba
-            kernel, hybridsa/planners/compiled/guided.py; refuses what does not compile, naming why) or
+            kernel, hybridsa/planners/search/compiled/guided.py; refuses what does not compile, naming why) or
             "auto" (compiled where it compiles). ``PlanResult.info["engine"]`` says which ran.
         belief_at: "node" (the net at every new node's own belief: value leaf and PUCT prior) or
             "root" (:class:`~hybridsa.learn.root_leaf.RootNetValue`: the value head at the root's
@@ -184,12 +184,12 @@ def guided_mcts(
             prior (tabulated per state and steps left like the value); False: a uniform prior.
 
     Returns:
-        an :class:`~hybridsa.planners.mcts.MCTS` or a
-        :class:`~hybridsa.planners.compiled.guided.CompiledGuidedMCTS` (the same public API).
+        an :class:`~hybridsa.planners.search.mcts.MCTS` or a
+        :class:`~hybridsa.planners.search.compiled.guided.CompiledGuidedMCTS` (the same public API).
     """
     from dataclasses import replace
 
-    from hybridsa.planners.factory import BACKENDS
+    from hybridsa.planners.make import BACKENDS
 
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
@@ -204,8 +204,8 @@ def guided_mcts(
     if backend != "python":
         reason = compiled_refusal(problem, rollout_steps)
         if reason is None:
-            from hybridsa.planners.compiled.guided import CompiledGuidedMCTS
-            from hybridsa.planners.compiled.planner import lowered_of
+            from hybridsa.planners.search.compiled.guided import CompiledGuidedMCTS
+            from hybridsa.planners.search.compiled.planner import lowered_of
 
             lowered = lowered_of(problem.model)
             return CompiledGuidedMCTS(
@@ -229,7 +229,7 @@ def _root_leaf_mcts(problem, settings: MCTSSettings, guide: Guide, backend: str,
     puct = settings.selection == "puct"
     leaf = RootNetValue(guide, prior=puct and root_prior, prior_mix=prior_mix)
     if backend != "python":
-        from hybridsa.planners.compiled.planner import CompiledMCTS, can_compile
+        from hybridsa.planners.search.compiled.planner import CompiledMCTS, can_compile
 
         if hasattr(problem.model, "lower") and can_compile(problem.model):
             return CompiledMCTS(problem.model, settings, evaluator=leaf, prior=UniformPrior() if puct else None)

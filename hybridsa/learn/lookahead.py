@@ -7,7 +7,7 @@ For a decision at observable state ``s`` with belief ``b`` and ``k`` decisions l
     V_d(s, b, k) = max_a Q_d(s, b, a)
 
 with the outcome distribution and the posterior taken from the model and the belief themselves,
-exactly (the explicit-model contract of hybridsa/planners/exact.py: ``predictive``,
+exactly (the explicit-model contract of hybridsa/planners/solvers/exact.py: ``predictive``,
 ``expected_reward``).  At depth = horizon it *is* the exact solver and never asks the net.
 
 Why this and not more simulations: in guided PUCT search at 100 simulations each root action of
@@ -30,8 +30,8 @@ import time
 import numpy as np
 
 from hybridsa.learn.guide import Guide
-from hybridsa.planners.exact import check_explicit
-from hybridsa.planners.factory import budgetless
+from hybridsa.planners.make import budgetless
+from hybridsa.planners.solvers.exact import check_explicit
 from hybridsa.types import PlanResult
 
 

@@ -2,7 +2,7 @@
 
 Guided search proper (hybridsa/learn/guided.py) asks the net about every new node's own belief,
 so every expansion pays a belief update and a feature projection.  For categorical beliefs the
-compiled kernel does both (hybridsa/planners/compiled/guided.py); for the other families (Bernstein
+compiled kernel does both (hybridsa/planners/search/compiled/guided.py); for the other families (Bernstein
 coefficients, particle statistics, Dirichlet counts) those updates are Python, and they, not the
 net, bound the search at about 10³ simulations per second (Grid5: 800/s).
 
@@ -13,7 +13,7 @@ node, when the engine passes the episode's ``steps_left`` (the search depth may 
 ``Guide.start_search``).  Before each search it evaluates the value head once for every
 observable state and every ``k`` up to the search depth, one batched forward of ``S·(depth+1)``
 rows, and hands the table ``(S, depth + 1)`` to the compiled kernel (evaluator kind
-``VALUE_TOGO``, hybridsa/planners/compiled/evaluators.py).  What the belief learns inside the tree
+``VALUE_TOGO``, hybridsa/planners/search/compiled/evaluators.py).  What the belief learns inside the tree
 still reaches the value through the root-sampled θ of each simulation (BAMCP); what is lost is
 the net's view of the posterior *at* the leaf, which within one search's few steps of depth moves
 little from the root's.  docs/learned/hundredth_beliefs.md measures what it buys (500 paired
@@ -30,7 +30,7 @@ import numpy as np
 from hybridsa.beliefs.particles import ParticleBelief, quantile_levels
 from hybridsa.learn.guide import Guide
 from hybridsa.models.memo import per_model
-from hybridsa.planners.plugins import ActionPrior, LeafEvaluator
+from hybridsa.planners.search.plugins import ActionPrior, LeafEvaluator
 
 
 class RootNetValue(LeafEvaluator):
@@ -113,7 +113,7 @@ class RootNetValue(LeafEvaluator):
             TypeError: a lowered model whose ids are not its states (a state_encoder) and that has no
                 state_decoder to get them back, since the encoder needs the model's own states.
         """
-        from hybridsa.planners.compiled.net import frozen_belief_tables  # numba: compiled use only
+        from hybridsa.planners.search.compiled.net import frozen_belief_tables  # numba: compiled use only
 
         S = lowered.num_states
         self._prior_table = None
@@ -165,7 +165,7 @@ class RootNetValue(LeafEvaluator):
     def lower(self, lowered):
         """Engine hook, at construction: before any search the twin is an ``(S, 1)`` table of NaN (VALUE_TOGO; a
         search never reads it, :meth:`lower_search` replaces it at every ``plan``)."""
-        from hybridsa.planners.compiled.evaluators import togo_twin  # numba: compiled use only
+        from hybridsa.planners.search.compiled.evaluators import togo_twin  # numba: compiled use only
 
         return togo_twin(self.compiled_values(lowered), lowered)
 
@@ -175,7 +175,7 @@ class RootNetValue(LeafEvaluator):
         The LoweredEvaluator of the last table is kept while the table is the same object: the table updates its
         arrays in place, and lowering it anew cost ~8 µs of a ~0.2 ms guided decision.
         """
-        from hybridsa.planners.compiled.evaluators import lower_net_table
+        from hybridsa.planners.search.compiled.evaluators import lower_net_table
 
         lazy = self.lazy_table(lowered)
         if lazy is None:
@@ -187,7 +187,7 @@ class RootNetValue(LeafEvaluator):
     def lower_eager(self, lowered):
         """The eager twin of this search: every reachable entry computed up front (:meth:`compiled_values` and
         :meth:`compiled_prior`, VALUE_TOGO); tests compare it with the lazy one of :meth:`lower_search`."""
-        from hybridsa.planners.compiled.evaluators import togo_twin
+        from hybridsa.planners.search.compiled.evaluators import togo_twin
 
         return togo_twin(self.compiled_values(lowered), lowered, self.compiled_prior(lowered))
 
@@ -195,7 +195,7 @@ class RootNetValue(LeafEvaluator):
         """The lazy table the compiled kernel fills as it reads it (kind NET_TOGO), or None before the first search.
 
         Returns:
-            a :class:`~hybridsa.planners.compiled.net.LazyNetTable` of shape ``(S, K)``, K > the search depth,
+            a :class:`~hybridsa.planners.search.compiled.net.LazyNetTable` of shape ``(S, K)``, K > the search depth,
             with nothing computed yet: entry ``(s, k)`` becomes ``V_net(s, b_root, k)`` (and the prior with it)
             when the search first reads it.  The same values as :meth:`compiled_values`'s eager table, to
             rounding (tests/learn/test_root_leaf.py): the eager table computes every reachable entry, hundreds,
@@ -239,7 +239,7 @@ class RootNetValue(LeafEvaluator):
         got = _ROWS.get(key)
         if got is not None and got[0] is lowered and got[1] is net:
             return got[2]
-        from hybridsa.planners.compiled.net import LoweredNet
+        from hybridsa.planners.search.compiled.net import LoweredNet
 
         layers = _layers(lowered, s0, depth)  # layer 0, the root, for the prior (its value is never read)
         rows_s = np.concatenate([layers[d] for d in range(depth)])
@@ -260,7 +260,7 @@ class RootNetValue(LeafEvaluator):
 
 def _lazy_table(model, lowered, enc, net, prior: bool, mix: float, K: int):
     """The process's LazyNetTable for (lowered model, net, prior, mix) with at least K columns (memoised)."""
-    from hybridsa.planners.compiled.net import LazyNetTable, LoweredNet
+    from hybridsa.planners.search.compiled.net import LazyNetTable, LoweredNet
 
     key = (id(lowered), id(net), bool(prior), float(mix))
     got = _LAZY.get(key)

@@ -14,8 +14,8 @@ import concurrent.futures as cf
 import multiprocessing as mp
 
 from hybridsa.learn.data import legal_mask
+from hybridsa.runs.build_planner import build_planner
 from hybridsa.runs.episodes import run_episode
-from hybridsa.runs.factory import build_planner
 from hybridsa.runs.seeds import init_worker
 from hybridsa.types import Budget
 
@@ -35,12 +35,12 @@ def search_config(
     belief_at: str = "node",
 ) -> dict:
     """The planner config of a self-play search: pure MCTS (UCB1, random rollouts) without a net,
-    else guided search (built by :func:`hybridsa.runs.factory.build_planner`, like every planner)."""
+    else guided search (built by :func:`hybridsa.runs.build_planner.build_planner`, like every planner)."""
     if payload is None:
         return {
             "name": "selfplay_pure",
             "settings": {**settings, "selection": "ucb1"},
-            "factory": {"_target_": "hybridsa.planners.factory.mcts", "backend": backend},
+            "factory": {"_target_": "hybridsa.planners.make.mcts", "backend": backend},
         }
     return {
         "name": "selfplay_guided",

@@ -58,7 +58,7 @@ from hybridsa.learn.data import (
 from hybridsa.learn.features import FeatureEncoder, FeatureSpec
 from hybridsa.learn.nets import BeliefNet, NetConfig
 from hybridsa.learn.selfplay import run_jobs, split_seeds
-from hybridsa.planners.exact import ExactPlanner, ExactTooLarge, NotExplicit
+from hybridsa.planners.solvers.exact import ExactPlanner, ExactTooLarge, NotExplicit
 from hybridsa.runs.episodes import run_episode
 from hybridsa.runs.seeds import training_episode_seed as episode_seed
 

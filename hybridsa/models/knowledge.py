@@ -31,7 +31,7 @@ does not allow in ``s`` must be 0.
 A preferred slot's prior count is part of its visit count, as in POMCP (its value is the running mean over
 ``prior_count`` pseudo-returns of ``prior_value`` and the real ones): ``PlanResult.visits`` of such a root action
 include it.  numba's cache keys the compiled loop on kernel.py alone: after editing a domain's ``action_levels``
-implementation, clear ``hybridsa/planners/compiled/__pycache__`` (or touch kernel.py).
+implementation, clear ``hybridsa/planners/search/compiled/__pycache__`` (or touch kernel.py).
 """
 
 from __future__ import annotations
@@ -59,7 +59,7 @@ def action_levels(rule, s, counters, data, out):
 
 
 class LoweredKnowledge(NamedTuple):
-    """What the kernel reads of a knowledge (hybridsa/planners/compiled/kernel.py), by position.
+    """What the kernel reads of a knowledge (hybridsa/planners/search/compiled/kernel.py), by position.
 
     Shapes (A actions, Z observation ids, E update entries, K counters):
 

@@ -1,4 +1,4 @@
-"""Models lowered to flat arrays, for the compiled search (hybridsa/planners/compiled/).
+"""Models lowered to flat arrays, for the compiled search (hybridsa/planners/search/compiled/).
 
 A model family lowers itself once, at construction of a compiled planner, by a ``lower()``
 method returning a :class:`LoweredModel`.  Every family shares one format, so one kernel runs
@@ -36,7 +36,7 @@ term_fac_start      (T + 1,)    int64     factors of each term
 fac_var / fac_pow   (F,)        int64     θ index and power of each factor
 drift_act           (A,)|(0,)   bool      actions after which θ drifts (empty: θ is static)
 drift_mu            (S, A, D)   float64   drift mean of θ after (s, a) (empty (0, 0, 0): static)
-drift_noise         ()          float64   drift noise scale (hybridsa/planners/compiled/hidden.py)
+drift_noise         ()          float64   drift noise scale (hybridsa/planners/search/compiled/hidden.py)
 level_group         (A,)|(0,)   int64     θ-row group of each action's level draw, -1: none (empty: none)
 ==================  ==========  ========  ===================================================
 

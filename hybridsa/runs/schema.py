@@ -1,6 +1,6 @@
 """Config schemas shared by eval and training: the domain and the planner (Hydra ConfigStore).
 
-A planner config is built by one factory (:func:`hybridsa.runs.factory.build_planner`):
+A planner config is built by one factory (:func:`hybridsa.runs.build_planner.build_planner`):
 ``factory._target_`` names a callable ``make(problem, seed, settings, **kwargs)``; its other keys
 are the kwargs (nested ``_target_`` entries are instantiated first).
 """
@@ -14,7 +14,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, OmegaConf
 
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.search.mcts import MCTSSettings
 from hybridsa.runs.validate import rule
 
 
@@ -39,7 +39,7 @@ class PlannerConfig:
             main planner's budgets (equal-budget comparisons). Ignored by budgetless factories.
         settings: the engine's settings, handed to the factory (with the planner's seed).
         factory: ``{_target_: make(problem, seed, settings, **kwargs) -> Planner, **kwargs}``; see
-            :mod:`hybridsa.planners.factory` for the engine, fixed policies and the exact solver.
+            :mod:`hybridsa.planners.make` for the engine, fixed policies and the exact solver.
         belief: ``{_target_: ...}`` called with ``problem=`` and ``seed=`` to make this planner's belief
             (e.g. particles instead of the exact prior); None: the problem's prior.
     """

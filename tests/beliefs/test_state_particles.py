@@ -253,7 +253,7 @@ def test_configs_select_the_particle_belief(problem):
 
     from hybridsa.experiments.config import register_configs
     from hybridsa.experiments.run import episode_row
-    from hybridsa.runs.factory import planner_belief
+    from hybridsa.runs.build_planner import planner_belief
 
     register_configs()
     over = ["experiment=standard", "domain=rocksample_7_8", "belief=particles", "planner.belief.num_particles=512"]

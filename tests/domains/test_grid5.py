@@ -5,9 +5,9 @@ import pytest
 
 from hybridsa.domains.grid5 import EAST, NORTH, SOUTH, cell_id, make_grid5, make_grid5_problem
 from hybridsa.models.hppmdp import particle_belief
-from hybridsa.planners.goal_distance import GoalDistance, support_distances
-from hybridsa.planners.mcts import MCTS, MCTSSettings
-from hybridsa.planners.value_iteration import value_iteration
+from hybridsa.planners.search.goal_distance import GoalDistance, support_distances
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
+from hybridsa.planners.solvers.value_iteration import value_iteration
 from hybridsa.types import ModelError
 from tests.contracts import check_belief, check_planner
 

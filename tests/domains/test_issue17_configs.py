@@ -22,7 +22,7 @@ def test_domain_yaml_builds(name):
 
 
 def test_baseline_planner_configs_build_and_are_budgetless():
-    from hybridsa.runs.factory import build_planner, uses_budget
+    from hybridsa.runs.build_planner import build_planner, uses_budget
 
     problem = instantiate(OmegaConf.load(CONF / "domain" / "lincomb_41.yaml").factory)
     for name in ("theta_blind", "clairvoyant"):

@@ -22,7 +22,7 @@ from hybridsa.domains.rocksample import (
     make_rocksample_problem,
     rock_positions,
 )
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
 from hybridsa.types import make_rngs
 from tests.contracts import check_belief, check_planner
 

@@ -7,8 +7,8 @@ from hybridsa.beliefs.bernstein import BernsteinPoly, FactoredPoly
 from hybridsa.domains import seagrid_currents
 from hybridsa.domains.seagrid import DRIFT, EAST, NORTH, WEST, SeaGrid, make_seagrid_problem
 from hybridsa.models.hppmdp import particle_belief
-from hybridsa.planners.goal_distance import GoalDistance, support_distances
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.goal_distance import GoalDistance, support_distances
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 from hybridsa.types import ModelError
 from tests.contracts import check_belief, check_planner
 

@@ -8,7 +8,7 @@ import pytest
 from hybridsa.beliefs.bernstein import FactoredPoly
 from hybridsa.domains import seagrid_fields
 from hybridsa.domains.seagrid import NORTH, SeaGrid, make_seagrid_field_problem, make_seagrid_problem, push_cells
-from hybridsa.planners.theta_baselines import optimal_table
+from hybridsa.planners.baselines.theta_baselines import optimal_table
 from hybridsa.types import ModelError
 
 
@@ -111,14 +111,14 @@ def test_strait_route_flips_with_theta_v():
 
 @pytest.mark.slow
 def test_strait_value_of_learning_at_least_20_percent():
-    from hybridsa.planners.theta_baselines import value_of_learning
+    from hybridsa.planners.baselines.theta_baselines import value_of_learning
 
     r = value_of_learning(make_seagrid_field_problem("strait"), 60, 24, np.random.default_rng(0))
     assert min(v["ratio"] for v in r["value_of_learning"].values()) >= 0.2
 
 
 def test_goal_distance_heuristic_does_not_aim_at_shoals():
-    from hybridsa.planners.goal_distance import support_distances
+    from hybridsa.planners.search.goal_distance import support_distances
 
     # 3 x 2: start (0, 0), shoal (1, 0), goal (2, 0); the way round is north, east, east, south.
     shoal = np.zeros((2, 3), bool)
@@ -248,7 +248,7 @@ def test_ripple_yaml_builds_the_field():
 
 @pytest.mark.slow
 def test_ripple_value_of_learning_at_least_20_percent(ripple_problem):
-    from hybridsa.planners.theta_baselines import value_of_learning
+    from hybridsa.planners.baselines.theta_baselines import value_of_learning
 
     r = value_of_learning(ripple_problem, 60, 16, np.random.default_rng(0))
     assert min(v["ratio"] for v in r["value_of_learning"].values()) >= 0.2

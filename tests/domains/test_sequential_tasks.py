@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 from hybridsa.domains.sequential_tasks import HIGH, LOW, PLAIN, make_sequential_problem, task_list
-from hybridsa.planners.autonomy import autonomy_values
-from hybridsa.planners.exact import ExactSolver
+from hybridsa.planners.solvers.autonomy import autonomy_values
+from hybridsa.planners.solvers.exact import ExactSolver
 
 
 def test_task_mix_follows_the_seed():

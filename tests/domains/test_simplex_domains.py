@@ -20,7 +20,7 @@ from hybridsa.domains.sa_mixture import (
     make_sa_simplex_problem,
 )
 from hybridsa.models.mixture import mixture_hppmdp
-from hybridsa.planners.theta_baselines import optimal_table
+from hybridsa.planners.baselines.theta_baselines import optimal_table
 from hybridsa.types import ModelError
 
 

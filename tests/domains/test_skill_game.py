@@ -7,7 +7,7 @@ import pytest
 
 from hybridsa.domains import skill_game as sg
 from hybridsa.models.momdp import Recording, frequency_model
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
 from hybridsa.runs.episodes import run_episode
 from tests.contracts import check_planner
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from hybridsa.domains.tag import EAST, NORTH, TAG, WEST, Tag, make_tag_problem
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
 from tests.contracts import check_belief, check_planner
 
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from hybridsa.domains.uav import ALERT, AUTO, HUMAN, TIRED, fatigue_probability, make_uav, make_uav_problem
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
 from hybridsa.runs.episodes import run_episode
 from hybridsa.types import ModelError
 from tests.contracts import check_planner
@@ -69,8 +69,8 @@ def test_pomcp_passes_contract_and_uses_alert_human_first():
 
 def test_cheapest_mission_costs_200():
     p = make_uav_problem(n_f_d=10**6, n_f_m=13)  # the world human is never tired in practice
-    from hybridsa.planners.mdp_baselines import DeterministicHumanPolicy
-    from hybridsa.planners.policies import PolicyPlanner
+    from hybridsa.planners.baselines.mdp_baselines import DeterministicHumanPolicy
+    from hybridsa.planners.baselines.policies import PolicyPlanner
 
     planner = PolicyPlanner(p.model, DeterministicHumanPolicy(p.model))  # reset() clears its task count
     rets = [run_episode(p, planner, None, i).ret for i in range(50)]

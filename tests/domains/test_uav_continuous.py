@@ -16,8 +16,8 @@ from hybridsa.domains.uav_continuous import (
     make_uav_continuous,
     make_uav_continuous_problem,
 )
-from hybridsa.planners.factory import mcts
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.make import mcts
+from hybridsa.planners.search.mcts import MCTSSettings
 from hybridsa.runs.episodes import run_episode
 
 

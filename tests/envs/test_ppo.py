@@ -81,7 +81,7 @@ def test_committed_ppo_config_builds_and_plays():
     from hydra.utils import instantiate
 
     from hybridsa.experiments.config import register_configs
-    from hybridsa.runs.factory import build_planner, uses_budget
+    from hybridsa.runs.build_planner import build_planner, uses_budget
 
     register_configs()
 

@@ -8,7 +8,7 @@ from hydra.errors import ConfigCompositionException
 from hybridsa.experiments.config import register_configs
 from hybridsa.experiments.results import EpisodesFile
 from hybridsa.experiments.run import run
-from hybridsa.runs.factory import build_planner
+from hybridsa.runs.build_planner import build_planner
 
 CONF = str(Path(__file__).resolve().parents[2] / "conf")
 register_configs()

@@ -1,4 +1,4 @@
-"""Guided search compiled (hybridsa/planners/compiled/guided.py) against its Python reference.
+"""Guided search compiled (hybridsa/planners/search/compiled/guided.py) against its Python reference.
 
 * the kernel's MLP forward pass and prior equal NumpyNet / torch / masked_softmax (1e-9);
 * the kernel's node-belief update equals CategoricalBelief.update along random paths;
@@ -20,11 +20,11 @@ from hybridsa.learn.features import FeatureEncoder, FeatureSpec
 from hybridsa.learn.guide import Guide
 from hybridsa.learn.guided import guided_mcts, lower_guide
 from hybridsa.learn.nets import BeliefNet, NetConfig, NumpyNet, masked_softmax
-from hybridsa.planners.compiled.belief import categorical_update, outcome_probs
-from hybridsa.planners.compiled.guided import CompiledGuidedMCTS
-from hybridsa.planners.compiled.net import build_features, forward, masked_prior
-from hybridsa.planners.compiled.planner import lowered_of
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.compiled.belief import categorical_update, outcome_probs
+from hybridsa.planners.search.compiled.guided import CompiledGuidedMCTS
+from hybridsa.planners.search.compiled.net import build_features, forward, masked_prior
+from hybridsa.planners.search.compiled.planner import lowered_of
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 from hybridsa.types import ImpossibleObservation
 from tests.planners.test_compiled_equivalence import ALPHA, Z_MAX, compare
 
@@ -259,7 +259,7 @@ def test_backend_choice_and_refusals():
 
 
 def test_memo_finds_what_it_stored_and_keeps_it_when_grown():
-    from hybridsa.planners.compiled.net_memo import grown, memo_find, memo_store, new_memo
+    from hybridsa.planners.search.compiled.net_memo import grown, memo_find, memo_store, new_memo
 
     memo = new_memo(4, 2, 3)
     entries = [(0, 5, np.array([0.3, 0.7])), (1, 5, np.array([0.3, 0.7])), (0, 4, np.array([0.3, 0.7]))]
@@ -281,9 +281,9 @@ def test_memo_finds_what_it_stored_and_keeps_it_when_grown():
 
 _PROCESS_SCRIPT = """
 from hybridsa.learn.guided import lower_guide
-from hybridsa.planners.compiled.guided import CompiledGuidedMCTS
-from hybridsa.planners.compiled.planner import lowered_of
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.search.compiled.guided import CompiledGuidedMCTS
+from hybridsa.planners.search.compiled.planner import lowered_of
+from hybridsa.planners.search.mcts import MCTSSettings
 from tests.learn.test_compiled_guided import SETTINGS, TIGER, make_guide
 p = CompiledGuidedMCTS(TIGER.model, MCTSSettings(seed=3, **SETTINGS),
                        guide=lower_guide(make_guide(TIGER), lowered_of(TIGER.model)), prior_mix=0.1)

@@ -26,7 +26,7 @@ from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.domains.tiger import make_tiger_problem
 from hybridsa.learn.guide import Guide, load_guide
 from hybridsa.learn.guided import guided_mcts
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.search.mcts import MCTSSettings
 from tests.learn.test_compiled_guided import make_guide
 from tests.planners.test_compiled_equivalence import ALPHA, Z_MAX, compare
 
@@ -168,8 +168,8 @@ def test_root_leaf_tables_and_evaluator_use_the_episodes_steps_left():
     """The frozen-belief leaf (belief_at="root"): its Python value, eager table and lazy table are the net at the
     root's belief with ``k + steps_left - depth`` steps to go (k the search steps left), and the engines agree."""
     from hybridsa.learn.root_leaf import RootNetValue
-    from hybridsa.planners.compiled.planner import CompiledMCTS, lowered_of
-    from hybridsa.planners.evaluators import UniformPrior
+    from hybridsa.planners.search.compiled.planner import CompiledMCTS, lowered_of
+    from hybridsa.planners.search.evaluators import UniformPrior
 
     g = make_guide(TIGER, max_togo=12)
     L = lowered_of(TIGER.model)

@@ -17,7 +17,7 @@ from hybridsa.domains.sequential_tasks import make_sequential_problem
 from hybridsa.domains.tiger import make_tiger_problem
 from hybridsa.learn.checkpoint import CheckpointError
 from hybridsa.learn.lookahead import NetLookahead, net_lookahead
-from hybridsa.planners.exact import ExactSolver, NotExplicit
+from hybridsa.planners.solvers.exact import ExactSolver, NotExplicit
 
 SEQ = make_sequential_problem(1, 6)
 TIGER = make_tiger_problem(max_steps=5)

@@ -18,9 +18,9 @@ import pytest
 from hybridsa.domains.grid5 import make_grid5_problem
 from hybridsa.learn.guided import guided_mcts
 from hybridsa.learn.root_leaf import RootNetValue, reachable_layers
-from hybridsa.planners.compiled.planner import CompiledMCTS, lowered_of
-from hybridsa.planners.evaluators import ValueTable
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.compiled.planner import CompiledMCTS, lowered_of
+from hybridsa.planners.search.evaluators import ValueTable
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 from tests.learn.test_compiled_guided import make_guide
 from tests.planners.test_compiled_equivalence import ALPHA, Z_MAX, compare
 
@@ -80,7 +80,7 @@ def test_the_lazy_table_computes_only_what_searches_read_and_equals_the_eager_on
     """The kernel fills the lazy table as it reads it (NET_TOGO): searches equal the eager table's bit for bit,
     every entry computed equals the eager one, far fewer are computed, and the next search starts afresh (the
     second root's searches would differ from the eager ones if entries of the first survived)."""
-    from hybridsa.planners.evaluators import UniformPrior
+    from hybridsa.planners.search.evaluators import UniformPrior
 
     g = _guide()
     L = lowered_of(GRID.model)
@@ -112,7 +112,7 @@ def test_the_lazy_table_computes_only_what_searches_read_and_equals_the_eager_on
 def test_lazy_table_begin_resets_and_sets_the_belief_part():
     """LazyNetTable.begin(f): the computed entries are forgotten (value NaN, prior 0) and hb = b1 + f @ WB; a
     feature vector of another width is refused by name."""
-    from hybridsa.planners.compiled.net import LazyNetTable, LoweredNet
+    from hybridsa.planners.search.compiled.net import LazyNetTable, LoweredNet
 
     rng = np.random.default_rng(3)
     H, B, S, K, A = 5, 4, 6, 3, 2
@@ -144,7 +144,7 @@ def test_lazy_table_begin_particles_equals_begin_with_the_belief_features(quanti
     """The fused particle path (features and table in one compiled call) is begin(belief.features(q, ess=True)),
     and a belief of the wrong width is refused by name."""
     from hybridsa.domains.uav_continuous import make_uav_continuous_problem
-    from hybridsa.planners.compiled.net import LazyNetTable, LoweredNet
+    from hybridsa.planners.search.compiled.net import LazyNetTable, LoweredNet
 
     p = make_uav_continuous_problem(sigma=0.3)
     b = p.prior.update(p.initial_state, 0, p.initial_state, p.initial_state)  # spread, reweighted particles
@@ -338,7 +338,7 @@ def test_bad_input_is_refused_naming_the_problem():
 
     from hybridsa.beliefs.categorical import CategoricalBelief
     from hybridsa.learn.root_leaf import _state_table
-    from hybridsa.planners.compiled.evaluators import lower_evaluator
+    from hybridsa.planners.search.compiled.evaluators import lower_evaluator
 
     g = _guide()
     with pytest.raises(ValueError, match="prior mix"):

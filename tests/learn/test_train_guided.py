@@ -17,7 +17,7 @@ from hybridsa.learn.config import register_train_configs
 from hybridsa.learn.guide import load_guide
 from hybridsa.learn.guided import NetGreedyPolicy, guided_mcts
 from hybridsa.learn.trainer import train
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.search.mcts import MCTSSettings
 from tests.contracts import check_planner
 
 CONF = str(Path(__file__).resolve().parents[2] / "conf")
@@ -186,7 +186,7 @@ def test_guided_search_passes_planner_contract(trained):
     # At the uniform prior with 8 steps to go, listening is optimal (opening risks -100).
     planner.reset()
     assert planner.plan(0, p.prior, 100, steps_left=8).action == 0
-    from hybridsa.planners.exact import ExactSolver
+    from hybridsa.planners.solvers.exact import ExactSolver
 
     exact = ExactSolver(p.model, 0, p.prior, 8)
     pol = NetGreedyPolicy(p.model, str(out / "checkpoint.pt"))
@@ -265,7 +265,7 @@ def test_a_net_trained_on_other_problem_parameters_is_refused_by_name(trained, t
 
 def test_eval_configs_build_guided_planners(trained):
     from hybridsa.experiments.config import register_configs
-    from hybridsa.runs.factory import build_planner
+    from hybridsa.runs.build_planner import build_planner
 
     register_configs()
     out, _ = trained

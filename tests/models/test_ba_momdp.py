@@ -10,7 +10,7 @@ from hybridsa.beliefs.dirichlet import BAMOMDPSample
 from hybridsa.domains.uav import AUTO, HUMAN
 from hybridsa.domains.uav_continuous import make_uav_continuous
 from hybridsa.models.ba_momdp import BAMOMDP, SEED_LEVELS
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 from hybridsa.types import ModelError
 from tests.contracts import check_belief, check_planner
 

@@ -8,7 +8,7 @@ import pytest
 from scipy.stats import norm
 
 from hybridsa.models.cont_momdp import ContMOMDP, clip_renormalise
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 from hybridsa.types import ModelError
 from tests.contracts import check_belief, check_planner
 
@@ -163,7 +163,7 @@ def test_predictive_and_expected_reward_are_the_particle_average():
     """predictive(s, a, b) = Σ_m w_m P(s2 | s, a, θ_m) (eq. 3 is linear in θ), summing to 1; the evidence of an
     outcome equals the particle filter's; the reward is its expectation; the exact solver refuses the keyless
     particle belief by name."""
-    from hybridsa.planners.exact import ExactSolver, NotExplicit
+    from hybridsa.planners.solvers.exact import ExactSolver, NotExplicit
 
     R = -np.tile(np.arange(1.0, 4.0), (3, 1))  # R(s, s2) = -(s2 + 1)
     m = ContMOMDP(

@@ -5,8 +5,8 @@ import pytest
 
 from hybridsa.beliefs.bernstein import BernsteinPoly, FactoredPoly
 from hybridsa.models.hppmdp import HPPMDP
-from hybridsa.planners.exact import ExactSolver
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
+from hybridsa.planners.solvers.exact import ExactSolver
 from hybridsa.types import ModelError
 from tests.contracts import check_belief, check_planner
 

@@ -5,7 +5,7 @@ import pytest
 
 from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.models.momdp import SOSAS, Operator, Recording, StateSpace, frequency_model
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
 from hybridsa.types import ModelError
 from tests.contracts import check_belief, check_planner
 

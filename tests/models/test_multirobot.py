@@ -5,9 +5,9 @@ import pytest
 
 from hybridsa.beliefs.bernstein import BernsteinPoly
 from hybridsa.models.multirobot import JointSAModel, RobotSA
-from hybridsa.planners.autonomy import autonomy_values
-from hybridsa.planners.exact import ExactSolver
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
+from hybridsa.planners.solvers.autonomy import autonomy_values
+from hybridsa.planners.solvers.exact import ExactSolver
 from hybridsa.types import ModelError
 from tests.contracts import check_belief, check_planner
 

@@ -11,7 +11,7 @@ from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.beliefs.sparse_categorical import SparseCategoricalBelief
 from hybridsa.domains.tiger import HEAR_LEFT, LISTEN, OPEN_LEFT, make_tiger
 from hybridsa.models.sparse_pomdp import SparsePOMDP
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
 from hybridsa.types import ImpossibleObservation, ModelError
 from tests.contracts import assert_raises_impossible, check_belief, check_planner
 from tests.io.test_cassandra_roundtrip import random_sparse_pomdp

@@ -6,8 +6,8 @@ import pytest
 from hybridsa.beliefs.bernstein import BernsteinPoly
 from hybridsa.domains.sequential_tasks import make_sequential_problem
 from hybridsa.models.multirobot import JointSAModel, RobotSA
-from hybridsa.planners.bidding import BiddingPlanner, BiddingSettings, BonusModel, make_bidding_planner
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.search.bidding import BiddingPlanner, BiddingSettings, BonusModel, make_bidding_planner
+from hybridsa.planners.search.mcts import MCTSSettings
 from hybridsa.types import Budget
 from tests.contracts import check_planner
 
@@ -144,7 +144,7 @@ def test_ch7_configs_compose_and_build(exp):
     from hydra.utils import instantiate
 
     from hybridsa.experiments.config import register_configs
-    from hybridsa.runs.factory import build_planner
+    from hybridsa.runs.build_planner import build_planner
 
     register_configs()
     conf = str(Path(__file__).resolve().parents[2] / "conf")

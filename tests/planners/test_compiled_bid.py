@@ -16,10 +16,10 @@ import pytest
 
 from hybridsa.domains.navigation import make_navigation_problem
 from hybridsa.domains.sequential_tasks import make_sequential_problem
-from hybridsa.planners import bidding
-from hybridsa.planners.bidding import BiddingPlanner, BiddingSettings, _search
-from hybridsa.planners.compiled.bid import lower_bid_search
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.search import bidding
+from hybridsa.planners.search.bidding import BiddingPlanner, BiddingSettings, _search
+from hybridsa.planners.search.compiled.bid import lower_bid_search
+from hybridsa.planners.search.mcts import MCTSSettings
 from hybridsa.types import Budget
 from tests.models.test_lowered import row_probs
 from tests.planners.test_compiled_equivalence import ALPHA, Z_MAX, compare
@@ -138,7 +138,7 @@ def test_too_large_search_falls_back(monkeypatch):
     bm = BiddingPlanner(p.model, BiddingSettings(**SEQ)).bonus_models[0]
     bm.set_root(b)
     assert lower_bid_search(bm, s[0], None, max_states=3) is None
-    from hybridsa.planners.compiled import bid
+    from hybridsa.planners.search.compiled import bid
 
     monkeypatch.setattr(bid, "MAX_STATES", 3)
     monkeypatch.setattr(bid.lower_bid_search, "__defaults__", (None, 3))

@@ -19,10 +19,10 @@ from numba import njit
 
 from hybridsa.domains.uav_continuous import make_uav_ba_momdp, make_uav_continuous, make_uav_continuous_problem
 from hybridsa.models.cont_momdp import ContMOMDP
-from hybridsa.planners.compiled import CompiledMCTS
-from hybridsa.planners.compiled.hidden import drift_theta
-from hybridsa.planners.compiled.rng import new_state, normal
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.search.compiled import CompiledMCTS
+from hybridsa.planners.search.compiled.hidden import drift_theta
+from hybridsa.planners.search.compiled.rng import new_state, normal
+from hybridsa.planners.search.mcts import MCTSSettings
 from tests.planners.test_compiled_equivalence import assert_equivalent
 
 N_DRAWS = 20_000

@@ -22,12 +22,12 @@ from scipy.stats import chi2_contingency
 
 from hybridsa.domains.tiger import make_tiger, tiger_prior
 from hybridsa.models.mdp import TabularMDP
-from hybridsa.planners.compiled import CompiledMCTS
-from hybridsa.planners.evaluators import RandomRollout, UniformPrior, ValueTable
-from hybridsa.planners.goal_distance import GoalDistance
-from hybridsa.planners.mcts import MCTS, MCTSSettings
-from hybridsa.planners.policy_table import PolicyTableRollout
-from hybridsa.planners.value_iteration import value_iteration
+from hybridsa.planners.search.compiled import CompiledMCTS
+from hybridsa.planners.search.evaluators import RandomRollout, UniformPrior, ValueTable
+from hybridsa.planners.search.goal_distance import GoalDistance
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.policy_table import PolicyTableRollout
+from hybridsa.planners.solvers.value_iteration import value_iteration
 
 Z_MAX = 4.0
 ALPHA = 1e-3

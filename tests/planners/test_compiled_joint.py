@@ -15,9 +15,9 @@ import pytest
 from hybridsa.domains.navigation import make_navigation_problem
 from hybridsa.domains.sequential_tasks import make_sequential_problem
 from hybridsa.models import joint_lowering
-from hybridsa.planners.compiled import CompiledMCTS, can_compile
-from hybridsa.planners.factory import mcts
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.make import mcts
+from hybridsa.planners.search.compiled import CompiledMCTS, can_compile
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 from tests.planners.test_compiled_equivalence import assert_equivalent
 
 

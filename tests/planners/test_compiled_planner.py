@@ -12,10 +12,10 @@ import pytest
 from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.domains.tiger import LISTEN, make_tiger, tiger_prior
 from hybridsa.models.mdp import TabularMDP
-from hybridsa.planners.compiled import CompiledMCTS, can_compile
-from hybridsa.planners.evaluators import PolicyRollout, RandomRollout, UniformPrior, ValueFunction
-from hybridsa.planners.goal_distance import GoalDistance
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.compiled import CompiledMCTS, can_compile
+from hybridsa.planners.search.evaluators import PolicyRollout, RandomRollout, UniformPrior, ValueFunction
+from hybridsa.planners.search.goal_distance import GoalDistance
+from hybridsa.planners.search.mcts import MCTS
 from hybridsa.types import Budget
 from tests.contracts import check_planner
 
@@ -94,7 +94,7 @@ def test_interleaved_planners_stay_deterministic():
 SCRIPT = """
 import numpy as np
 from hybridsa.domains.tiger import make_tiger, tiger_prior
-from hybridsa.planners.compiled import CompiledMCTS
+from hybridsa.planners.search.compiled import CompiledMCTS
 m = make_tiger()
 r = CompiledMCTS(m, max_depth=10, exploration=20, seed=11).plan(0, tiger_prior(m), 2000)
 print(repr(r.q_values.tolist()), r.visits.tolist(), r.info["tree_nodes"])
@@ -156,7 +156,7 @@ def test_tree_reuse_after_advance():
 def test_a_cleared_tree_is_a_fresh_one(make):
     """clear() resets only the nodes in use (the kernel never writes past the count): every array must then equal
     a newly allocated tree's, and a search on it must equal a new planner's, after a search that grew the tree."""
-    from hybridsa.planners.compiled.tree import _FIELDS, CompiledTree
+    from hybridsa.planners.search.compiled.tree import _FIELDS, CompiledTree
 
     m = make()
     b = tiger_prior(m) if isinstance(m, type(make_tiger())) else POINT
@@ -180,7 +180,7 @@ def test_a_cleared_tree_is_a_fresh_one(make):
 def test_root_summary_is_numpys_argmax_and_nanmax():
     """root_summary (one compiled call) gives what the numpy it replaced gives: visits and Q by action id (0 / NaN
     where illegal or unvisited), the first of tied maxima, legal[0] and NaN when nothing was visited."""
-    from hybridsa.planners.compiled.tree import root_summary
+    from hybridsa.planners.search.compiled.tree import root_summary
 
     rng = np.random.default_rng(0)
     for trial in range(300):

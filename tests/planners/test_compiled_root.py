@@ -1,4 +1,4 @@
-"""Root samples drawn inside the kernel (hybridsa/planners/compiled/root.py) against the exact belief they come from."""
+"""Root samples drawn inside the kernel (hybridsa/planners/search/compiled/root.py) against the exact belief they come from."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import pytest
 
 from hybridsa.beliefs import BernsteinPoly, FactoredPoly, PolynomialBelief, WeightedParticles
 from hybridsa.beliefs.mixture_table import MixtureTable
-from hybridsa.planners.compiled.rng import new_state
-from hybridsa.planners.compiled.root import draw_many
+from hybridsa.planners.search.compiled.rng import new_state
+from hybridsa.planners.search.compiled.root import draw_many
 
 N_DRAWS = 40_000
 
@@ -85,8 +85,8 @@ def test_signed_coefficients_do_not_lower():
 
 def test_a_belief_of_the_wrong_dimension_is_refused_naming_both():
     from hybridsa.domains.grid5 import make_grid5_problem
-    from hybridsa.planners.compiled.planner import lowered_of
-    from hybridsa.planners.compiled.root import lower_root
+    from hybridsa.planners.search.compiled.planner import lowered_of
+    from hybridsa.planners.search.compiled.root import lower_root
 
     problem = make_grid5_problem()
     lowered = lowered_of(problem.model)

@@ -14,8 +14,8 @@ import pytest
 from hybridsa.domains.rocksample import RockSample, make_rocksample, make_rocksample_problem
 from hybridsa.domains.tag import make_tag_problem
 from hybridsa.models.outcome_model import OutcomeModel
-from hybridsa.planners.compiled import can_compile
-from hybridsa.planners.evaluators import RandomRollout
+from hybridsa.planners.search.compiled import can_compile
+from hybridsa.planners.search.evaluators import RandomRollout
 from tests.planners.test_compiled_equivalence import assert_equivalent
 
 FIELDS = (
@@ -82,8 +82,8 @@ def test_rocksample_search_equivalent():
 
 
 def test_compiled_planner_contract_on_rocksample_7_8_and_tag():
-    from hybridsa.planners.compiled import CompiledMCTS
-    from hybridsa.planners.mcts import MCTSSettings
+    from hybridsa.planners.search.compiled import CompiledMCTS
+    from hybridsa.planners.search.mcts import MCTSSettings
     from tests.contracts import check_planner
 
     for p in (make_rocksample_problem(7, 8), make_tag_problem()):

@@ -1,4 +1,4 @@
-"""Clairvoyant and θ-blind references for a drifting θ (hybridsa/planners/drift_references.py).
+"""Clairvoyant and θ-blind references for a drifting θ (hybridsa/planners/baselines/drift_references.py).
 
 * the clairvoyant root belief is a point at the θ the world last reported; without one it refuses;
 * the θ-blind root belief follows the model's average drift of the actions taken (human actions tire it,
@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from hybridsa.domains.uav_continuous import make_uav_continuous_problem
-from hybridsa.planners.drift_references import DriftReferencePlanner, drift_reference
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.baselines.drift_references import DriftReferencePlanner, drift_reference
+from hybridsa.planners.search.mcts import MCTSSettings
 from hybridsa.runs.episodes import run_episode
 
 P = make_uav_continuous_problem(n_t=5)

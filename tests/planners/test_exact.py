@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 from hybridsa.domains.tiger import LISTEN, ListenTwicePolicy, make_tiger, tiger_prior
-from hybridsa.planners.exact import ExactPlanner, ExactSolver, ExactTooLarge, NotExplicit
-from hybridsa.planners.value_iteration import finite_horizon
+from hybridsa.planners.solvers.exact import ExactPlanner, ExactSolver, ExactTooLarge, NotExplicit
+from hybridsa.planners.solvers.value_iteration import finite_horizon
 
 GAMMA = 0.95
 

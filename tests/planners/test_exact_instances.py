@@ -6,8 +6,8 @@ from hydra import compose, initialize_config_dir
 from hydra.utils import instantiate
 
 from hybridsa.experiments.config import register_configs
-from hybridsa.planners.exact import ExactSolver
-from hybridsa.planners.value_iteration import finite_horizon
+from hybridsa.planners.solvers.exact import ExactSolver
+from hybridsa.planners.solvers.value_iteration import finite_horizon
 from tests.experiments.test_eval_pipeline import CONF
 
 register_configs()

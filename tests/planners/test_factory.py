@@ -6,8 +6,8 @@ import pytest
 
 from hybridsa.domains.tiger import make_tiger_problem
 from hybridsa.models.memo import cached, per_model
-from hybridsa.planners.factory import mcts
-from hybridsa.planners.mcts import MCTSSettings
+from hybridsa.planners.make import mcts
+from hybridsa.planners.search.mcts import MCTSSettings
 
 
 class Unlowered:

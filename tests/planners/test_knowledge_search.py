@@ -15,8 +15,8 @@ from hybridsa.domains.rocksample import BAD, NONE, SAMPLE, SOUTH, RockSample, ma
 from hybridsa.domains.rocksample_knowledge import RockSampleKnowledge
 from hybridsa.domains.tag import make_tag_problem
 from hybridsa.models.knowledge import discount_horizon
-from hybridsa.planners.compiled import CompiledMCTS
-from hybridsa.planners.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.compiled import CompiledMCTS
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 from tests.planners.test_compiled_equivalence import ALPHA, Z_MAX, compare
 
 ENGINES = [MCTS, CompiledMCTS]
@@ -194,7 +194,7 @@ def test_a_perturbed_rule_fails_the_equivalence(compiled_small):
 def test_published_planner_config_builds_both_domains():
     from omegaconf import OmegaConf
 
-    from hybridsa.runs.factory import build_planner
+    from hybridsa.runs.build_planner import build_planner
 
     cfg = OmegaConf.load(CONF / "planner" / "pomcp_published.yaml")
     cfg.factory.backend = "auto"

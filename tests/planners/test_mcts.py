@@ -4,10 +4,10 @@ import pytest
 from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.domains.tiger import LISTEN, OPEN_LEFT, make_tiger, tiger_prior
 from hybridsa.models.mdp import TabularMDP
-from hybridsa.planners.evaluators import PolicyRollout, RandomRollout, ValueTable
-from hybridsa.planners.mcts import MCTS, MCTSSettings
-from hybridsa.planners.plugins import ActionPrior
-from hybridsa.planners.value_iteration import finite_horizon
+from hybridsa.planners.search.evaluators import PolicyRollout, RandomRollout, ValueTable
+from hybridsa.planners.search.mcts import MCTS, MCTSSettings
+from hybridsa.planners.search.plugins import ActionPrior
+from hybridsa.planners.solvers.value_iteration import finite_horizon
 from hybridsa.types import Budget
 from tests.contracts import check_planner
 
@@ -164,7 +164,7 @@ def test_prior_that_needs_the_belief_gets_the_root_belief():
 
 
 def test_plug_ins_outside_the_contract_are_refused_by_name():
-    """The engines call every hook directly (hybridsa/planners/plugins.py): an object that does not subclass the
+    """The engines call every hook directly (hybridsa/planners/search/plugins.py): an object that does not subclass the
     contract is refused at construction, naming the class to subclass, not in the middle of a search."""
 
     class DuckPrior:
@@ -176,16 +176,16 @@ def test_plug_ins_outside_the_contract_are_refused_by_name():
             return 0.0
 
     tiger = make_tiger()
-    with pytest.raises(TypeError, match="DuckPrior must subclass hybridsa.planners.plugins.ActionPrior"):
+    with pytest.raises(TypeError, match="DuckPrior must subclass hybridsa.planners.search.plugins.ActionPrior"):
         MCTS(tiger, max_depth=3, selection="puct", prior=DuckPrior())
-    with pytest.raises(TypeError, match="DuckLeaf must subclass hybridsa.planners.plugins.LeafEvaluator"):
+    with pytest.raises(TypeError, match="DuckLeaf must subclass hybridsa.planners.search.plugins.LeafEvaluator"):
         MCTS(tiger, max_depth=3, evaluator=DuckLeaf())
 
 
 def test_a_subclass_that_changes_evaluate_does_not_inherit_the_compiled_twin():
     """The compiled twin is what a plug-in declares (``lower``): a subclass of ValueTable with its own ``evaluate``
     does not lower as a ValueTable, so backend=auto runs it on the Python engine."""
-    from hybridsa.planners.compiled import can_compile
+    from hybridsa.planners.search.compiled import can_compile
 
     class Shifted(ValueTable):
         def evaluate(self, s, x, depth_left, rng):
@@ -197,7 +197,7 @@ def test_a_subclass_that_changes_evaluate_does_not_inherit_the_compiled_twin():
 
 
 def test_tree_keep_subtree_renumbers_and_drops_the_rest():
-    from hybridsa.planners.tree import Tree
+    from hybridsa.planners.search.tree import Tree
 
     t = Tree()
     r = t.add("s0", (0, 1), (None, None, "s0", None), belief="b0")
@@ -217,7 +217,7 @@ def test_tree_keep_subtree_renumbers_and_drops_the_rest():
 
 @pytest.mark.parametrize("name", ["ucb1", "puct"])
 def test_selection_plugins(name):
-    from hybridsa.planners.selection import SELECTIONS
+    from hybridsa.planners.search.selection import SELECTIONS
 
     select = SELECTIONS[name]
     if name == "ucb1":

@@ -5,7 +5,7 @@ import pytest
 
 from hybridsa.domains import skill_game as sg
 from hybridsa.domains.uav import ALERT, AUTO, HUMAN, TIRED, make_uav, make_uav_problem
-from hybridsa.planners.mdp_baselines import (
+from hybridsa.planners.baselines.mdp_baselines import (
     DeterministicHumanPolicy,
     MixedHumanMDPPolicy,
     StochasticHumanPolicy,
@@ -13,8 +13,8 @@ from hybridsa.planners.mdp_baselines import (
     mixed_human_mdp,
     observable_profile_mdp,
 )
-from hybridsa.planners.policies import PolicyPlanner
-from hybridsa.planners.value_iteration import value_iteration
+from hybridsa.planners.baselines.policies import PolicyPlanner
+from hybridsa.planners.solvers.value_iteration import value_iteration
 from hybridsa.runs.episodes import run_episode
 
 

@@ -16,10 +16,10 @@ from hybridsa.domains.tiger import LISTEN, OPEN_LEFT, OPEN_RIGHT, make_tiger, ma
 from hybridsa.models.mdp import TabularMDP
 from hybridsa.models.pomdp import TabularPOMDP
 from hybridsa.models.sparse_pomdp import SparsePOMDP
-from hybridsa.planners.exact import ExactSolver
-from hybridsa.planners.qmdp import QMDPPlanner, QMDPTooLarge, solve_qmdp
-from hybridsa.planners.value_iteration import finite_horizon, value_iteration
-from hybridsa.runs.factory import build_planner, uses_budget
+from hybridsa.planners.solvers.exact import ExactSolver
+from hybridsa.planners.solvers.qmdp import QMDPPlanner, QMDPTooLarge, solve_qmdp
+from hybridsa.planners.solvers.value_iteration import finite_horizon, value_iteration
+from hybridsa.runs.build_planner import build_planner, uses_budget
 from tests.io.test_cassandra_roundtrip import random_sparse_pomdp
 
 CONF = Path(__file__).resolve().parents[2] / "conf"

@@ -9,7 +9,7 @@ from hybridsa.beliefs.bernstein import BernsteinPoly
 from hybridsa.domains.grid5 import make_grid5_hard_problem, make_grid5_problem
 from hybridsa.models.hppmdp import HPPMDP
 from hybridsa.models.mdp import TabularMDP
-from hybridsa.planners.theta_baselines import (
+from hybridsa.planners.baselines.theta_baselines import (
     ClairvoyantPlanner,
     ThetaBlindPlanner,
     best_blind_stationary,
@@ -141,7 +141,7 @@ def test_grid5_value_of_learning_small_and_hard_variant_large():
 
 
 def test_certainty_equivalent_follows_the_posterior_mean():
-    from hybridsa.planners.theta_baselines import CertaintyEquivalentPlanner
+    from hybridsa.planners.baselines.theta_baselines import CertaintyEquivalentPlanner
 
     p = coin_problem()
     ce = CertaintyEquivalentPlanner(p)

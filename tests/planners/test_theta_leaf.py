@@ -1,4 +1,4 @@
-"""The sampled-θ leaf (hybridsa/planners/theta_leaf.py): interpolation, both engines, and the search it drives."""
+"""The sampled-θ leaf (hybridsa/planners/search/theta_leaf.py): interpolation, both engines, and the search it drives."""
 
 from __future__ import annotations
 
@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from hybridsa.domains.grid5 import make_grid5_problem
-from hybridsa.planners.compiled.evaluators import grid_value
-from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.theta_leaf import grid_interpolate, grid_points, mcts_theta_leaf, theta_grid_values
-from hybridsa.planners.value_iteration import finite_horizon
+from hybridsa.planners.search.compiled.evaluators import grid_value
+from hybridsa.planners.search.mcts import MCTSSettings
+from hybridsa.planners.search.theta_leaf import grid_interpolate, grid_points, mcts_theta_leaf, theta_grid_values
+from hybridsa.planners.solvers.value_iteration import finite_horizon
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3])

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from hybridsa.models.mdp import TabularMDP
-from hybridsa.planners.value_iteration import finite_horizon, value_iteration
+from hybridsa.planners.solvers.value_iteration import finite_horizon, value_iteration
 
 
 def two_state(discount=0.9):

@@ -1,4 +1,4 @@
-"""θ-free value leaves (hybridsa/planners/value_leaf.py): what each table is, and the factory."""
+"""θ-free value leaves (hybridsa/planners/search/value_leaf.py): what each table is, and the factory."""
 
 from __future__ import annotations
 
@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from hybridsa.domains.grid5 import make_grid5_hard_problem
-from hybridsa.planners.evaluators import ValueTable
-from hybridsa.planners.mcts import MCTSSettings
-from hybridsa.planners.value_iteration import value_iteration
-from hybridsa.planners.value_leaf import mcts_value_leaf, theta_free_values
+from hybridsa.planners.search.evaluators import ValueTable
+from hybridsa.planners.search.mcts import MCTSSettings
+from hybridsa.planners.search.value_leaf import mcts_value_leaf, theta_free_values
+from hybridsa.planners.solvers.value_iteration import value_iteration
 
 
 @pytest.fixture(scope="module")

@@ -4,8 +4,8 @@ import pytest
 from hybridsa.beliefs.bernstein import BernsteinPoly
 from hybridsa.domains.navigation import make_navigation_problem
 from hybridsa.models.multirobot import JointSAModel, RobotSA
-from hybridsa.planners.policies import PolicyPlanner
-from hybridsa.planners.whittle import WhittlePolicy, whittle_indices
+from hybridsa.planners.baselines.policies import PolicyPlanner
+from hybridsa.planners.baselines.whittle import WhittlePolicy, whittle_indices
 
 
 def one_task(p_robot, h0, h1, reward=1.0, help_cost=0.0):

@@ -7,7 +7,7 @@ import tracemalloc
 import numpy as np
 
 from hybridsa.domains.tiger import make_tiger, tiger_prior
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
 from hybridsa.types import Budget
 
 
@@ -39,7 +39,7 @@ def test_time_budget_stops_the_search():
 
 SCRIPT = """
 from hybridsa.domains.tiger import make_tiger, tiger_prior
-from hybridsa.planners.mcts import MCTS
+from hybridsa.planners.search.mcts import MCTS
 t = make_tiger(); r = MCTS(t, max_depth=8, exploration=30, seed=7).plan(0, tiger_prior(t), 3000)
 print(r.action, list(r.visits), [round(float(q), 12) for q in r.q_values])
 """

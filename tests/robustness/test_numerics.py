@@ -11,8 +11,8 @@ from hybridsa.beliefs.categorical import CategoricalBelief
 from hybridsa.beliefs.polynomial import PolynomialBelief
 from hybridsa.domains.tiger import LISTEN, make_tiger
 from hybridsa.models.mdp import TabularMDP
-from hybridsa.planners.mcts import MCTS
-from hybridsa.planners.value_iteration import value_iteration
+from hybridsa.planners.search.mcts import MCTS
+from hybridsa.planners.solvers.value_iteration import value_iteration
 from hybridsa.runs.episodes import run_episode
 from hybridsa.types import ImpossibleObservation, Problem
 
