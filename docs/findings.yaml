@@ -32,18 +32,18 @@ rule: >-
 # episodes are not in the repository; why). The table's "data" column says which rows rest on transcribed files.
 sources:
   derived:
-    docs/ch7/seed_budget_nav/pooled.json: >-
-      python benchmarks/chapters/ch7_pooled.py docs/ch7/seed_budget_nav --by-theta --json docs/ch7/seed_budget_nav/pooled.json,
+    results/ch7/seed_budget_nav/pooled.json: >-
+      python benchmarks/chapters/ch7_pooled.py results/ch7/seed_budget_nav --by-theta --json results/ch7/seed_budget_nav/pooled.json,
       from the committed episodes.csv beside it
   transcribed:
-    docs/ch4/ch4_findings.json: F1's 2000-run intervals, F3 at 25/50 %, F4 at 25–75 % and F5, copied from docs/ch4.md's tables; their runs' episodes were not committed
-    docs/ch4/ch4_uav_fig2_1e4_summary.json: the summary of the 2000-run Fig. 2 run at 10⁴ simulations; its episodes were not committed
-    docs/ch6/findings.md: Fig. 3a–c's paired intervals (a markdown table); their runs' episodes were not committed
-    docs/ch6/summary.json: the summary of the main Ch.6 run; its episodes were not committed
-    docs/ch6/budget_check.json: a later run's budget check at n_t = 3, quoted as reported; not re-measured, episodes not committed
-    docs/ch7/ch7_findings.json: F11's α sweep, F12's three regimes and F13, copied from docs/ch7.md's tables; their runs' episodes were not committed
-    docs/learned/guided_vs_pure.json: F14's and F16's paired differences as reported; episodes not kept, n not recorded for Tiger, seq_2x3 and the UAV
-    docs/learned/hundredth/points.json: collected from docs/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
+    results/ch4/ch4_findings.json: F1's 2000-run intervals, F3 at 25/50 %, F4 at 25–75 % and F5, copied from docs/ch4.md's tables; their runs' episodes were not committed
+    results/ch4/ch4_uav_fig2_1e4_summary.json: the summary of the 2000-run Fig. 2 run at 10⁴ simulations; its episodes were not committed
+    results/ch6/findings.md: Fig. 3a–c's paired intervals (a markdown table); their runs' episodes were not committed
+    results/ch6/summary.json: the summary of the main Ch.6 run; its episodes were not committed
+    results/ch6/budget_check.json: a later run's budget check at n_t = 3, quoted as reported; not re-measured, episodes not committed
+    results/ch7/ch7_findings.json: F11's α sweep, F12's three regimes and F13, copied from docs/ch7.md's tables; their runs' episodes were not committed
+    results/learned/guided_vs_pure.json: F14's and F16's paired differences as reported; episodes not kept, n not recorded for Tiger, seq_2x3 and the UAV
+    results/learned/hundredth/points.json: collected from results/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
 
 rows:
   - id: ch4_fig2
@@ -58,10 +58,10 @@ rows:
     values:
       gap: {json: benchmarks/results/ch4_fig2_gap.json, key: saving_points}
       gnf: {json: benchmarks/results/ch4_fig2_gap_by_nf.json, key: points}
-      det: {json: docs/ch4/ch4_findings.json, key: fig2_1e4.vs_det}
-      stoch: {json: docs/ch4/ch4_findings.json, key: fig2_1e4.vs_stoch}
-      so3: {json: docs/ch4/ch4_uav_fig2_1e4_summary.json, list: rows, where: {planner: sosas_pomcp, setting: {n_f_d: 3}}, field: mean}
-      det3: {json: docs/ch4/ch4_uav_fig2_1e4_summary.json, list: rows, where: {planner: det_human_mdp, setting: {n_f_d: 3}}, field: mean}
+      det: {json: results/ch4/ch4_findings.json, key: fig2_1e4.vs_det}
+      stoch: {json: results/ch4/ch4_findings.json, key: fig2_1e4.vs_stoch}
+      so3: {json: results/ch4/ch4_uav_fig2_1e4_summary.json, list: rows, where: {planner: sosas_pomcp, setting: {n_f_d: 3}}, field: mean}
+      det3: {json: results/ch4/ch4_uav_fig2_1e4_summary.json, list: rows, where: {planner: det_human_mdp, setting: {n_f_d: 3}}, field: mean}
       b1: {json: benchmarks/results/ch4_optimality_bound.json, where: {n_f: 1}, field: max_saving_vs_det}
       b2: {json: benchmarks/results/ch4_optimality_bound.json, where: {n_f: 2}, field: max_saving_vs_det}
     ours: >-
@@ -90,17 +90,17 @@ rows:
     command: >-
       python eval/evaluate.py experiment=ch4_uav_fig3 'experiment.sweep={domain.factory.n_f_d:[1,2,3],domain.factory.n_f_m:[7]}'
       hydra.run.dir=RUN && python -m hybridsa.experiments.paired RUN sosas_pomcp@n_f_m=7 det_human_mdp@n_f_m=7 --x n_f_d
-      (and n_f_d 4, 5, 6); at 30×: the command in docs/ch4/uav_fig3_3e4/README.md
+      (and n_f_d 4, 5, 6); at 30×: the command in results/ch4/uav_fig3_3e4/README.md
     values:
       f3:
         concat:
-          - {episodes: docs/ch4/uav_fig3_nfd123/episodes.csv, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
-          - {episodes: docs/ch4/uav_fig3_nfd456/episodes.csv, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
-      d7: {episodes: docs/ch4/uav_fig3_nfd123/episodes.csv, mean: det_human_mdp@n_f_d=1}
-      s7: {episodes: docs/ch4/uav_fig3_nfd123/episodes.csv, mean: sosas_pomcp@n_f_d=1}
-      sc: {json: docs/ch4/ch4_findings.json, key: fig3.n_f_d_1.sosas_correct_petrol}
-      f30: {episodes: docs/ch4/uav_fig3_3e4/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d, x_in: [1, 2, 3, 4, 5, 6]}
-      f30all: {episodes: docs/ch4/uav_fig3_3e4/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
+          - {episodes: results/ch4/uav_fig3_nfd123/episodes.csv, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
+          - {episodes: results/ch4/uav_fig3_nfd456/episodes.csv, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
+      d7: {episodes: results/ch4/uav_fig3_nfd123/episodes.csv, mean: det_human_mdp@n_f_d=1}
+      s7: {episodes: results/ch4/uav_fig3_nfd123/episodes.csv, mean: sosas_pomcp@n_f_d=1}
+      sc: {json: results/ch4/ch4_findings.json, key: fig3.n_f_d_1.sosas_correct_petrol}
+      f30: {episodes: results/ch4/uav_fig3_3e4/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d, x_in: [1, 2, 3, 4, 5, 6]}
+      f30all: {episodes: results/ch4/uav_fig3_3e4/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
     ours: >-
       200 paired runs per point, 10³ simulations; petrol saved by SO-SAS(7) over det(7), by n_f^d: {f3:+.1f}.
       At n_f^d = 1: det(7) {d7:.1f}, SO-SAS(7) {s7:.1f}, SO-SAS with the correct model −{sc:.1f}.
@@ -116,13 +116,13 @@ rows:
     seed: "Skill game Fig. 4 (p_m = p_d): SO-SAS beats the MDP at p_d = 25, 50, 75 % and matches it at 0 and 100 %"
     command: >-
       python eval/evaluate.py experiment=ch4_skill_fig4 hydra.run.dir=RUN (25, 50 %); p_d = 75 and 0/100: the
-      commands in docs/ch4/skill_fig4_75/README.md and docs/ch4/skill_fig5_extremes/README.md
+      commands in results/ch4/skill_fig4_75/README.md and results/ch4/skill_fig5_extremes/README.md
     values:
       b:
         concat:
-          - {json: docs/ch4/ch4_findings.json, key: skill_fig4.better_at_25_50}
-          - {episodes: docs/ch4/skill_fig4_75/episodes.csv, paired: [sosas_pomcp, mdp], by: p_d}
-      e: {episodes: docs/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=same, mdp@p_m=same], by: p_d}
+          - {json: results/ch4/ch4_findings.json, key: skill_fig4.better_at_25_50}
+          - {episodes: results/ch4/skill_fig4_75/episodes.csv, paired: [sosas_pomcp, mdp], by: p_d}
+      e: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=same, mdp@p_m=same], by: p_d}
     ours: >-
       **Simulated stand-in**, 300 games, 10³ simulations; paired SO-SAS − MDP pigs hit: 25 % {b[25]},
       50 % {b[50]}, 75 % {b[75]}; 0 % {e[0]:.3f}, 100 % {e[100]}
@@ -137,13 +137,13 @@ rows:
     seed: "Skill game Fig. 5 (p_m = 50 %): SO-SAS beats the MDP for every p_d and matches SO-SAS with p_m = p_d"
     command: >-
       python eval/evaluate.py experiment=ch4_skill_fig5 hydra.run.dir=RUN (25–75 %); 0/100 %: the commands in
-      docs/ch4/skill_fig5_extremes/README.md
+      results/ch4/skill_fig5_extremes/README.md
     values:
       b:
         concat:
-          - {json: docs/ch4/ch4_findings.json, key: skill_fig5.sosas50_minus_mdp50}
-          - {episodes: docs/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, mdp@p_m=50], by: p_d}
-      e: {episodes: docs/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, sosas_pomcp@p_m=same], by: p_d}
+          - {json: results/ch4/ch4_findings.json, key: skill_fig5.sosas50_minus_mdp50}
+          - {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, mdp@p_m=50], by: p_d}
+      e: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, sosas_pomcp@p_m=same], by: p_d}
     ours: >-
       **Simulated stand-in**, 300 games; paired SO-SAS(50) − MDP(50): {b}. SO-SAS(50) − SO-SAS(p_d):
       0 % {e[0]}, 100 % {e[100]}: the wrong prior costs a shot at the extremes
@@ -158,8 +158,8 @@ rows:
     seed: "POMCP optimality gap (truncated UAV, exact solver)"
     command: python eval/evaluate.py experiment=regret_uav_h12 hydra.run.dir=RUN
     values:
-      v: {json: docs/ch4/ch4_findings.json, key: regret_uav_h12.V_star}
-      r: {json: docs/ch4/ch4_findings.json, key: regret_uav_h12.regret}
+      v: {json: results/ch4/ch4_findings.json, key: regret_uav_h12.V_star}
+      r: {json: results/ch4/ch4_findings.json, key: regret_uav_h12.regret}
     ours: "V* = {v:.2f}; regret of POMCP {r[10]:.1f} at 10 simulations, {r[10000]:.1f} at 10⁴ (50 episodes)"
     verdict: {label: new, text: "beyond the seed; every regret interval contains 0"}
 
@@ -169,25 +169,25 @@ rows:
     command: >-
       python eval/evaluate.py experiment=ch5_seagrid_strait_leaves planner.budget=B eval.episodes=100
       eval.workers=2 hydra.run.dir=RUN && python eval/ch5_report.py field RUN (B = 0.05, 0.2; and
-      experiment=ch5_grid5_hard_leaves); the long budgets: docs/ch5/compiled_150/README.md;
+      experiment=ch5_grid5_hard_leaves); the long budgets: results/ch5/compiled_150/README.md;
       python benchmarks/chapters/ch5_seed_budgets.py
     values:
-      s1g: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
-      s1p: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
-      s2g: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
-      s2p: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
-      g1g: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
-      g1p: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
-      s1h: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
-      s1q: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
-      s2h: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
-      s2q: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
-      s2f: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: failed}
-      s2c: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2}
-      s2b: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: theta_blind}
-      s2k: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: clairvoyant}
-      tg: {episodes: docs/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_g_seed_M*"]}
-      tp: {episodes: docs/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_pf_seed_M*"]}
+      s1g: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
+      s1p: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      s2g: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
+      s2p: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      g1g: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
+      g1p: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      s1h: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
+      s1q: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
+      s2h: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
+      s2q: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
+      s2f: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: failed}
+      s2c: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2}
+      s2b: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: theta_blind}
+      s2k: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: clairvoyant}
+      tg: {episodes: results/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_g_seed_M*"]}
+      tp: {episodes: results/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_pf_seed_M*"]}
       seedb: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: seagrid_strait, budget_s: 0.2}, field: seed_sims_per_decision_at_python_rate}
       seedg: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 0.05}, field: seed_sims_per_decision_at_python_rate}
     ours: >-
@@ -225,14 +225,14 @@ rows:
     values:
       vs: {json: benchmarks/results/ch5_value_of_learning.json, key: seagrid_strait.value_of_learning.blind_stationary.ratio}
       vg: {json: benchmarks/results/ch5_value_of_learning.json, key: grid5_hard.value_of_learning.blind_stationary.ratio}
-      gh: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: hp2}
-      gc: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: clairvoyant}
-      gb: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: theta_blind_best}
-      glearn: {episodes: docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, theta_blind_best]}
-      slearn: {episodes: docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
-      slearn2: {episodes: docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
-      wlearn: {episodes: docs/ch5/ch5_weather_episodes.csv.gz, paired: [hp2, theta_blind_best]}
-      alearn: {episodes: docs/ch5/ch5_sa_simplex_episodes.csv.gz, paired: [hp2, theta_blind_best]}
+      gh: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: hp2}
+      gc: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: clairvoyant}
+      gb: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: theta_blind_best}
+      glearn: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, theta_blind_best]}
+      slearn: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
+      slearn2: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
+      wlearn: {episodes: results/ch5/ch5_weather_episodes.csv.gz, paired: [hp2, theta_blind_best]}
+      alearn: {episodes: results/ch5/ch5_sa_simplex_episodes.csv.gz, paired: [hp2, theta_blind_best]}
     ours: >-
       Value of learning θ (best θ-blind − clairvoyant cost, over the clairvoyant cost; exact, 200 prior draws):
       SeaGrid strait {vs:.1%}, Grid5-hard {vg:.1%}. θ-blind cost − HP² cost, 100 paired runs: Grid5-hard
@@ -248,7 +248,7 @@ rows:
       python eval/evaluate.py experiment=ch5_lincomb_41 hydra.run.dir=RUN && python eval/ch5_report.py field RUN;
       python benchmarks/chapters/ch5_lincomb_41.py
     values:
-      d: {episodes: docs/ch5/ch5_lincomb_41_episodes.csv.gz, paired: [hp2, sosas], by: robot_cost}
+      d: {episodes: results/ch5/ch5_lincomb_41_episodes.csv.gz, paired: [hp2, sosas], by: robot_cost}
       col: {json: benchmarks/results/ch5_lincomb_41.json, list: collapse, where: {n: 100}, field: sosas_P_collapsed}
       mean: {json: benchmarks/results/ch5_lincomb_41.json, list: collapse, where: {n: 100}, field: simplex_E_mean_theta1}
     ours: >-
@@ -280,22 +280,22 @@ rows:
       python eval/evaluate.py experiment=ch6_uav eval.episodes=250 planner.budget=500 eval.workers=2 hydra.run.dir=RUN
       && python eval/ch6_figures.py RUN
     values:
-      a1: {md: docs/ch6/findings.md, where: {0: a, 1: "^low n_t"}, x: 2, interval: 3, n: 4}
-      a2: {md: docs/ch6/findings.md, where: {0: a, 1: "^higher n_t"}, x: 2, interval: 3, n: 4}
-      b1: {md: docs/ch6/findings.md, where: {0: b, 1: "^n_t = 2, 3"}, x: 2, interval: 3, n: 4}
-      b2: {md: docs/ch6/findings.md, where: {0: b, 1: "^n_t > 3"}, x: 2, interval: 3, n: 4}
-      c1: {md: docs/ch6/findings.md, where: {0: c, 1: "^n_t < 5"}, x: 2, interval: 3, n: 4}
-      c2: {md: docs/ch6/findings.md, where: {0: c, 1: "^n_t > 5"}, x: 2, interval: 3, n: 4}
-      scale: {json: docs/ch6/summary.json, list: rows, where: {planner: cont_momdp_n2, setting: {n_t: 5}}, field: mean}
-      nt3: {json: docs/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: mean}
-      nt3lo: {json: docs/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: ci95_low}
-      nt3hi: {json: docs/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: ci95_high}
-      n23: {json: docs/ch6/summary.json, list: rows, where: {planner: cont_momdp_n2, setting: {n_t: 3}}, field: mean}
-      bc: {episodes: docs/ch6/budget_curve/episodes_a.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
-      bc2: {episodes: docs/ch6/budget_curve/episodes_b.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
-      bc3: {episodes: docs/ch6/budget_curve/episodes_c.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
-      k500: {json: docs/ch6/budget_check.json, key: trials_500.mean}
-      k5000: {json: docs/ch6/budget_check.json, key: trials_5000.mean}
+      a1: {md: results/ch6/findings.md, where: {0: a, 1: "^low n_t"}, x: 2, interval: 3, n: 4}
+      a2: {md: results/ch6/findings.md, where: {0: a, 1: "^higher n_t"}, x: 2, interval: 3, n: 4}
+      b1: {md: results/ch6/findings.md, where: {0: b, 1: "^n_t = 2, 3"}, x: 2, interval: 3, n: 4}
+      b2: {md: results/ch6/findings.md, where: {0: b, 1: "^n_t > 3"}, x: 2, interval: 3, n: 4}
+      c1: {md: results/ch6/findings.md, where: {0: c, 1: "^n_t < 5"}, x: 2, interval: 3, n: 4}
+      c2: {md: results/ch6/findings.md, where: {0: c, 1: "^n_t > 5"}, x: 2, interval: 3, n: 4}
+      scale: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_n2, setting: {n_t: 5}}, field: mean}
+      nt3: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: mean}
+      nt3lo: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: ci95_low}
+      nt3hi: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: ci95_high}
+      n23: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_n2, setting: {n_t: 3}}, field: mean}
+      bc: {episodes: results/ch6/budget_curve/episodes_a.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
+      bc2: {episodes: results/ch6/budget_curve/episodes_b.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
+      bc3: {episodes: results/ch6/budget_curve/episodes_c.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
+      k500: {json: results/ch6/budget_check.json, key: trials_500.mean}
+      k5000: {json: results/ch6/budget_check.json, key: trials_5000.mean}
     ours: >-
       250 paired runs per point, 500 trials (seed 200,000); paired A − B by n_t: (a) low n_t {a1:.1f}; higher n_t
       {a2:.1f}. (b) n_t = 2, 3 {b1:.1f}; n_t > 3 {b2:.1f}. (c) n_t < 5 {c1:.1f}; n_t > 5 {c2:.1f}. At n_t = 3 the correct model scores {nt3:.1f}
@@ -321,16 +321,16 @@ rows:
     seed: "bidding matches the joint HPP-MDP at α ∈ [0.4, 0.6]"
     command: python eval/evaluate.py experiment=ch7_seq_alpha hydra.run.dir=RUN
     values:
-      b4: {json: docs/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.4"]}
-      b5: {json: docs/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.5"]}
-      b6: {json: docs/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.6"]}
-      hw: {json: docs/ch7/ch7_findings.json, key: seq_alpha.bidding_ci_half_width}
-      jl: {json: docs/ch7/ch7_findings.json, key: seq_alpha.joint_low}
-      jh: {json: docs/ch7/ch7_findings.json, key: seq_alpha.joint_high}
-      d: {json: docs/ch7/ch7_findings.json, key: seq_alpha.bidding_minus_joint}
-      ds: {episodes: docs/ch7/seed_budget/episodes.csv.gz, paired: [bidding, joint_bamcp]}
-      bs: {episodes: docs/ch7/seed_budget/episodes.csv.gz, mean: bidding}
-      js: {episodes: docs/ch7/seed_budget/episodes.csv.gz, mean: joint_bamcp}
+      b4: {json: results/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.4"]}
+      b5: {json: results/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.5"]}
+      b6: {json: results/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.6"]}
+      hw: {json: results/ch7/ch7_findings.json, key: seq_alpha.bidding_ci_half_width}
+      jl: {json: results/ch7/ch7_findings.json, key: seq_alpha.joint_low}
+      jh: {json: results/ch7/ch7_findings.json, key: seq_alpha.joint_high}
+      d: {json: results/ch7/ch7_findings.json, key: seq_alpha.bidding_minus_joint}
+      ds: {episodes: results/ch7/seed_budget/episodes.csv.gz, paired: [bidding, joint_bamcp]}
+      bs: {episodes: results/ch7/seed_budget/episodes.csv.gz, mean: bidding}
+      js: {episodes: results/ch7/seed_budget/episodes.csv.gz, mean: joint_bamcp}
     ours: >-
       60 episodes per point, 0.02 s per decision: bidding {b4:.3f} / {b5:.3f} / {b6:.3f} at α = 0.4 / 0.5 / 0.6 (± {hw:.2f}), the joint model
       {jl:.2f}–{jh:.2f}. The joint model, which should be at least as good as bidding when searched enough, is
@@ -351,15 +351,15 @@ rows:
       'experiment.sweep={domain.factory.map_seed:[0,1,...,99]}' hydra.run.dir=RUN && python benchmarks/chapters/ch7_pooled.py RUN
       (and ch7_nav_fixed_hard, ch7_nav_fixed)
     values:
-      r: {json: docs/ch7/ch7_findings.json, key: nav_fixed.regimes}
-      wb: {json: docs/ch7/ch7_findings.json, key: nav_fixed.wide_bidding}
-      wd: {json: docs/ch7/ch7_findings.json, key: nav_fixed.wide_dahiya}
-      sb: {json: docs/ch7/ch7_findings.json, key: nav_fixed.seed_bidding}
-      sd: {json: docs/ch7/ch7_findings.json, key: nav_fixed.seed_dahiya}
-      sg: {json: docs/ch7/ch7_findings.json, key: nav_fixed.seed_gap}
-      nb: {json: docs/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: bidding}, field: mean}
-      nd: {json: docs/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: dahiya_whittle}, field: mean}
-      ns: {json: docs/ch7/seed_budget_nav/pooled.json, key: points}
+      r: {json: results/ch7/ch7_findings.json, key: nav_fixed.regimes}
+      wb: {json: results/ch7/ch7_findings.json, key: nav_fixed.wide_bidding}
+      wd: {json: results/ch7/ch7_findings.json, key: nav_fixed.wide_dahiya}
+      sb: {json: results/ch7/ch7_findings.json, key: nav_fixed.seed_bidding}
+      sd: {json: results/ch7/ch7_findings.json, key: nav_fixed.seed_dahiya}
+      sg: {json: results/ch7/ch7_findings.json, key: nav_fixed.seed_gap}
+      nb: {json: results/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: bidding}, field: mean}
+      nd: {json: results/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: dahiya_whittle}, field: mean}
+      ns: {json: results/ch7/seed_budget_nav/pooled.json, key: points}
     ours: >-
       paired bidding − Dahiya per robot in three human-range regimes (the seed gives none): near the prior mean
       (`nav_fixed`) {r[nav_fixed]}; human in [0.3, 1], weak robots (`_hard`) {r[nav_fixed_hard]}; human in [0.1, 1],
@@ -381,9 +381,9 @@ rows:
       'experiment.sweep={domain.factory.num_robots:[2,3,4,5,6,7,8],domain.factory.map_seed:[0,...,14]}' (maps 15–29,
       30–44 likewise; episodes.csv concatenated) && python benchmarks/chapters/ch7_pooled.py RUN
     values:
-      w: {json: docs/ch7/ch7_findings.json, key: nav_grid.wide_45_maps}
-      h: {json: docs/ch7/ch7_findings.json, key: nav_grid.hard}
-      g: {json: docs/ch7/ch7_findings.json, key: nav_grid.default_6_maps}
+      w: {json: results/ch7/ch7_findings.json, key: nav_grid.wide_45_maps}
+      h: {json: results/ch7/ch7_findings.json, key: nav_grid.hard}
+      g: {json: results/ch7/ch7_findings.json, key: nav_grid.default_6_maps}
     ours: >-
       wide ranges (`nav_grid_wide`), 45 maps × 4, paired per robot: {w:+.1f}. Hard ranges, 6 maps × 2:
       {h.min:+.1f} … {h.max:+.1f}, every interval contains 0 (not listed); default `nav_grid` (before the θ fix):
@@ -402,10 +402,10 @@ rows:
       domain=DOMAIN checkpoint=TRAIN/checkpoint.pt eval.episodes=500 hydra.run.dir=RUN && python -m
       hybridsa.experiments.paired RUN GUIDED@budget=100 POMCP@budget=1000 (raw paired episodes not committed)
     values:
-      d: {json: docs/learned/guided_vs_pure.json, key: tenth_of_the_simulations}
-      vt: {json: docs/learned/guided_vs_pure.json, key: v_star.tiger}
-      vs: {json: docs/learned/guided_vs_pure.json, key: v_star.seq_2x3}
-      vu: {json: docs/learned/guided_vs_pure.json, key: v_star.uav_h12}
+      d: {json: results/learned/guided_vs_pure.json, key: tenth_of_the_simulations}
+      vt: {json: results/learned/guided_vs_pure.json, key: v_star.tiger}
+      vs: {json: results/learned/guided_vs_pure.json, key: v_star.seq_2x3}
+      vu: {json: results/learned/guided_vs_pure.json, key: v_star.uav_h12}
     ours: >-
       paired guided − pure (UAV-h12: 100 vs 1000 simulations, 500 runs): {d:+.3g}. Margins: 2 % of |V*|
       (|V*|: Tiger {vt.abs:.2f}, seq_2x3 {vs.abs:.3f}, truncated UAV {vu.abs:.2f}, used for both UAVs). On Tiger guided search is
@@ -426,21 +426,21 @@ rows:
     chapter: "learned ([docs](docs/learned/hundredth_beliefs.md))"
     seed: "(beyond the seed) guided search at 1/100 of the simulations is no worse than pure search by more than 2 %, and beats it at equal wall time"
     command: >-
-      python eval/evaluate.py experiment=hundredth_DOMAIN checkpoint=docs/learned/hundredth/DOMAIN_net.pt
-      hydra.run.dir=RUN && python -m hybridsa.experiments.hundredth --domain DOMAIN --out docs/learned/hundredth --arm ... &&
+      python eval/evaluate.py experiment=hundredth_DOMAIN checkpoint=results/learned/hundredth/DOMAIN_net.pt
+      hydra.run.dir=RUN && python -m hybridsa.experiments.hundredth --domain DOMAIN --out results/learned/hundredth --arm ... &&
       python -m hybridsa.experiments.hundredth_points (uav_h12 and Tag: docs/learned/hundredth.md)
     values:
-      h: {json: docs/learned/hundredth/points.json, key: hundredth}
-      e: {json: docs/learned/hundredth/points.json, key: equal_time}
-      r: {json: docs/learned/hundredth/points.json, key: headroom}
-      m4: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.4 uav_h12"]}
-      mt: {json: docs/learned/hundredth/points.json, key: [margins, "Tag"]}
-      m5: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.5 sa_simplex"]}
-      m7: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.7 seq_3x10"]}
-      m6: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous"]}
-      m6b: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_ba"]}
-      m6w: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_wide"]}
-      m66: {json: docs/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_wide6"]}
+      h: {json: results/learned/hundredth/points.json, key: hundredth}
+      e: {json: results/learned/hundredth/points.json, key: equal_time}
+      r: {json: results/learned/hundredth/points.json, key: headroom}
+      m4: {json: results/learned/hundredth/points.json, key: [margins, "Ch.4 uav_h12"]}
+      mt: {json: results/learned/hundredth/points.json, key: [margins, "Tag"]}
+      m5: {json: results/learned/hundredth/points.json, key: [margins, "Ch.5 sa_simplex"]}
+      m7: {json: results/learned/hundredth/points.json, key: [margins, "Ch.7 seq_3x10"]}
+      m6: {json: results/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous"]}
+      m6b: {json: results/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_ba"]}
+      m6w: {json: results/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_wide"]}
+      m66: {json: results/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_wide6"]}
     ours: >-
       500 paired runs per point, 2000 on fresh seeds for seq_3x10 (both parts), for sa_simplex and
       uav_continuous_wide at equal time, for uav_continuous_ba at 1/100 and for uav_continuous_wide6 at 1/100, 6000
@@ -476,7 +476,7 @@ rows:
       python eval/evaluate.py experiment=guided_vs_pure_time domain=DOMAIN checkpoint=CKPT
       hydra.run.dir=RUN && python -m hybridsa.experiments.paired RUN GUIDED@budget=T POMCP@budget=T (raw paired episodes not committed)
     values:
-      d: {json: docs/learned/guided_vs_pure.json, key: equal_wall_time}
+      d: {json: results/learned/guided_vs_pure.json, key: equal_wall_time}
     ours: "paired guided − pure: {d:+.3g} (UAV-h12 at 5 ms: tied, both reach V*; Tiger: reported as better, no numbers kept)"
     verdict:
       findings:

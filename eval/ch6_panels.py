@@ -102,7 +102,7 @@ def paired_differences(rows: list[dict], a: str, b: str) -> dict[float, tuple[fl
 
 
 # The equivalence margin of the "perform similarly" claims: 2 % of the 363.1 petrol the n_m = 2 policy scores
-# (docs/ch6/summary.json, n_t = 5), a difference nobody would call a different mission.  Fixed in petrol so it
+# (results/ch6/summary.json, n_t = 5), a difference nobody would call a different mission.  Fixed in petrol so it
 # does not move with the data it judges.
 EQUIVALENCE_MARGIN = 7.26
 

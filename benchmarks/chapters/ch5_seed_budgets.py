@@ -32,12 +32,12 @@ SEED = {"seagrid_strait": (90.0, "SeaGrid, Table 1", "seagrid_strait"), "grid5_h
 #: field -> {budget in seconds: committed episodes of that budget's run}
 RUNS = {
     "seagrid_strait": {
-        0.05: "docs/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz",
-        0.2: "docs/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz",
+        0.05: "results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz",
+        0.2: "results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz",
     },
     "grid5_hard": {
-        0.05: "docs/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz",
-        0.2: "docs/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz",
+        0.05: "results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz",
+        0.2: "results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz",
     },
 }
 

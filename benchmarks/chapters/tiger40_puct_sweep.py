@@ -8,7 +8,7 @@ This sweeps c and prior_mix on one set of seeds (``--seed-base``, the choice) an
 default on fresh seeds (``--confirm-base``), with the head, pure POMCP at 100 (the headroom) and the exact policy.
 
     python benchmarks/chapters/tiger40_puct_sweep.py --seed-base 2 --confirm-base 3 --episodes 500
-    # -> docs/learned/tiger40_depth/puct_sweep.csv.gz (every episode: stage, exploration, prior_mix, planner, seed,
+    # -> results/learned/tiger40_depth/puct_sweep.csv.gz (every episode: stage, exploration, prior_mix, planner, seed,
     #    return) and the printed choice, paired intervals and the non-inferiority test (margin 2 % of the headroom)
 """
 
@@ -30,7 +30,7 @@ from hybridsa.experiments.run import episode_row
 from hybridsa.experiments.smoke import compose_experiment
 from hybridsa.runs.seeds import eval_episode_seed
 
-OUT = REPO_ROOT / "docs" / "learned" / "tiger40_depth" / "puct_sweep.csv.gz"
+OUT = REPO_ROOT / "results" / "learned" / "tiger40_depth" / "puct_sweep.csv.gz"
 EXPLORATION = (20.0, 50.0, 100.0, 200.0, 400.0)
 PRIOR_MIX = (0.1, 0.0)
 DEFAULT = (20.0, 0.1)  # conf/planner/pomcp_guided.yaml
@@ -40,7 +40,7 @@ MARGIN_SHARE = 0.02  # of the headroom: pure POMCP@100's regret
 def run(seeds: list[int], c: float | None, mix: float | None, baselines: bool) -> dict[str, list[float]]:
     """``{planner: [return per seed]}``: guided search at 100 simulations, depth 40, with exploration ``c`` and
     ``prior_mix`` (None: no guided row), and with ``baselines`` the exact policy, the head and pure POMCP@100."""
-    overrides = ["domain.factory.max_steps=40", "checkpoint=docs/learned/tiger40_pi_net.pt", "planner.budget=[100]"]
+    overrides = ["domain.factory.max_steps=40", "checkpoint=results/learned/tiger40_pi_net.pt", "planner.budget=[100]"]
     overrides += ["planner.settings.max_depth=40"]
     if c is not None:
         overrides += [f"planner.settings.exploration={c}", f"planner.factory.prior_mix={mix}"]

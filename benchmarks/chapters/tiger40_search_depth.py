@@ -3,17 +3,17 @@
 The search depth is ``max_depth = min(settings.max_depth, steps left in the episode)``.  Before the fix of the
 guided leaf's steps to go, the leaf asked the value head with ``max_depth - depth`` steps to go: with
 ``guided_vs_pure``'s ``max_depth = 10`` on a 40-decision episode the head was asked about a 10-step horizon while
-40 steps remained (docs/learned/tiger40_depth/episodes.csv.gz, seeds 0-499, was measured so).  Now it is asked with
+40 steps remained (results/learned/tiger40_depth/episodes.csv.gz, seeds 0-499, was measured so).  Now it is asked with
 the steps left in the episode after the leaf, ``steps_left - depth`` (Guide.start_search; the compiled kernel's
-offset in guided_leaf.py).  This runs the same net (docs/learned/tiger40_pi_net.pt) in guided search at
+offset in guided_leaf.py).  This runs the same net (results/learned/tiger40_pi_net.pt) in guided search at
 ``max_depth`` 10 and 40 on the same worlds, with the policy head alone (net_greedy), pure POMCP at 100 simulations
 (its headroom) and the exact policy, and prints the paired regrets and a non-inferiority test of guided search
 against the head (margin: 2 % of the headroom, the regret of pure POMCP at 100 simulations).
 
     python benchmarks/chapters/tiger40_search_depth.py --episodes 500
-    # -> docs/learned/tiger40_depth/episodes.csv.gz (every episode: max_depth, planner, seed, return)
+    # -> results/learned/tiger40_depth/episodes.csv.gz (every episode: max_depth, planner, seed, return)
     python benchmarks/chapters/tiger40_search_depth.py --episodes 500 --seed-base 1
-    # fresh worlds, seeds 1,000,000 + i (eval_episode_seed) -> docs/learned/tiger40_depth/episodes_fresh.csv.gz
+    # fresh worlds, seeds 1,000,000 + i (eval_episode_seed) -> results/learned/tiger40_depth/episodes_fresh.csv.gz
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ from hybridsa.experiments.run import episode_row
 from hybridsa.experiments.smoke import compose_experiment
 from hybridsa.runs.seeds import eval_episode_seed
 
-OUT_DIR = REPO_ROOT / "docs" / "learned" / "tiger40_depth"
+OUT_DIR = REPO_ROOT / "results" / "learned" / "tiger40_depth"
 OUT = OUT_DIR / "episodes.csv.gz"  # seed base 0 (seeds 0 .. n - 1)
 OUT_FRESH = OUT_DIR / "episodes_fresh.csv.gz"  # any other seed base
 DEPTHS = (10, 40)
@@ -48,7 +48,7 @@ def returns(depth: int, seeds: list[int], baselines: bool) -> dict[str, tuple[in
     and with ``baselines`` the exact policy, the policy head alone and pure POMCP at 100 simulations."""
     overrides = [
         "domain.factory.max_steps=40",
-        "checkpoint=docs/learned/tiger40_pi_net.pt",
+        "checkpoint=results/learned/tiger40_pi_net.pt",
         "planner.budget=[100]",
         f"planner.settings.max_depth={depth}",
     ]

@@ -6,7 +6,7 @@ summary (iterations, wall seconds given on the command line, the last iteration'
 the run's TensorBoard-free log), in the same checksummed format (hybridsa/learn/checkpoint.py).
 
     PYTHONPATH=. python benchmarks/peers/export_guided.py outputs/train/tiger_60/checkpoint.pt \
-        docs/standard_problems/guided_tiger60.pt --seconds 412
+        results/standard_problems/guided_tiger60.pt --seconds 412
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
     PYTHONPATH=. nice -n 10 python benchmarks/peers/train_ppo.py --domain tiger60 --frames 40000
 
-Writes ``docs/standard_problems/ppo_<domain>.pt`` (atomic, checksummed checkpoint) and
+Writes ``results/standard_problems/ppo_<domain>.pt`` (atomic, checksummed checkpoint) and
 ``ppo_<domain>_train.json`` (config, frames, wall seconds, mean reward per step of each batch).
 """
 

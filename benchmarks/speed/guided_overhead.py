@@ -4,7 +4,7 @@
         [--sims 100] [--reps 200] [--episodes 0] [--out benchmarks/results/guided_overhead.json]
 
 For each domain the planners of ``conf/experiment/hundredth_<domain>.yaml`` are built as the eval harness builds
-them (guided: the frozen-belief net leaf with its committed net, ``docs/learned/hundredth/<domain>_net.pt``; pure:
+them (guided: the frozen-belief net leaf with its committed net, ``results/learned/hundredth/<domain>_net.pt``; pure:
 the same compiled engine with random rollouts, ``baselines.pure_same``), and one decision at the root is timed
 ``--reps`` times each, alternating guided and pure in one process after a warm-up.  A new planner is built every
 ``--per-planner`` decisions, as the harness builds one per episode, so the per-planner costs (the net's load and
@@ -90,7 +90,7 @@ def time_episodes(domain: str, sims: int, episodes: int) -> dict:
 
 def _arms(domain: str) -> tuple:
     """``(problem, {"guided": planner config, "pure": planner config})`` of ``hundredth_<domain>`` with its net."""
-    net = ROOT / "docs" / "learned" / "hundredth" / f"{domain}_net.pt"
+    net = ROOT / "results" / "learned" / "hundredth" / f"{domain}_net.pt"
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base=None):
         cfg = compose("eval", overrides=[f"experiment=hundredth_{domain}", f"checkpoint={net}"])
     return instantiate(cfg.domain.factory), {"guided": cfg.planner, "pure": cfg.baselines.pure_same}

@@ -1,7 +1,7 @@
 # @package _global_
 # Table 1 (strait) at long budgets: HP² against the best M of each particle method, with the θ-blind and clairvoyant
 # rows, equal total time, on seeds the choice of M never saw (eval.seed: 1, i.e. seeds 1,000,000 + i).
-# The best M is the lowest mean cost at 0.2 s per decision on seeds 0-99 (docs/ch5/compiled_020/ch5_seagrid_strait:
+# The best M is the lowest mean cost at 0.2 s per decision on seeds 0-99 (results/ch5/compiled_020/ch5_seagrid_strait:
 # BAMCP-G M = 200 at 35.59, BAMCP-PF M = 400 at 35.42), fixed before these runs.
 #   python eval/evaluate.py experiment=ch5_seagrid_strait_long planner.budget=1.5 eval.episodes=60 eval.workers=2 hydra.run.dir=RUN
 #   python eval/evaluate.py experiment=ch5_seagrid_strait_long planner.budget=5 eval.episodes=30 eval.workers=2 hydra.run.dir=RUN

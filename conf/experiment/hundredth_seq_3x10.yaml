@@ -4,7 +4,7 @@
 #   python train/train.py domain=seq_3x10 trainer.iterations=30 trainer.targets=selfplay trainer.belief_at=root \
 #     trainer.search.max_depth=10 trainer.search.exploration=1.0 hydra.run.dir=TRAIN   (docs/learned/hundredth.md has the full command)
 #   python eval/evaluate.py experiment=hundredth_seq_3x10 checkpoint=TRAIN/checkpoint.pt hydra.run.dir=RUN
-#   python -m hybridsa.experiments.hundredth --domain seq_3x10 --out docs/learned/hundredth --arm guided=RUN:pomcp_guided \
+#   python -m hybridsa.experiments.hundredth --domain seq_3x10 --out results/learned/hundredth --arm guided=RUN:pomcp_guided \
 #     --arm pure_100x=RUN:pomcp_100x --arm guided_time=RUN:pomcp_guided_time --arm pure_time=RUN:pomcp_time \
 #     --compare guided pure_100x 100x --compare guided_time pure_time equal_time
 defaults:
@@ -48,4 +48,4 @@ baselines:
     factory: {belief_at: root}
 
 # the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
-checkpoint: ${repo:docs/learned/hundredth/seq_3x10_net.pt}
+checkpoint: ${repo:results/learned/hundredth/seq_3x10_net.pt}

@@ -2,7 +2,7 @@
 # Issue #20 on seq_3x10 (Ch.7): the net's exact one-step lookahead (hybridsa/learn/lookahead.py: the outcome
 # expectation and each outcome's posterior exact, the net's value below; at most 64 net evaluations per decision)
 # against pure search at 10^4 simulations, and against pure search given at least the lookahead's wall time.
-#   python eval/evaluate.py experiment=hundredth_seq_3x10_lookahead checkpoint=docs/learned/hundredth/seq_3x10_vroot_net.pt \
+#   python eval/evaluate.py experiment=hundredth_seq_3x10_lookahead checkpoint=results/learned/hundredth/seq_3x10_vroot_net.pt \
 #     hydra.run.dir=RUN
 defaults:
   - /planner@baselines.pure: pomcp
@@ -30,4 +30,4 @@ baselines:
     settings: {max_depth: 10, exploration: 1.0, selection: ucb1, final: q}
 
 # the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
-checkpoint: ${repo:docs/learned/hundredth/seq_3x10_vroot_net.pt}
+checkpoint: ${repo:results/learned/hundredth/seq_3x10_vroot_net.pt}

@@ -3,7 +3,7 @@
 # apart from the seeds (eval.seed=0) of the comparison with pure search in hundredth_seq_3x10.yaml, so that the
 # choice does not fit the noise of the test it is used in. Rows: the setting of hundredth_seq_3x10 and one change each.
 # (The stop-6 confirmations on 2000 seeds with eval.seed=1 include these 500; the check kept the setting in use.)
-#   python eval/evaluate.py experiment=hundredth_seq_3x10_tune checkpoint=docs/learned/hundredth/seq_3x10_net.pt hydra.run.dir=RUN
+#   python eval/evaluate.py experiment=hundredth_seq_3x10_tune checkpoint=results/learned/hundredth/seq_3x10_net.pt hydra.run.dir=RUN
 defaults:
   - /planner@baselines.c05: pomcp_guided
   - /planner@baselines.c2: pomcp_guided
@@ -62,4 +62,4 @@ baselines:
     factory: {belief_at: root}
 
 # the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
-checkpoint: ${repo:docs/learned/hundredth/seq_3x10_net.pt}
+checkpoint: ${repo:results/learned/hundredth/seq_3x10_net.pt}

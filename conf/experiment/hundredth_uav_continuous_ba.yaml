@@ -4,7 +4,7 @@
 #   python train/train.py domain=uav_continuous_ba trainer.iterations=30 trainer.targets=selfplay trainer.belief_at=root \
 #     trainer.search.max_depth=40 trainer.search.exploration=300.0 hydra.run.dir=TRAIN   (docs/learned/hundredth.md has the full command)
 #   python eval/evaluate.py experiment=hundredth_uav_continuous_ba checkpoint=TRAIN/checkpoint.pt hydra.run.dir=RUN
-#   python -m hybridsa.experiments.hundredth --domain uav_continuous_ba --out docs/learned/hundredth --arm guided=RUN:pomcp_guided \
+#   python -m hybridsa.experiments.hundredth --domain uav_continuous_ba --out results/learned/hundredth --arm guided=RUN:pomcp_guided \
 #     --arm pure_100x=RUN:pomcp_100x --arm guided_time=RUN:pomcp_guided_time --arm pure_time=RUN:pomcp_time \
 #     --compare guided pure_100x 100x --compare guided_time pure_time equal_time
 defaults:
@@ -48,4 +48,4 @@ baselines:
     factory: {belief_at: root}
 
 # the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
-checkpoint: ${repo:docs/learned/hundredth/uav_continuous_ba_v2_net.pt}
+checkpoint: ${repo:results/learned/hundredth/uav_continuous_ba_v2_net.pt}

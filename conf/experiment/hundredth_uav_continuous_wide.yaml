@@ -19,4 +19,4 @@ baselines:
     budget: [0.002, 0.005]
 
 # the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
-checkpoint: ${repo:docs/learned/hundredth/uav_continuous_wide_net.pt}
+checkpoint: ${repo:results/learned/hundredth/uav_continuous_wide_net.pt}

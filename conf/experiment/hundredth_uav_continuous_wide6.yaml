@@ -6,7 +6,7 @@
 #     trainer.belief_at=root trainer.value_target=return trainer.selfplay_episodes=8 trainer.selfplay_budget=3000 \
 #     trainer.eval_episodes=20 trainer.eval_budget=100 trainer.updates_per_iteration=200 trainer.search.max_depth=40 \
 #     trainer.search.exploration=300.0 'features.quantiles=[]' net.hidden=32 hydra.run.dir=TRAIN
-#   python eval/evaluate.py experiment=hundredth_uav_continuous_wide6 checkpoint=docs/learned/hundredth/uav_continuous_wide6_net.pt \
+#   python eval/evaluate.py experiment=hundredth_uav_continuous_wide6 checkpoint=results/learned/hundredth/uav_continuous_wide6_net.pt \
 #     '~baselines.pure' '~baselines.pure_time' '~baselines.guided_time' 'planner.budget=[3]' \
 #     'baselines.pure_same.budget=[25,40,50,75,100]' eval.seed=17 eval.episodes=6000 hydra.run.dir=RUN
 # hundredth_uav_continuous_wide6_references.yaml has the 1/100 rows and the clairvoyant / θ-blind references.
@@ -18,4 +18,4 @@ experiment:
   name: hundredth_uav_continuous_wide6
 
 # the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
-checkpoint: ${repo:docs/learned/hundredth/uav_continuous_wide6_net.pt}
+checkpoint: ${repo:results/learned/hundredth/uav_continuous_wide6_net.pt}

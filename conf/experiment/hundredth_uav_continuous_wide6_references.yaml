@@ -3,7 +3,7 @@
 # clairvoyant and θ-blind references at 10^4 (pure search from the world's true θ, and from the prior pushed
 # through the drift alone; hybridsa/planners/baselines/drift_references.py) on the same seeds:
 #   python eval/evaluate.py experiment=hundredth_uav_continuous_wide6_references \
-#     checkpoint=docs/learned/hundredth/uav_continuous_wide6_net.pt eval.seed=17 eval.episodes=2000 hydra.run.dir=RUN
+#     checkpoint=results/learned/hundredth/uav_continuous_wide6_net.pt eval.seed=17 eval.episodes=2000 hydra.run.dir=RUN
 defaults:
   - /planner@baselines.pure: pomcp
   - /planner@baselines.clairvoyant: drift_reference
@@ -38,4 +38,4 @@ baselines:
     factory: {mode: blind}
 
 # the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
-checkpoint: ${repo:docs/learned/hundredth/uav_continuous_wide6_net.pt}
+checkpoint: ${repo:results/learned/hundredth/uav_continuous_wide6_net.pt}

@@ -3,7 +3,7 @@
 # lookahead (hybridsa/learn/lookahead.py; the cont-MOMDP's predictive is its row at the particle mean, each outcome's
 # posterior the particle filter's update) against pure search at 10^4 simulations and at equal wall time.
 #   python eval/evaluate.py experiment=hundredth_uav_continuous_wide_lookahead \
-#     checkpoint=docs/learned/hundredth/uav_continuous_wide_net.pt hydra.run.dir=RUN
+#     checkpoint=results/learned/hundredth/uav_continuous_wide_net.pt hydra.run.dir=RUN
 defaults:
   - /planner@baselines.pure: pomcp
   - /planner@baselines.pure_time: pomcp
@@ -29,4 +29,4 @@ baselines:
     settings: {max_depth: 40, exploration: 300.0, selection: ucb1, final: q}
 
 # the committed net of this experiment (docs/learned/hundredth_beliefs.md); checkpoint=PATH replaces it
-checkpoint: ${repo:docs/learned/hundredth/uav_continuous_wide_net.pt}
+checkpoint: ${repo:results/learned/hundredth/uav_continuous_wide_net.pt}

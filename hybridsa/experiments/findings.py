@@ -528,7 +528,8 @@ def render_details(root: str | Path | None = None, spec_path: str = "docs/findin
             line.replace(f"| F{m.group(1)} |", f'| <a id="f{m.group(1)}"></a>F{m.group(1)} |', 1) if m else line
         )
     text = "\n".join(head + [r for r in rows if r not in (BEGIN, END)][1:]).rstrip("\n") + "\n"
-    return text.replace("](docs/", "](")  # this page lives in docs/: its links are relative to it
+    # this page lives in docs/: its links are relative to it
+    return text.replace("](docs/", "](").replace("](results/", "](../results/")
 
 
 def readme_section(readme_text: str) -> str:

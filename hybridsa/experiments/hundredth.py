@@ -6,7 +6,7 @@ second) and ``<domain>_paired.json`` (per comparison: the paired difference A �
 t-interval and the TOST of hybridsa/experiments/equivalence.py against ±margin, margin = ``--margin``
 × |mean return of B| on the paired seeds, fixed by this rule before the runs).
 
-    python -m hybridsa.experiments.hundredth --domain tag --out docs/learned/hundredth \\
+    python -m hybridsa.experiments.hundredth --domain tag --out results/learned/hundredth \\
         --arm guided=outputs/hundredth/tag_100x:pomcp_guided@budget=100 \\
         --arm pure_100x=outputs/hundredth/tag_100x:pomcp@budget=10000 \\
         --compare guided pure_100x 100x

@@ -110,7 +110,7 @@ def table(folder: Path) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dir", type=Path, default=REPO_ROOT / "docs" / "learned" / "hundredth_fresh")
+    ap.add_argument("--dir", type=Path, default=REPO_ROOT / "results" / "learned" / "hundredth_fresh")
     args = ap.parse_args(argv)
     text = table(args.dir)
     atomic_write_text(args.dir / "table.md", text)

@@ -1,4 +1,4 @@
-"""Collect the issue #20 comparisons of docs/learned/hundredth/*_paired.json into the points the findings table reads.
+"""Collect the issue #20 comparisons of results/learned/hundredth/*_paired.json into the points the findings table reads.
 
     python -m hybridsa.experiments.hundredth_points [--dir docs/learned/hundredth]
 
@@ -65,7 +65,7 @@ SELECT = {
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dir", default="docs/learned/hundredth", type=Path)
+    ap.add_argument("--dir", default="results/learned/hundredth", type=Path)
     args = ap.parse_args(argv)
     out: dict = {
         "command": "python -m hybridsa.experiments.hundredth_points",

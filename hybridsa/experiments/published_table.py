@@ -3,7 +3,7 @@
     python -m hybridsa.experiments.published_table [--write]
 
 Each row reads the committed episodes of one ``experiment=standard_published`` run at 1 s per decision
-(``docs/standard_problems/published_1s/<domain>/episodes.csv.gz``; the command is in that folder's README) and
+(``results/standard_problems/published_1s/<domain>/episodes.csv.gz``; the command is in that folder's README) and
 prints the mean discounted return of POMCP as published (``pomcp_published``: knowledge levels, c = reward range,
 horizon 90) with its 95 % t-interval, the simulations per decision, and the published values beside it. The target
 is the issue's: met when the mean reaches it, and the interval says how sure that is. ``--write`` replaces the
@@ -27,7 +27,7 @@ from hybridsa.experiments.repo import REPO_ROOT
 BEGIN, END = "<!-- published-1s:begin -->", "<!-- published-1s:end -->"
 DOC = "docs/standard_problems.md"
 ARM = "pomcp_published"
-#: problem -> (folder under docs/standard_problems/published_1s, target or None, the published values in words)
+#: problem -> (folder under results/standard_problems/published_1s, target or None, the published values in words)
 ROWS = {
     "RockSample(7,8)": ("rocksample_7_8", 20.0, "POMCP 20.71 ± 0.21; SARSOP 21.39 ± 0.01"),
     "RockSample(11,11)": ("rocksample_11_11", 19.5, "POMCP 20.01 ± 0.23; SARSOP 21.56 ± 0.11"),
@@ -46,7 +46,7 @@ def row_of(root: Path, folder: str) -> dict | None:
     committed episodes, or None when the run is not committed."""
     from hybridsa.experiments.findings import Sources
 
-    path = f"docs/standard_problems/published_1s/{folder}/episodes.csv.gz"
+    path = f"results/standard_problems/published_1s/{folder}/episodes.csv.gz"
     if not (root / path).is_file():
         return None
     rows = Sources(root).episode_rows(path)

@@ -16,7 +16,7 @@ CONF_DIR = REPO_ROOT / "conf"
 #: where the scripts under benchmarks/ write their committed results
 BENCHMARK_RESULTS = REPO_ROOT / "benchmarks" / "results"
 #: the scoreboard's summaries and its PPO and guided checkpoints (hybridsa.experiments.scoreboard)
-STANDARD_PROBLEMS = REPO_ROOT / "docs" / "standard_problems"
+STANDARD_PROBLEMS = REPO_ROOT / "results" / "standard_problems"
 
 
 def load_problem(domain: str):

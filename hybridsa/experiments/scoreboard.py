@@ -1,6 +1,6 @@
 """Scoreboard on the standard problems (issue #18): our planners beside the published values.
 
-Runs planner rows on one domain and writes ``docs/standard_problems/scoreboard_<domain>_<group>.json``;
+Runs planner rows on one domain and writes ``results/standard_problems/scoreboard_<domain>_<group>.json``;
 ``--table`` merges every summary into the markdown table of docs/standard_problems.md.
 
     nice -n 10 python -m hybridsa.experiments.scoreboard --domain tiger60 --group pomcp --episodes 100
@@ -10,9 +10,9 @@ Rows (``--group``):
 * ``pomcp``: pure POMCP (exact categorical belief, root sampling, random rollouts, UCB1, tree
   reuse) on the compiled back end at fixed simulation budgets;
 * ``time``: POMCP at one wall-time budget per decision on both back ends (equal wall time);
-* ``ppo``: the PPO actor of ``docs/standard_problems/ppo_<domain>.pt`` (benchmarks/peers/train_ppo.py);
+* ``ppo``: the PPO actor of ``results/standard_problems/ppo_<domain>.pt`` (benchmarks/peers/train_ppo.py);
 * ``guided``: guided search (hybridsa/learn/guided.py: the value head as leaf value, the policy head
-  as PUCT prior, prior mix 0.1) with the net of ``docs/standard_problems/guided_<domain>.pt``
+  as PUCT prior, prior mix 0.1) with the net of ``results/standard_problems/guided_<domain>.pt``
   (train/train.py, then benchmarks/peers/export_guided.py) at fixed simulation budgets, the domain's
   depth and constant, compiled back end where it lowers;
 * ``exact``: the Bayes-optimal finite-horizon policy (Tiger only: its reachable beliefs are few);
@@ -204,7 +204,7 @@ def rows_for(domain: str, group: str, episodes: int, budgets=None, depth=None, c
 
 
 def table() -> str:
-    """Markdown table of every summary under docs/standard_problems/."""
+    """Markdown table of every summary under results/standard_problems/."""
     lines = [
         "| domain | planner | budget | episodes | discounted return [95 % CI] | ms / decision | sims / decision |",
         "| --- | --- | ---: | ---: | --- | ---: | ---: |",
@@ -244,7 +244,7 @@ def main(argv=None):
     )
     ap.add_argument("--depth", type=int, help="override the domain's search depth (groups pomcp, east, guided)")
     ap.add_argument("--c", type=float, help="override the domain's exploration constant (groups pomcp, east, guided)")
-    ap.add_argument("--checkpoint", help="group guided: another net than docs/standard_problems/guided_<domain>.pt")
+    ap.add_argument("--checkpoint", help="group guided: another net than results/standard_problems/guided_<domain>.pt")
     ap.add_argument("--table", action="store_true", help="print the merged markdown table")
     args = ap.parse_args(argv)
     if args.table:

@@ -92,7 +92,7 @@ def test_committed_ppo_config_builds_and_plays():
             overrides=[
                 "domain=tiger_60",
                 "planner=ppo_tiger60",
-                f"planner.factory.checkpoint={root}/docs/standard_problems/ppo_tiger60.pt",
+                f"planner.factory.checkpoint={root}/results/standard_problems/ppo_tiger60.pt",
             ],
         )
     problem = instantiate(cfg.domain.factory)

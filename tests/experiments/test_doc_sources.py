@@ -15,7 +15,7 @@ from pathlib import Path, PurePosixPath
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-CITED = re.compile(r"(?:`|\()((?:docs|benchmarks|conf|hybridsa|eval|train|tests|scripts)/[A-Za-z0-9_./\-]+)")
+CITED = re.compile(r"(?:`|\()((?:docs|results|benchmarks|conf|hybridsa|eval|train|tests|scripts)/[A-Za-z0-9_./\-]+)")
 SUFFIX = re.compile(r"\.(json|csv|gz|txt|md|png|pt|yaml|py|pomdp|jl|sh)$")
 PLACEHOLDERS = ("RUN", "DOMAIN", "CKPT", "<", "*", "NAME", "FILE", "TRAIN", "{")
 #: cited paths that are not files of this repository, and why
@@ -52,8 +52,10 @@ def test_every_file_the_manual_cites_is_committed():
     tracked = _tracked()
     if tracked is None:
         pytest.skip("not a git checkout")
-    pages = ["README.md", "benchmarks/README.md"] + sorted(
-        f for f in tracked if f.startswith("docs/") and f.endswith(".md")
+    pages = (
+        ["README.md", "benchmarks/README.md"]
+        + sorted(f for f in tracked if f.startswith("results/") and f.endswith(".md"))
+        + sorted(f for f in tracked if f.startswith("docs/") and f.endswith(".md"))
     )
     folders = {str(q) for t in tracked for q in PurePosixPath(t).parents}
     missing = [

@@ -65,7 +65,7 @@ def test_every_row_of_the_experiment_runs(name, tiny_nets, smoke_log):
     cfg = compose_experiment(name)
     overrides = ()
     if needs_net(cfg) and not Path(cfg.checkpoint).exists():
-        assert not str(cfg.checkpoint).startswith(str(CONF_DIR.parent / "docs")), (
+        assert not str(cfg.checkpoint).startswith(str(CONF_DIR.parent / "results")), (
             f"{name} names a committed net that is not in the repository: {cfg.checkpoint}"
         )
         overrides = (f"checkpoint={tiny_nets(cfg)}",)

@@ -52,7 +52,7 @@ def _copy_sources(tmp_path: Path) -> Path:
 def test_a_changed_number_in_a_summary_file_changes_the_table(tmp_path):
     root = _copy_sources(tmp_path)
     before = render(root)
-    path = root / "docs/ch4/ch4_uav_fig2_1e4_summary.json"
+    path = root / "results/ch4/ch4_uav_fig2_1e4_summary.json"
     data = json.loads(path.read_text())
     row = next(r for r in data["rows"] if r["planner"] == "sosas_pomcp" and r["setting"]["n_f_d"] == 3)
     row["mean"] = -199.99
@@ -63,7 +63,7 @@ def test_a_changed_number_in_a_summary_file_changes_the_table(tmp_path):
 
 def test_a_changed_interval_flips_the_verdict(tmp_path):
     root = _copy_sources(tmp_path)
-    path = root / "docs/ch7/ch7_findings.json"
+    path = root / "results/ch7/ch7_findings.json"
     data = json.loads(path.read_text())
     for p in data["nav_fixed"]["regimes"]:  # make every regime separated
         p["lo"], p["hi"] = 1.0, 50.0
@@ -74,7 +74,7 @@ def test_a_changed_interval_flips_the_verdict(tmp_path):
 
 def test_a_changed_markdown_table_changes_the_table(tmp_path):
     root = _copy_sources(tmp_path)
-    path = root / "docs/ch6/findings.md"
+    path = root / "results/ch6/findings.md"
     path.write_text(path.read_text().replace("+61.2 [+41.5, +80.9]", "+1.0 [-5.0, +7.0]"))
     assert "(a) low: 1/2 yes" in render(root)  # n_t = 2 no longer separated
 
@@ -121,7 +121,7 @@ def test_check_cli_fails_on_a_stale_readme(tmp_path, capsys):
 def test_bad_specs_are_refused(tmp_path):
     src = findings.Sources(ROOT)
     with pytest.raises(KeyError):
-        src.value({"json": "docs/ch6/summary.json", "list": "rows", "where": {"planner": "nope"}, "field": "mean"})
+        src.value({"json": "results/ch6/summary.json", "list": "rows", "where": {"planner": "nope"}, "field": "mean"})
     with pytest.raises(ValueError):
         src.value({"csv": "x"})
     with pytest.raises(ValueError):
@@ -219,7 +219,7 @@ def test_a_pattern_gives_one_point_per_matching_planner(tmp_path):
 def test_each_cited_file_says_how_it_can_be_rechecked():
     spec = {"sources": {"derived": {"docs/x/pooled.json": "cmd"}, "transcribed": {"docs/x/old.json": "why"}}}
     assert findings.source_kind("docs/ch5/run/episodes.csv.gz", spec) == "episodes"
-    assert findings.source_kind("docs/ch6/budget_curve/episodes_a.csv.gz", spec) == "episodes"
+    assert findings.source_kind("results/ch6/budget_curve/episodes_a.csv.gz", spec) == "episodes"
     assert findings.source_kind("benchmarks/results/x.json", spec) == "benchmark"
     assert findings.source_kind("docs/x/pooled.json", spec) == "derived"
     assert findings.source_kind("docs/x/old.json", spec) == "transcribed"

@@ -15,7 +15,7 @@ def test_the_docs_table_equals_the_rendered_one():
 
 
 def test_a_run_enters_the_table_with_its_interval_and_target(tmp_path):
-    folder = tmp_path / "docs/standard_problems/published_1s/rocksample_7_8"
+    folder = tmp_path / "results/standard_problems/published_1s/rocksample_7_8"
     folder.mkdir(parents=True)
     lines = ["planner,setting,seed,return,simulations"]
     lines += [

@@ -31,7 +31,7 @@ from tests.learn.test_compiled_guided import make_guide
 from tests.planners.test_compiled_equivalence import ALPHA, Z_MAX, compare
 
 TIGER = make_tiger_problem(max_steps=12)
-TIGER40_NET = Path(__file__).resolve().parents[2] / "docs" / "learned" / "tiger40_pi_net.pt"
+TIGER40_NET = Path(__file__).resolve().parents[2] / "results" / "learned" / "tiger40_pi_net.pt"
 
 
 class RecordingGuide(Guide):
