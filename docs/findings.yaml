@@ -178,6 +178,10 @@ rows:
       s2p: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
       g1g: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
       g1p: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      g2g: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
+      g2p: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      g2h: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, mean: hp2, column: simulations}
+      g2q: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
       s1h: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
       s1q: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
       s2h: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
@@ -197,7 +201,8 @@ rows:
       Particle cost − HP² cost (positive: HP² cheaper), strait at 0.05 s: BAMCP-G {s1g.min:+.2f} … {s1g.max:+.2f},
       BAMCP-PF {s1p.min:+.2f} … {s1p.max:+.2f}; at 0.2 s: BAMCP-G {s2g.min:+.2f} … {s2g.max:+.2f}, BAMCP-PF
       {s2p.min:+.2f} … {s2p.max:+.2f}; Grid5-hard at 0.05 s: BAMCP-G {g1g.min:+.2f} … {g1g.max:+.2f}, BAMCP-PF
-      {g1p.min:+.2f} … {g1p.max:+.2f}. HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
+      {g1p.min:+.2f} … {g1p.max:+.2f}; at 0.2 s: BAMCP-G {g2g.min:+.2f} … {g2g.max:+.2f}, BAMCP-PF {g2p.min:+.2f} …
+      {g2p.max:+.2f} (HP² {g2h:,.0f} simulations per decision against {g2q:,.0f} for PF M = 500). HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
       on the strait, against {s1q:,.0f} and {s2q:,.0f} for PF M = 500; at 0.2 s it fails {s2f:.0%} of runs (cost
       {s2c.abs:.1f}; θ-blind {s2b.abs:.1f}, clairvoyant {s2k.abs:.1f}). The seed's 90 s (SeaGrid) and 20 s (Grid5) are
       about {seedb:,.0f} and {seedg:,.0f} simulations per decision at our Python engine's rate (the seed gives no
@@ -211,9 +216,11 @@ rows:
         - {claim: better, points: s2p, label: "strait PF, 0.2 s"}
         - {claim: better, points: g1g, label: "Grid5-hard G, 0.05 s"}
         - {claim: better, points: g1p, label: "Grid5-hard PF, 0.05 s"}
+        - {claim: better, points: g2g, label: "Grid5-hard G, 0.2 s"}
+        - {claim: better, points: g2p, label: "Grid5-hard PF, 0.2 s"}
         - {claim: better, points: tg, label: "strait G at 1.5 s (Python-side sampling)"}
         - {claim: better, points: tp, label: "strait PF at 1.5 s (Python-side sampling)"}
-      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the 30 compiled points so far, two intervals lie above 0 (strait BAMCP-G M = 100 at 0.05 s, Grid5-hard BAMCP-PF M = 200 at 0.05 s), about what chance gives at 2.5 % per point with no difference (0.75 expected), and none lies below 0. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
+      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the 40 compiled points so far, two intervals lie above 0 (strait BAMCP-G M = 100 at 0.05 s, Grid5-hard BAMCP-PF M = 200 at 0.05 s), about what chance gives at 2.5 % per point with no difference (1 expected), and none lies below 0. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
 
   - id: ch5_value
     chapter: "5"
@@ -229,6 +236,7 @@ rows:
       gc: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: clairvoyant}
       gb: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, mean: theta_blind_best}
       glearn: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, theta_blind_best]}
+      glearn2: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, theta_blind_best]}
       slearn: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
       slearn2: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
       wlearn: {episodes: results/ch5/ch5_weather_episodes.csv.gz, paired: [hp2, theta_blind_best]}
@@ -236,7 +244,7 @@ rows:
     ours: >-
       Value of learning θ (best θ-blind − clairvoyant cost, over the clairvoyant cost; exact, 200 prior draws):
       SeaGrid strait {vs:.1%}, Grid5-hard {vg:.1%}. θ-blind cost − HP² cost, 100 paired runs: Grid5-hard
-      {glearn[0]} (HP² {gh.abs:.1f}, best θ-blind {gb.abs:.1f}, clairvoyant {gc.abs:.1f}); strait (prior-mean θ-blind)
+      {glearn[0]} at 0.05 s (HP² {gh.abs:.1f}, best θ-blind {gb.abs:.1f}, clairvoyant {gc.abs:.1f}) and {glearn2[0]} at 0.2 s; strait (prior-mean θ-blind)
       {slearn[0]} at 0.05 s and {slearn2[0]} at 0.2 s (every planner costs more than the θ-blind policy there); weather {wlearn[0]} (every planner
       takes the θ-blind route); §5.2 simplex {alearn[0]}
     verdict: {label: new, text: "beyond the seed; see the intervals: BAMCP beats the θ-blind policy only where its interval is above 0"}
