@@ -432,50 +432,56 @@ rows:
 
   - id: learned_hundredth
     chapter: "learned ([docs](docs/learned/hundredth_beliefs.md))"
-    seed: "(beyond the seed) guided search at 1/100 of the simulations is no worse than pure search by more than 2 %, and beats it at equal wall time"
+    seed: "(beyond the seed) guided search at 1/100 of the simulations is no worse than pure search by more than 2 % of the headroom, and beats it at equal wall time"
     command: >-
-      python eval/evaluate.py experiment=hundredth_DOMAIN checkpoint=results/learned/hundredth/DOMAIN_net.pt
-      hydra.run.dir=RUN && python -m hybridsa.experiments.hundredth --domain DOMAIN --out results/learned/hundredth --arm ... &&
-      python -m hybridsa.experiments.hundredth_points (uav_h12 and Tag: docs/learned/hundredth.md)
+      bash: the eight commands of results/learned/hundredth_fresh/README.md (eval.seed 11, 12 on uav_continuous_wide; 500 paired seeds, Tag 200)
+      && python -m hybridsa.experiments.hundredth_headroom; equal time: the commands of docs/learned/hundredth.md
     values:
-      h: {json: results/learned/hundredth/points.json, key: hundredth}
+      h:
+        concat:
+          - {episodes: results/learned/hundredth_fresh/uav_h12/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp@budget=10000"], x: "Ch.4 uav_h12"}
+          - {episodes: results/learned/hundredth_fresh/tag/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp@budget=10000"], x: "Tag"}
+          - {episodes: results/learned/hundredth_fresh/sa_simplex/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp_100x@budget=10000"], x: "Ch.5 sa_simplex"}
+          - {episodes: results/learned/hundredth_fresh/seq_3x10/episodes.csv.gz, paired: ["net_lookahead", "pomcp_100x@budget=10000"], x: "Ch.7 seq_3x10"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous_wide/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_wide"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous_wide6/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_wide6"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous_ba/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_ba"}
+      c:
+        concat:
+          - {episodes: results/learned/hundredth_fresh/uav_h12/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp@budget=10000"], x: "Ch.4 uav_h12"}
+          - {episodes: results/learned/hundredth_fresh/tag/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp@budget=10000"], x: "Tag"}
+          - {episodes: results/learned/hundredth_fresh/sa_simplex/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.5 sa_simplex"}
+          - {episodes: results/learned/hundredth_fresh/seq_3x10/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.7 seq_3x10"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous_wide/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_wide"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous_wide6/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_wide6"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous_ba/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_ba"}
+      m0: {episodes: results/learned/hundredth_fresh/uav_h12/episodes.csv.gz, headroom: ["pomcp@budget=10000", "pomcp_same@budget=100"], share: 0.02}
+      m1: {episodes: results/learned/hundredth_fresh/tag/episodes.csv.gz, headroom: ["pomcp@budget=10000", "pomcp_same@budget=100"], share: 0.02}
+      m2: {episodes: results/learned/hundredth_fresh/sa_simplex/episodes.csv.gz, headroom: ["pomcp_100x@budget=10000", "pomcp_same@budget=100"], share: 0.02}
+      m3: {episodes: results/learned/hundredth_fresh/seq_3x10/episodes.csv.gz, headroom: ["pomcp_100x@budget=10000", "pomcp_same@budget=100"], share: 0.02}
+      m4: {episodes: results/learned/hundredth_fresh/uav_continuous/episodes.csv.gz, headroom: ["pomcp_100x@budget=10000", "pomcp_same@budget=100"], share: 0.02}
+      m5: {episodes: results/learned/hundredth_fresh/uav_continuous_wide/episodes.csv.gz, headroom: ["pomcp_100x@budget=10000", "pomcp_same@budget=100"], share: 0.02}
+      m6: {episodes: results/learned/hundredth_fresh/uav_continuous_wide6/episodes.csv.gz, headroom: ["pomcp_100x@budget=10000", "pomcp_same@budget=100"], share: 0.02}
+      m7: {episodes: results/learned/hundredth_fresh/uav_continuous_ba/episodes.csv.gz, headroom: ["pomcp_100x@budget=10000", "pomcp_same@budget=100"], share: 0.02}
       e: {json: results/learned/hundredth/points.json, key: equal_time}
-      r: {json: results/learned/hundredth/points.json, key: headroom}
-      m4: {json: results/learned/hundredth/points.json, key: [margins, "Ch.4 uav_h12"]}
-      mt: {json: results/learned/hundredth/points.json, key: [margins, "Tag"]}
-      m5: {json: results/learned/hundredth/points.json, key: [margins, "Ch.5 sa_simplex"]}
-      m7: {json: results/learned/hundredth/points.json, key: [margins, "Ch.7 seq_3x10"]}
-      m6: {json: results/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous"]}
-      m6b: {json: results/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_ba"]}
-      m6w: {json: results/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_wide"]}
-      m66: {json: results/learned/hundredth/points.json, key: [margins, "Ch.6 uav_continuous_wide6"]}
     ours: >-
-      500 paired runs per point, 2000 on fresh seeds for seq_3x10 (both parts), for sa_simplex and
-      uav_continuous_wide at equal time, for uav_continuous_ba at 1/100 and for uav_continuous_wide6 at 1/100, 6000
-      for uav_continuous_wide6 at equal time (uav_h12 equal time: 1000). Guided at 100 simulations − pure at 10⁴: {h:+.3g}.
-      At equal wall time (2 ms per decision on the frozen-belief domains; on uav_continuous_wide6 guided at 3
-      simulations, 0.266 ms, against pure at 40, 0.281 ms, the cheapest pure row that took at least as long): {e:+.3g}.
-      Headroom (pure 10⁴ − pure 100): {r:+.3g}. Categorical beliefs (uav_h12, Tag) use
-      the per-node guide; sa_simplex and the Ch.6 UAVs the frozen-belief leaf (compiled for every family; on
-      sa_simplex with the root-belief policy prior). On Ch.7 seq_3x10 the net guides the exact one-step lookahead
-      (planner net_lookahead: the expectation over the next outcomes and each outcome's posterior exact, the net's
-      value below; 25 net evaluations per decision on average, at most 64), and in that run pure search at 10⁴ took
-      as long per decision (29.3 against 28.8 ms), so its one comparison is both parts. uav_continuous_wide is the
-      Ch.6 UAV with a tiredness drift σ = 0.3, where the clairvoyant beats the θ-blind reference by +9.96 [+4.39,
-      +15.53]; at our default σ = 0.1 (the seed gives none) they are not separated (−2.76 [−7.85, +2.33]; not shown equal: TOST p = 0.052). uav_continuous_wide6 is
-      that UAV on 6 waypoints (our variant), where pure search is slow to reach its plateau; its net reads the
-      particle moments only (features.quantiles=[], 32 hidden units, trained in 68 s); the clairvoyant beats the
-      θ-blind reference by +10.4 [+7.6, +13.3] and pure at 10⁴ by +9.7 [+7.0, +12.4], while pure at 10⁴ and guided
-      are level with the θ-blind one (+0.75 [−1.33, +2.83], +0.72 [−5.16, +6.60]; both equivalent within 2 %,
-      TOST p < 0.001): the win there is search effort, not inference of θ
+      Re-run on fresh seeds (none of them seen when the variants were chosen), three arms per domain on the same seeds:
+      guided at 100 simulations (Ch.7: the net's exact one-step lookahead), pure POMCP at 100 and at 10⁴; 500 paired
+      runs (Tag 200). Guided − pure at 10⁴: {h:+.3g}. The margin is 2 % of the headroom (pure at 10⁴ − pure at 100 on
+      the same seeds), and the control, pure at 100 − pure at 10⁴, must fail against it: {c:+.3g}. Every number per
+      domain: results/learned/hundredth_fresh/table.md. At equal wall time (the earlier runs, whose episodes were not
+      kept): {e:+.3g}
     verdict:
       findings:
         - claim: noninferior
           points: h
-          margins: {"Ch.4 uav_h12": m4, "Tag": mt, "Ch.5 sa_simplex": m5, "Ch.7 seq_3x10": m7, "Ch.6 uav_continuous": m6, "Ch.6 uav_continuous_wide": m6w, "Ch.6 uav_continuous_wide6": m66, "Ch.6 uav_continuous_ba": m6b}
-          label: "no worse than 100× pure (margin 2 % of |pure|)"
-        - {claim: better, points: e, label: "equal wall time"}
-      note: "Ch.4 uav_h12, Tag, Ch.5 sa_simplex, Ch.7 seq_3x10 and Ch.6 uav_continuous_wide6 pass both parts: every chapter has a domain that does. On Ch.7 guided PUCT search at 100 simulations did not (−0.017 [−0.046, +0.012] against a 0.020 margin, its sampled outcome rewards at ~12 simulations per root action being the error), its exact lookahead does. On the 4-waypoint Ch.6 UAVs no equal-time point is separated in guided's favour: pure search is on its plateau from about 50 simulations (0.3 ms), guided's fixed cost per decision (0.05–0.09 ms) buys pure that many, and on the wide variant guided is level at 2 ms and behind at 5 ms (−5.25 [−10.06, −0.44], 2000 seeds). On 6 waypoints guided at 3 simulations beats pure at 40 to 100 (0.28 to 0.39 ms per decision) and is equivalent to pure at 10⁴ within 2 % (+0.45 [−5.09, +5.99], TOST p < 0.001)"
+          control: c
+          margins: {"Ch.4 uav_h12": m0, "Tag": m1, "Ch.5 sa_simplex": m2, "Ch.7 seq_3x10": m3, "Ch.6 uav_continuous": m4, "Ch.6 uav_continuous_wide": m5, "Ch.6 uav_continuous_wide6": m6, "Ch.6 uav_continuous_ba": m7}
+          label: "no worse than 100× pure (margin 2 % of the headroom; control pure at 100)"
+        - {claim: better, points: e, label: "equal wall time (transcribed)"}
+      note: "Where the control passes too, pure search at 100 already matches pure at 10⁴ within the margin and the row cannot tell"
 
   - id: learned_time
     chapter: "learned"

@@ -1,0 +1,88 @@
+backend: auto
+baselines:
+  pure:
+    belief: null
+    factory:
+      _target_: hybridsa.planners.factory.mcts
+      backend: ${backend}
+      evaluator:
+        _target_: hybridsa.planners.evaluators.RandomRollout
+    name: pomcp_100x
+    settings:
+      discount: null
+      exploration: 300.0
+      final: q
+      max_depth: 40
+      max_nodes: null
+      reuse_tree: true
+      root_chunk: 256
+      seed: 0
+      selection: ucb1
+  pure_same:
+    belief: null
+    factory:
+      _target_: hybridsa.planners.factory.mcts
+      backend: ${backend}
+      evaluator:
+        _target_: hybridsa.planners.evaluators.RandomRollout
+    name: pomcp_same
+    settings:
+      discount: null
+      exploration: 300.0
+      final: q
+      max_depth: 40
+      max_nodes: null
+      reuse_tree: true
+      root_chunk: 256
+      seed: 0
+      selection: ucb1
+checkpoint: ${repo:docs/learned/hundredth/uav_continuous_ba_v2_net.pt}
+domain:
+  factory:
+    _target_: hybridsa.domains.uav_continuous.make_uav_ba_problem
+    levels:
+    - 0.0
+    - 0.3333333333333333
+    - 0.6666666666666666
+    - 1.0
+    max_steps: 100
+    n_t: 5
+    num_waypoints: 4
+    prior: 1.0
+    sigma: 0.1
+    top_k: 100
+  name: uav_continuous_ba
+eval:
+  equal_total_time: false
+  seed: 11
+  seed_per_setting: false
+experiment:
+  name: hundredth_uav_continuous_ba
+  reference: null
+planner:
+  belief: null
+  factory:
+    _target_: hybridsa.learn.guided.guided_mcts
+    backend: ${backend}
+    belief_at: root
+    checkpoint: ${checkpoint}
+    prior_mix: 0.1
+    rollout_steps: 0
+    root_prior: true
+  name: pomcp_guided
+  settings:
+    discount: null
+    exploration: 300.0
+    final: visits
+    max_depth: 40
+    max_nodes: null
+    reuse_tree: true
+    root_chunk: 256
+    seed: 0
+    selection: puct
+# sha256 of every checkpoint a row loads, per row (planner and swept setting)
+checkpoint_sha256:
+  pomcp_guided {}:
+    planner.factory.checkpoint:
+      path: /work/runs_tree2/docs/learned/hundredth/uav_continuous_ba_v2_net.pt
+      sha256: 9ccb5e1ad338290e1b97f26b8aae1b2a71d258bf65509da27fe5a98c9928fdc2
