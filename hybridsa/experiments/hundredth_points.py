@@ -1,6 +1,6 @@
 """Collect the issue #20 comparisons of results/learned/hundredth/*_paired.json into the points the findings table reads.
 
-    python -m hybridsa.experiments.hundredth_points [--dir docs/learned/hundredth]
+    python -m hybridsa.experiments.hundredth_points [--dir results/learned/hundredth]
 
 Writes ``<dir>/points.json``: ``hundredth`` (guided at b vs pure at 100·b) and ``equal_time`` (guided vs pure at
 the same wall time), each a list of ``{x, mean, lo, hi, n}`` (x = the domain), plus ``margins`` (2 % of |pure's
