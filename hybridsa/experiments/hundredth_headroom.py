@@ -1,13 +1,13 @@
 """Guided search at 100 simulations against pure search at 10⁴, judged against a margin that is a share of the headroom.
 
-The table of the README's F15 row on fresh seeds (docs/learned/hundredth_fresh/): for each domain one run with three
+The table of the README's F15 row on fresh seeds (results/learned/hundredth_fresh/): for each domain one run with three
 arms on the same seeds (guided at 100 simulations, pure POMCP at 100 and at 10⁴; the command is in that folder's
 README). The margin is 2 % of the headroom, the mean return of pure search at 10⁴ minus at 100 on the common seeds,
 not 2 % of |return| (a margin larger than what search effort buys cannot fail). Each row also judges the control,
 pure search at 100 against pure at 10⁴, by the same one-sided test with the same margin: where the control passes,
 the margin cannot tell the budgets apart, and the row reads "cannot tell".
 
-    python -m hybridsa.experiments.hundredth_headroom [--dir docs/learned/hundredth_fresh]
+    python -m hybridsa.experiments.hundredth_headroom [--dir results/learned/hundredth_fresh]
     # -> DIR/table.md, from DIR/<domain>/episodes.csv.gz (the findings table recomputes the same from the episodes)
 """
 
