@@ -481,7 +481,7 @@ rows:
           margins: {"Ch.4 uav_h12": m0, "Tag": m1, "Ch.5 sa_simplex": m2, "Ch.7 seq_3x10": m3, "Ch.6 uav_continuous": m4, "Ch.6 uav_continuous_wide": m5, "Ch.6 uav_continuous_wide6": m6, "Ch.6 uav_continuous_ba": m7}
           label: "no worse than 100× pure (margin 2 % of the headroom; control pure at 100)"
         - {claim: better, points: e, label: "equal wall time (transcribed)"}
-      note: "Where the control passes too, pure search at 100 already matches pure at 10⁴ within the margin and the row cannot tell"
+      note: "Where the control passes too, pure search at 100 already matches pure at 10⁴ within the margin and the row cannot tell. Variants tried before these runs fixed the arms (results/learned/hundredth/*_summary.json): sa_simplex 3 (two priors, a second net), seq_3x10 at least 5 (three nets, two priors, then the exact lookahead), uav_continuous_ba 2 nets, every other domain 1; the fresh seeds judge the last choice once"
 
   - id: learned_time
     chapter: "learned"
