@@ -38,7 +38,7 @@ sources:
   transcribed:
     results/ch4/ch4_findings.json: F1's 2000-run intervals, F3 at 25/50 %, F4 at 25–75 % and F5, copied from docs/ch4.md's tables; their runs' episodes were not committed
     results/ch4/ch4_uav_fig2_1e4_summary.json: the summary of the 2000-run Fig. 2 run at 10⁴ simulations; its episodes were not committed
-    results/ch6/findings.md: Fig. 3a–c's paired intervals (a markdown table); their runs' episodes were not committed
+    results/ch6/fig3_transcribed.json: Fig. 3a–c's paired intervals, transcribed from the markdown table results/ch6/findings.md that the run printed; its episodes were not committed
     results/ch6/summary.json: the summary of the main Ch.6 run; its episodes were not committed
     results/ch6/budget_check.json: a later run's budget check at n_t = 3, quoted as reported; not re-measured, episodes not committed
     results/ch7/ch7_findings.json: F11's α sweep, F12's three regimes and F13, copied from docs/ch7.md's tables; their runs' episodes were not committed
@@ -288,12 +288,12 @@ rows:
       python eval/evaluate.py experiment=ch6_uav eval.episodes=250 planner.budget=500 eval.workers=2 hydra.run.dir=RUN
       && python eval/ch6_figures.py RUN
     values:
-      a1: {md: results/ch6/findings.md, where: {0: a, 1: "^low n_t"}, x: 2, interval: 3, n: 4}
-      a2: {md: results/ch6/findings.md, where: {0: a, 1: "^higher n_t"}, x: 2, interval: 3, n: 4}
-      b1: {md: results/ch6/findings.md, where: {0: b, 1: "^n_t = 2, 3"}, x: 2, interval: 3, n: 4}
-      b2: {md: results/ch6/findings.md, where: {0: b, 1: "^n_t > 3"}, x: 2, interval: 3, n: 4}
-      c1: {md: results/ch6/findings.md, where: {0: c, 1: "^n_t < 5"}, x: 2, interval: 3, n: 4}
-      c2: {md: results/ch6/findings.md, where: {0: c, 1: "^n_t > 5"}, x: 2, interval: 3, n: 4}
+      a1: {json: results/ch6/fig3_transcribed.json, key: claims.a_low}
+      a2: {json: results/ch6/fig3_transcribed.json, key: claims.a_higher}
+      b1: {json: results/ch6/fig3_transcribed.json, key: claims.b_low}
+      b2: {json: results/ch6/fig3_transcribed.json, key: claims.b_higher}
+      c1: {json: results/ch6/fig3_transcribed.json, key: claims.c_low}
+      c2: {json: results/ch6/fig3_transcribed.json, key: claims.c_higher}
       scale: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_n2, setting: {n_t: 5}}, field: mean}
       nt3: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: mean}
       nt3lo: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: ci95_low}

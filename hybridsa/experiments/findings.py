@@ -25,10 +25,6 @@ Value specs (``values:`` of a row), all paths relative to the repository root:
 * ``{json: PATH, list: rows, where: {planner: p, setting: {n_t: 3}}, field: mean}``: one element
   of a list of records, chosen by a nested subset match;
 * ``{concat: [SPEC, SPEC, ...]}``: the points of several specs, ordered by x if every x is a number;
-* ``{md: PATH, where: {COL: regex}, x: COL, interval: COL, n: COL}``: points from the rows
-  of the markdown tables in PATH whose cells match (``re.search``; cells counted from 0; the interval cell reads
-  ``+1.2 [-0.3, +2.7]`` or ``[-0.3, +2.7]``).  Older rows only: a markdown table is an output, and new rows
-  read the episodes instead;
 * ``{episodes: PATH, paired: [A, B], x: LABEL}``: the paired difference return(A) − return(B) over the seeds both
   arms ran, with its 95 % t-interval, computed from the committed per-episode file (``episodes.csv`` or
   ``episodes.csv.gz``) by :func:`hybridsa.experiments.paired.paired`, the one computation every paired interval
@@ -70,12 +66,6 @@ from hybridsa.experiments.paired import arm_returns, paired
 
 BEGIN, END = "<!-- findings:begin -->", "<!-- findings:end -->"
 MINUS = "\u2212"
-_NUM = r"[+\-\u2212]?\d+(?:\.\d+)?(?:e[+\-]?\d+)?"
-_INTERVAL = re.compile(rf"^\s*(?P<mean>{_NUM})?\s*\[\s*(?P<lo>{_NUM})\s*,\s*(?P<hi>{_NUM})\s*\]")
-
-
-def _num(text: str) -> float:
-    return float(text.replace(MINUS, "-"))
 
 
 class Num(float):
@@ -163,15 +153,6 @@ def _matches(record, pattern) -> bool:
     return record == pattern
 
 
-def _md_rows(text: str) -> list[list[str]]:
-    rows = []
-    for line in text.splitlines():
-        line = line.strip()
-        if line.startswith("|") and not re.match(r"^\|[\s\-:|]+\|$", line):
-            rows.append([c.strip() for c in line.strip("|").split("|")])
-    return rows
-
-
 class Sources:
     """Loads and caches the committed files a table reads, relative to ``root``."""
 
@@ -199,12 +180,12 @@ class Sources:
                 out = _dig(items[0], spec.get("field"))
             else:
                 out = _dig(data, spec.get("key"))
-        elif "md" in spec:
-            return self._md_points(spec)
+        elif "md" in spec:  # markdown tables are outputs only (the audit: a table read back rounded its numbers)
+            raise ValueError(f"{spec['md']}: a markdown table is not a source; read the episodes or a JSON record")
         elif "episodes" in spec:
             return self._episodes_value(spec)
         else:
-            raise ValueError(f"a value spec needs 'json', 'md' or 'episodes': {spec}")
+            raise ValueError(f"a value spec needs 'json' or 'episodes': {spec}")
         if isinstance(out, list) and out and isinstance(out[0], dict):
             return _as_points(out)
         if isinstance(out, (int, float)) and not isinstance(out, bool):
@@ -263,22 +244,6 @@ class Sources:
             raise KeyError(f"{spec['episodes']}: no planner matching {b} shares seeds with {a}")
         return Points(sorted(out, key=lambda p: (isinstance(p.x, str), p.x)))
 
-    def _md_points(self, spec: dict) -> Points:
-        pts = Points()
-        for cells in _md_rows(self.text(spec["md"])):
-            if not all(len(cells) > int(c) and re.search(str(s), cells[int(c)]) for c, s in spec["where"].items()):
-                continue
-            m = _INTERVAL.match(cells[int(spec["interval"])])
-            if m is None:
-                continue
-            mean = _num(m["mean"]) if m["mean"] else (_num(m["lo"]) + _num(m["hi"])) / 2
-            n = int(cells[int(spec["n"])]) if "n" in spec else None
-            x = cells[int(spec["x"])] if "x" in spec else len(pts)
-            pts.append(Point(x, mean, _num(m["lo"]), _num(m["hi"]), n))
-        if not pts:
-            raise KeyError(f"{spec['md']}: no table row matches {spec['where']}")
-        return pts
-
 
 def cited_files(value_specs: dict) -> list[str]:
     """The files a row's value specs read, in order of first use (the row's "numbers from" list)."""
@@ -287,7 +252,7 @@ def cited_files(value_specs: dict) -> list[str]:
     def walk(spec: dict) -> None:
         for part in spec.get("concat", []):
             walk(part)
-        path = spec.get("json") or spec.get("md") or spec.get("episodes")
+        path = spec.get("json") or spec.get("episodes")
         if path and path not in out:
             out.append(path)
 

@@ -72,11 +72,15 @@ def test_a_changed_interval_flips_the_verdict(tmp_path):
     assert "**yes** — regimes: 3/3 yes" in line
 
 
-def test_a_changed_markdown_table_changes_the_table(tmp_path):
+def test_a_changed_record_changes_the_table_and_a_markdown_table_is_no_source(tmp_path):
     root = _copy_sources(tmp_path)
-    path = root / "results/ch6/findings.md"
-    path.write_text(path.read_text().replace("+61.2 [+41.5, +80.9]", "+1.0 [-5.0, +7.0]"))
+    path = root / "results/ch6/fig3_transcribed.json"
+    data = json.loads(path.read_text())
+    data["claims"]["a_low"][0].update(mean=1.0, lo=-5.0, hi=7.0)
+    path.write_text(json.dumps(data))
     assert "(a) low: 1/2 yes" in render(root)  # n_t = 2 no longer separated
+    with pytest.raises(ValueError, match="not a source"):
+        findings.Sources(root).value({"md": "results/ch6/findings.md", "where": {0: "a"}, "interval": 3})
 
 
 def test_point_and_combination_rule():
