@@ -73,6 +73,22 @@ class MCTSSettings:
             raise ValueError(f"max_nodes must be >= 1 or None, got {self.max_nodes}")
 
 
+def settings_of(settings: MCTSSettings | None, overrides: dict) -> MCTSSettings:
+    """The engines' settings: ``settings``, or an MCTSSettings of the keyword ``overrides`` (not both)."""
+    if settings is None:
+        return MCTSSettings(**overrides)
+    if overrides:
+        raise TypeError("pass either settings or keyword overrides, not both")
+    return settings
+
+
+def knowledge_counters(knowledge, settings: MCTSSettings) -> list | None:
+    """The real history's knowledge counters at the start of an episode (None without knowledge), after
+    :func:`~hybridsa.planners.search.plugins.check_knowledge` has accepted the knowledge for these settings."""
+    check_knowledge(knowledge, settings)
+    return None if knowledge is None else list(knowledge.initial())
+
+
 class MCTS:
     """Monte-Carlo tree search over histories with root sampling.
 
@@ -97,14 +113,9 @@ class MCTS:
         knowledge=None,
         **overrides,
     ):
-        if settings is None:
-            settings = MCTSSettings(**overrides)
-        elif overrides:
-            raise TypeError("pass either settings or keyword overrides, not both")
+        settings = settings_of(settings, overrides)
         self.model, self.settings = model, settings
-        check_knowledge(knowledge, settings)
-        self.knowledge = knowledge
-        self._counters = None if knowledge is None else list(knowledge.initial())  # the real history's
+        self.knowledge, self._counters = knowledge, knowledge_counters(knowledge, settings)
         self.discount = model.discount if settings.discount is None else settings.discount
         self.np_rng, self.rng = make_rngs(settings.seed)
         self.evaluator = evaluator if evaluator is not None else RandomRollout()

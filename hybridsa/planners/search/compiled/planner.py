@@ -35,8 +35,8 @@ from hybridsa.planners.search.compiled.rng import new_state
 from hybridsa.planners.search.compiled.root import lower_root
 from hybridsa.planners.search.compiled.tree import CompiledTree, root_summary
 from hybridsa.planners.search.evaluators import RandomRollout
-from hybridsa.planners.search.mcts import MCTSSettings
-from hybridsa.planners.search.plugins import check_knowledge, check_plugins
+from hybridsa.planners.search.mcts import MCTSSettings, knowledge_counters, settings_of
+from hybridsa.planners.search.plugins import check_plugins
 from hybridsa.types import Belief, Budget, PlanResult, make_rngs
 
 #: Target seconds per kernel batch under a time budget (the deadline overshoot is about this).
@@ -134,14 +134,9 @@ class CompiledMCTS:
         knowledge=None,
         **overrides,
     ):
-        if settings is None:
-            settings = MCTSSettings(**overrides)
-        elif overrides:
-            raise TypeError("pass either settings or keyword overrides, not both")
+        settings = settings_of(settings, overrides)
         self.model, self.settings = model, settings
-        check_knowledge(knowledge, settings)
-        self.knowledge = knowledge
-        self._counters = None if knowledge is None else list(knowledge.initial())  # the real history's
+        self.knowledge, self._counters = knowledge, knowledge_counters(knowledge, settings)  # the real history's
         if not hasattr(model, "lower"):
             raise TypeError(f"{type(model).__name__} has no lower(): it runs on the Python engine only")
         if prior is not None and prior.lower() != "uniform":
