@@ -180,6 +180,10 @@ rows:
       g1p: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
       g2g: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
       g2p: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      g3g: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
+      g3p: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      g3h: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, mean: hp2, column: simulations}
+      seedg3: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 1.5}, field: ours_over_seed}
       g2h: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, mean: hp2, column: simulations}
       g2q: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
       s1h: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
@@ -202,7 +206,9 @@ rows:
       BAMCP-PF {s1p.min:+.2f} … {s1p.max:+.2f}; at 0.2 s: BAMCP-G {s2g.min:+.2f} … {s2g.max:+.2f}, BAMCP-PF
       {s2p.min:+.2f} … {s2p.max:+.2f}; Grid5-hard at 0.05 s: BAMCP-G {g1g.min:+.2f} … {g1g.max:+.2f}, BAMCP-PF
       {g1p.min:+.2f} … {g1p.max:+.2f}; at 0.2 s: BAMCP-G {g2g.min:+.2f} … {g2g.max:+.2f}, BAMCP-PF {g2p.min:+.2f} …
-      {g2p.max:+.2f} (HP² {g2h:,.0f} simulations per decision against {g2q:,.0f} for PF M = 500). HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
+      {g2p.max:+.2f} (HP² {g2h:,.0f} simulations per decision against {g2q:,.0f} for PF M = 500); at 1.5 s, on 60 fresh
+      seeds against the best M of each method at 0.2 s: BAMCP-G M = 500 {g3g[500]}, BAMCP-PF M = 50 {g3p[50]} (HP²
+      {g3h:,.0f} simulations per decision, {seedg3:.1f}× the seed's 20 s at our Python engine's rate). HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
       on the strait, against {s1q:,.0f} and {s2q:,.0f} for PF M = 500; at 0.2 s it fails {s2f:.0%} of runs (cost
       {s2c.abs:.1f}; θ-blind {s2b.abs:.1f}, clairvoyant {s2k.abs:.1f}). The seed's 90 s (SeaGrid) and 20 s (Grid5) are
       about {seedb:,.0f} and {seedg:,.0f} simulations per decision at our Python engine's rate (the seed gives no
@@ -218,9 +224,11 @@ rows:
         - {claim: better, points: g1p, label: "Grid5-hard PF, 0.05 s"}
         - {claim: better, points: g2g, label: "Grid5-hard G, 0.2 s"}
         - {claim: better, points: g2p, label: "Grid5-hard PF, 0.2 s"}
+        - {claim: better, points: g3g, label: "Grid5-hard G, 1.5 s"}
+        - {claim: better, points: g3p, label: "Grid5-hard PF, 1.5 s"}
         - {claim: better, points: tg, label: "strait G at 1.5 s (Python-side sampling)"}
         - {claim: better, points: tp, label: "strait PF at 1.5 s (Python-side sampling)"}
-      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the 40 compiled points so far, two intervals lie above 0 (strait BAMCP-G M = 100 at 0.05 s, Grid5-hard BAMCP-PF M = 200 at 0.05 s), about what chance gives at 2.5 % per point with no difference (1 expected), and none lies below 0. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
+      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the 42 compiled points so far, two intervals lie above 0 (strait BAMCP-G M = 100 at 0.05 s, Grid5-hard BAMCP-PF M = 200 at 0.05 s), about what chance gives at 2.5 % per point with no difference (1 expected), and none lies below 0. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
 
   - id: ch5_value
     chapter: "5"
