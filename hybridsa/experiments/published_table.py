@@ -27,6 +27,7 @@ from hybridsa.experiments.repo import REPO_ROOT
 BEGIN, END = "<!-- published-1s:begin -->", "<!-- published-1s:end -->"
 DOC = "docs/standard_problems.md"
 ARM = "pomcp_published"
+MIN_EPISODES = 100
 #: problem -> (folder under results/standard_problems/published_1s, target or None, the published values in words)
 ROWS = {
     "RockSample(7,8)": ("rocksample_7_8", 20.0, "POMCP 20.71 ± 0.21; SARSOP 21.39 ± 0.01"),
@@ -76,7 +77,12 @@ def render(root: Path = REPO_ROOT) -> str:
         else:
             ours = f"{r['mean']:.2f} [{r['lo']:.2f}, {r['hi']:.2f}]"
             n, sims = str(r["n"]), f"{r['sims']:,.0f}"
-            verdict = "" if target is None else f"≥ {target:g}: {'met' if r['mean'] >= target else 'missed'}"
+            if target is None:
+                verdict = ""
+            elif r["n"] < MIN_EPISODES:  # the protocol: at least 100 episodes before a target is judged
+                verdict = f"≥ {target:g}: not judged ({r['n']} < {MIN_EPISODES} episodes)"
+            else:
+                verdict = f"≥ {target:g}: {'met' if r['mean'] >= target else 'missed'}"
         lines.append(f"| {problem} | {ours} | {n} | {sims} | {verdict} | {published} |")
     lines += ["", SOURCES, "", END]
     return "\n".join(lines) + "\n"
