@@ -28,12 +28,13 @@ BEGIN, END = "<!-- published-1s:begin -->", "<!-- published-1s:end -->"
 DOC = "docs/standard_problems.md"
 ARM = "pomcp_published"
 MIN_EPISODES = 100
-#: problem -> (folder under results/standard_problems/published_1s, target or None, the published values in words)
+#: problem -> (folder under results/standard_problems/published_1s, target or None, published POMCP's mean or None,
+#: the published values in words)
 ROWS = {
-    "RockSample(7,8)": ("rocksample_7_8", 20.0, "POMCP 20.71 ± 0.21; SARSOP 21.39 ± 0.01"),
-    "RockSample(11,11)": ("rocksample_11_11", 19.5, "POMCP 20.01 ± 0.23; SARSOP 21.56 ± 0.11"),
-    "RockSample(15,15)": ("rocksample_15_15", 15.0, "POMCP 15.32 ± 0.28; AdaOPS 17.16 ± 0.21"),
-    "Tag": ("tag", None, "QMDP −16.77; PBVI −9.18; Perseus −6.17"),
+    "RockSample(7,8)": ("rocksample_7_8", 20.0, 20.71, "POMCP 20.71 ± 0.21; SARSOP 21.39 ± 0.01"),
+    "RockSample(11,11)": ("rocksample_11_11", 19.5, 20.01, "POMCP 20.01 ± 0.23; SARSOP 21.56 ± 0.11"),
+    "RockSample(15,15)": ("rocksample_15_15", 15.0, 15.32, "POMCP 15.32 ± 0.28; AdaOPS 17.16 ± 0.21"),
+    "Tag": ("tag", None, None, "QMDP −16.77; PBVI −9.18; Perseus −6.17"),
 }
 SOURCES = (
     "Published values: POMCP and SARSOP from Silver & Veness 2010, Table 1 (1 s per step for the online planners); "
@@ -69,8 +70,18 @@ def render(root: Path = REPO_ROOT) -> str:
         "| problem | POMCP as published here, 1 s per step [95 % CI] | episodes | sims / decision | target | published |",
         "| --- | --- | ---: | ---: | --- | --- |",
     ]
-    for problem, (folder, target, published) in ROWS.items():
+    readings = []
+    for problem, (folder, target, pomcp, published) in ROWS.items():
         r = row_of(root, folder)
+        if r is not None and target is not None:
+            inside = [
+                f"{k} {v:g}" for k, v in (("the target", target), ("published POMCP", pomcp)) if r["lo"] <= v <= r["hi"]
+            ]
+            readings.append(
+                f"{problem}: the 95 % interval contains {' and '.join(inside)}, so {r['n']} episodes cannot separate them."
+                if inside
+                else f"{problem}: the 95 % interval lies {'above' if r['lo'] > target else 'below'} the target."
+            )
         if r is None:
             ours, n, sims = "not run yet", "", ""
             verdict = "" if target is None else f"≥ {target:g}: not run"
@@ -84,7 +95,7 @@ def render(root: Path = REPO_ROOT) -> str:
             else:
                 verdict = f"≥ {target:g}: {'met' if r['mean'] >= target else 'missed'}"
         lines.append(f"| {problem} | {ours} | {n} | {sims} | {verdict} | {published} |")
-    lines += ["", SOURCES, "", END]
+    lines += [""] + ([" ".join(readings), ""] if readings else []) + [SOURCES, "", END]
     return "\n".join(lines) + "\n"
 
 

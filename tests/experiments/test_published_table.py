@@ -26,6 +26,8 @@ def test_a_run_enters_the_table_with_its_interval_and_target(tmp_path):
     out = pt.render(tmp_path)
     row = next(line for line in out.splitlines() if line.startswith("| RockSample(7,8)"))
     assert "19.90 [" in row and "| 10 |" in row and "5,000" in row and "≥ 20: not judged (10 < 100 episodes)" in row
+    # 19.9 [19.27, 20.53]: contains the target, not the published 20.71
+    assert "RockSample(7,8): the 95 % interval contains the target 20, so 10 episodes cannot separate them" in out
     assert "| RockSample(11,11) | not run yet |" in out
     shutil.rmtree(folder)
     assert "| RockSample(7,8) | not run yet |" in pt.render(tmp_path)
