@@ -207,3 +207,13 @@ def test_root_leaf_tables_and_evaluator_use_the_episodes_steps_left():
     table = ev2._lazy[2]
     for s, k in np.argwhere(np.isfinite(table.values[:, 1:5])):
         assert abs(table.values[s, k + 1] - float(g.outputs(int(s), b, int(k) + 1)[0])) < 1e-9
+
+
+def test_a_search_deeper_than_the_episode_is_refused():
+    guide = make_guide(TIGER, max_togo=12)  # meta {}: a finite-horizon net
+    guide.start_search(3, steps_left=8)
+    assert guide.togo(2) == 7
+    guide.start_search(3)  # no steps_left: steps to go count from the search depth
+    assert guide.togo(2) == 2
+    with pytest.raises(ValueError, match="does not fit in 2 steps left"):
+        guide.start_search(3, steps_left=2)
