@@ -1,4 +1,4 @@
-# The README findings table ("The seed's findings, checked"), one entry per row.
+# The README findings table ("The thesis's findings, checked"), one entry per row.
 # Rendered by `python eval/findings_table.py --write` (hybridsa/experiments/findings.py); CI fails when the
 # README differs (tests/experiments/test_findings_table.py). Every number in a row is pulled from the files
 # its `values` name; templates use Python format fields ({name}, {points[x]}, {points.min:+.1f}).
@@ -15,13 +15,13 @@ rule: >-
   margin named in the row passes (an interval that merely contains 0 is not evidence of equality); it is
   contradicted when the 95 % interval excludes 0. A claim "A is no worse than B by more than Δ" holds when the
   one-sided test of A − B ≤ −Δ at the 5 % level rejects (the lower half of that TOST); it is contradicted when
-  the 95 % interval lies below −Δ. **yes**: the claim holds at every point the seed makes it for,
-  on the seed's protocol or with the deviations the row and its chapter page list; **partly**: it holds at some
+  the 95 % interval lies below −Δ. **yes**: the claim holds at every point the thesis makes it for,
+  on the thesis's protocol or with the deviations the row and its chapter page list; **partly**: it holds at some
   points or in some of the variants tried, and the row says which; **no**: it holds nowhere and is contradicted
   somewhere; **not shown**: the evidence is insufficient either way (intervals contain 0, the equivalence test
-  fails or could not be computed, or no interval was recorded). Rows marked **new** measure something the seed
+  fails or could not be computed, or no interval was recorded). Rows marked **new** measure something the thesis
   does not claim; **trend** rows check a growth claim, not a comparison of planners. The first budgets were quick
-  protocols on a 2-core machine (10²–10⁴ simulations or 0.02–0.05 s per decision, against the seed's 3×10⁵–3×10⁶
+  protocols on a 2-core machine (10²–10⁴ simulations or 0.02–0.05 s per decision, against the thesis's 3×10⁵–3×10⁶
   trials and 20–120 s); rows F1, F2, F6, F10, F11 and F12 add points re-run at ≥ 30× those budgets or at the
   seed's own, with fewer runs, as each row says; each chapter's page has the full commands and the reasons for
   every difference.
@@ -69,7 +69,7 @@ rows:
       n_f = 1 {det[1]}, 2 {det[2]}, 3 {det[3]}, 5 {det[5]}, 7 {det[7]}, 10 {det[10]}, 13 {det[13]}
       (n_f = 3: {so3:.1f} vs {det3:.1f}); vs the stochastic MDP: {stoch.min:+.1f} … {stoch.max:+.1f}.
       Exact bound (H = 20): the largest possible saving over the deterministic MDP is {b1:.4f} at n_f = 1
-      (Feng's policy is Bayes-optimal there) and {b2:.2f} at n_f = 2. Re-run at n_f = 2 up to the seed's 3×10⁶
+      (Feng's policy is Bayes-optimal there) and {b2:.2f} at n_f = 2. Re-run at n_f = 2 up to the thesis's 3×10⁶
       simulations, measuring POMCP's regret exactly (the sum of exact Q* action gaps along its own decisions, H = 20):
       saving over the deterministic MDP {gap[1000]} at 10³, {gap[10000]} at 10⁴, {gap[100000]} at 10⁵,
       {gap[300000]} at 3×10⁵, {gap[1000000]} at 10⁶, {gap[3000000]} at 3×10⁶ simulations. POMCP finds about 70 % of
@@ -161,7 +161,7 @@ rows:
       v: {json: results/ch4/ch4_findings.json, key: regret_uav_h12.V_star}
       r: {json: results/ch4/ch4_findings.json, key: regret_uav_h12.regret}
     ours: "V* = {v:.2f}; regret of POMCP {r[10]:.1f} at 10 simulations, {r[10000]:.1f} at 10⁴ (50 episodes)"
-    verdict: {label: new, text: "beyond the seed; every regret interval contains 0"}
+    verdict: {label: new, text: "beyond the thesis; every regret interval contains 0"}
 
   - id: ch5_hp2
     chapter: "5 ([docs](docs/ch5.md))"
@@ -172,35 +172,35 @@ rows:
       experiment=ch5_grid5_hard_leaves); the long budgets: results/ch5/compiled_150/README.md;
       python benchmarks/chapters/ch5_seed_budgets.py
     values:
-      s1g: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
-      s1p: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
-      s2g: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
-      s2p: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
-      g1g: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
-      g1p: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
-      g2g: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
-      g2p: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
-      g3g: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_seed_M*"]}
-      g3p: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_seed_M*"]}
+      s1g: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_thesis_M*"]}
+      s1p: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
+      s2g: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_thesis_M*"]}
+      s2p: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
+      g1g: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_thesis_M*"]}
+      g1p: {episodes: results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
+      g2g: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_thesis_M*"]}
+      g2p: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
+      g3g: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_thesis_M*"]}
+      g3p: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
       g3h: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, mean: hp2, column: simulations}
       seedg3: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 1.5}, field: ours_over_seed}
       g2h: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, mean: hp2, column: simulations}
-      g2q: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
+      g2q: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, mean: bamcp_pf_thesis_M500, column: simulations}
       s1h: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
-      s1q: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
+      s1q: {episodes: results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_thesis_M500, column: simulations}
       s2h: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
-      s2q: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_seed_M500, column: simulations}
+      s2q: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_thesis_M500, column: simulations}
       s2f: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: failed}
       s2c: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: hp2}
       s2b: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: theta_blind}
       s2k: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, mean: clairvoyant}
-      tg: {episodes: results/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_g_seed_M*"]}
-      tp: {episodes: results/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_pf_seed_M*"]}
+      tg: {episodes: results/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_g_thesis_M*"]}
+      tp: {episodes: results/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_pf_thesis_M*"]}
       seedb: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: seagrid_strait, budget_s: 0.2}, field: seed_sims_per_decision_at_python_rate}
       seedg: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 0.05}, field: seed_sims_per_decision_at_python_rate}
     ours: >-
       On fields where learning θ is worth 26 % (SeaGrid strait) and 45 % (Grid5-hard) of the clairvoyant cost; equal
-      total time per decision (belief update + root sampling + search), the seed's BAMCP-G / -PF at every M, the same
+      total time per decision (belief update + root sampling + search), the thesis's BAMCP-G / -PF at every M, the same
       θ-free value leaf, compiled beliefs (root samples drawn inside the search), 100 paired runs per point.
       Particle cost − HP² cost (positive: HP² cheaper), strait at 0.05 s: BAMCP-G {s1g.min:+.2f} … {s1g.max:+.2f},
       BAMCP-PF {s1p.min:+.2f} … {s1p.max:+.2f}; at 0.2 s: BAMCP-G {s2g.min:+.2f} … {s2g.max:+.2f}, BAMCP-PF
@@ -208,10 +208,10 @@ rows:
       {g1p.min:+.2f} … {g1p.max:+.2f}; at 0.2 s: BAMCP-G {g2g.min:+.2f} … {g2g.max:+.2f}, BAMCP-PF {g2p.min:+.2f} …
       {g2p.max:+.2f} (HP² {g2h:,.0f} simulations per decision against {g2q:,.0f} for PF M = 500); at 1.5 s, on 60 fresh
       seeds against the best M of each method at 0.2 s: BAMCP-G M = 500 {g3g[500]}, BAMCP-PF M = 50 {g3p[50]} (HP²
-      {g3h:,.0f} simulations per decision, {seedg3:.1f}× the seed's 20 s at our Python engine's rate). HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
+      {g3h:,.0f} simulations per decision, {seedg3:.1f}× the thesis's 20 s at our Python engine's rate). HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
       on the strait, against {s1q:,.0f} and {s2q:,.0f} for PF M = 500; at 0.2 s it fails {s2f:.0%} of runs (cost
-      {s2c.abs:.1f}; θ-blind {s2b.abs:.1f}, clairvoyant {s2k.abs:.1f}). The seed's 90 s (SeaGrid) and 20 s (Grid5) are
-      about {seedb:,.0f} and {seedg:,.0f} simulations per decision at our Python engine's rate (the seed gives no
+      {s2c.abs:.1f}; θ-blind {s2b.abs:.1f}, clairvoyant {s2k.abs:.1f}). The thesis's 90 s (SeaGrid) and 20 s (Grid5) are
+      about {seedb:,.0f} and {seedg:,.0f} simulations per decision at our Python engine's rate (the thesis gives no
       counts). An older 1.5 s point, root samples drawn in Python (31 paired runs, M = 500): BAMCP-G {tg[500]},
       BAMCP-PF {tp[500]}
     verdict:
@@ -228,11 +228,11 @@ rows:
         - {claim: better, points: g3p, label: "Grid5-hard PF, 1.5 s"}
         - {claim: better, points: tg, label: "strait G at 1.5 s (Python-side sampling)"}
         - {claim: better, points: tp, label: "strait PF at 1.5 s (Python-side sampling)"}
-      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the 42 compiled points so far, two intervals lie above 0 (strait BAMCP-G M = 100 at 0.05 s, Grid5-hard BAMCP-PF M = 200 at 0.05 s), about what chance gives at 2.5 % per point with no difference (1 expected), and none lies below 0. The seed's claim is not shown: its margin in the seed came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
+      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the 42 compiled points so far, two intervals lie above 0 (strait BAMCP-G M = 100 at 0.05 s, Grid5-hard BAMCP-PF M = 200 at 0.05 s), about what chance gives at 2.5 % per point with no difference (1 expected), and none lies below 0. The thesis's claim is not shown: its margin in the thesis came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
 
   - id: ch5_value
     chapter: "5"
-    seed: "(beyond the seed) how much learning θ is worth, and how much of it BAMCP takes"
+    seed: "(beyond the thesis) how much learning θ is worth, and how much of it BAMCP takes"
     command: >-
       python benchmarks/chapters/ch5_value_of_learning.py --worlds 200; the ch5_hp2 runs (compiled beliefs, 0.05 s) and
       python eval/evaluate.py experiment=ch5_weather hydra.run.dir=RUN && python eval/ch5_report.py field RUN
@@ -255,7 +255,7 @@ rows:
       {glearn[0]} at 0.05 s (HP² {gh.abs:.1f}, best θ-blind {gb.abs:.1f}, clairvoyant {gc.abs:.1f}) and {glearn2[0]} at 0.2 s; strait (prior-mean θ-blind)
       {slearn[0]} at 0.05 s and {slearn2[0]} at 0.2 s (every planner costs more than the θ-blind policy there); weather {wlearn[0]} (every planner
       takes the θ-blind route); §5.2 simplex {alearn[0]}
-    verdict: {label: new, text: "beyond the seed; see the intervals: BAMCP beats the θ-blind policy only where its interval is above 0"}
+    verdict: {label: new, text: "beyond the thesis; see the intervals: BAMCP beats the θ-blind policy only where its interval is above 0"}
 
   - id: ch5_lincomb
     chapter: "5"
@@ -318,7 +318,7 @@ rows:
       [{nt3lo:.1f}, {nt3hi:.1f}], below n_m = 2 ({n23:.1f}), within noise; a later run at 10× the trials changed
       nothing ({k500:.1f} at 500, {k5000:.1f} at 5000, 150 runs). Budget curve at n_t = 3 on the compiled engine, paired
       (n_m = n_t) − (n_m = 2): {bc[500]} at 500, {bc[2000]} at 2,000, {bc[5000]} at 5,000, {bc[20000]} at 2×10⁴,
-      {bc[50000]} at 5×10⁴ trials (200 runs each), and {bc2[200000]} at the seed's 2×10⁵ (100 runs): the point
+      {bc[50000]} at 5×10⁴ trials (200 runs each), and {bc2[200000]} at the thesis's 2×10⁵ (100 runs): the point
       estimate favours the correct model at every budget but 5×10⁴, separated at 2,000, 5,000 and 2×10⁵ only, with
       no trend in the budget; the intervals (±10–15) are set by the number of runs. With 5,000 paired runs at 2,000 trials: {bc3[2000]}, so the correct model is better at
       n_t = 3 and the earlier reversal was noise
@@ -350,14 +350,14 @@ rows:
     ours: >-
       60 episodes per point, 0.02 s per decision: bidding {b4:.3f} / {b5:.3f} / {b6:.3f} at α = 0.4 / 0.5 / 0.6 (± {hw:.2f}), the joint model
       {jl:.2f}–{jh:.2f}. The joint model, which should be at least as good as bidding when searched enough, is
-      under-searched at this budget, and overlapping intervals are not evidence of equality. At the seed's budgets on
+      under-searched at this budget, and overlapping intervals are not evidence of equality. At the thesis's budgets on
       the compiled engine (joint BAMCP 1.5×10⁵ simulations per decision, each of the two bids 10⁵; α = 0.5, 60 paired
       episodes): bidding {bs:.3f}, joint {js:.3f}, paired bidding − joint {ds[all]}: bidding is still ahead
     verdict:
       findings:
         - {claim: equal, points: d, margin: b5, margin_rel: 0.02, label: "α = 0.4/0.5/0.6"}
-        - {claim: equal, points: ds, margin: bs, margin_rel: 0.02, label: "α = 0.5 at the seed's budgets"}
-      note: "Margin: 2 % of bidding's return at α = 0.5. At the seed's own budgets the joint model still scores below bidding, so the equality is contradicted at that point; whether 1.5×10⁵ simulations is convergence for the joint search is not established"
+        - {claim: equal, points: ds, margin: bs, margin_rel: 0.02, label: "α = 0.5 at the thesis's budgets"}
+      note: "Margin: 2 % of bidding's return at α = 0.5. At the thesis's own budgets the joint model still scores below bidding, so the equality is contradicted at that point; whether 1.5×10⁵ simulations is convergence for the joint search is not established"
 
   - id: ch7_fixed
     chapter: "7"
@@ -377,11 +377,11 @@ rows:
       nd: {json: results/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: dahiya_whittle}, field: mean}
       ns: {json: results/ch7/seed_budget_nav/pooled.json, key: points}
     ours: >-
-      paired bidding − Dahiya per robot in three human-range regimes (the seed gives none): near the prior mean
+      paired bidding − Dahiya per robot in three human-range regimes (the thesis gives none): near the prior mean
       (`nav_fixed`) {r[nav_fixed]}; human in [0.3, 1], weak robots (`_hard`) {r[nav_fixed_hard]}; human in [0.1, 1],
       weak robots (`_wide`) {r[nav_fixed_wide]}, bidding {wb:.1f} vs Dahiya {wd:.1f}. The gap appears only after V_i
       was changed (a stuck robot's rescue valued at the posterior mean) and in the third regime tried; it is
-      {r[nav_fixed_wide].mean:.0f} per robot against the seed's {sg:.0f}, and bidding scores {wb:.0f} against the
+      {r[nav_fixed_wide].mean:.0f} per robot against the thesis's {sg:.0f}, and bidding scores {wb:.0f} against the
       seed's {sb:.0f}. Wide regime with each bid searched at ≥ 10⁵ simulations (compiled; 0.02 s per decision
       before), 30 of maps 0–99 × 1 episode: bidding {nb:.1f} vs Dahiya {nd:.1f}, paired {ns[4]} per robot
     verdict:
@@ -440,7 +440,7 @@ rows:
 
   - id: learned_hundredth
     chapter: "learned ([docs](docs/learned/hundredth_beliefs.md))"
-    seed: "(beyond the seed) guided search at 1/100 of the simulations is no worse than pure search by more than 2 % of the headroom, and beats it at equal wall time"
+    seed: "(beyond the thesis) guided search at 1/100 of the simulations is no worse than pure search by more than 2 % of the headroom, and beats it at equal wall time"
     command: >-
       bash: the eight commands of results/learned/hundredth_fresh/README.md (eval.seed 11, 12 on uav_continuous_wide; 500 paired seeds, Tag 200)
       && python -m hybridsa.experiments.hundredth_headroom; equal time: the commands of docs/learned/hundredth.md

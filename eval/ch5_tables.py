@@ -364,22 +364,22 @@ def plot_scaling(summary: dict, times: dict, path, episode_rows: list[dict] | No
 
 # --------------------------------------------------------------------------- issue #17 fields
 # Table 1 / Fig. 3 on the fields where θ matters (conf/experiment/ch5_seagrid_strait.yaml,
-# ch5_grid5_hard.yaml): every particle setting is its own planner name (``bamcp_g_seed_M300``), so HP²
+# ch5_grid5_hard.yaml): every particle setting is its own planner name (``bamcp_g_thesis_M300``), so HP²
 # runs once; every row shares the seeds (common random numbers).
 FIELD_LABEL = {
     "theta_blind": "θ-blind (prior-mean θ policy)",
     "theta_blind_best": "θ-blind (best stationary policy)",
     "clairvoyant": "clairvoyant (true θ)",
     "hp2": "HP²-MDP",
-    "bamcp_g_seed": "BAMCP-G (seed)",
-    "bamcp_pf_seed": "BAMCP-PF (seed)",
+    "bamcp_g_thesis": "BAMCP-G (thesis)",
+    "bamcp_pf_thesis": "BAMCP-PF (thesis)",
     "sosas": "SO-SAS (MC₁ or MC₂)",
 }
-_ORDER = ("theta_blind", "theta_blind_best", "clairvoyant", "hp2", "sosas", "bamcp_g_seed", "bamcp_pf_seed")
+_ORDER = ("theta_blind", "theta_blind_best", "clairvoyant", "hp2", "sosas", "bamcp_g_thesis", "bamcp_pf_thesis")
 
 
 def split_name(planner: str) -> tuple[str, int | None]:
-    """``'bamcp_g_seed_M300'`` -> ``('bamcp_g_seed', 300)``; names without ``_M<int>`` -> ``(name, None)``."""
+    """``'bamcp_g_thesis_M300'`` -> ``('bamcp_g_thesis', 300)``; names without ``_M<int>`` -> ``(name, None)``."""
     import re
 
     m = re.fullmatch(r"(.+)_M(\d+)", planner)

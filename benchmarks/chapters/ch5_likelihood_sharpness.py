@@ -21,7 +21,7 @@ directly, without any search: for each field and seeded episode it
    * ``exact``: the problem's exact polynomial belief (``model.exact_belief()``, with the domain's
      degree cap: 12 on SeaGrid as in the seed, none on Grid5);
    * ``g{M}``: BAMCP-G (``WeightedParticles``) and ``pf{M}``: BAMCP-PF (``ParticleFilter``), built
-     from ``conf/planner/bamcp_g_seed.yaml`` / ``bamcp_pf_seed.yaml`` (no reinvigoration; PF
+     from ``conf/planner/bamcp_g_thesis.yaml`` / ``bamcp_pf_thesis.yaml`` (no reinvigoration; PF
      resamples every update with jitter N(0, 0.01) read as a variance) through
      :func:`hybridsa.runs.build_planner.planner_belief` with the runner's belief seed ``7919 s + 2``.
 
@@ -113,7 +113,7 @@ def planner_belief_block(name: str) -> dict | None:
             block = planner_belief_block(parent)
             if block is not None:
                 merged = {**(merged or {}), **block}
-    # A child's ``belief: null`` is read as "nothing to add" (only the root bamcp.yaml has one), not as
+    # A child's ``belief: null`` is read as "nothing to add" (only the root hp2.yaml has one), not as
     # Hydra's reset to the exact prior: no particle config in conf/planner resets its parent's belief.
     own = cfg.get("belief")
     return merged if own is None else {**(merged or {}), **own}
@@ -122,7 +122,7 @@ def planner_belief_block(name: str) -> dict | None:
 def particle_configs(ms) -> list[tuple[str, dict]]:
     """``[(column prefix, planner config with a belief block)]``: BAMCP-G then BAMCP-PF, each at every M."""
     out = []
-    for prefix, name in (("g", "bamcp_g_seed"), ("pf", "bamcp_pf_seed")):
+    for prefix, name in (("g", "bamcp_g_thesis"), ("pf", "bamcp_pf_thesis")):
         block = planner_belief_block(name)
         for m in ms:
             out.append((f"{prefix}{m}", {"name": f"{name}_M{m}", "belief": {**block, "num_particles": int(m)}}))

@@ -59,7 +59,7 @@ def belief_costs(experiment: str, episodes: int, log) -> dict:
     """Part 1 on one experiment: per-decision update/sampling ms and simulations, HP² and BAMCP-PF M = 500."""
     from hybridsa.experiments.run import episode_row
 
-    names = ("hp2", "bamcp_pf_seed_M500")
+    names = ("hp2", "bamcp_pf_thesis_M500")
     rows = _rows(experiment, names)
     for name in names:  # compile / load every kernel first, outside the measurement
         root, pcfg, budget = rows[name]
@@ -76,7 +76,7 @@ def belief_costs(experiment: str, episodes: int, log) -> dict:
         sims = statistics.mean(float(r["simulations"]) for r in eps)
         out[name] = {"update_ms": upd, "sampling_ms": smp, "sims": sims, "episodes": len(eps)}
         log(f"  {name:20s} update {upd:6.3f} ms  sampling {smp:6.3f} ms  simulations/decision {sims:9.0f}")
-    hp2, pf = out["hp2"], out["bamcp_pf_seed_M500"]
+    hp2, pf = out["hp2"], out["bamcp_pf_thesis_M500"]
     out["hp2_belief_ms"] = hp2["update_ms"] + hp2["sampling_ms"]
     out["sims_ratio"] = hp2["sims"] / pf["sims"]
     log(

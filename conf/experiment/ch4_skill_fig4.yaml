@@ -5,7 +5,7 @@
 #          'experiment.sweep={domain.factory.p_d:[0,10,20,30,40,50,60,70,80,90,100]}'
 #        (seed: 3e5 trials, games per point not stated; ours 1e4)
 defaults:
-  - /planner@baselines.mdp: mixed_human_mdp
+  - /planner@baselines.mdp: mdp
   - override /domain: skill_game
   - override /planner: pomcp_skill
 
@@ -20,4 +20,5 @@ eval:
   episodes: 300
 
 planner:
+  name: sosas_pomcp               # SO-SAS POMCP, labelled as in the committed episodes
   budget: 1000

@@ -5,7 +5,7 @@
 # Full:  python eval/evaluate.py experiment=ch4_skill_fig5 eval.episodes=1000 planner.budget=10000 \
 #          'experiment.sweep={domain.factory.p_d:[0,10,20,30,40,50,60,70,80,90,100],domain.factory.p_m:[50,same]}'
 defaults:
-  - /planner@baselines.mdp: mixed_human_mdp
+  - /planner@baselines.mdp: mdp
   - override /domain: skill_game
   - override /planner: pomcp_skill
 
@@ -21,4 +21,5 @@ eval:
   episodes: 300
 
 planner:
+  name: sosas_pomcp               # SO-SAS POMCP, labelled as in the committed episodes
   budget: 1000

@@ -21,4 +21,5 @@ eval:
   episodes: 200
 
 planner:
+  name: sosas_pomcp               # SO-SAS POMCP, labelled as in the committed episodes
   budget: 1000

@@ -9,18 +9,18 @@ defaults:
   - /planner@baselines.theta_blind: theta_blind
   - /planner@baselines.theta_blind_best: theta_blind
   - /planner@baselines.clairvoyant: clairvoyant
-  - /planner@baselines.bamcp_g_10: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_g_50: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_g_100: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_g_200: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_g_500: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_pf_10: bamcp_pf_seed_vleaf
-  - /planner@baselines.bamcp_pf_50: bamcp_pf_seed_vleaf
-  - /planner@baselines.bamcp_pf_100: bamcp_pf_seed_vleaf
-  - /planner@baselines.bamcp_pf_200: bamcp_pf_seed_vleaf
-  - /planner@baselines.bamcp_pf_500: bamcp_pf_seed_vleaf
+  - /planner@baselines.bamcp_g_10: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_g_50: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_g_100: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_g_200: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_g_500: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_pf_10: bamcp_pf_thesis_vleaf
+  - /planner@baselines.bamcp_pf_50: bamcp_pf_thesis_vleaf
+  - /planner@baselines.bamcp_pf_100: bamcp_pf_thesis_vleaf
+  - /planner@baselines.bamcp_pf_200: bamcp_pf_thesis_vleaf
+  - /planner@baselines.bamcp_pf_500: bamcp_pf_thesis_vleaf
   - override /domain: grid5_hard
-  - override /planner: bamcp_vleaf
+  - override /planner: hp2_vleaf
 
 experiment:
   name: ch5_grid5_hard
@@ -32,6 +32,7 @@ eval:
   interleave: true       # seed by seed: every row meets the same machine load (seconds budgets)
 
 planner:
+  name: hp2               # Table 1's HP² row (hp2_vleaf.yaml), labelled as in the committed episodes
   budget: 0.05           # seconds per decision, search + root sampling + the previous belief update
 
 baselines:
@@ -40,32 +41,32 @@ baselines:
     factory:
       mode: stationary     # the best θ-independent policy found (64 prior draws)
   bamcp_g_10:
-    name: bamcp_g_seed_M10
+    name: bamcp_g_thesis_M10
     belief: {num_particles: 10}
   bamcp_g_50:
-    name: bamcp_g_seed_M50
+    name: bamcp_g_thesis_M50
     belief: {num_particles: 50}
   bamcp_g_100:
-    name: bamcp_g_seed_M100
+    name: bamcp_g_thesis_M100
     belief: {num_particles: 100}
   bamcp_g_200:
-    name: bamcp_g_seed_M200
+    name: bamcp_g_thesis_M200
     belief: {num_particles: 200}
   bamcp_g_500:
-    name: bamcp_g_seed_M500
+    name: bamcp_g_thesis_M500
     belief: {num_particles: 500}
   bamcp_pf_10:
-    name: bamcp_pf_seed_M10
+    name: bamcp_pf_thesis_M10
     belief: {num_particles: 10}
   bamcp_pf_50:
-    name: bamcp_pf_seed_M50
+    name: bamcp_pf_thesis_M50
     belief: {num_particles: 50}
   bamcp_pf_100:
-    name: bamcp_pf_seed_M100
+    name: bamcp_pf_thesis_M100
     belief: {num_particles: 100}
   bamcp_pf_200:
-    name: bamcp_pf_seed_M200
+    name: bamcp_pf_thesis_M200
     belief: {num_particles: 200}
   bamcp_pf_500:
-    name: bamcp_pf_seed_M500
+    name: bamcp_pf_thesis_M500
     belief: {num_particles: 500}

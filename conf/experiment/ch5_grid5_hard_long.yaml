@@ -10,10 +10,10 @@ defaults:
   - /planner@baselines.theta_blind: theta_blind
   - /planner@baselines.theta_blind_best: theta_blind
   - /planner@baselines.clairvoyant: clairvoyant
-  - /planner@baselines.bamcp_g_best: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_pf_best: bamcp_pf_seed_vleaf
+  - /planner@baselines.bamcp_g_best: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_pf_best: bamcp_pf_thesis_vleaf
   - override /domain: grid5_hard
-  - override /planner: bamcp_vleaf
+  - override /planner: hp2_vleaf
 
 experiment:
   name: ch5_grid5_hard_long
@@ -26,6 +26,7 @@ eval:
   interleave: true
 
 planner:
+  name: hp2               # Table 1's HP² row (hp2_vleaf.yaml), labelled as in the committed episodes
   budget: 1.5            # seconds per decision, search + root sampling + the previous belief update
 
 baselines:
@@ -34,8 +35,8 @@ baselines:
     factory:
       mode: stationary     # the best θ-independent policy found (64 prior draws)
   bamcp_g_best:
-    name: bamcp_g_seed_M500
+    name: bamcp_g_thesis_M500
     belief: {num_particles: 500}
   bamcp_pf_best:
-    name: bamcp_pf_seed_M50
+    name: bamcp_pf_thesis_M50
     belief: {num_particles: 50}

@@ -8,9 +8,9 @@
 defaults:
   - /planner@baselines.theta_blind: theta_blind
   - /planner@baselines.clairvoyant: clairvoyant
-  - /planner@baselines.sosas: sosas_lincomb
+  - /planner@baselines.sosas: sosas
   - override /domain: lincomb_41
-  - override /planner: bamcp
+  - override /planner: hp2
 
 experiment:
   name: ch5_lincomb_41

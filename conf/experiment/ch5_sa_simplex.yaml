@@ -7,12 +7,12 @@ defaults:
   - /planner@baselines.theta_blind: theta_blind
   - /planner@baselines.theta_blind_best: theta_blind
   - /planner@baselines.clairvoyant: clairvoyant
-  - /planner@baselines.bamcp_g_100: bamcp_g_seed
-  - /planner@baselines.bamcp_g_500: bamcp_g_seed
-  - /planner@baselines.bamcp_pf_100: bamcp_pf_seed
-  - /planner@baselines.bamcp_pf_500: bamcp_pf_seed
+  - /planner@baselines.bamcp_g_100: bamcp_g_thesis
+  - /planner@baselines.bamcp_g_500: bamcp_g_thesis
+  - /planner@baselines.bamcp_pf_100: bamcp_pf_thesis
+  - /planner@baselines.bamcp_pf_500: bamcp_pf_thesis
   - override /domain: sa_simplex
-  - override /planner: bamcp
+  - override /planner: hp2
 
 experiment:
   name: ch5_sa_simplex
@@ -31,7 +31,7 @@ baselines:
     name: theta_blind_best
     factory:
       mode: stationary
-  bamcp_g_100: {name: bamcp_g_seed_M100, belief: {num_particles: 100}}
-  bamcp_g_500: {name: bamcp_g_seed_M500, belief: {num_particles: 500}}
-  bamcp_pf_100: {name: bamcp_pf_seed_M100, belief: {num_particles: 100}}
-  bamcp_pf_500: {name: bamcp_pf_seed_M500, belief: {num_particles: 500}}
+  bamcp_g_100: {name: bamcp_g_thesis_M100, belief: {num_particles: 100}}
+  bamcp_g_500: {name: bamcp_g_thesis_M500, belief: {num_particles: 500}}
+  bamcp_pf_100: {name: bamcp_pf_thesis_M100, belief: {num_particles: 100}}
+  bamcp_pf_500: {name: bamcp_pf_thesis_M500, belief: {num_particles: 500}}

@@ -10,7 +10,7 @@ defaults:
   - /planner@baselines.bamcp_g: bamcp_g
   - /planner@baselines.bamcp_pf: bamcp_pf
   - override /domain: seagrid
-  - override /planner: bamcp
+  - override /planner: hp2
 
 experiment:
   name: ch5_seagrid

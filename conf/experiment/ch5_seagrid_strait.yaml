@@ -14,18 +14,18 @@
 defaults:
   - /planner@baselines.theta_blind: theta_blind
   - /planner@baselines.clairvoyant: clairvoyant
-  - /planner@baselines.bamcp_g_100: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_g_200: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_g_300: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_g_400: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_g_500: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_pf_100: bamcp_pf_seed_vleaf
-  - /planner@baselines.bamcp_pf_200: bamcp_pf_seed_vleaf
-  - /planner@baselines.bamcp_pf_300: bamcp_pf_seed_vleaf
-  - /planner@baselines.bamcp_pf_400: bamcp_pf_seed_vleaf
-  - /planner@baselines.bamcp_pf_500: bamcp_pf_seed_vleaf
+  - /planner@baselines.bamcp_g_100: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_g_200: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_g_300: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_g_400: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_g_500: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_pf_100: bamcp_pf_thesis_vleaf
+  - /planner@baselines.bamcp_pf_200: bamcp_pf_thesis_vleaf
+  - /planner@baselines.bamcp_pf_300: bamcp_pf_thesis_vleaf
+  - /planner@baselines.bamcp_pf_400: bamcp_pf_thesis_vleaf
+  - /planner@baselines.bamcp_pf_500: bamcp_pf_thesis_vleaf
   - override /domain: seagrid_strait
-  - override /planner: bamcp_vleaf
+  - override /planner: hp2_vleaf
 
 experiment:
   name: ch5_seagrid_strait
@@ -37,48 +37,49 @@ eval:
   interleave: true
 
 planner:
+  name: hp2               # Table 1's HP² row (hp2_vleaf.yaml), labelled as in the committed episodes
   budget: 0.05           # seconds per decision: search + root sampling + the previous belief update
   settings:
     exploration: 2.0     # UCB1 c, the same for every planner (leaf probe)
 
 baselines:
   bamcp_g_100:
-    name: bamcp_g_seed_M100
+    name: bamcp_g_thesis_M100
     settings: {exploration: 2.0}
     belief: {num_particles: 100}
   bamcp_g_200:
-    name: bamcp_g_seed_M200
+    name: bamcp_g_thesis_M200
     settings: {exploration: 2.0}
     belief: {num_particles: 200}
   bamcp_g_300:
-    name: bamcp_g_seed_M300
+    name: bamcp_g_thesis_M300
     settings: {exploration: 2.0}
     belief: {num_particles: 300}
   bamcp_g_400:
-    name: bamcp_g_seed_M400
+    name: bamcp_g_thesis_M400
     settings: {exploration: 2.0}
     belief: {num_particles: 400}
   bamcp_g_500:
-    name: bamcp_g_seed_M500
+    name: bamcp_g_thesis_M500
     settings: {exploration: 2.0}
     belief: {num_particles: 500}
   bamcp_pf_100:
-    name: bamcp_pf_seed_M100
+    name: bamcp_pf_thesis_M100
     settings: {exploration: 2.0}
     belief: {num_particles: 100}
   bamcp_pf_200:
-    name: bamcp_pf_seed_M200
+    name: bamcp_pf_thesis_M200
     settings: {exploration: 2.0}
     belief: {num_particles: 200}
   bamcp_pf_300:
-    name: bamcp_pf_seed_M300
+    name: bamcp_pf_thesis_M300
     settings: {exploration: 2.0}
     belief: {num_particles: 300}
   bamcp_pf_400:
-    name: bamcp_pf_seed_M400
+    name: bamcp_pf_thesis_M400
     settings: {exploration: 2.0}
     belief: {num_particles: 400}
   bamcp_pf_500:
-    name: bamcp_pf_seed_M500
+    name: bamcp_pf_thesis_M500
     settings: {exploration: 2.0}
     belief: {num_particles: 500}

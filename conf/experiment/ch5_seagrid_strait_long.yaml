@@ -9,10 +9,10 @@
 defaults:
   - /planner@baselines.theta_blind: theta_blind
   - /planner@baselines.clairvoyant: clairvoyant
-  - /planner@baselines.bamcp_g_best: bamcp_g_seed_vleaf
-  - /planner@baselines.bamcp_pf_best: bamcp_pf_seed_vleaf
+  - /planner@baselines.bamcp_g_best: bamcp_g_thesis_vleaf
+  - /planner@baselines.bamcp_pf_best: bamcp_pf_thesis_vleaf
   - override /domain: seagrid_strait
-  - override /planner: bamcp_vleaf
+  - override /planner: hp2_vleaf
 
 experiment:
   name: ch5_seagrid_strait_long
@@ -25,16 +25,17 @@ eval:
   interleave: true
 
 planner:
+  name: hp2               # Table 1's HP² row (hp2_vleaf.yaml), labelled as in the committed episodes
   budget: 1.5            # seconds per decision: search + root sampling + the previous belief update
   settings:
     exploration: 2.0     # UCB1 c, the same for every planner (as ch5_seagrid_strait)
 
 baselines:
   bamcp_g_best:
-    name: bamcp_g_seed_M200
+    name: bamcp_g_thesis_M200
     settings: {exploration: 2.0}
     belief: {num_particles: 200}
   bamcp_pf_best:
-    name: bamcp_pf_seed_M400
+    name: bamcp_pf_thesis_M400
     settings: {exploration: 2.0}
     belief: {num_particles: 400}

@@ -8,7 +8,7 @@
 #          'experiment.sweep={domain.factory.map_seed:[0,1,...,99]}' (write the list out)
 #        (seed: >= 100 maps, 2 min per bid)
 defaults:
-  - /planner@baselines.dahiya_whittle: whittle
+  - /planner@baselines.dahiya_whittle: dahiya_whittle
   - override /domain: nav_fixed
   - override /planner: bidding_nav
 
@@ -24,4 +24,5 @@ eval:
   episodes: 4
 
 planner:
+  name: bidding               # the bidding row, labelled as in the committed episodes
   budget: 0.02

@@ -5,7 +5,7 @@
 # Full:  python eval/evaluate.py experiment=ch7_nav_general eval.episodes=10 planner.budget=0.2 \
 #          'experiment.sweep={domain.factory.num_robots:[2,3,4,5,6,7,8],domain.factory.map_seed:[0,1,...,29]}'
 defaults:
-  - /planner@baselines.dahiya_whittle: whittle
+  - /planner@baselines.dahiya_whittle: dahiya_whittle
   - override /domain: nav_grid
   - override /planner: bidding_nav
 
@@ -22,4 +22,5 @@ eval:
   episodes: 2
 
 planner:
+  name: bidding               # the bidding row, labelled as in the committed episodes
   budget: 0.02

@@ -21,4 +21,5 @@ eval:
   episodes: 60
 
 planner:
+  name: bidding               # the bidding row, labelled as in the committed episodes
   budget: 0.02

@@ -4,9 +4,9 @@
 # (the world's true θ at each decision) and from the θ-blind one (the average drift, no learning).
 #   python eval/evaluate.py experiment=hundredth_uav_continuous_references hydra.run.dir=RUN
 defaults:
-  - /planner@baselines.blind: drift_reference
+  - /planner@baselines.blind: drift_clairvoyant
   - override /domain: uav_continuous
-  - override /planner: drift_reference
+  - override /planner: drift_clairvoyant
 
 experiment:
   name: hundredth_uav_continuous_references

@@ -5,11 +5,11 @@
 #   python eval/evaluate.py experiment=hundredth_uav_continuous_room domain.factory.sigma=0.3 hydra.run.dir=RUN
 # (sigma, the spread of the tiredness drift, is not given by the seed: 0.1 is our default).
 defaults:
-  - /planner@baselines.blind: drift_reference
+  - /planner@baselines.blind: drift_clairvoyant
   - /planner@baselines.pure: pomcp
   - /planner@baselines.pure_same: pomcp
   - override /domain: uav_continuous
-  - override /planner: drift_reference
+  - override /planner: drift_clairvoyant
 
 experiment:
   name: hundredth_uav_continuous_room

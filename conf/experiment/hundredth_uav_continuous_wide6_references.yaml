@@ -6,8 +6,8 @@
 #     checkpoint=results/learned/hundredth/uav_continuous_wide6_net.pt eval.seed=17 eval.episodes=2000 hydra.run.dir=RUN
 defaults:
   - /planner@baselines.pure: pomcp
-  - /planner@baselines.clairvoyant: drift_reference
-  - /planner@baselines.blind: drift_reference
+  - /planner@baselines.clairvoyant: drift_clairvoyant
+  - /planner@baselines.blind: drift_clairvoyant
   - override /domain: uav_continuous_wide6
   - override /planner: pomcp_guided
 

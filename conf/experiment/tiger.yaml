@@ -2,7 +2,7 @@
 # POMCP at several budgets vs a random policy vs listen-twice-then-open, on the continuing Tiger.
 defaults:
   - /planner@baselines.random: random
-  - /planner@baselines.listen_twice: tiger_listen_twice
+  - /planner@baselines.listen_twice: listen_twice
   - /planner@baselines.exact: exact
   - override /domain: tiger
   - override /planner: pomcp

@@ -1,4 +1,4 @@
-# BAMCP on the UAV BA-MOMDP (seed Ch.6 Def. 7): tiredness discretised to 0, 1/3, 2/3, 1; unknown level
+# BAMCP on the UAV BA-MOMDP (thesis Ch.6 Def. 7): tiredness discretised to 0, 1/3, 2/3, 1; unknown level
 # dynamics with Dirichlet counts from a uniform prior; the joint (θ̃, φ) belief of Algorithm 1 keeps the
 # top_k most probable hypotheses. Same engine settings as cont_momdp.yaml.
 defaults:

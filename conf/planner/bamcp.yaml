@@ -1,22 +1,7 @@
-# BAMCP with the exact closed-form belief (HP²-MDP, seed Ch.5): the MCTS engine with root
-# sampling from the problem's PolynomialBelief (its degree cap is a domain setting).
-# bamcp_g / bamcp_pf inherit this file and change only `name`, `budget` and `belief`.
+# Renamed: planner=bamcp is now planner=hp2. A planner config's file name is its results label, and
+# "thesis" (not "seed") names the reproduced work. The old name works, with a warning, until the next release.
 defaults:
-  - planner_schema
+  - hp2
   - _self_
 
-name: hp2
-budget: 0.05            # float: seconds per decision (equal wall time for every belief, as the seed)
-settings:
-  max_depth: 40
-  exploration: 5.0      # about the spread of the costs-to-go seen in one search
-  selection: ucb1
-  reuse_tree: true
-  final: q
-  root_chunk: 256
-factory:
-  _target_: hybridsa.planners.make.mcts
-  backend: ${backend}     # eval.yaml: auto (compiled where the configuration lowers) | python | compiled
-  evaluator:
-    _target_: hybridsa.planners.search.goal_distance.GoalDistance   # same θ-free leaf heuristic for all three
-belief: null            # null: the problem's exact prior (PolynomialBelief)
+renamed_from: bamcp

@@ -1,9 +1,9 @@
-# BAMCP-G (Guez et al. 2014; seed Ch.5): M particles drawn once from the prior, Bayes-reweighted
-# (seed eq. 2). bamcp.yaml with another `name` and `belief`.
+# BAMCP-G (Guez et al. 2014; thesis Ch.5): M particles drawn once from the prior, Bayes-reweighted
+# (thesis eq. 2). hp2.yaml with another `name` and `belief`.
 # on_deprivation: reinvigorate -- if every particle has zero likelihood the belief redraws M
 # particles from the prior (counted in `reinvigorations`) instead of aborting the run.
 defaults:
-  - bamcp
+  - hp2
   - _self_
 
 name: bamcp_g

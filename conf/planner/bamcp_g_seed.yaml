@@ -1,10 +1,7 @@
-# BAMCP-G as the seed ran it (issue #17): M prior draws fixed for the whole run, Bayes-reweighted,
-# NO reinvigoration. If every particle is ruled out the observation is skipped (weights kept) and
-# counted (episodes.csv `deprivations`); bamcp_g.yaml keeps the reinvigorating variant as an option.
+# Renamed: planner=bamcp_g_seed is now planner=bamcp_g_thesis. A planner config's file name is its results label, and
+# "thesis" (not "seed") names the reproduced work. The old name works, with a warning, until the next release.
 defaults:
-  - bamcp_g
+  - bamcp_g_thesis
   - _self_
 
-name: bamcp_g_seed
-belief:
-  on_deprivation: keep
+renamed_from: bamcp_g_seed

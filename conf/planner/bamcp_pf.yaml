@@ -1,8 +1,8 @@
-# BAMCP-PF (seed Ch.5): M particles, reweighted, low-variance (systematic) resampling after
-# every update and N(0, 0.01) jitter, clipped to the box. bamcp.yaml with another `name` and
+# BAMCP-PF (thesis Ch.5): M particles, reweighted, low-variance (systematic) resampling after
+# every update and N(0, 0.01) jitter, clipped to the box. hp2.yaml with another `name` and
 # `belief`; on_deprivation: reinvigorate (see bamcp_g.yaml).
 defaults:
-  - bamcp
+  - hp2
   - _self_
 
 name: bamcp_pf

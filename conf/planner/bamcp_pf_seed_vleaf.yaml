@@ -1,10 +1,7 @@
-# bamcp_pf_seed.yaml with the prior-mean value leaf (issue #17): the leaf is V* of the MDP at the prior-mean θ
-# (hybridsa/planners/search/value_leaf.py), θ-free and the same for every belief. On the SeaGrid strait the
-# goal-distance leaf times out (benchmarks/probes/ch5_strait_leaf_probe.py, docs/ch5.md).
+# Renamed: planner=bamcp_pf_seed_vleaf is now planner=bamcp_pf_thesis_vleaf. A planner config's file name is its results label, and
+# "thesis" (not "seed") names the reproduced work. The old name works, with a warning, until the next release.
 defaults:
-  - bamcp_pf_seed
+  - bamcp_pf_thesis_vleaf
   - _self_
 
-factory:
-  _target_: hybridsa.planners.search.value_leaf.mcts_value_leaf
-  evaluator: null         # the factory builds the leaf (it needs the problem's prior)
+renamed_from: bamcp_pf_seed_vleaf

@@ -1,12 +1,7 @@
-# bamcp.yaml (HP²: BAMCP on the exact belief) with the sampled-θ leaf: V*_θ(s) of each simulation's own root-sampled
-# MDP, solved on a grid of θ once per model and interpolated (hybridsa/planners/search/theta_leaf.py). The θ-free leaves
-# (bamcp_vleaf.yaml) give every simulation the prior-mean value; this one tells the search what knowing θ is worth.
+# Renamed: planner=bamcp_theta_leaf is now planner=hp2_theta_leaf. A planner config's file name is its results label, and
+# "thesis" (not "seed") names the reproduced work. The old name works, with a warning, until the next release.
 defaults:
-  - bamcp
+  - hp2_theta_leaf
   - _self_
 
-name: hp2_theta_leaf
-factory:
-  _target_: hybridsa.planners.search.theta_leaf.mcts_theta_leaf
-  evaluator: null         # the factory builds the leaf (it needs the problem's model)
-  points_per_axis: 9
+renamed_from: bamcp_theta_leaf

@@ -1,10 +1,7 @@
-# bamcp.yaml with the prior-mean value leaf (issue #17): the leaf is V* of the MDP at the prior-mean θ
-# (hybridsa/planners/search/value_leaf.py), θ-free and the same for every belief. On the SeaGrid strait the
-# goal-distance leaf times out (benchmarks/probes/ch5_strait_leaf_probe.py, docs/ch5.md).
+# Renamed: planner=bamcp_vleaf is now planner=hp2_vleaf. A planner config's file name is its results label, and
+# "thesis" (not "seed") names the reproduced work. The old name works, with a warning, until the next release.
 defaults:
-  - bamcp
+  - hp2_vleaf
   - _self_
 
-factory:
-  _target_: hybridsa.planners.search.value_leaf.mcts_value_leaf
-  evaluator: null         # the factory builds the leaf (it needs the problem's prior)
+renamed_from: bamcp_vleaf

@@ -1,10 +1,10 @@
 # The Ch.7 bidding system for navigation: horizon 1 (one segment = up to the next waypoint, seed
-# §6.2.2) then V_i, alpha = 0.99 as the seed. Budget: the whole system's per decision.
+# §6.2.2) then V_i, alpha = 0.99 as the thesis. Budget: the whole system's per decision.
 defaults:
   - planner_schema
   - _self_
 
-name: bidding
+name: bidding_nav
 budget: 0.02
 settings:
   max_depth: 50

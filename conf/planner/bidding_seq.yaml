@@ -5,7 +5,7 @@ defaults:
   - planner_schema
   - _self_
 
-name: bidding
+name: bidding_seq
 budget: 0.02
 settings:
   max_depth: 50

@@ -1,4 +1,4 @@
-# Clairvoyant baseline (issue #17): the optimal policy at the true θ, told through
+# Clairvoyant baseline: the optimal policy at the true θ, told through
 # planner.observe_truth(x) by run_episode. Budgetless (an exact policy table, no search).
 defaults:
   - planner_schema

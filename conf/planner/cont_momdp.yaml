@@ -1,4 +1,4 @@
-# POMCP on the UAV cont-MOMDP (seed Ch.6): the MCTS engine on ContMOMDP(n = n_m) with root sampling from a
+# POMCP on the UAV cont-MOMDP (thesis Ch.6): the MCTS engine on ContMOMDP(n = n_m) with root sampling from a
 # particle filter whose transition is the same drift (weigh with θ_t, then drift: Algorithm 1's order).
 # n_m: the model's average tasks to tiredness ("same" = the world's n_t); the model and the belief must agree.
 # Random rollouts; returns are -240 .. -1000, so UCB1's c is of the order of their spread (300).

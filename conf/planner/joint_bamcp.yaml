@@ -1,4 +1,4 @@
-# The joint HPP-MDP baseline (seed Ch.7 §6.1.2): BAMCP (the one engine) on the K-robot joint model,
+# The joint HPP-MDP baseline (thesis Ch.7 §6.1.2): BAMCP (the one engine) on the K-robot joint model,
 # root samples from the exact shared PolynomialBelief, random rollouts to the end of the tasks.
 defaults:
   - pomcp

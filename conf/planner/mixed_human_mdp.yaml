@@ -1,11 +1,7 @@
-# Skill game "MDP policy" (seed section 5.2): one human model pooled from p_m% skilled data.
+# Renamed: planner=mixed_human_mdp is now planner=mdp. A planner config's file name is its results label, and
+# "thesis" (not "seed") names the reproduced work. The old name works, with a warning, until the next release.
 defaults:
-  - planner_schema
+  - mdp
   - _self_
 
-name: mdp
-factory:
-  _target_: hybridsa.planners.make.fixed_policy   # budgetless: no budget sweep
-  policy:
-    _target_: hybridsa.planners.baselines.mdp_baselines.MixedHumanMDPPolicy
-    _partial_: true     # called with model=<the planning model>
+renamed_from: mixed_human_mdp

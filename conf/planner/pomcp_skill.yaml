@@ -3,7 +3,7 @@ defaults:
   - pomcp
   - _self_
 
-name: sosas_pomcp
+name: pomcp_skill
 settings:
   max_depth: 5
   exploration: 8.0

@@ -1,9 +1,9 @@
-# POMCP on the UAV SO-SAS (seed Ch.4): returns -200 .. -400 petrol, so c is of their spread.
+# POMCP on the UAV SO-SAS (thesis Ch.4): returns -200 .. -400 petrol, so c is of their spread.
 defaults:
   - pomcp
   - _self_
 
-name: sosas_pomcp
+name: pomcp_uav
 settings:
   max_depth: 40
   exploration: 60.0

@@ -1,15 +1,7 @@
-# §4.1's SO-SAS (issue #17): BAMCP on the SO-SAS of a lincomb_41 problem (the human is MC_1 *or* MC_2,
-# uniform prior; hybridsa.domains.sa_mixture.lincomb_sosas_model), its categorical belief updated on the
-# real (mixture) human. bamcp.yaml with another model and belief.
+# Renamed: planner=sosas_lincomb is now planner=sosas. A planner config's file name is its results label, and
+# "thesis" (not "seed") names the reproduced work. The old name works, with a warning, until the next release.
 defaults:
-  - bamcp
+  - sosas
   - _self_
 
-name: sosas
-budget: null
-factory:
-  model:
-    _target_: hybridsa.domains.sa_mixture.lincomb_sosas_model
-    _partial_: true
-belief:
-  _target_: hybridsa.domains.sa_mixture.lincomb_sosas_belief
+renamed_from: sosas_lincomb

@@ -1,4 +1,4 @@
-# θ-blind baseline (issue #17): the optimal policy at the prior-mean θ (mode prior_mean), or the
+# θ-blind baseline: the optimal policy at the prior-mean θ (mode prior_mean), or the
 # best θ-independent policy found (mode stationary / plugin; hybridsa/planners/baselines/theta_baselines.py).
 # Budgetless (a policy table, no search).
 defaults:

@@ -1,12 +1,7 @@
-# Listen until the net count of growls on one side is two, then open the other door.
+# Renamed: planner=tiger_listen_twice is now planner=listen_twice. A planner config's file name is its results label, and
+# "thesis" (not "seed") names the reproduced work. The old name works, with a warning, until the next release.
 defaults:
-  - planner_schema
+  - listen_twice
   - _self_
 
-name: listen_twice
-factory:
-  _target_: hybridsa.planners.make.fixed_policy   # budgetless: no budget sweep
-  policy:
-    _target_: hybridsa.domains.tiger.ListenTwicePolicy
-    _partial_: true     # called with model=<the planning model>
-    net: 2
+renamed_from: tiger_listen_twice

@@ -1,12 +1,7 @@
-# Dahiya et al.'s allocation (seed Ch.7 §6.2.2): offline Whittle indices from each robot's MDP with
-# the human's success probabilities taken as known (the prior mean); highest positive index gets the human.
+# Renamed: planner=whittle is now planner=dahiya_whittle. A planner config's file name is its results label, and
+# "thesis" (not "seed") names the reproduced work. The old name works, with a warning, until the next release.
 defaults:
-  - planner_schema
+  - dahiya_whittle
   - _self_
 
-name: dahiya_whittle
-factory:
-  _target_: hybridsa.planners.make.fixed_policy   # budgetless: no budget sweep
-  policy:
-    _target_: hybridsa.planners.baselines.whittle.WhittlePolicy
-    _partial_: true     # called with model=<the planning model>
+renamed_from: whittle

@@ -7,6 +7,7 @@ them beside the package).
 from __future__ import annotations
 
 import sys
+import warnings
 from pathlib import Path
 
 import hydra
@@ -63,6 +64,22 @@ class RunDirCheck(Callback):
 
     def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
         _refuse_output_dir("hydra.sweep.dir", config.hydra.sweep.dir, locked_too=False)
+        _warn_renamed_launcher(config)
+
+
+#: hydra/launcher configs chosen by an old name -> the new one (the old file is a shim for one release)
+RENAMED_LAUNCHERS = {"slurm_seed": "slurm_thesis"}
+
+
+def _warn_renamed_launcher(config: DictConfig) -> None:
+    old = config.hydra.runtime.choices.get("hydra/launcher")
+    if old in RENAMED_LAUNCHERS:
+        warnings.warn(
+            f"hydra/launcher={old} is renamed hydra/launcher={RENAMED_LAUNCHERS[old]}; use the new name: the old "
+            "one goes in the next release.",
+            FutureWarning,
+            stacklevel=2,
+        )
 
 
 def _refuse_output_dir(key: str, path: str, locked_too: bool) -> None:

@@ -31,7 +31,7 @@ Value specs (``values:`` of a row), all paths relative to the repository root:
   uses; A and B are ``planner`` or ``planner@key=value,...``.  One point, x = LABEL (default ``all``); with
   ``by: KEY`` instead, one point per value of the swept setting KEY (``x_in: [...]`` keeps those x only); a ``*`` in
   B's planner name
-  (``bamcp_g_seed_M*``) gives one point per matching planner, x = what the ``*`` stands for (a number where it
+  (``bamcp_g_thesis_M*``) gives one point per matching planner, x = what the ``*`` stands for (a number where it
   is one);
 * ``{episodes: PATH, mean: A, column: COL}``: arm A's mean of column COL (default ``return``; ``failed`` counts as
   0/1, so its mean is the failure rate);
@@ -62,6 +62,7 @@ import numpy as np
 import yaml
 
 from hybridsa.experiments.equivalence import sem_from_ci, tost
+from hybridsa.experiments.labels import canonical_label
 from hybridsa.experiments.paired import arm_returns, paired
 
 BEGIN, END = "<!-- findings:begin -->", "<!-- findings:end -->"
@@ -198,7 +199,10 @@ class Sources:
         if key not in self._cache:
             raw = (self.root / path).read_bytes()
             text = gzip.decompress(raw).decode() if path.endswith(".gz") else raw.decode()
-            self._cache[key] = list(csv.DictReader(io.StringIO(text)))
+            rows = list(csv.DictReader(io.StringIO(text)))
+            for r in rows:  # a label renamed since the file was written reads under its new name
+                r["planner"] = canonical_label(r["planner"])
+            self._cache[key] = rows
         return self._cache[key]
 
     def _episodes_value(self, spec: dict):

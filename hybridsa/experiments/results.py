@@ -26,6 +26,8 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
+from hybridsa.experiments.labels import canonical_label
+
 _COLUMNS_V1 = [
     "experiment",
     "domain",
@@ -185,6 +187,7 @@ def _both_nan(a, b) -> bool:
 
 def _typed(row: dict) -> dict:
     out = dict(row)
+    out["planner"] = canonical_label(row["planner"])  # a label renamed since the file was written
     out["seed"] = int(row["seed"])
     out["steps"] = int(row["steps"])
     out["return"] = float(row["return"])

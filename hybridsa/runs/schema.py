@@ -42,6 +42,7 @@ class PlannerConfig:
             :mod:`hybridsa.planners.make` for the engine, fixed policies and the exact solver.
         belief: ``{_target_: ...}`` called with ``problem=`` and ``seed=`` to make this planner's belief
             (e.g. particles instead of the exact prior); None: the problem's prior.
+        renamed_from: the old name a config was chosen by (a shim file kept for one release); validation warns.
     """
 
     name: str = MISSING
@@ -50,6 +51,8 @@ class PlannerConfig:
     settings: MCTSSettings = field(default_factory=MCTSSettings, metadata=rule(finite=True))
     factory: Any = field(default=MISSING, metadata=rule(finite=True))
     belief: Any = field(default=None, metadata=rule(finite=True))
+    # set only by a shim under a config's old name (conf/planner/bamcp_g_seed.yaml): validation warns
+    renamed_from: str | None = field(default=None, metadata=rule(renamed=True))
 
 
 #: the repository root (an editable install keeps conf/ and docs/ beside the package)

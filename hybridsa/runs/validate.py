@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from typing import Any
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
@@ -133,7 +134,9 @@ def validate_config(cfg: DictConfig, prefix: str = "") -> None:
                 continue
             value = cfg[name]
             f = rules.get(name)
-            if f is not None and f.metadata:
+            if f is not None and f.metadata.get("renamed") and value is not None:
+                _warn_renamed(value, cfg, prefix)
+            elif f is not None and f.metadata:
                 default = f.default if f.default is not dataclasses.MISSING else None
                 _check_field(value, dict(f.metadata), key, default)
             if isinstance(value, DictConfig | ListConfig):
@@ -142,6 +145,18 @@ def validate_config(cfg: DictConfig, prefix: str = "") -> None:
         for i, value in enumerate(cfg):
             if isinstance(value, DictConfig | ListConfig):
                 validate_config(value, f"{prefix[:-1]}[{i}].")
+
+
+def _warn_renamed(old: str, cfg: DictConfig, prefix: str) -> None:
+    """A config chosen by its old name (a shim file whose ``renamed_from`` is ``old``): say the new name, which is
+    the config's ``name`` (a planner config's file name is its results label)."""
+    where = prefix[:-1] or "the config"
+    warnings.warn(
+        f"{where}: planner config '{old}' is renamed '{cfg.get('name')}'; its results are labelled "
+        f"'{cfg.get('name')}'. Use the new name: the old one goes in the next release.",
+        FutureWarning,
+        stacklevel=2,
+    )
 
 
 def rule(**meta) -> dict:

@@ -15,7 +15,7 @@ B = load_benchmark("ch5_likelihood_sharpness")
 
 
 def test_seed_belief_blocks_follow_the_planner_configs():
-    g, pf = B.planner_belief_block("bamcp_g_seed"), B.planner_belief_block("bamcp_pf_seed")
+    g, pf = B.planner_belief_block("bamcp_g_thesis"), B.planner_belief_block("bamcp_pf_thesis")
     assert g["kind"] == "weighted" and g["on_deprivation"] == "keep"  # the seed's BAMCP-G: no reinvigoration
     assert pf["kind"] == "filter" and pf["jitter"] == 0.01 and pf["jitter_scale"] == "var"
     assert B.planner_belief_block("bamcp") is None  # the exact prior

@@ -105,24 +105,24 @@ def _ep(planner, seed, ret, setting='{"budget":0.05}', failed=False, sims=1000.0
 
 
 def test_field_tables_pair_by_seed_and_split_settings():
-    assert ch5_report.split_name("bamcp_g_seed_M300") == ("bamcp_g_seed", 300)
+    assert ch5_report.split_name("bamcp_g_thesis_M300") == ("bamcp_g_thesis", 300)
     assert ch5_report.split_name("hp2") == ("hp2", None)
     rows = [_ep("hp2", i, r) for i, r in enumerate([-10.0, -12.0, -14.0])]
     rows += [
-        _ep("bamcp_g_seed_M100", i, r, failed=f)
+        _ep("bamcp_g_thesis_M100", i, r, failed=f)
         for i, (r, f) in enumerate([(-11.0, True), (-15.0, False), (-14.0, False)])
     ]
     rows += [_ep("theta_blind", i, r, setting="{}", sims=0.0) for i, r in enumerate([-20.0, -20.0, -20.0])]
     (p,) = ch5_report.field_paired(rows)
     # particle cost - HP² cost = 1, 3, 0: mean 1.33, s.e. 0.882; failure rate 1/3 - 0
-    assert p["planner"] == "bamcp_g_seed_M100" and p["M"] == 100 and p["pairs"] == 3
+    assert p["planner"] == "bamcp_g_thesis_M100" and p["M"] == 100 and p["pairs"] == 3
     assert p["mean"] == pytest.approx(4 / 3) and p["sem"] == pytest.approx(0.8819, abs=1e-4)
     assert p["failure_diff"] == pytest.approx(1 / 3)
     md = ch5_report.field_table(rows)
-    assert "| BAMCP-G (seed) | 100 | 3 | +1.33 ± 0.88 |" in md
+    assert "| BAMCP-G (thesis) | 100 | 3 | +1.33 ± 0.88 |" in md
     assert "| HP²-MDP | — | 3 | +8.00 ± 1.15 |" in md  # θ-blind cost 20 - HP² cost 10, 12, 14
     # Two swept settings: one section each, pairs never cross settings.
     two = rows + [dict(r, setting=r["setting"].replace("}", ',"robot_cost":3.2}').replace("{,", "{")) for r in rows]
     md2 = ch5_report.field_table(two)
     assert md2.count("### ") == 2 and "### robot_cost = 3.2" in md2
-    assert md2.count("| BAMCP-G (seed) | 100 | 3 | +1.33 ± 0.88 |") == 2
+    assert md2.count("| BAMCP-G (thesis) | 100 | 3 | +1.33 ± 0.88 |") == 2

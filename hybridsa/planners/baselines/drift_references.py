@@ -86,7 +86,7 @@ class DriftReferencePlanner:
 def drift_reference(
     problem, seed: int, settings, mode: str, num_particles: int = 200, backend: str = "auto", evaluator=None
 ):
-    """Planner factory (conf/planner/drift_reference.yaml, ``mode`` clairvoyant or blind): pure search
+    """Planner factory (conf/planner/drift_clairvoyant.yaml, ``mode`` clairvoyant or blind): pure search
     (:func:`~hybridsa.planners.make.mcts`) from the clairvoyant or θ-blind root belief."""
     if not hasattr(problem.model, "drift_batch"):
         raise ValueError(

@@ -104,7 +104,7 @@ def mcts_theta_leaf(
 ):
     """The engine (``planners.factory.mcts``) with the sampled-θ leaf; the belief is the config's.
 
-    ``evaluator`` exists only so that configs inheriting ``bamcp.yaml`` can null its leaf.
+    ``evaluator`` exists only so that configs inheriting ``hp2.yaml`` can null its leaf.
     """
     if evaluator is not None:
         raise ValueError(f"mcts_theta_leaf builds its own leaf; got evaluator={evaluator!r} (set it to null)")

@@ -85,7 +85,7 @@ def mcts_value_leaf(
 ):
     """The engine (``planners.factory.mcts``) with a θ-free value leaf; the belief is the config's.
 
-    ``evaluator`` exists only so that configs inheriting ``bamcp.yaml`` can null its leaf; any other
+    ``evaluator`` exists only so that configs inheriting ``hp2.yaml`` can null its leaf; any other
     value is refused (this factory's leaf is the point of it).
     """
     if evaluator is not None:
