@@ -123,14 +123,25 @@ rows:
           - {json: results/ch4/ch4_findings.json, key: skill_fig4.better_at_25_50}
           - {episodes: results/ch4/skill_fig4_75/episodes.csv, paired: [sosas_pomcp, mdp], by: p_d}
       e: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=same, mdp@p_m=same], by: p_d}
+      # the headroom at each extreme: the MDP with the right population model minus the MDP with the 50 % one
+      # (clairvoyant minus θ-blind: what knowing the population is worth); the control is that θ-blind MDP
+      h0: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, headroom: ["mdp@p_m=same,p_d=0", "mdp@p_m=50,p_d=0"], share: 0.02}
+      h100: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, headroom: ["mdp@p_m=same,p_d=100", "mdp@p_m=50,p_d=100"], share: 0.02}
+      c: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [mdp@p_m=50, mdp@p_m=same], by: p_d}
     ours: >-
       **Simulated stand-in**, 300 games, 10³ simulations; paired SO-SAS − MDP pigs hit: 25 % {b[25]},
-      50 % {b[50]}, 75 % {b[75]}; 0 % {e[0]:.3f}, 100 % {e[100]}
+      50 % {b[50]}, 75 % {b[75]}; 0 % {e[0]:.3f}, 100 % {e[100]}. Equality margin 2 % of the headroom (the
+      MDP with the right population model minus the MDP with the 50 % one): {h0:.3g} pigs at 0 %, {h100:.3g} at
+      100 %; the control, that 50 % MDP against the right one, must fail: 0 % {c[0]:.3f}, 100 % {c[100]}
     verdict:
       findings:
         - {claim: better, points: b, label: "better at 25/50/75 %"}
-        - {claim: equal, points: e, margin: 0.25, label: "equal at 0/100 %"}
-      note: "Separated at 1 of the 3 claimed points (50 %). Equality margin: 0.25 pigs, 2 % of the 12.4 pigs the MDP scores at 100 %"
+        - claim: equal
+          points: e
+          control: c
+          margins: {"0": h0, "100": h100}
+          label: "equal at 0/100 % (margin 2 % of the headroom; control the 50 % MDP)"
+      note: "Separated at 1 of the 3 claimed points (50 %)"
 
   - id: ch4_skill_fig5
     chapter: "4"
@@ -144,13 +155,21 @@ rows:
           - {json: results/ch4/ch4_findings.json, key: skill_fig5.sosas50_minus_mdp50}
           - {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, mdp@p_m=50], by: p_d}
       e: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, sosas_pomcp@p_m=same], by: p_d}
+      h0: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, headroom: ["mdp@p_m=same,p_d=0", "mdp@p_m=50,p_d=0"], share: 0.02}
+      h100: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, headroom: ["mdp@p_m=same,p_d=100", "mdp@p_m=50,p_d=100"], share: 0.02}
+      c: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [mdp@p_m=50, mdp@p_m=same], by: p_d}
     ours: >-
       **Simulated stand-in**, 300 games; paired SO-SAS(50) − MDP(50): {b}. SO-SAS(50) − SO-SAS(p_d):
-      0 % {e[0]}, 100 % {e[100]}: the wrong prior costs a shot at the extremes
+      0 % {e[0]}, 100 % {e[100]}: the wrong prior costs a shot at the extremes. Margin 2 % of the headroom, as in
+      F3: {h0:.3g} and {h100:.3g} pigs
     verdict:
       findings:
         - {claim: better, points: b, label: "beats MDP(50)"}
-        - {claim: equal, points: e, margin: 0.25, label: "matches SO-SAS(p_d) at 0/100 %"}
+        - claim: equal
+          points: e
+          control: c
+          margins: {"0": h0, "100": h100}
+          label: "matches SO-SAS(p_d) at 0/100 % (margin 2 % of the headroom; control the 50 % MDP)"
       note: "The 'no difference' to SO-SAS(p_d) fails at both extremes (intervals exclude 0)"
 
   - id: ch4_regret

@@ -1,6 +1,6 @@
 # The wide-drift Ch.6 UAV (uav_continuous_wide.yaml, sigma = 0.3) on a longer tour: 6 waypoints instead of 4
 # (our variant; the seed's map has 4).  Why: on 4 waypoints pure search reaches its plateau by ~50 simulations
-# (0.3 ms), so no planner can win at equal time there (docs/learned/hundredth_beliefs.md, "Stop 8"); a longer
+# (0.3 ms), so no planner can win at equal time there (docs/learned/hundredth_beliefs.md, "Ch.6 at equal time, on a tour long enough"); a longer
 # tour gives random rollouts more steps to spread over and needs more search for the same decision.
 defaults:
   - domain_schema

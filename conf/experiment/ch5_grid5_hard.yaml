@@ -1,5 +1,5 @@
 # @package _global_
-# Seed Ch.5 Fig. 3 on Grid5's hard layout (issue #17), where learning θ is worth 45 % of the clairvoyant
+# Seed Ch.5 Fig. 3 on Grid5's hard layout, where learning θ is worth 45 % of the clairvoyant
 # cost (benchmarks/results/ch5_value_of_learning.json): θ-blind and clairvoyant rows, HP² and the seed's
 # BAMCP-G / BAMCP-PF (conf/planner/bamcp_*_seed.yaml) at M = 10 ... 500 as separate baselines (HP² runs
 # once; every row shares the seeds), the same θ-free prior-mean value leaf for every belief (*_vleaf.yaml),

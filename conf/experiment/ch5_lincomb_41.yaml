@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #17, seed §4.1: the true human is 0.625·MC_1 + 0.375·MC_2. The same BAMCP solves it as the SO-SAS
+# Seed §4.1: the true human is 0.625·MC_1 + 0.375·MC_2. The same BAMCP solves it as the SO-SAS
 # (belief over {MC_1, MC_2}: it collapses onto one MC) and as the simplex HP²-MDP (exact Bernstein posterior
 # on the 1-simplex), beside the θ-blind (prior mean θ = (0.5, 0.5)) and clairvoyant (θ = (0.625, 0.375))
 # rows. Random rollouts for both (the chain is short); equal total time.

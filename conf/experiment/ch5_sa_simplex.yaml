@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #17: the simplex belief in an experiment: sa_simplex (conf/domain/sa_simplex.yaml), θ on the simplex, exact
+# The simplex belief in an experiment: sa_simplex (conf/domain/sa_simplex.yaml), θ on the simplex, exact
 # simplex Bernstein posterior (HP²) against the seed's particle baselines (M = 100, 500), with the θ-blind and
 # clairvoyant rows; the same goal-distance leaf for every belief; equal total time.
 #   python eval/evaluate.py experiment=ch5_sa_simplex hydra.run.dir=RUN && python eval/ch5_report.py field RUN

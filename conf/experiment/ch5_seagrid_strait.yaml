@@ -1,5 +1,5 @@
 # @package _global_
-# Seed Table 1 on the strait field (issue #17): θ-blind and clairvoyant rows first, then HP² (BAMCP on the
+# Seed Table 1 on the strait field: θ-blind and clairvoyant rows first, then HP² (BAMCP on the
 # exact polynomial belief) and the seed's particle baselines BAMCP-G (no reinvigoration) and BAMCP-PF
 # (systematic resampling, jitter N(0, 0.01) read as a variance) at M = 100 ... 500. Every planner gets the
 # same θ-free leaf, V* of the prior-mean-θ MDP (conf/planner/*_vleaf.yaml), and c = 2: the goal-distance

@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #20 on grid5: guided search (the frozen-belief net leaf, belief_at=root, compiled) at 100 simulations per
+# The 1/100 comparison on grid5: guided search (the frozen-belief net leaf, belief_at=root, compiled) at 100 simulations per
 # decision against pure search at 100x that (10^4), and both at equal wall time (0.01 s per decision).
 #   python train/train.py domain=grid5 trainer.iterations=30 trainer.targets=selfplay trainer.belief_at=root \
 #     trainer.search.max_depth=40 trainer.search.exploration=5.0 hydra.run.dir=TRAIN   (docs/learned/hundredth.md has the full command)

@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #20 on seq_3x10 (Ch.7): the net's exact one-step lookahead (hybridsa/learn/lookahead.py: the outcome
+# The 1/100 comparison on seq_3x10 (Ch.7): the net's exact one-step lookahead (hybridsa/learn/lookahead.py: the outcome
 # expectation and each outcome's posterior exact, the net's value below; at most 64 net evaluations per decision)
 # against pure search at 10^4 simulations, and against pure search given at least the lookahead's wall time.
 #   python eval/evaluate.py experiment=hundredth_seq_3x10_lookahead checkpoint=results/learned/hundredth/seq_3x10_vroot_net.pt \

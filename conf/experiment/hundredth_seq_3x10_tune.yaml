@@ -1,8 +1,8 @@
 # @package _global_
-# Issue #20, seq_3x10: choosing guided search's settings at 100 simulations on seeds of their own (eval.seed=1),
+# The 1/100 comparison, seq_3x10: choosing guided search's settings at 100 simulations on seeds of their own (eval.seed=1),
 # apart from the seeds (eval.seed=0) of the comparison with pure search in hundredth_seq_3x10.yaml, so that the
 # choice does not fit the noise of the test it is used in. Rows: the setting of hundredth_seq_3x10 and one change each.
-# (The stop-6 confirmations on 2000 seeds with eval.seed=1 include these 500; the check kept the setting in use.)
+# (The later confirmations on 2000 seeds with eval.seed=1 include these 500; the check kept the setting in use.)
 #   python eval/evaluate.py experiment=hundredth_seq_3x10_tune checkpoint=results/learned/hundredth/seq_3x10_net.pt hydra.run.dir=RUN
 defaults:
   - /planner@baselines.c05: pomcp_guided

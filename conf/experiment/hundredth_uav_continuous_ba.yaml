@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #20 on uav_continuous_ba: guided search (the frozen-belief net leaf, belief_at=root, compiled) at 100 simulations per
+# The 1/100 comparison on uav_continuous_ba: guided search (the frozen-belief net leaf, belief_at=root, compiled) at 100 simulations per
 # decision against pure search at 100x that (10^4), and both at equal wall time (0.01 s per decision).
 #   python train/train.py domain=uav_continuous_ba trainer.iterations=30 trainer.targets=selfplay trainer.belief_at=root \
 #     trainer.search.max_depth=40 trainer.search.exploration=300.0 hydra.run.dir=TRAIN   (docs/learned/hundredth.md has the full command)

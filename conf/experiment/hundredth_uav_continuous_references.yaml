@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #20, Ch.6 uav_continuous: how much room the domain leaves for any belief over θ, on the seeds of
+# The 1/100 comparison, Ch.6 uav_continuous: how much room the domain leaves for any belief over θ, on the seeds of
 # hundredth_uav_continuous.yaml (eval.seed=0): pure search at 10^4 simulations from the clairvoyant root belief
 # (the world's true θ at each decision) and from the θ-blind one (the average drift, no learning).
 #   python eval/evaluate.py experiment=hundredth_uav_continuous_references hydra.run.dir=RUN

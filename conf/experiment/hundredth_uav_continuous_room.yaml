@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #20, Ch.6: does a cont-MOMDP UAV leave room for planning effort or for inferring θ? Four rows on one set of
+# The 1/100 comparison, Ch.6: does a cont-MOMDP UAV leave room for planning effort or for inferring θ? Four rows on one set of
 # seeds: pure search at 10^4 and at 100 simulations, and pure search at 10^4 from the clairvoyant and from the
 # θ-blind root belief (hybridsa/planners/baselines/drift_references.py). Run it on a variant with overrides, for example
 #   python eval/evaluate.py experiment=hundredth_uav_continuous_room domain.factory.sigma=0.3 hydra.run.dir=RUN

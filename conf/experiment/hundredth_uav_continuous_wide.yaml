@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #20 on uav_continuous_wide (Ch.6 UAV, tiredness drift sigma = 0.3: the variant where inferring the tiredness
+# The 1/100 comparison on uav_continuous_wide (Ch.6 UAV, tiredness drift sigma = 0.3: the variant where inferring the tiredness
 # is worth something, docs/learned/hundredth_beliefs.md): guided search (frozen-belief net leaf, compiled) at 100
 # simulations against pure search at 100x that, and both at equal wall time (2 and 5 ms per decision).
 #   python train/train.py domain=uav_continuous_wide trainer.iterations=30 trainer.targets=selfplay trainer.belief_at=root \

@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #20, Ch.6 at equal wall time on a domain that leaves room for search effort: uav_continuous_wide6 (the
+# The 1/100 comparison, Ch.6 at equal wall time on a domain that leaves room for search effort: uav_continuous_wide6 (the
 # wide-drift UAV on 6 waypoints).  Guided search (frozen-belief net leaf; the net reads the particle moments,
 # features.quantiles=[], 32 hidden units) against pure search, the rows of hundredth_uav_continuous_wide.
 #   python train/train.py domain=uav_continuous_wide6 trainer.iterations=30 trainer.targets=selfplay \

@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #20 on uav_continuous_wide6: guided search at 100 simulations against pure search at 10^4 (1/100), with the
+# The 1/100 comparison on uav_continuous_wide6: guided search at 100 simulations against pure search at 10^4 (1/100), with the
 # clairvoyant and θ-blind references at 10^4 (pure search from the world's true θ, and from the prior pushed
 # through the drift alone; hybridsa/planners/baselines/drift_references.py) on the same seeds:
 #   python eval/evaluate.py experiment=hundredth_uav_continuous_wide6_references \

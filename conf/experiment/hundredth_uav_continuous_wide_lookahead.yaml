@@ -1,5 +1,5 @@
 # @package _global_
-# Issue #20 on uav_continuous_wide (Ch.6 cont-MOMDP UAV, tiredness drift sigma = 0.3): the net's exact one-step
+# The 1/100 comparison on uav_continuous_wide (Ch.6 cont-MOMDP UAV, tiredness drift sigma = 0.3): the net's exact one-step
 # lookahead (hybridsa/learn/lookahead.py; the cont-MOMDP's predictive is its row at the particle mean, each outcome's
 # posterior the particle filter's update) against pure search at 10^4 simulations and at equal wall time.
 #   python eval/evaluate.py experiment=hundredth_uav_continuous_wide_lookahead \

@@ -39,8 +39,9 @@ Value specs (``values:`` of a row), all paths relative to the repository root:
   share × |mean return(HI) − mean return(LO)| over their common seeds (issue: "2 % of the headroom, not of
   |return|").
 
-A ``noninferior`` finding may name ``control: POINTS``: for each x, a comparison that must fail against the same
-margin (pure search at the small budget against the large one).  Where the control passes too, the margin cannot
+A ``noninferior`` or ``equal`` finding may name ``control: POINTS`` (one point: the same control for every x): for
+each x, a comparison that must fail against the same margin (pure search at the small budget against the large
+one).  Where the control passes too, the margin cannot
 separate the budgets, and the point is **cannot tell** (counted as not shown).
 
 The README section between ``<!-- findings:begin -->`` and ``<!-- findings:end -->`` is the output
@@ -354,7 +355,9 @@ def finding_verdict(f: dict, values: dict) -> tuple[str, str]:
             margin = float(values[m]) * f.get("margin_rel", 1.0) if isinstance(m, str) else m
             margin = abs(margin) if margin is not None else None
         v, detail = point_verdict(f["claim"], p, margin)
-        if controls is not None and point_verdict(f["claim"], controls[str(p.x)], margin)[0] == YES:
+        # one control point "all" (a single comparison) stands for every x of the claim
+        control = None if controls is None else controls[str(p.x) if len(controls) > 1 else 0]
+        if control is not None and point_verdict(f["claim"], control, margin)[0] == YES:
             v, detail = NOT_SHOWN, f"cannot tell: the control passes the same margin ({detail})"
         labels.append(v)
         if f["claim"] in ("equal", "noninferior") and detail:

@@ -207,6 +207,12 @@ def test_a_control_that_passes_the_margin_makes_the_point_cannot_tell():
     assert verdict == "partly" and "cannot tell" in account
     values["c"] = findings.Points([Point("a", -5.0, -5.5, -4.5, 500), Point("b", -5.0, -5.5, -4.5, 500)])
     assert findings.finding_verdict(dict(f, control="c"), values)[0] == "yes"
+    # one control point stands for every x; an equality claim takes a control too
+    values["c"] = findings.Points([Point("all", 0.05, -0.05, 0.15, 500)])
+    verdict, account = findings.finding_verdict(dict(f, claim="equal", control="c"), values)
+    assert verdict == "not shown" and "cannot tell" in account
+    values["c"] = findings.Points([Point("all", -5.0, -5.5, -4.5, 500)])
+    assert findings.finding_verdict(dict(f, claim="equal", control="c"), values)[0] == "yes"
 
 
 def test_a_pattern_gives_one_point_per_matching_planner(tmp_path):
