@@ -8,7 +8,7 @@
 
 rule: >-
   **How "reproduced?" is decided (one rule, applied to every row by `hybridsa/experiments/findings.py`).**
-  A seed claim "A beats B" holds at a point when the 95 % interval of the paired difference A − B lies above 0
+  A thesis claim "A beats B" holds at a point when the 95 % interval of the paired difference A − B lies above 0
   (where only unpaired 95 % intervals were recorded: when they are disjoint; where B's value is known exactly, the
   95 % interval of A's estimated value minus it); it is contradicted when the
   interval lies below 0. A claim "A matches B" holds when a TOST equivalence test at the 5 % level with the
@@ -23,7 +23,7 @@ rule: >-
   does not claim; **trend** rows check a growth claim, not a comparison of planners. The first budgets were quick
   protocols on a 2-core machine (10²–10⁴ simulations or 0.02–0.05 s per decision, against the thesis's 3×10⁵–3×10⁶
   trials and 20–120 s); rows F1, F2, F6, F10, F11 and F12 add points re-run at ≥ 30× those budgets or at the
-  seed's own, with fewer runs, as each row says; each chapter's page has the full commands and the reasons for
+  thesis's own, with fewer runs, as each row says; each chapter's page has the full commands and the reasons for
   every difference.
 
 # What each cited file is (hybridsa/experiments/findings.py, source_kind): per-episode files (episodes*.csv[.gz]) are
@@ -48,7 +48,7 @@ sources:
 rows:
   - id: ch4_fig2
     chapter: "4 ([docs](docs/ch4.md))"
-    seed: "UAV Fig. 2: SO-SAS uses less petrol than both Feng et al. MDPs"
+    thesis: "UAV Fig. 2: SO-SAS uses less petrol than both Feng et al. MDPs"
     command: >-
       python eval/evaluate.py experiment=ch4_uav_fig2 eval.episodes=2000 planner.budget=10000
       planner.settings.max_depth=12 eval.workers=2 hydra.run.dir=RUN; python benchmarks/chapters/ch4_optimality_bound.py --horizon 20;
@@ -86,7 +86,7 @@ rows:
 
   - id: ch4_fig3
     chapter: "4"
-    seed: "UAV Fig. 3: with n_f^m = 7 the deterministic MDP is much worse than SO-SAS when n_f^d < 7"
+    thesis: "UAV Fig. 3: with n_f^m = 7 the deterministic MDP is much worse than SO-SAS when n_f^d < 7"
     command: >-
       python eval/evaluate.py experiment=ch4_uav_fig3 'experiment.sweep={domain.factory.n_f_d:[1,2,3],domain.factory.n_f_m:[7]}'
       hydra.run.dir=RUN && python -m hybridsa.experiments.paired RUN sosas_pomcp@n_f_m=7 det_human_mdp@n_f_m=7 --x n_f_d
@@ -113,7 +113,7 @@ rows:
 
   - id: ch4_skill_fig4
     chapter: "4"
-    seed: "Skill game Fig. 4 (p_m = p_d): SO-SAS beats the MDP at p_d = 25, 50, 75 % and matches it at 0 and 100 %"
+    thesis: "Skill game Fig. 4 (p_m = p_d): SO-SAS beats the MDP at p_d = 25, 50, 75 % and matches it at 0 and 100 %"
     command: >-
       python eval/evaluate.py experiment=ch4_skill_fig4 hydra.run.dir=RUN (25, 50 %); p_d = 75 and 0/100: the
       commands in results/ch4/skill_fig4_75/README.md and results/ch4/skill_fig5_extremes/README.md
@@ -145,7 +145,7 @@ rows:
 
   - id: ch4_skill_fig5
     chapter: "4"
-    seed: "Skill game Fig. 5 (p_m = 50 %): SO-SAS beats the MDP for every p_d and matches SO-SAS with p_m = p_d"
+    thesis: "Skill game Fig. 5 (p_m = 50 %): SO-SAS beats the MDP for every p_d and matches SO-SAS with p_m = p_d"
     command: >-
       python eval/evaluate.py experiment=ch4_skill_fig5 hydra.run.dir=RUN (25–75 %); 0/100 %: the commands in
       results/ch4/skill_fig5_extremes/README.md
@@ -174,7 +174,7 @@ rows:
 
   - id: ch4_regret
     chapter: "4"
-    seed: "POMCP optimality gap (truncated UAV, exact solver)"
+    thesis: "POMCP optimality gap (truncated UAV, exact solver)"
     command: python eval/evaluate.py experiment=regret_uav_h12 hydra.run.dir=RUN
     values:
       v: {json: results/ch4/ch4_findings.json, key: regret_uav_h12.V_star}
@@ -184,7 +184,7 @@ rows:
 
   - id: ch5_hp2
     chapter: "5 ([docs](docs/ch5.md))"
-    seed: "HP² beats BAMCP-G / BAMCP-PF on Grid5 and SeaGrid at equal time"
+    thesis: "HP² beats BAMCP-G / BAMCP-PF on Grid5 and SeaGrid at equal time"
     command: >-
       python eval/evaluate.py experiment=ch5_seagrid_strait_leaves planner.budget=B eval.episodes=100
       eval.workers=2 hydra.run.dir=RUN && python eval/ch5_report.py field RUN (B = 0.05, 0.2; and
@@ -251,7 +251,7 @@ rows:
 
   - id: ch5_value
     chapter: "5"
-    seed: "(beyond the thesis) how much learning θ is worth, and how much of it BAMCP takes"
+    thesis: "(beyond the thesis) how much learning θ is worth, and how much of it BAMCP takes"
     command: >-
       python benchmarks/chapters/ch5_value_of_learning.py --worlds 200; the ch5_hp2 runs (compiled beliefs, 0.05 s) and
       python eval/evaluate.py experiment=ch5_weather hydra.run.dir=RUN && python eval/ch5_report.py field RUN
@@ -278,7 +278,7 @@ rows:
 
   - id: ch5_lincomb
     chapter: "5"
-    seed: "§4.1: an SO-SAS cannot represent a human who is 0.625·MC₁ + 0.375·MC₂; the simplex HP²-MDP can"
+    thesis: "§4.1: an SO-SAS cannot represent a human who is 0.625·MC₁ + 0.375·MC₂; the simplex HP²-MDP can"
     command: >-
       python eval/evaluate.py experiment=ch5_lincomb_41 hydra.run.dir=RUN && python eval/ch5_report.py field RUN;
       python benchmarks/chapters/ch5_lincomb_41.py
@@ -296,7 +296,7 @@ rows:
 
   - id: ch5_scaling
     chapter: "5 ([docs](docs/beliefs.md))"
-    seed: "particles need exponentially many samples in N"
+    thesis: "particles need exponentially many samples in N"
     command: python benchmarks/speed/belief_scaling.py
     values:
       m1: {json: benchmarks/results/belief_scaling.json, list: rows, where: {family: separable, N: 1, t: 200}, field: WeightedParticles.M}
@@ -310,7 +310,7 @@ rows:
 
   - id: ch6
     chapter: "6 ([docs](docs/ch6.md))"
-    seed: "Fig. 3a–c: six comparisons of cont-MOMDP (n_m = n_t, 2, 9) and BA-MOMDP"
+    thesis: "Fig. 3a–c: six comparisons of cont-MOMDP (n_m = n_t, 2, 9) and BA-MOMDP"
     command: >-
       python eval/evaluate.py experiment=ch6_uav eval.episodes=250 planner.budget=500 eval.workers=2 hydra.run.dir=RUN
       && python eval/ch6_figures.py RUN
@@ -332,7 +332,7 @@ rows:
       k500: {json: results/ch6/budget_check.json, key: trials_500.mean}
       k5000: {json: results/ch6/budget_check.json, key: trials_5000.mean}
     ours: >-
-      250 paired runs per point, 500 trials (seed 200,000); paired A − B by n_t: (a) low n_t {a1:.1f}; higher n_t
+      250 paired runs per point, 500 trials (thesis 200,000); paired A − B by n_t: (a) low n_t {a1:.1f}; higher n_t
       {a2:.1f}. (b) n_t = 2, 3 {b1:.1f}; n_t > 3 {b2:.1f}. (c) n_t < 5 {c1:.1f}; n_t > 5 {c2:.1f}. At n_t = 3 the correct model scores {nt3:.1f}
       [{nt3lo:.1f}, {nt3hi:.1f}], below n_m = 2 ({n23:.1f}), within noise; a later run at 10× the trials changed
       nothing ({k500:.1f} at 500, {k5000:.1f} at 5000, 150 runs). Budget curve at n_t = 3 on the compiled engine, paired
@@ -353,7 +353,7 @@ rows:
 
   - id: ch7_seq
     chapter: "7 ([docs](docs/ch7.md))"
-    seed: "bidding matches the joint HPP-MDP at α ∈ [0.4, 0.6]"
+    thesis: "bidding matches the joint HPP-MDP at α ∈ [0.4, 0.6]"
     command: python eval/evaluate.py experiment=ch7_seq_alpha hydra.run.dir=RUN
     values:
       b4: {json: results/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.4"]}
@@ -380,7 +380,7 @@ rows:
 
   - id: ch7_fixed
     chapter: "7"
-    seed: "bidding beats Dahiya et al. on fixed-path navigation (−132 vs −200 per robot)"
+    thesis: "bidding beats Dahiya et al. on fixed-path navigation (−132 vs −200 per robot)"
     command: >-
       python eval/evaluate.py experiment=ch7_nav_fixed_wide eval.episodes=2
       'experiment.sweep={domain.factory.map_seed:[0,1,...,99]}' hydra.run.dir=RUN && python benchmarks/chapters/ch7_pooled.py RUN
@@ -401,7 +401,7 @@ rows:
       weak robots (`_wide`) {r[nav_fixed_wide]}, bidding {wb:.1f} vs Dahiya {wd:.1f}. The gap appears only after V_i
       was changed (a stuck robot's rescue valued at the posterior mean) and in the third regime tried; it is
       {r[nav_fixed_wide].mean:.0f} per robot against the thesis's {sg:.0f}, and bidding scores {wb:.0f} against the
-      seed's {sb:.0f}. Wide regime with each bid searched at ≥ 10⁵ simulations (compiled; 0.02 s per decision
+      thesis's {sb:.0f}. Wide regime with each bid searched at ≥ 10⁵ simulations (compiled; 0.02 s per decision
       before), 30 of maps 0–99 × 1 episode: bidding {nb:.1f} vs Dahiya {nd:.1f}, paired {ns[4]} per robot
     verdict:
       findings:
@@ -410,7 +410,7 @@ rows:
 
   - id: ch7_grid
     chapter: "7"
-    seed: "bidding beats Dahiya on the general grid for every k = 2…8"
+    thesis: "bidding beats Dahiya on the general grid for every k = 2…8"
     command: >-
       python eval/evaluate.py experiment=ch7_nav_general_wide eval.episodes=4 eval.workers=2
       'experiment.sweep={domain.factory.num_robots:[2,3,4,5,6,7,8],domain.factory.map_seed:[0,...,14]}' (maps 15–29,
@@ -431,7 +431,7 @@ rows:
 
   - id: learned_tenth
     chapter: "learned"
-    seed: "guided search at 10 % of the simulations matches pure search"
+    thesis: "guided search at 10 % of the simulations matches pure search"
     command: >-
       python train/train.py domain=DOMAIN hydra.run.dir=TRAIN && python eval/evaluate.py experiment=guided_vs_pure
       domain=DOMAIN checkpoint=TRAIN/checkpoint.pt eval.episodes=500 hydra.run.dir=RUN && python -m
@@ -459,7 +459,7 @@ rows:
 
   - id: learned_hundredth
     chapter: "learned ([docs](docs/learned/hundredth_beliefs.md))"
-    seed: "(beyond the thesis) guided search at 1/100 of the simulations is no worse than pure search by more than 2 % of the headroom, and beats it at equal wall time"
+    thesis: "(beyond the thesis) guided search at 1/100 of the simulations is no worse than pure search by more than 2 % of the headroom, and beats it at equal wall time"
     command: >-
       bash: the eight commands of results/learned/hundredth_fresh/README.md (eval.seed 11, 12 on uav_continuous_wide; 500 paired seeds, Tag 200)
       && python -m hybridsa.experiments.hundredth_headroom; equal time: the commands of docs/learned/hundredth.md
@@ -512,7 +512,7 @@ rows:
 
   - id: learned_time
     chapter: "learned"
-    seed: "guided beats pure at equal wall time"
+    thesis: "guided beats pure at equal wall time"
     command: >-
       python eval/evaluate.py experiment=guided_vs_pure_time domain=DOMAIN checkpoint=CKPT
       hydra.run.dir=RUN && python -m hybridsa.experiments.paired RUN GUIDED@budget=T POMCP@budget=T (raw paired episodes not committed)
