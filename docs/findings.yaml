@@ -334,7 +334,7 @@ rows:
     ours: >-
       250 paired runs per point, 500 trials (thesis 200,000); paired A − B by n_t: (a) low n_t {a1:.1f}; higher n_t
       {a2:.1f}. (b) n_t = 2, 3 {b1:.1f}; n_t > 3 {b2:.1f}. (c) n_t < 5 {c1:.1f}; n_t > 5 {c2:.1f}. At n_t = 3 the correct model scores {nt3:.1f}
-      [{nt3lo:.1f}, {nt3hi:.1f}], below n_m = 2 ({n23:.1f}), within noise; a later run at 10× the trials changed
+      [{nt3lo:.1f}, {nt3hi:.1f}], below n_m = 2 ({n23:.1f}), not separated; a later run at 10× the trials changed
       nothing ({k500:.1f} at 500, {k5000:.1f} at 5000, 150 runs). Budget curve at n_t = 3 on the compiled engine, paired
       (n_m = n_t) − (n_m = 2): {bc[500]} at 500, {bc[2000]} at 2,000, {bc[5000]} at 5,000, {bc[20000]} at 2×10⁴,
       {bc[50000]} at 5×10⁴ trials (200 runs each), and {bc2[200000]} at the thesis's 2×10⁵ (100 runs): the point

@@ -26,15 +26,21 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
+import os
 import random
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pomdp_py
 from pomdp_py.problems.tiger.tiger_problem import TigerAction, TigerObservation, TigerProblem, TigerState
+from scipy import stats
 
 from hybridsa.domains.tiger import make_tiger, tiger_prior
+from hybridsa.experiments.repo import code_version
+from hybridsa.experiments.results import atomic_write_text
 from hybridsa.planners.search.compiled import CompiledMCTS
 from hybridsa.planners.search.mcts import MCTS, MCTSSettings
 
@@ -127,8 +133,9 @@ def episode_ours(args, ep: int, engine=MCTS) -> float:
 
 
 def ci95(xs) -> tuple[float, float]:
+    """Mean and the half-width of its 95 % t-interval."""
     m = float(np.mean(xs))
-    h = 1.96 * float(np.std(xs, ddof=1)) / np.sqrt(len(xs))
+    h = float(stats.t.ppf(0.975, len(xs) - 1)) * float(np.std(xs, ddof=1)) / np.sqrt(len(xs))
     return m, h
 
 
@@ -152,16 +159,27 @@ def main(argv=None) -> float:
     ap.add_argument(
         "--final", choices=["q", "visits"], default="q", help="our final-action rule; 'q' is pomdp_py's (argmax value)"
     )
+    ap.add_argument("--out", type=Path, help="also write the output here (atomically), with the machine's load")
     args = ap.parse_args(argv)
+    lines: list[str] = []
 
+    def emit(line: str = "") -> None:  # stdout, and the --out file
+        print(line, flush=True)
+        lines.append(line)
+
+    emit(f"# python benchmarks/peers/peer_pomdp_py.py {' '.join(argv if argv is not None else sys.argv[1:])}")
+    emit(
+        f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, commit {code_version()}, load average "
+        f"{' '.join(f'{v:.1f}' for v in os.getloadavg())} ({os.cpu_count()} cores)"
+    )
     mine, theirs, compiled, first = speed(args)
-    print(
+    emit(
         f"speed: depth={args.depth} gamma={args.gamma} c={args.c} sims/search={args.sims} "
         f"(compiled {args.compiled_sims}) reps={args.reps}"
     )
-    print(f"  hybridsa MCTS (python)  : {mine:10.0f} sims/s")
-    print(f"  hybridsa MCTS (compiled): {compiled:10.0f} sims/s   (first call {first:.2f} s)")
-    print(f"  pomdp_py POMCP          : {theirs:10.0f} sims/s")
+    emit(f"  hybridsa MCTS (python)  : {mine:10.0f} sims/s")
+    emit(f"  hybridsa MCTS (compiled): {compiled:10.0f} sims/s   (first call {first:.2f} s)")
+    emit(f"  pomdp_py POMCP          : {theirs:10.0f} sims/s")
     if args.episodes > 0:
         t = time.perf_counter()
         r_comp = [episode_ours(args, ep, engine=CompiledMCTS) for ep in range(args.episodes)]
@@ -173,14 +191,17 @@ def main(argv=None) -> float:
         r_theirs = [episode_pomdp_py(args, ep) for ep in range(args.episodes)]
         t_theirs = time.perf_counter() - t
         (mo, ho), (mt, ht), (mc, hc) = ci95(r_ours), ci95(r_theirs), ci95(r_comp)
-        print(f"return: {args.episodes} episodes x {args.steps} steps, {args.ep_sims} sims/step, discounted")
-        print(f"  hybridsa MCTS (python)  : {mo:8.2f} ± {ho:.2f}   ({t_ours:.1f} s)")
-        print(f"  hybridsa MCTS (compiled): {mc:8.2f} ± {hc:.2f}   ({t_comp:.1f} s)")
-        print(f"  pomdp_py POMCP          : {mt:8.2f} ± {ht:.2f}   ({t_theirs:.1f} s)")
-    print(f"ratio_compiled_to_python={compiled / mine:.2f}")
-    print(f"ratio_compiled_sims_per_s={compiled / theirs:.2f}")
+        emit(f"return: {args.episodes} episodes x {args.steps} steps, {args.ep_sims} sims/step, discounted")
+        emit(f"  hybridsa MCTS (python)  : {mo:8.2f} ± {ho:.2f}   ({t_ours:.1f} s)")
+        emit(f"  hybridsa MCTS (compiled): {mc:8.2f} ± {hc:.2f}   ({t_comp:.1f} s)")
+        emit(f"  pomdp_py POMCP          : {mt:8.2f} ± {ht:.2f}   ({t_theirs:.1f} s)")
+    emit(f"ratio_compiled_to_python={compiled / mine:.2f}")
+    emit(f"ratio_compiled_sims_per_s={compiled / theirs:.2f}")
     ratio = mine / theirs
-    print(f"ratio_sims_per_s={ratio:.2f}")
+    emit(f"ratio_sims_per_s={ratio:.2f}")
+    emit(f"# load average at the end {' '.join(f'{v:.1f}' for v in os.getloadavg())}")
+    if args.out is not None:
+        atomic_write_text(args.out, "\n".join(lines) + "\n")
     return ratio
 
 

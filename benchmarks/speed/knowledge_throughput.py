@@ -16,10 +16,8 @@ Two comparisons, each alternated rep by rep in one process (two processes on the
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -27,25 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hybridsa.experiments.repo import REPO_ROOT
+from hybridsa.experiments.kernel_timing import alternate, baseline_loop
 
 _NO_CAP = np.int64(2**62)
-
-
-def baseline_loop(commit: str, folder: Path):
-    """``simulate`` of hybridsa/planners/search/compiled/kernel.py as it was at ``commit`` (no ``know`` argument)."""
-    src = subprocess.run(
-        ["git", "-C", str(REPO_ROOT), "show", f"{commit}:hybridsa/planners/search/compiled/kernel.py"],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout
-    path = folder / "baseline_kernel.py"
-    path.write_text(src)
-    spec = importlib.util.spec_from_file_location("baseline_kernel_loop", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.simulate
 
 
 def plain_case(problem, sims: int):
@@ -81,19 +63,6 @@ def planner_case(problem, knowledge, sims: int):
         return pl.plan(problem.initial_state, problem.prior, sims).simulations
 
     return call
-
-
-def alternate(calls: dict, sims: int, reps: int) -> dict:
-    """``{name: [sims/s per rep]}``, the calls alternated (order reversed every other rep)."""
-    rates = {name: [] for name in calls}
-    for f in calls.values():
-        f()  # compile / load from numba's cache, untimed
-    for rep in range(reps):
-        for name, f in list(calls.items())[:: 1 if rep % 2 else -1]:
-            t0 = time.perf_counter()
-            f()
-            rates[name].append(sims / (time.perf_counter() - t0))
-    return rates
 
 
 def main(argv=None) -> None:

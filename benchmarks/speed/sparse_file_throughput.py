@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -32,7 +31,7 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
-from hybridsa.experiments.repo import REPO_ROOT
+from hybridsa.experiments.repo import REPO_ROOT, code_version
 
 ROOT = REPO_ROOT
 X, A, Z = 870, 5, 30  # TagAvoid's sizes
@@ -58,19 +57,6 @@ def random_file_model(seed: int = 0):
     return SparsePOMDP(T, R, O, discount=0.95)
 
 
-def commit() -> str:
-    """``git rev-parse --short HEAD``, with " + uncommitted changes" when the working tree differs from it."""
-
-    def git(*args: str) -> str:
-        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
-
-    try:
-        head = git("rev-parse", "--short", "HEAD")
-        return head + (" + uncommitted changes" if git("status", "--porcelain", "--untracked-files=no") else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reps", type=int, default=5, help="alternating repetitions of each engine")
@@ -91,7 +77,7 @@ def main(argv=None) -> None:
     lines = [f"# python benchmarks/speed/sparse_file_throughput.py --reps {args.reps}{flags}"]
     load = os.getloadavg()
     now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
-    lines.append(f"# commit {commit()}, {now}, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
+    lines.append(f"# commit {code_version()}, {now}, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
 
     def say(text: str) -> None:
         print(text, flush=True)

@@ -6,7 +6,8 @@ defaults:
 # Rock layout and start (0, 9): DESPOT.jl's init_15_15 (the Julia port of DESPOT's RockSample), because Silver &
 # Veness's POMCP source has no fixed 15x15 layout (it draws the rocks from libc rand seeded 0) and RockSample.jl
 # (BetaZero.jl's) draws them with Julia's RNG (hybridsa/domains/rocksample.py, STANDARD).
-# 2^15 rock masks: the model does not lower (148M rows), so it plans on the Python engine.
+# 2^15 rock masks: rows per (s, x, a) would number 148M, so it lowers to bit rows (7,910 rows per (s, a) and the
+# rock bit they read; hybridsa/models/lowered.py) and plans on the compiled engine.
 name: rocksample_15_15
 factory:
   _target_: hybridsa.domains.rocksample.make_rocksample_problem

@@ -47,7 +47,8 @@ NORTH, EAST, SOUTH, WEST, SAMPLE = 0, 1, 2, 3, 4
 NONE, GOOD, BAD = 0, 1, 2
 MOVES = ((0, 1), (1, 0), (0, -1), (-1, 0))  # (dx, dy) of N, E, S, W
 
-#: the most rows (s, x, a) :meth:`RockSample.lower` builds (each costs ~100 bytes; (11, 11) has 4.0M)
+#: the most rows (s, x, a) :meth:`RockSample.lower` builds densely (each costs ~100 bytes; (11, 11) has 4.0M); beyond,
+#: it lowers to bit rows
 MAX_LOWERED_ROWS = 20_000_000
 
 STANDARD = {
@@ -307,7 +308,114 @@ class RockSample(OutcomeModel):
         return self._flip(history, np.asarray(particles, dtype=np.int64), rng, True)
 
     def lower(self):
-        """This model as arrays for the compiled search, built with numpy (no per-row Python).
+        """This model as arrays for the compiled search: rows per ``(s, x, a)`` (:meth:`lower_dense`) while they
+        number at most ``MAX_LOWERED_ROWS``, else *bit rows* (:meth:`lower_bit_rows`: (15, 15)'s 148 M rows become
+        a few thousand).  The same outcomes either way (tested)."""
+        if self.num_states * self.num_hidden * self.num_actions > MAX_LOWERED_ROWS:
+            return self.lower_bit_rows()
+        return self.lower_dense()
+
+    def lower_bit_rows(self):
+        """This model as *bit rows* (hybridsa/models/lowered.py): a move has one row per ``(s, a)``, a sample or a
+        check two, one per value of the rock's bit, with the outcomes of :meth:`lower_dense` in its order (a check's
+        right reading first); a sample clears the rock's bit (``x' = x & ~(1 << i)``)."""
+        from hybridsa.models.lowered import LoweredModel
+
+        S, X, A = self.num_states, self.num_hidden, self.num_actions
+        cells = self.n * self.n
+        legal = np.zeros((S, A), dtype=bool)
+        for s in range(cells):
+            legal[s, list(self._actions[s])] = True
+        rock = np.full(S, -1, dtype=np.int64)
+        for c, i in self.rock_at.items():
+            rock[c] = i
+        sa = np.arange(S * A)
+        sg, ag = sa // A, sa % A
+        live = legal[sg, ag]
+        sample, check = ag == SAMPLE, ag >= 5
+        bit = np.where(live & sample, rock[sg], np.where(live & check, ag - 5, -1))
+        # rows: per (s, a) one, or two (bit 0, bit 1); an illegal (s, a) gets one empty row
+        nrows = np.where(bit >= 0, 2, 1)
+        row_base = np.zeros(S * A, dtype=np.int64)
+        np.cumsum(nrows[:-1], out=row_base[1:])
+        R = int(nrows.sum())
+        # each row's (s, a, bit value)
+        rs = np.repeat(sg, nrows)
+        ra = np.repeat(ag, nrows)
+        rlive = np.repeat(live, nrows)
+        rbit = np.repeat(bit, nrows)
+        rval = np.arange(R) - np.repeat(row_base, nrows)  # 0 or 1: the bit's value of this row
+        acc = np.ones(R)
+        chk = rlive & (ra >= 5)
+        acc[chk] = np.asarray(self.accuracy)[rs[chk], ra[chk] - 5]
+        two = chk & (acc < 1.0)
+        count = rlive.astype(np.int64) + two
+        row_start = np.zeros(R + 1, dtype=np.int64)
+        np.cumsum(count, out=row_start[1:])
+        K = int(row_start[-1])
+        first = row_start[:-1][rlive]
+        s_, a_, b_, v_, two_, acc_ = rs[rlive], ra[rlive], rbit[rlive], rval[rlive], two[rlive], acc[rlive]
+        mv, smp, ck = a_ < SAMPLE, a_ == SAMPLE, a_ >= 5
+        s2 = s_.copy()
+        r1 = np.zeros(len(s_))
+        d1 = np.zeros(len(s_), dtype=bool)
+        for j in np.flatnonzero(mv):
+            s2[j], r1[j], d1[j], _o = self._move[s_[j]][a_[j]]
+        good = v_ == 1
+        r1 = np.where(smp, np.where(good, self.good_reward, self.bad_penalty), r1)
+        right = np.where(good, GOOD, BAD)
+        out_s2 = np.empty(K, dtype=np.int64)
+        out_or = np.zeros(K, dtype=np.int64)
+        out_and = np.full(K, X - 1, dtype=np.int64)
+        out_o = np.empty(K, dtype=np.int64)
+        out_r = np.zeros(K)
+        out_d = np.zeros(K, dtype=bool)
+        prob = np.empty(K)
+        cum = np.ones(K)
+        out_s2[first], out_o[first] = s2, s2 * 3 + np.where(ck, right, NONE)
+        out_and[first] = np.where(smp, (X - 1) & ~(1 << np.maximum(b_, 0)), X - 1)
+        out_r[first], out_d[first], prob[first] = r1, d1, np.where(two_, acc_, 1.0)
+        cum[first] = np.where(two_, acc_, 1.0)
+        second = first[two_] + 1
+        out_s2[second] = s2[two_]
+        out_o[second] = s_[two_] * 3 + np.where(good[two_], BAD, GOOD)
+        prob[second] = 1.0 - acc_[two_]
+        lg = np.zeros((S, A), dtype=np.int64)
+        cnt = np.array([len(acts) for acts in self._actions], dtype=np.int64)
+        for st, acts in enumerate(self._actions):
+            lg[st, : len(acts)] = acts
+        return LoweredModel(
+            "tabular",
+            "categorical",
+            S,
+            X,
+            A,
+            self.num_observations,
+            0,
+            self.discount,
+            lg,
+            cnt,
+            self.terminal.copy(),
+            row_start,
+            np.ones(R, dtype=bool),
+            out_s2,
+            out_or,
+            out_o,
+            out_r,
+            out_d,
+            cum,
+            np.arange(K + 1, dtype=np.int64),
+            prob,
+            np.zeros(K + 1, dtype=np.int64),
+            np.zeros(0, dtype=np.int64),
+            np.zeros(0, dtype=np.int64),
+            row_base=row_base,
+            row_bit=bit,
+            out_x_and=out_and,
+        )
+
+    def lower_dense(self):
+        """This model as rows per ``(s, x, a)``, built with numpy (no per-row Python).
 
         The same rows, outcomes and order as :meth:`OutcomeModel.lower` (tested equal): a move
         or a sample has one outcome, a check two (right reading first, as :meth:`outcomes`
@@ -318,10 +426,10 @@ class RockSample(OutcomeModel):
 
         n = self.n
         S, X, A = self.num_states, self.num_hidden, self.num_actions
-        if S * X * A > MAX_LOWERED_ROWS:  # (15, 15): 148M rows, tens of GB; the Python engine runs it
+        if S * X * A > MAX_LOWERED_ROWS:  # (15, 15): 148M rows, tens of GB; lower() takes bit rows there
             raise ModelError(
                 f"RockSample({n}, {self.k}) has {S * X * A:,} rows (s, x, a), over the {MAX_LOWERED_ROWS:,} that "
-                "lower: it plans on the Python engine"
+                "lower densely: use lower_bit_rows()"
             )
         cells = n * n
         legal = np.zeros((S, A), dtype=bool)

@@ -7,9 +7,11 @@ these paths are absolute and a script finds them from any working directory and 
 
 from __future__ import annotations
 
+import subprocess
+
 from hybridsa.runs.schema import REPO_ROOT
 
-__all__ = ["BENCHMARK_RESULTS", "CONF_DIR", "REPO_ROOT", "STANDARD_PROBLEMS", "load_problem"]
+__all__ = ["BENCHMARK_RESULTS", "CONF_DIR", "REPO_ROOT", "STANDARD_PROBLEMS", "code_version", "load_problem"]
 
 #: the Hydra configs (conf/eval.yaml, conf/domain/, conf/planner/, ...)
 CONF_DIR = REPO_ROOT / "conf"
@@ -28,3 +30,17 @@ def load_problem(domain: str):
     with initialize_config_dir(version_base="1.3", config_dir=str(CONF_DIR)):
         cfg = compose("eval", overrides=[f"domain={domain}", "experiment=tiger", f"domain={domain}"])
     return instantiate(cfg.domain.factory)
+
+
+def code_version() -> str:
+    """``git rev-parse --short HEAD`` of the repository, with " + uncommitted changes" when the tracked files differ
+    from it ("unknown" outside a git checkout): the code a committed benchmark output measured."""
+
+    def git(*args: str) -> str:
+        return subprocess.run(["git", *args], cwd=REPO_ROOT, capture_output=True, text=True, check=True).stdout.strip()
+
+    try:
+        head = git("rev-parse", "--short", "HEAD")
+        return head + (" + uncommitted changes" if git("status", "--porcelain", "--untracked-files=no") else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"

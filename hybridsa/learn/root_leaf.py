@@ -326,7 +326,12 @@ def reachable_layers(lowered, s0: int, depth: int) -> list[np.ndarray]:
     layers = [cur]
     xa = (np.arange(X)[:, None] * A + np.arange(A)[None, :]).ravel()
     for _ in range(1, depth):
-        rows = (cur[:, None] * (X * A) + xa[None, :]).ravel()
+        if lowered.bit_rows:  # every row of (s, a): the one row, or both of the bit it reads
+            j = (cur[:, None] * A + np.arange(A)[None, :]).ravel()
+            base, bit = lowered.row_base[j], lowered.row_bit[j]
+            rows = np.concatenate([base, base[bit >= 0] + 1])
+        else:
+            rows = (cur[:, None] * (X * A) + xa[None, :]).ravel()
         lo, hi = rs[rows], rs[rows + 1]
         n = hi - lo
         starts = np.repeat(lo - np.cumsum(n) + n, n)

@@ -8,7 +8,8 @@ them all and never imports a domain:
   profile state of a SO-SAS, the tiger's door, a BA-MOMDP's level θ̃; dynamic, it moves with
   each outcome) and a continuous static parameter vector ``θ`` of length ``D`` (an HP²-MDP's θ,
   a BA-MOMDP's root-sampled level dynamics λ; ``D = 0`` elsewhere);
-* a *row* is one ``(s, x, a)``, flat index ``(s * X + x) * A + a``.  Its outcomes
+* a *row* is one ``(s, x, a)``, flat index ``(s * X + x) * A + a`` (or, with *bit rows* below, one ``(s, a)`` and
+  the bit of ``x`` it reads).  Its outcomes
   ``k in [row_start[r], row_start[r + 1])`` each carry a full step result
   ``(s', x', o, reward, done)`` — the outcome order is the Python model's own order;
 * an outcome's probability is a polynomial in θ written as a sum of monomials.  A row whose
@@ -38,7 +39,18 @@ drift_act           (A,)|(0,)   bool      actions after which θ drifts (empty: 
 drift_mu            (S, A, D)   float64   drift mean of θ after (s, a) (empty (0, 0, 0): static)
 drift_noise         ()          float64   drift noise scale (hybridsa/planners/search/compiled/hidden.py)
 level_group         (A,)|(0,)   int64     θ-row group of each action's level draw, -1: none (empty: none)
+row_base            (S·A,)|(0,) int64     bit rows: the first row of (s, a) (empty: rows are (s, x, a))
+row_bit             (S·A,)|(0,) int64     bit rows: the bit of x the rows of (s, a) read, -1: none (one row)
+out_x_and           (K,)|(0,)   int64     bit rows: x' = (x & out_x_and[k]) | out_x2[k]
 ==================  ==========  ========  ===================================================
+
+*Bit rows* (optional; RockSample(15, 15)): when the hidden index is a bit vector (``X = 2^b``) and each ``(s, a)``
+reads at most one bit of it (a rock's quality: sampling or checking one rock), the rows are kept per ``(s, a, bit)``
+instead of per ``(s, x, a)``: row ``row_base[s·A + a] + ((x >> row_bit[s·A + a]) & 1)`` (``row_bit = -1``: the one
+row ``row_base[s·A + a]``), and an outcome's next hidden index is ``(x & out_x_and[k]) | out_x2[k]`` (a sample clears
+the rock's bit: ``out_x_and = ~(1 << i)``, ``out_x2 = 0``).  The row table then has ``R = len(row_start) - 1`` rows,
+twice ``S·A`` at most, instead of ``S·X·A``: RockSample(15, 15) has 7,910 rows instead of 148 M.  Why: a model whose
+outcomes read one bit of a 2^15-valued index would otherwise store every row 2^14 times over.
 
 A *drifting* θ (the cont-MOMDP, family "contmomdp") is a point on the simplex that moves after
 every action with ``drift_act[a]``: the step samples the outcome at the current θ, then θ moves by
@@ -99,6 +111,9 @@ class ModelArrays(NamedTuple):
     drift_mu: np.ndarray
     drift_noise: float
     level_group: np.ndarray
+    row_base: np.ndarray
+    row_bit: np.ndarray
+    out_x_and: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -142,6 +157,11 @@ class LoweredModel:
     state_encoder: Callable | None = None
     #: The inverse of ``state_encoder``: id -> model state (features of a state need the state itself).
     state_decoder: Callable | None = None
+    #: Bit rows (module docstring): (S·A,) first row and read bit of each (s, a), (K,) AND masks of x'; empty:
+    #: rows are (s, x, a).
+    row_base: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    row_bit: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    out_x_and: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     def __post_init__(self):
         if self.hidden not in HIDDEN_KINDS:
@@ -149,7 +169,10 @@ class LoweredModel:
         if (self.hidden == "custom") != (self.encoder is not None):
             raise ModelError("a LoweredModel has an encoder exactly when its hidden kind is 'custom'")
         S, X, A = self.num_states, self.num_hidden, self.num_actions
-        R, K = S * X * A, len(self.out_s2)
+        K = len(self.out_s2)
+        R = len(self.row_start) - 1 if self.bit_rows else S * X * A
+        if self.bit_rows:
+            self._check_bit_rows(R, K)
         expect = {
             "legal": (S, A),
             "legal_count": (S,),
@@ -196,11 +219,38 @@ class LoweredModel:
             self.out_s2.min() < 0
             or self.out_s2.max() >= S
             or self.out_x2.min() < 0
-            or self.out_x2.max() >= X
+            or self.out_x2.max() >= X  # with bit rows: the OR mask, so x' = (x & and) | or stays in [0, X)
             or self.out_o.min() < 0
             or self.out_o.max() >= self.num_observations
         ):
             raise ModelError("LoweredModel outcome ids out of range (s' in [0, S), x' in [0, X), o in [0, Z))")
+
+    @property
+    def bit_rows(self) -> bool:
+        """Whether the rows are kept per (s, a, bit) (module docstring) rather than per (s, x, a)."""
+        return len(self.row_base) > 0
+
+    def row_of(self, s: int, x: int, a: int) -> int:
+        """The row of ``(s, x, a)`` (the kernel's ``rows.row_of``)."""
+        X, A = self.num_hidden, self.num_actions
+        if not self.bit_rows:
+            return (s * X + x) * A + a
+        b = int(self.row_bit[s * A + a])
+        return int(self.row_base[s * A + a]) + ((x >> b) & 1 if b >= 0 else 0)
+
+    def _check_bit_rows(self, R: int, K: int) -> None:
+        S, X, A = self.num_states, self.num_hidden, self.num_actions
+        if X & (X - 1) or X < 1:
+            raise ModelError(f"bit rows need a hidden index of 2^b values, got X = {X}")
+        if self.row_base.shape != (S * A,) or self.row_bit.shape != (S * A,) or self.out_x_and.shape != (K,):
+            raise ModelError(
+                f"bit rows: row_base and row_bit must have shape ({S * A},) and out_x_and ({K},), got "
+                f"{self.row_base.shape}, {self.row_bit.shape} and {self.out_x_and.shape}"
+            )
+        bits = X.bit_length() - 1
+        last = self.row_base + (self.row_bit >= 0)
+        if self.row_base.min() < 0 or last.max() >= R or self.row_bit.min() < -1 or self.row_bit.max() >= max(bits, 1):
+            raise ModelError(f"bit rows: a (s, a) names a row outside [0, {R}) or a bit outside [-1, {bits})")
 
     def arrays(self) -> ModelArrays:
         """The fields the compiled search reads, by name (:class:`ModelArrays`)."""
@@ -226,6 +276,9 @@ class LoweredModel:
             self.drift_mu,
             float(self.drift_noise),
             self.level_group,
+            self.row_base,
+            self.row_bit,
+            self.out_x_and,
         )
 
     def sample_root(self, belief, rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:

@@ -195,5 +195,6 @@ def test_15_15_layout():
     assert len(set(rocks)) == 15 and all(0 <= x < 15 and 0 <= y < 15 for x, y in rocks) and start == (0, 9)
     m, s0 = make_rocksample(15, 15)
     assert s0 == cell(15, 0, 9) and m.num_hidden == 2**15
-    with pytest.raises(ValueError, match="Python engine"):
-        m.lower()  # 148M rows: refused, so backend=auto plans on the Python engine
+    assert m.lower().bit_rows  # 148M rows per (s, x, a): bit rows instead (tests/planners/test_bit_rows.py)
+    with pytest.raises(ValueError, match="lower_bit_rows"):
+        m.lower_dense()

@@ -87,12 +87,25 @@ def _problem(name):
         from hybridsa.domains.uav import make_uav_problem
 
         return make_uav_problem()
+    if name == "rocksample_bit_rows":  # RockSample(5, 3) lowered to bit rows (hybridsa/models/lowered.py)
+        import dataclasses
+
+        from hybridsa.beliefs.categorical import CategoricalBelief
+        from hybridsa.domains.rocksample import RockSample, make_rocksample_problem
+
+        class BitRows(RockSample):
+            def lower(self):
+                return self.lower_bit_rows()
+
+        base = make_rocksample_problem(5, 3)
+        model = BitRows(5, base.model.rocks)
+        return dataclasses.replace(base, model=model, prior=CategoricalBelief.uniform(model.num_hidden, model))
     from hybridsa.domains.skill_game import make_skill_game_problem
 
     return make_skill_game_problem()
 
 
-@pytest.mark.parametrize("name", ["tiger", "uav", "skill_game"])
+@pytest.mark.parametrize("name", ["tiger", "uav", "skill_game", "rocksample_bit_rows"])
 def test_kernel_belief_update_equals_categorical_belief(name):
     problem = _problem(name)
     model, L = problem.model, lowered_of(problem.model)
@@ -112,7 +125,22 @@ def test_kernel_belief_update_equals_categorical_belief(name):
             s2, x, _, done, o = model.step(s, x, a, step_rng)
             post = np.empty(L.num_hidden)
             ok = categorical_update(
-                L.num_hidden, L.num_actions, L.row_start, L.out_s2, L.out_x2, L.out_o, out_p, kb, s, a, s2, o, post
+                L.num_hidden,
+                L.num_actions,
+                L.row_start,
+                L.row_base,
+                L.row_bit,
+                L.out_s2,
+                L.out_x2,
+                L.out_x_and,
+                L.out_o,
+                out_p,
+                kb,
+                s,
+                a,
+                s2,
+                o,
+                post,
             )
             b = b.update(s, a, s2, o)
             assert ok
@@ -135,7 +163,22 @@ def test_kernel_belief_update_equals_categorical_belief(name):
         ]
         for a, s2, o in impossible:
             assert not categorical_update(
-                2, L.num_actions, L.row_start, L.out_s2, L.out_x2, L.out_o, out_p, point, 0, a, s2, o, bad
+                2,
+                L.num_actions,
+                L.row_start,
+                L.row_base,
+                L.row_bit,
+                L.out_s2,
+                L.out_x2,
+                L.out_x_and,
+                L.out_o,
+                out_p,
+                point,
+                0,
+                a,
+                s2,
+                o,
+                bad,
             )
             np.testing.assert_array_equal(bad, point)
 

@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from hybridsa.planners.search.compiled.rows import hidden_after, row_of
+
 
 def outcome_probs(lowered) -> np.ndarray:
     """The probability of every lowered outcome, shape (K,) float64 (constant rows only).
@@ -33,8 +35,11 @@ def outcome_probs(lowered) -> np.ndarray:
 
 
 @njit(cache=True)
-def categorical_update(X, A, row_start, out_s2, out_x2, out_o, out_p, b, s, a, s2, o, post):
-    """Write the posterior of ``b (X,)`` after ``(s, a) -> (s2, o)`` into ``post (X,)``.
+def categorical_update(
+    X, A, row_start, row_base, row_bit, out_s2, out_x2, out_x_and, out_o, out_p, b, s, a, s2, o, post
+):
+    """Write the posterior of ``b (X,)`` after ``(s, a) -> (s2, o)`` into ``post (X,)`` (rows per (s, x, a) or bit
+    rows: rows.py).
 
     Returns:
         False when the observation has probability 0 under ``b`` (then ``post`` is a copy of ``b``,
@@ -46,10 +51,10 @@ def categorical_update(X, A, row_start, out_s2, out_x2, out_o, out_p, b, s, a, s
         bx = b[x]
         if bx == 0.0:
             continue
-        r = (s * X + x) * A + a
+        r = row_of(row_base, row_bit, X, A, s, x, a)
         for k in range(row_start[r], row_start[r + 1]):
             if out_s2[k] == s2 and out_o[k] == o:
-                post[out_x2[k]] += bx * out_p[k]
+                post[hidden_after(out_x_and, out_x2, x, k)] += bx * out_p[k]
     z = 0.0
     for x in range(X):
         z += post[x]

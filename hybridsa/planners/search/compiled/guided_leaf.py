@@ -50,6 +50,7 @@ from hybridsa.planners.search.compiled.belief import categorical_update
 from hybridsa.planners.search.compiled.net import build_features, net_forward
 from hybridsa.planners.search.compiled.net_memo import memo_find, memo_store
 from hybridsa.planners.search.compiled.rng import uniform
+from hybridsa.planners.search.compiled.rows import hidden_after, row_of
 
 
 class LoweredGuide(NamedTuple):
@@ -114,6 +115,7 @@ def net_rollout(guide, scratch, m, bel, s2, x2, togo, depth, max_depth, gamma, r
         m.out_o,
     )
     out_cum, out_reward, out_done = m.out_cum, m.out_reward, m.out_done
+    row_base, row_bit, out_x_and = m.row_base, m.row_bit, m.out_x_and
     net, feats, memo, counts = guide.net, guide.feats, guide.memo, guide.counts
     loc, scale = net[6], net[7]
     fixed = feats[2]
@@ -132,7 +134,7 @@ def net_rollout(guide, scratch, m, bel, s2, x2, togo, depth, max_depth, gamma, r
             z = out[1 + legal[rs, j]]
             if z > zbest:
                 ra, zbest = legal[rs, j], z
-        r = (rs * X + rx) * A + ra
+        r = row_of(row_base, row_bit, X, A, rs, rx, ra)
         lo, hi = row_start[r], row_start[r + 1]
         if lo == hi:  # a terminal state: nothing follows
             ended = True
@@ -149,11 +151,26 @@ def net_rollout(guide, scratch, m, bel, s2, x2, togo, depth, max_depth, gamma, r
             ended = True
             break
         if categorical_update(
-            X, A, row_start, out_s2, out_x2, out_o, guide.out_p, rb, rs, ra, out_s2[o_k], out_o[o_k], rb2
+            X,
+            A,
+            row_start,
+            row_base,
+            row_bit,
+            out_s2,
+            out_x2,
+            out_x_and,
+            out_o,
+            guide.out_p,
+            rb,
+            rs,
+            ra,
+            out_s2[o_k],
+            out_o[o_k],
+            rb2,
         ):
             for j in range(X):
                 rb[j] = rb2[j]
-        rs, rx = out_s2[o_k], out_x2[o_k]
+        rs, rx = out_s2[o_k], hidden_after(out_x_and, out_x2, rx, o_k)
     if not ended and max_depth - depth - steps > 0:
         net_eval(net, feats, memo, counts, rs, rb, togo if fixed else togo - steps, feat, h, h2, out)
         value += disc * (out[0] * scale + loc)

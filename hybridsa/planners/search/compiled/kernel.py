@@ -84,6 +84,7 @@ from hybridsa.planners.search.compiled.hidden import draw_level, drift_theta
 from hybridsa.planners.search.compiled.net import fill_entry, masked_prior
 from hybridsa.planners.search.compiled.rng import uniform
 from hybridsa.planners.search.compiled.root import draw_root
+from hybridsa.planners.search.compiled.rows import hidden_after, row_of
 
 
 @njit(cache=True)
@@ -139,6 +140,9 @@ def simulate(
         drift_mu,
         drift_noise,
         level_group,
+        row_base,
+        row_bit,
+        out_x_and,
     ) = m
     (
         node_visits,
@@ -280,7 +284,7 @@ def simulate(
             else:
                 a = policy[s, x if wide_policy else 0]
             # --- the step: an outcome of row (s, x, a) and its reward
-            r = (s * X + x) * A + a
+            r = row_of(row_base, row_bit, X, A, s, x, a)
             lo, hi = row_start[r], row_start[r + 1]
             if lo == hi:  # no row: a terminal state; nothing happens and nothing follows
                 if in_tree:
@@ -342,7 +346,7 @@ def simulate(
                             break
                 rew = out_reward[o_k]
             depth += 1
-            s2, x2 = out_s2[o_k], out_x2[o_k]
+            s2, x2 = out_s2[o_k], hidden_after(out_x_and, out_x2, x, o_k)
             if know is not None:  # --- the counters after (a, o)
                 kr = a * k_z + out_o[o_k]
                 for e in range(k_start[kr], k_start[kr + 1]):
@@ -401,8 +405,11 @@ def simulate(
                         X,
                         A,
                         row_start,
+                        row_base,
+                        row_bit,
                         out_s2,
                         out_x2,
+                        out_x_and,
                         out_o,
                         g_out_p,
                         node_belief[node],
