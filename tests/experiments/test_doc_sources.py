@@ -66,3 +66,11 @@ def test_every_file_the_manual_cites_is_committed():
         if path not in tracked and path not in folders and path not in NOT_OURS
     ]
     assert not missing, "cited but not committed:\n" + "\n".join(missing)
+
+
+def test_benchmarks_readme_lists_every_script():
+    """benchmarks/README.md is the index of benchmarks/: a script it does not list is one a newcomer cannot find."""
+    readme = (ROOT / "benchmarks" / "README.md").read_text()
+    scripts = sorted(p for p in (ROOT / "benchmarks").glob("*/*.py") if p.name != "__init__.py")
+    missing = [str(p.relative_to(ROOT)) for p in scripts if f"`{p.name}`" not in readme]
+    assert scripts and not missing, f"benchmarks/README.md does not list {missing}"
