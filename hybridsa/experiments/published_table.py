@@ -2,6 +2,9 @@
 
     python -m hybridsa.experiments.published_table [--write]
 
+Two sections of docs/standard_problems.md: the 1 s per step table below, and the scoreboard beside the published
+values (:func:`render_scoreboard`: the scoreboard's committed summaries with the 1 s per step column).
+
 Each row reads the committed episodes of one ``experiment=standard_published`` run at 1 s per decision
 (``results/standard_problems/published_1s/<domain>/episodes.csv.gz``; the command is in that folder's README) and
 prints the mean discounted return of POMCP as published (``pomcp_published``: knowledge levels, c = reward range,
@@ -99,24 +102,116 @@ def render(root: Path = REPO_ROOT) -> str:
     return "\n".join(lines) + "\n"
 
 
-def section(text: str) -> str:
-    i, j = text.find(BEGIN), text.find(END)
+SCORE_BEGIN, SCORE_END = "<!-- scoreboard:begin -->", "<!-- scoreboard:end -->"
+#: problem -> (scoreboard domain, published_1s folder, the published values in words with their sources)
+SCOREBOARD = {
+    "Tiger-60": ("tiger60", None, "- (not found)"),
+    "Tag": ("tag", "tag", "QMDP −16.77, PBVI −9.18, Perseus −6.17 (no POMCP value found)"),
+    "RockSample(7,8)": (
+        "rocksample_7_8",
+        "rocksample_7_8",
+        "POMCP 20.71 ± 0.21, SARSOP 21.39 ± 0.01, AEMS2 21.37 ± 0.22, HSVI-BFS 21.46 ± 0.22, PO-Rollout 9.46 ± 0.27",
+    ),
+    "RockSample(11,11)": (
+        "rocksample_11_11",
+        "rocksample_11_11",
+        "POMCP 20.01 ± 0.23, SARSOP 21.56 ± 0.11, PO-Rollout 8.70 ± 0.29",
+    ),
+    "RockSample(15,15)": ("rocksample_15_15", "rocksample_15_15", "POMCP 15.32 ± 0.28; AdaOPS 17.16 ± 0.21"),
+}
+
+
+def _summaries(root: Path, domain: str) -> list[dict]:
+    """Every row of the committed scoreboard summaries of ``domain`` (results/standard_problems/scoreboard_*.json)."""
+    import json
+
+    out = []
+    for f in sorted((root / "results" / "standard_problems").glob(f"scoreboard_{domain}_*.json")):
+        data = json.loads(f.read_text())
+        if data["domain"] == domain:
+            out += data["rows"]
+    return out
+
+
+def _means(rows: list[dict], planner: str, budgets) -> str:
+    got = {r["budget"]: r["mean"] for r in rows if r["planner"] == planner}
+    cells = [f"{got[b]:.1f}" if b in got else "-" for b in budgets]
+    return "-" if all(c == "-" for c in cells) else " / ".join(cells)
+
+
+def _interval(rows: list[dict], planner: str) -> str:
+    r = next((r for r in rows if r["planner"] == planner), None)
+    return "-" if r is None else f"{r['mean']:.1f} [{r['ci95'][0]:.1f}, {r['ci95'][1]:.1f}]"
+
+
+def _equal_time(rows: list[dict]) -> str:
+    timed = {r["planner"]: r for r in rows if isinstance(r["budget"], float)}
+    c, p = timed.get("POMCP (compiled)"), timed.get("POMCP (python)")
+    if c is None or p is None:
+        return "-"
+    return (
+        f"{c['budget']:g} s: {c['mean']:.1f} ({c['sims_per_decision']:,.0f} sims) vs {p['mean']:.1f} "
+        f"({p['sims_per_decision']:,.0f} sims)"
+    )
+
+
+def render_scoreboard(root: Path = REPO_ROOT) -> str:
+    """The scoreboard beside the published values, markers included: the scoreboard's committed summaries (one per
+    run: mean, sd and n of each row) and the 1 s per step episodes above."""
+    lines = [
+        SCORE_BEGIN,
+        "",
+        (
+            "| problem | POMCP 100 / 1,000 / 10,000 sims | POMCP equal time: compiled vs Python | POMCP as published, "
+            "1 s per step | guided (trained net) 100 / 1,000 sims | PPO (torchrl) | exact | random | published |"
+        ),
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for problem, (domain, folder, published) in SCOREBOARD.items():
+        rows = _summaries(root, domain)
+        one_s = row_of(root, folder) if folder else None
+        cells = [
+            _means(rows, "POMCP (compiled)", (100, 1000, 10000)),
+            _equal_time(rows),
+            "-" if one_s is None else f"{one_s['mean']:.2f} [{one_s['lo']:.2f}, {one_s['hi']:.2f}] ({one_s['n']})",
+            _means(rows, "guided (trained net)", (100, 1000)),
+            _interval(rows, "PPO (torchrl)"),
+            _interval(rows, "exact (finite horizon)"),
+            _interval(rows, "random"),
+            published,
+        ]
+        lines.append(f"| {problem} | " + " | ".join(cells) + " |")
+    lines += [
+        "",
+        "Ours: the scoreboard's summaries `results/standard_problems/scoreboard_<domain>_<group>.json` (each row's mean, "
+        "standard deviation and episodes; the per-episode returns of these runs were not kept) and, for 1 s per step, "
+        "the episodes of `results/standard_problems/published_1s/` (episodes in parentheses). Every row of every "
+        "summary: `python -m hybridsa.experiments.scoreboard --table`. " + SOURCES,
+        "",
+        SCORE_END,
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def section(text: str, begin: str = BEGIN, end: str = END) -> str:
+    i, j = text.find(begin), text.find(end)
     if i < 0 or j < i:
-        raise ValueError(f"{DOC} has no {BEGIN} ... {END} section")
-    return text[i : j + len(END)] + "\n"
+        raise ValueError(f"{DOC} has no {begin} ... {end} section")
+    return text[i : j + len(end)] + "\n"
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--write", action="store_true", help=f"replace the section of {DOC}")
     args = ap.parse_args(argv)
-    new = render()
+    doc = REPO_ROOT / DOC
+    text = doc.read_text()
+    for render_section, begin, end in ((render, BEGIN, END), (render_scoreboard, SCORE_BEGIN, SCORE_END)):
+        new = render_section()
+        text = text.replace(section(text, begin, end).rstrip("\n"), new.rstrip("\n"))
+        print(new, end="")
     if args.write:
-        doc = REPO_ROOT / DOC
-        text = doc.read_text()
-        old = section(text)
-        doc.write_text(text.replace(old.rstrip("\n"), new.rstrip("\n")))
-    print(new, end="")
+        doc.write_text(text)
     return 0
 
 

@@ -31,3 +31,22 @@ def test_a_run_enters_the_table_with_its_interval_and_target(tmp_path):
     assert "| RockSample(11,11) | not run yet |" in out
     shutil.rmtree(folder)
     assert "| RockSample(7,8) | not run yet |" in pt.render(tmp_path)
+
+
+def test_the_docs_scoreboard_equals_the_rendered_one():
+    text = (ROOT / pt.DOC).read_text()
+    assert pt.section(text, pt.SCORE_BEGIN, pt.SCORE_END) == pt.render_scoreboard(ROOT)
+
+
+def test_the_scoreboard_reads_the_summaries_and_the_1s_episodes(tmp_path):
+    folder = tmp_path / "results/standard_problems"
+    folder.mkdir(parents=True)
+    rows = [
+        {"planner": "POMCP (compiled)", "budget": b, "mean": m, "ci95": [m - 1, m + 1], "sims_per_decision": b}
+        for b, m in ((100, 8.0), (1000, 10.0))
+    ]
+    (folder / "scoreboard_rocksample_7_8_pomcp.json").write_text(json.dumps({"domain": "rocksample_7_8", "rows": rows}))
+    out = pt.render_scoreboard(tmp_path)
+    row = next(line for line in out.splitlines() if line.startswith("| RockSample(7,8)"))
+    assert row.startswith("| RockSample(7,8) | 8.0 / 10.0 / - | - | - |")
+    assert "| Tag | - |" in out  # nothing committed for Tag in this tree
