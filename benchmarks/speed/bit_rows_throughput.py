@@ -3,10 +3,11 @@
 Three comparisons (hybridsa/experiments/kernel_timing.py: rep by rep, the order reversed every other rep):
 
 * plain loop, a baseline commit's kernel (``--baseline``, before bit rows) against today's, on tiger, uav, grid5,
-  seq_3x10, uav_continuous and rocksample_7_8 (rows per (s, x, a) in both): the loop alone, the same root samples, a
-  fresh tree, the same random stream; depth 20, c = 1 (throughput.py's search).  Today's row lookup tests the layout
-  at every step; this is what that costs the models that do not use it;
-* rocksample_7_8 in today's kernel, its dense rows against its bit rows (the same search, visit for visit:
+  seq_3x10, uav_continuous and rocksample_7_8 (its rows per (s, x, a), ``lower_dense``, in both): the loop alone, the same root samples, a
+  fresh tree, the same random stream; depth 20, c = 1 (throughput.py's search).  What bit rows cost the models
+  that do not use them (numba compiles their layout without the bit-row branch);
+* rocksample_7_8 and rocksample_11_11 in today's kernel, the dense rows against the bit rows (``RockSample.lower``
+  since bit rows) (the same search, visit for visit:
   tests/planners/test_bit_rows.py);
 * rocksample_15_15 at POMCP's published settings (knowledge levels, depth 90, c = 20; conf/planner/pomcp_published.yaml),
   the compiled engine on bit rows against the Python engine (its only engine before): simulations per second.
@@ -27,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hybridsa.domains.rocksample import RockSample
 from hybridsa.experiments.kernel_timing import alternate, baseline_loop
 from hybridsa.experiments.repo import code_version, load_problem
 from hybridsa.experiments.results import atomic_write_text
@@ -35,6 +37,13 @@ _NO_CAP = np.int64(2**62)
 PLAIN = ("tiger", "uav", "grid5", "seq_3x10", "uav_continuous", "rocksample_7_8")
 #: ModelArrays before bit rows: the same fields without row_base, row_bit, out_x_and
 _OLD_FIELDS = 21
+
+
+class _DenseRows(RockSample):
+    """RockSample lowered to rows per (s, x, a), as before bit rows (``RockSample.lower_dense``)."""
+
+    def lower(self):
+        return self.lower_dense()
 
 
 def loop_case(model, problem, sims: int):
@@ -118,29 +127,30 @@ def main(argv=None) -> None:
         print(line, flush=True)
         lines.append(line)
 
+    rs = load_problem("rocksample_7_8")
+    dense_model = _DenseRows(rs.model.n, rs.model.rocks)  # the layout the baseline's kernel reads
     with tempfile.TemporaryDirectory() as tmp:
         old = baseline_loop(args.baseline, Path(tmp))
         for name in PLAIN:
             problem = load_problem(name)
-            call = loop_case(problem.model, problem, args.sims)
+            model = dense_model if name == "rocksample_7_8" else problem.model
+            call = loop_case(model, problem, args.sims)
             rates = alternate(
                 {"before": lambda f=call: f(old, True), "today": lambda f=call: f(simulate, False)},
                 args.sims,
                 args.reps,
             )
             emit(_ratio_line(f"plain {name} ({args.baseline} -> today)", ("before", "today"), rates))
-    rs = load_problem("rocksample_7_8")
-
-    class BitRows(type(rs.model)):
-        def lower(self):
-            return self.lower_bit_rows()
-
-    bit_model = BitRows(rs.model.n, rs.model.rocks)
-    dense, bits = loop_case(rs.model, rs, args.sims), loop_case(bit_model, rs, args.sims)
-    rates = alternate(
-        {"dense": lambda: dense(simulate, False), "bits": lambda: bits(simulate, False)}, args.sims, args.reps
-    )
-    emit(_ratio_line("rocksample_7_8 rows (today's kernel)", ("dense", "bits"), rates))
+    for name in ("rocksample_7_8", "rocksample_11_11"):
+        p = load_problem(name)
+        dense = loop_case(_DenseRows(p.model.n, p.model.rocks), p, args.sims)
+        bits = loop_case(p.model, p, args.sims)
+        rates = alternate(
+            {"dense": lambda f=dense: f(simulate, False), "bits": lambda f=bits: f(simulate, False)},
+            args.sims,
+            args.reps,
+        )
+        emit(_ratio_line(f"{name} rows (today's kernel)", ("dense", "bits"), rates))
     big = load_problem("rocksample_15_15")
     py, comp = engine_case(big, "python", args.python_sims), engine_case(big, "compiled", args.sims)
     rates = {"python": [], "compiled": []}

@@ -47,8 +47,7 @@ NORTH, EAST, SOUTH, WEST, SAMPLE = 0, 1, 2, 3, 4
 NONE, GOOD, BAD = 0, 1, 2
 MOVES = ((0, 1), (1, 0), (0, -1), (-1, 0))  # (dx, dy) of N, E, S, W
 
-#: the most rows (s, x, a) :meth:`RockSample.lower` builds densely (each costs ~100 bytes; (11, 11) has 4.0M); beyond,
-#: it lowers to bit rows
+#: the most rows (s, x, a) :meth:`RockSample.lower_dense` builds (each costs ~100 bytes; (11, 11) has 4.0M)
 MAX_LOWERED_ROWS = 20_000_000
 
 STANDARD = {
@@ -308,12 +307,12 @@ class RockSample(OutcomeModel):
         return self._flip(history, np.asarray(particles, dtype=np.int64), rng, True)
 
     def lower(self):
-        """This model as arrays for the compiled search: rows per ``(s, x, a)`` (:meth:`lower_dense`) while they
-        number at most ``MAX_LOWERED_ROWS``, else *bit rows* (:meth:`lower_bit_rows`: (15, 15)'s 148 M rows become
-        a few thousand).  The same outcomes either way (tested)."""
-        if self.num_states * self.num_hidden * self.num_actions > MAX_LOWERED_ROWS:
-            return self.lower_bit_rows()
-        return self.lower_dense()
+        """This model as arrays for the compiled search: *bit rows* (:meth:`lower_bit_rows`), one or two per
+        ``(s, a)``.  The same outcomes as the rows per ``(s, x, a)`` of :meth:`lower_dense`, the same search visit
+        for visit (tests/planners/test_bit_rows.py), and faster: the loop ran 2.1x (7, 8) and 3.3x (11, 11) the
+        simulations per second of the dense rows, whose table outgrows the cache (4.0 M rows on (11, 11)), in one
+        process (benchmarks/results/bit_rows_throughput.txt); (15, 15)'s 148 M dense rows become 7,910."""
+        return self.lower_bit_rows()
 
     def lower_bit_rows(self):
         """This model as *bit rows* (hybridsa/models/lowered.py): a move has one row per ``(s, a)``, a sample or a
@@ -426,7 +425,7 @@ class RockSample(OutcomeModel):
 
         n = self.n
         S, X, A = self.num_states, self.num_hidden, self.num_actions
-        if S * X * A > MAX_LOWERED_ROWS:  # (15, 15): 148M rows, tens of GB; lower() takes bit rows there
+        if S * X * A > MAX_LOWERED_ROWS:  # (15, 15): 148M rows, tens of GB
             raise ModelError(
                 f"RockSample({n}, {self.k}) has {S * X * A:,} rows (s, x, a), over the {MAX_LOWERED_ROWS:,} that "
                 "lower densely: use lower_bit_rows()"

@@ -111,9 +111,11 @@ class ModelArrays(NamedTuple):
     drift_mu: np.ndarray
     drift_noise: float
     level_group: np.ndarray
-    row_base: np.ndarray
-    row_bit: np.ndarray
-    out_x_and: np.ndarray
+    # bit rows (module docstring); None for rows per (s, x, a), so that numba compiles the kernel for that layout
+    # without the bit-row branch (a None argument's code is dropped, as for the kernel's optional plug-ins)
+    row_base: np.ndarray | None
+    row_bit: np.ndarray | None
+    out_x_and: np.ndarray | None
 
 
 @dataclass(frozen=True)
@@ -276,9 +278,7 @@ class LoweredModel:
             self.drift_mu,
             float(self.drift_noise),
             self.level_group,
-            self.row_base,
-            self.row_bit,
-            self.out_x_and,
+            *((self.row_base, self.row_bit, self.out_x_and) if self.bit_rows else (None, None, None)),
         )
 
     def sample_root(self, belief, rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:

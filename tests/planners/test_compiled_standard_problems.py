@@ -1,6 +1,6 @@
 """RockSample and Tag on the compiled back end (issue #18): lowering and statistical equivalence.
 
-``RockSample.lower`` is a vectorised build; it must give the very arrays of the generic
+``RockSample.lower_dense`` is a vectorised build; it must give the very arrays of the generic
 ``OutcomeModel.lower`` (one Python ``outcomes`` call per row).  The searches are compared as in
 ``test_compiled_equivalence.py``: 100 Python and 300 compiled seeded searches, root Q and visit
 fractions by Welch z, chosen actions by chi-square.
@@ -41,7 +41,7 @@ FIELDS = (
 @pytest.mark.parametrize("n,k", [(5, 3), (6, 4)])
 def test_rocksample_vectorised_lowering_equals_generic(n, k):
     m, _ = make_rocksample(n, k, seed=1)
-    fast, ref = m.lower(), OutcomeModel.lower(m)
+    fast, ref = m.lower_dense(), OutcomeModel.lower(m)
     for f in FIELDS:
         assert np.array_equal(getattr(fast, f), getattr(ref, f)), f
 
@@ -49,7 +49,7 @@ def test_rocksample_vectorised_lowering_equals_generic(n, k):
 def test_rocksample_lowering_detects_a_changed_model():
     m, _ = make_rocksample(5, 3, seed=1)
     other = RockSample(5, m.rocks, half_efficiency=10.0)  # a different sensor
-    assert not np.array_equal(m.lower().out_cum, OutcomeModel.lower(other).out_cum)
+    assert not np.array_equal(m.lower_dense().out_cum, OutcomeModel.lower(other).out_cum)
 
 
 def test_standard_problems_compile():
