@@ -6,7 +6,16 @@ defaults:
 iterations: 6
 seed: 0
 resume: false             # false: fresh run (an older one here moves to archive/) | true: continue the latest run | force: continue it with changed hyperparameters
-workers: 0                # self-play worker processes (spawn, 1 torch thread each); 0: in-process
+workers: 0                # self-play jobs per batch, one worker process each (spawn, 1 torch thread); 0: in-process
+executor: processes       # processes (a local pool) | submitit (trainer.submitit: local subprocesses or SLURM array tasks)
+submitit:
+  cluster: local          # local | slurm | debug
+  folder: null            # null: <run dir>/submitit
+  timeout_min: 60
+  slurm_partition: null
+  cpus_per_task: 1
+  mem_gb: null
+  slurm_array_parallelism: null
 targets: auto             # exact | selfplay | auto (exact where the belief tree fits, plus self-play)
 exact_max_entries: 200000
 heldout_fraction: 0.2

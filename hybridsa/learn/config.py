@@ -26,6 +26,27 @@ def _search_default() -> MCTSSettings:
 
 
 @dataclass
+class SubmititConfig:
+    """Where ``trainer.executor=submitit`` runs self-play jobs (hybridsa/learn/executors.py).
+
+    Attributes:
+        cluster: ``local`` (a local subprocess per job), ``slurm`` (a SLURM array task per job), ``debug`` (in
+            this process), or None (submitit's choice: SLURM where ``sbatch`` exists, else local).
+        folder: where submitit keeps each job's pickled arguments and its logs (None: ``<run dir>/submitit``).
+        timeout_min, slurm_partition, cpus_per_task, mem_gb, slurm_array_parallelism: handed to
+            ``AutoExecutor.update_parameters`` (None: submitit's default).
+    """
+
+    cluster: str | None = field(default="local", metadata=rule(choices=("local", "slurm", "debug", None)))
+    folder: str | None = None
+    timeout_min: int = field(default=60, metadata=rule(ge=1))
+    slurm_partition: str | None = None
+    cpus_per_task: int = field(default=1, metadata=rule(ge=1))
+    mem_gb: float | None = None
+    slurm_array_parallelism: int | None = None
+
+
+@dataclass
 class TrainerConfig:
     """Iterations of generate -> train -> evaluate (conf/trainer/*.yaml).
 
@@ -37,7 +58,9 @@ class TrainerConfig:
             differs in a key outside :data:`hybridsa.learn.train_dir.RESUME_FREE_KEYS`, such as
             ``trainer.iterations``) or "force" (continue it with this config's values, the
             differences logged).  See :mod:`hybridsa.learn.train_dir`.
-        workers: self-play/eval worker processes (0: in the main process).
+        workers: self-play/eval jobs per batch, each in its own worker process (0: one job, in the main process).
+        executor: where the jobs run: ``processes`` (a local spawn pool) or ``submitit`` (locally or on SLURM, the
+            same code; ``submitit``: :class:`SubmititConfig`).  The rows do not depend on it.
         targets: "exact" (exact solver tables, must fit), "selfplay" (search targets only) or
             "auto" (exact where the tree fits ``exact_max_entries``, plus self-play).
         exact_max_entries: size guard of the exact solver.
@@ -71,6 +94,8 @@ class TrainerConfig:
     seed: int = field(default=0, metadata=rule(ge=0))
     resume: Any = field(default=False, metadata=rule(choices=RESUME_CHOICES))
     workers: int = field(default=0, metadata=rule(ge=0))
+    executor: str = field(default="processes", metadata=rule(choices=("processes", "submitit")))
+    submitit: SubmititConfig = field(default_factory=SubmititConfig)
     targets: str = field(default="auto", metadata=rule(choices=("exact", "selfplay", "auto")))
     exact_max_entries: int = field(default=200_000, metadata=rule(ge=1))
     heldout_fraction: float = field(default=0.2, metadata=rule(ge=0, lt=1))

@@ -3,20 +3,17 @@
 One job = some episodes of one problem with one network (or none: pure MCTS at iteration 0).
 Everything a job needs travels as plain data (the domain's factory config, the engine settings,
 the network weights), so a job is a pure function of its arguments and its seeds: the rows do not
-depend on how many workers ran them.  Locally jobs run in a spawn-context process pool with one
-torch thread per process; on a cluster whole training runs fan out through Hydra's launchers
-(``python train/train.py -m hydra/launcher=submitit_slurm ...``), not through a scheduler here.
+depend on how many workers ran them, nor where.  Jobs run in a spawn-context process pool with one
+torch thread per process, or through submitit, locally or as SLURM array tasks (``trainer.executor``,
+hybridsa/learn/executors.py); whole training runs also fan out through Hydra's launchers.
 """
 
 from __future__ import annotations
 
-import concurrent.futures as cf
-import multiprocessing as mp
-
 from hybridsa.learn.data import legal_mask
+from hybridsa.learn.executors import run_all
 from hybridsa.runs.build_planner import build_planner
 from hybridsa.runs.episodes import run_episode
-from hybridsa.runs.seeds import init_worker
 from hybridsa.types import Budget
 
 
@@ -136,13 +133,10 @@ def play_episodes(job: dict) -> dict:
     return {"rows": rows, "returns": returns, "simulations": sims, "seconds": secs}
 
 
-def run_jobs(jobs: list[dict], workers: int) -> list[dict]:
-    """Run jobs in order, in ``workers`` spawn processes (0: in this process); results in job order."""
-    if workers <= 0 or len(jobs) <= 1:
-        return [play_episodes(j) for j in jobs]
-    ctx = mp.get_context("spawn")
-    with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx, initializer=init_worker) as pool:
-        return list(pool.map(play_episodes, jobs))
+def run_jobs(jobs: list[dict], workers: int, executor: str = "processes", submitit: dict | None = None) -> list[dict]:
+    """Run self-play jobs in ``workers`` spawn processes (0: in this process), or through submitit
+    (hybridsa/learn/executors.py); results in job order."""
+    return run_all(play_episodes, jobs, workers, executor, submitit)
 
 
 def split_seeds(seeds: list, parts: int) -> list[list]:

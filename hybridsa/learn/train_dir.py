@@ -44,6 +44,8 @@ RESUME_FREE_KEYS = (
     "trainer.progress",
     "trainer.histograms",
     "trainer.workers",
+    "trainer.executor",
+    "trainer.submitit.",  # a prefix ending in "." covers the group; where jobs run changes no row
     "trainer.keep_checkpoints",
 )
 
@@ -138,7 +140,8 @@ def config_diff(old: dict, new: dict, ignore=RESUME_FREE_KEYS) -> list[tuple[str
     return [
         (k, a.get(k, _ABSENT), b.get(k, _ABSENT))
         for k in sorted(set(a) | set(b))
-        if k not in ignore and a.get(k, _ABSENT) != b.get(k, _ABSENT)
+        if not any(k == f or (f.endswith(".") and k.startswith(f)) for f in ignore)
+        and a.get(k, _ABSENT) != b.get(k, _ABSENT)
     ]
 
 

@@ -253,6 +253,14 @@ class Trainer:
         self.run_id = rid
         log.info("resumed run %s from %s at iteration %d", rid, path, self.iteration)
 
+    def _submitit(self) -> dict | None:
+        """``trainer.submitit`` as plain data, its folder defaulting to ``<run dir>/submitit``."""
+        if self.tc.executor != "submitit":
+            return None
+        cfg = dict(OmegaConf.to_container(OmegaConf.structured(self.tc.submitit)))
+        cfg["folder"] = cfg.get("folder") or str(self.out / "submitit")
+        return cfg
+
     def _net_payload(self) -> dict | None:
         return (
             {"meta": self.meta, "net": {k: v.clone() for k, v in self.net.state_dict().items()}}
@@ -311,7 +319,8 @@ class Trainer:
             "backend": tc.backend,
             "belief_at": tc.belief_at,
         }
-        return run_jobs([{**job, "seeds": part} for part in split_seeds(seeds, max(tc.workers, 1))], tc.workers)
+        parts = split_seeds(seeds, max(tc.workers, 1))
+        return run_jobs([{**job, "seeds": part} for part in parts], tc.workers, tc.executor, self._submitit())
 
     def train_step_block(self) -> dict:
         tc = self.tc

@@ -323,6 +323,38 @@ def test_selfplay_rows_do_not_depend_on_worker_count(trained):
         np.testing.assert_array_equal(r1["visits"], r2["visits"])
 
 
+@pytest.mark.parametrize("cluster", ["debug", "local"])
+def test_selfplay_through_submitit_gives_the_same_rows(trained, tmp_path, cluster):
+    """trainer.executor=submitit: the same jobs, pickled to submitit (in this process, or a local subprocess each:
+    the code path a SLURM array task takes), give the rows the in-process run gives."""
+    from hybridsa.learn.selfplay import run_jobs, split_seeds
+
+    out, _ = trained
+    ck = load_checkpoint(out / "checkpoint.pt")
+    job = {
+        "domain_factory": {"_target_": "hybridsa.domains.tiger.make_tiger_problem", "max_steps": 4},
+        "settings": {"max_depth": 4, "exploration": 20.0, "selection": "puct"},
+        "budget": 15,
+        "payload": None,
+        "feature_spec": ck["meta"]["features"],
+    }
+    seeds = [(11, 12), (13, 14), (15, 16)]
+    one = run_jobs([{**job, "seeds": seeds}], 0)[0]
+    sub = run_jobs(
+        [{**job, "seeds": part} for part in split_seeds(seeds, 2)],
+        2,
+        executor="submitit",
+        submitit={"cluster": cluster, "folder": str(tmp_path / "submitit"), "timeout_min": 5},
+    )
+    assert one["returns"] == sub[0]["returns"] + sub[1]["returns"]
+    for r1, r2 in zip(one["rows"], sub[0]["rows"] + sub[1]["rows"], strict=True):
+        np.testing.assert_array_equal(r1["visits"], r2["visits"])
+    with pytest.raises(ValueError, match="trainer.submitit.folder"):
+        run_jobs([job, job], 2, executor="submitit", submitit={"cluster": "debug"})
+    with pytest.raises(ValueError, match="trainer.executor must be one of"):
+        run_jobs([job, job], 2, executor="joblib")
+
+
 def test_steps_to_go_features_span_the_horizon(trained):
     """features.max_togo: null resolves to the problem's horizon (8), so no two steps-to-go share a slot."""
     out, _ = trained
