@@ -17,6 +17,7 @@ import concurrent.futures as cf
 import multiprocessing as mp
 from collections.abc import Callable
 from pathlib import Path
+from typing import Self
 
 from hybridsa.runs.seeds import init_worker
 
@@ -25,14 +26,16 @@ EXECUTORS = ("processes", "submitit")
 _SUBMITIT_PARAMETERS = ("timeout_min", "slurm_partition", "cpus_per_task", "mem_gb", "slurm_array_parallelism")
 
 
-def run_all(fn: Callable, jobs: list, workers: int, executor: str = "processes", submitit: dict | None = None) -> list:
-    """``[fn(job) for job in jobs]``, run by ``executor``; results in job order.
+class JobRunner:
+    """Runs batches of jobs by ``executor``, keeping a local pool alive between batches.
+
+    Why alive: a spawn worker imports torch and loads the compiled kernel first, about 14 s on the shared 2-core
+    machine under load (benchmarks/results/selfplay_speedup.txt), which a pool made per self-play batch would pay
+    at every iteration.  Close it (or use it as a context manager) when done.
 
     Args:
-        fn: a module-level function (it is pickled to the workers).
-        jobs: its arguments, one per job.
-        workers: processes of the ``processes`` pool (0, or a single job: in this process); ignored by submitit,
-            whose parallelism is its cluster's (``slurm_array_parallelism``).
+        workers: processes of the ``processes`` pool (0: in this process); ignored by submitit, whose parallelism
+            is its cluster's (``slurm_array_parallelism``).
         executor: ``processes`` or ``submitit``.
         submitit: ``{cluster, folder, timeout_min, slurm_partition, cpus_per_task, mem_gb, slurm_array_parallelism}``
             (None values dropped); ``folder`` is required.
@@ -40,22 +43,49 @@ def run_all(fn: Callable, jobs: list, workers: int, executor: str = "processes",
     Raises:
         ValueError: an unknown executor, or submitit without a folder.
     """
-    if executor not in EXECUTORS:
-        raise ValueError(f"trainer.executor must be one of {EXECUTORS}, got {executor!r}")
-    if executor == "submitit":
-        return _submitit(fn, jobs, submitit or {})
-    if workers <= 0 or len(jobs) <= 1:
-        return [fn(j) for j in jobs]
-    ctx = mp.get_context("spawn")
-    with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx, initializer=init_worker) as pool:
-        return list(pool.map(fn, jobs))
+
+    def __init__(self, workers: int, executor: str = "processes", submitit: dict | None = None):
+        if executor not in EXECUTORS:
+            raise ValueError(f"trainer.executor must be one of {EXECUTORS}, got {executor!r}")
+        if executor == "submitit" and not (submitit or {}).get("folder"):
+            raise ValueError(
+                "trainer.executor=submitit needs trainer.submitit.folder (where submitit keeps jobs and logs)"
+            )
+        self.workers, self.executor, self.submitit = int(workers), executor, dict(submitit or {})
+        self._pool: cf.ProcessPoolExecutor | None = None
+
+    def map(self, fn: Callable, jobs: list) -> list:
+        """``[fn(job) for job in jobs]``, in job order; ``fn`` is a module-level function (it is pickled)."""
+        if self.executor == "submitit":
+            return _submitit(fn, jobs, self.submitit)
+        if self.workers <= 0 or len(jobs) <= 1:
+            return [fn(j) for j in jobs]
+        if self._pool is None:
+            ctx = mp.get_context("spawn")
+            self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx, initializer=init_worker)
+        return list(self._pool.map(fn, jobs))
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def run_all(fn: Callable, jobs: list, workers: int, executor: str = "processes", submitit: dict | None = None) -> list:
+    """One batch through a fresh :class:`JobRunner` (its pool closed after): ``[fn(job) for job in jobs]``."""
+    with JobRunner(workers, executor, submitit) as runner:
+        return runner.map(fn, jobs)
 
 
 def _submitit(fn: Callable, jobs: list, cfg: dict) -> list:
     import submitit
 
-    if not cfg.get("folder"):
-        raise ValueError("trainer.executor=submitit needs trainer.submitit.folder (where submitit keeps jobs and logs)")
     ex = submitit.AutoExecutor(folder=str(Path(cfg["folder"])), cluster=cfg.get("cluster"))
     ex.update_parameters(**{k: cfg[k] for k in _SUBMITIT_PARAMETERS if cfg.get(k) is not None})
     return [job.result() for job in ex.map_array(fn, jobs)]

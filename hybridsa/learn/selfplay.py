@@ -133,9 +133,14 @@ def play_episodes(job: dict) -> dict:
     return {"rows": rows, "returns": returns, "simulations": sims, "seconds": secs}
 
 
-def run_jobs(jobs: list[dict], workers: int, executor: str = "processes", submitit: dict | None = None) -> list[dict]:
+def run_jobs(
+    jobs: list[dict], workers: int, executor: str = "processes", submitit: dict | None = None, runner=None
+) -> list[dict]:
     """Run self-play jobs in ``workers`` spawn processes (0: in this process), or through submitit
-    (hybridsa/learn/executors.py); results in job order."""
+    (hybridsa/learn/executors.py); results in job order.  ``runner``: a :class:`~hybridsa.learn.executors.JobRunner`
+    to run them in (its pool kept alive between batches; then ``workers``, ``executor`` and ``submitit`` are its)."""
+    if runner is not None:
+        return runner.map(play_episodes, jobs)
     return run_all(play_episodes, jobs, workers, executor, submitit)
 
 

@@ -55,6 +55,7 @@ from hybridsa.learn.data import (
     search_targets,
     split_heldout,
 )
+from hybridsa.learn.executors import JobRunner
 from hybridsa.learn.features import FeatureEncoder, FeatureSpec
 from hybridsa.learn.nets import BeliefNet, NetConfig
 from hybridsa.learn.selfplay import run_jobs, split_seeds
@@ -94,6 +95,7 @@ class Trainer:
     def __init__(self, cfg: DictConfig, output_dir: str | os.PathLike):
         validate_train_config(cfg)
         self.cfg, self.tc = cfg, cfg.trainer
+        self._runner: JobRunner | None = None  # self-play's workers, made at the first batch, closed by run()
         self.out = Path(output_dir)
         self.ckdir = self.out / "checkpoints"
         torch.set_num_threads(max(1, int(self.tc.threads)))
@@ -319,8 +321,10 @@ class Trainer:
             "backend": tc.backend,
             "belief_at": tc.belief_at,
         }
+        if self._runner is None:  # one pool for the whole run: a spawn worker's start-up is seconds
+            self._runner = JobRunner(tc.workers, tc.executor, self._submitit())
         parts = split_seeds(seeds, max(tc.workers, 1))
-        return run_jobs([{**job, "seeds": part} for part in parts], tc.workers, tc.executor, self._submitit())
+        return run_jobs([{**job, "seeds": part} for part in parts], tc.workers, runner=self._runner)
 
     def train_step_block(self) -> dict:
         tc = self.tc
@@ -462,6 +466,9 @@ class Trainer:
                 )
         finally:
             writer.close()
+            if self._runner is not None:
+                self._runner.close()
+                self._runner = None
         return metrics
 
     def _log_json(self, it: int, metrics: dict) -> None:
