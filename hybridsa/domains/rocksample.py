@@ -318,7 +318,6 @@ class RockSample(OutcomeModel):
         """This model as *bit rows* (hybridsa/models/lowered.py): a move has one row per ``(s, a)``, a sample or a
         check two, one per value of the rock's bit, with the outcomes of :meth:`lower_dense` in its order (a check's
         right reading first); a sample clears the rock's bit (``x' = x & ~(1 << i)``)."""
-        from hybridsa.models.lowered import LoweredModel
 
         S, X, A = self.num_states, self.num_hidden, self.num_actions
         cells = self.n * self.n
@@ -379,35 +378,16 @@ class RockSample(OutcomeModel):
         out_s2[second] = s2[two_]
         out_o[second] = s_[two_] * 3 + np.where(good[two_], BAD, GOOD)
         prob[second] = 1.0 - acc_[two_]
-        lg = np.zeros((S, A), dtype=np.int64)
-        cnt = np.array([len(acts) for acts in self._actions], dtype=np.int64)
-        for st, acts in enumerate(self._actions):
-            lg[st, : len(acts)] = acts
-        return LoweredModel(
-            "tabular",
-            "categorical",
-            S,
-            X,
-            A,
-            self.num_observations,
-            0,
-            self.discount,
-            lg,
-            cnt,
-            self.terminal.copy(),
+        return self._lowered(
             row_start,
-            np.ones(R, dtype=bool),
+            R,
             out_s2,
             out_or,
             out_o,
             out_r,
             out_d,
             cum,
-            np.arange(K + 1, dtype=np.int64),
             prob,
-            np.zeros(K + 1, dtype=np.int64),
-            np.zeros(0, dtype=np.int64),
-            np.zeros(0, dtype=np.int64),
             row_base=row_base,
             row_bit=bit,
             out_x_and=out_and,
@@ -421,7 +401,6 @@ class RockSample(OutcomeModel):
         lists them) unless it is exact.  RockSample(11, 11) has 4.0M rows and 6.6M outcomes;
         ``benchmarks/speed/standard_problems_memory.py`` reports the bytes.
         """
-        from hybridsa.models.lowered import LoweredModel
 
         n = self.n
         S, X, A = self.num_states, self.num_hidden, self.num_actions
@@ -479,7 +458,15 @@ class RockSample(OutcomeModel):
         out_s2[second], out_x2[second] = s2[two], x2[two]
         out_o[second] = sg[two] * 3 + np.where(good[two], BAD, GOOD)
         prob[second] = 1.0 - p1[two]
-        lg = np.zeros((S, A), dtype=np.int64)  # legal actions padded, as build_lowered lays them out
+        return self._lowered(row_start, S * X * A, out_s2, out_x2, out_o, out_r, out_d, cum, prob)
+
+    def _lowered(self, row_start, R, out_s2, out_x2, out_o, out_r, out_d, cum, prob, **bit_rows):
+        """The LoweredModel of these outcome arrays (constant rows, no θ), legal actions padded as
+        ``build_lowered`` lays them out; ``bit_rows``: row_base, row_bit, out_x_and."""
+        from hybridsa.models.lowered import LoweredModel
+
+        S, X, A, K = self.num_states, self.num_hidden, self.num_actions, len(out_s2)
+        lg = np.zeros((S, A), dtype=np.int64)
         cnt = np.array([len(acts) for acts in self._actions], dtype=np.int64)
         for s, acts in enumerate(self._actions):
             lg[s, : len(acts)] = acts
@@ -496,7 +483,7 @@ class RockSample(OutcomeModel):
             cnt,
             self.terminal.copy(),
             row_start,
-            np.ones(S * X * A, dtype=bool),
+            np.ones(R, dtype=bool),
             out_s2,
             out_x2,
             out_o,
@@ -508,6 +495,7 @@ class RockSample(OutcomeModel):
             np.zeros(K + 1, dtype=np.int64),
             np.zeros(0, dtype=np.int64),
             np.zeros(0, dtype=np.int64),
+            **bit_rows,
         )
 
     def start_cell(self, start: tuple[int, int]) -> int:

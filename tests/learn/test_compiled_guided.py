@@ -124,24 +124,7 @@ def test_kernel_belief_update_equals_categorical_belief(name):
             a = acts[rng.integers(len(acts))]
             s2, x, _, done, o = model.step(s, x, a, step_rng)
             post = np.empty(L.num_hidden)
-            ok = categorical_update(
-                L.num_hidden,
-                L.num_actions,
-                L.row_start,
-                L.arrays().row_base,
-                L.arrays().row_bit,
-                L.out_s2,
-                L.out_x2,
-                L.arrays().out_x_and,
-                L.out_o,
-                out_p,
-                kb,
-                s,
-                a,
-                s2,
-                o,
-                post,
-            )
+            ok = _update(L, out_p, kb, s, a, s2, o, post)
             b = b.update(s, a, s2, o)
             assert ok
             np.testing.assert_allclose(post, b.probs, rtol=0, atol=1e-9)
@@ -162,25 +145,31 @@ def test_kernel_belief_update_equals_categorical_belief(name):
             if _raises(problem.prior.__class__(point, model), 0, a, s2, o)
         ]
         for a, s2, o in impossible:
-            assert not categorical_update(
-                2,
-                L.num_actions,
-                L.row_start,
-                L.arrays().row_base,
-                L.arrays().row_bit,
-                L.out_s2,
-                L.out_x2,
-                L.arrays().out_x_and,
-                L.out_o,
-                out_p,
-                point,
-                0,
-                a,
-                s2,
-                o,
-                bad,
-            )
+            assert not _update(L, out_p, point, 0, a, s2, o, bad)
             np.testing.assert_array_equal(bad, point)
+
+
+def _update(L, out_p, b, s, a, s2, o, post) -> bool:
+    """The kernel's node-belief update on lowered model ``L`` (either row layout: its ``arrays()`` fields)."""
+    m = L.arrays()
+    return categorical_update(
+        m.X,
+        m.A,
+        m.row_start,
+        m.row_base,
+        m.row_bit,
+        m.out_s2,
+        m.out_x2,
+        m.out_x_and,
+        m.out_o,
+        out_p,
+        b,
+        s,
+        a,
+        s2,
+        o,
+        post,
+    )
 
 
 def _raises(b, s, a, s2, o) -> bool:

@@ -299,10 +299,8 @@ def test_eval_configs_build_guided_planners(trained):
             pl.plan(0, problem.prior, 20, steps_left=8)
 
 
-@pytest.mark.slow  # two spawn workers each import torch: ~40 s on the shared 2-core machine
-def test_selfplay_rows_do_not_depend_on_worker_count(trained):
-    from hybridsa.learn.selfplay import run_jobs, split_seeds
-
+def _tiger_selfplay_job(trained) -> tuple[dict, list]:
+    """A pure-search self-play job on 4-step Tiger with the trained run's features, and three episode seeds."""
     out, _ = trained
     ck = load_checkpoint(out / "checkpoint.pt")
     job = {
@@ -312,7 +310,14 @@ def test_selfplay_rows_do_not_depend_on_worker_count(trained):
         "payload": None,
         "feature_spec": ck["meta"]["features"],
     }
-    seeds = [(11, 12), (13, 14), (15, 16)]
+    return job, [(11, 12), (13, 14), (15, 16)]
+
+
+@pytest.mark.slow  # two spawn workers each import torch: ~40 s on the shared 2-core machine
+def test_selfplay_rows_do_not_depend_on_worker_count(trained):
+    from hybridsa.learn.selfplay import run_jobs, split_seeds
+
+    job, seeds = _tiger_selfplay_job(trained)
     one = run_jobs([{**job, "seeds": seeds}], 0)[0]
     two = run_jobs([{**job, "seeds": part} for part in split_seeds(seeds, 2)], 2)
     assert one["returns"] == two[0]["returns"] + two[1]["returns"]
@@ -329,16 +334,7 @@ def test_selfplay_through_submitit_gives_the_same_rows(trained, tmp_path, cluste
     the code path a SLURM array task takes), give the rows the in-process run gives."""
     from hybridsa.learn.selfplay import run_jobs, split_seeds
 
-    out, _ = trained
-    ck = load_checkpoint(out / "checkpoint.pt")
-    job = {
-        "domain_factory": {"_target_": "hybridsa.domains.tiger.make_tiger_problem", "max_steps": 4},
-        "settings": {"max_depth": 4, "exploration": 20.0, "selection": "puct"},
-        "budget": 15,
-        "payload": None,
-        "feature_spec": ck["meta"]["features"],
-    }
-    seeds = [(11, 12), (13, 14), (15, 16)]
+    job, seeds = _tiger_selfplay_job(trained)
     one = run_jobs([{**job, "seeds": seeds}], 0)[0]
     sub = run_jobs(
         [{**job, "seeds": part} for part in split_seeds(seeds, 2)],
