@@ -217,6 +217,10 @@ rows:
       tp: {episodes: results/ch5/strait_30x/episodes.csv, paired: [hp2, "bamcp_pf_thesis_M*"]}
       seedb: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: seagrid_strait, budget_s: 0.2}, field: seed_sims_per_decision_at_python_rate}
       seedg: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 0.05}, field: seed_sims_per_decision_at_python_rate}
+      # the compiled points, counted (the note's numbers)
+      nall: {count: [s1g, s1p, s2g, s2p, g1g, g1p, g2g, g2p, g3g, g3p]}
+      nup: {count: [s1g, s1p, s2g, s2p, g1g, g1p, g2g, g2p, g3g, g3p], where: above}
+      ndown: {count: [s1g, s1p, s2g, s2p, g1g, g1p, g2g, g2p, g3g, g3p], where: below}
     ours: >-
       On fields where learning θ is worth 26 % (SeaGrid strait) and 45 % (Grid5-hard) of the clairvoyant cost; equal
       total time per decision (belief update + root sampling + search), the thesis's BAMCP-G / -PF at every M, the same
@@ -247,7 +251,7 @@ rows:
         - {claim: better, points: g3p, label: "Grid5-hard PF, 1.5 s"}
         - {claim: better, points: tg, label: "strait G at 1.5 s (Python-side sampling)"}
         - {claim: better, points: tp, label: "strait PF at 1.5 s (Python-side sampling)"}
-      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the 42 compiled points so far, two intervals lie above 0 (strait BAMCP-G M = 100 at 0.05 s, Grid5-hard BAMCP-PF M = 200 at 0.05 s), about what chance gives at 2.5 % per point with no difference (1 expected), and none lies below 0. The thesis's claim is not shown: its margin in the thesis came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
+      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the {nall:.0f} compiled points, {nup:.0f} intervals lie above 0 and {ndown:.0f} below; chance alone puts 2.5 % of points above 0 when there is no difference ({nall:.0f} × 0.025 expected). The thesis's claim is not shown: its margin in the thesis came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
 
   - id: ch5_value
     chapter: "5"

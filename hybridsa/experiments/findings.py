@@ -35,6 +35,8 @@ Value specs (``values:`` of a row), all paths relative to the repository root:
   is one);
 * ``{episodes: PATH, mean: A, column: COL}``: arm A's mean of column COL (default ``return``; ``failed`` counts as
   0/1, so its mean is the failure rate);
+* ``{count: [NAME, ...], where: all|above|below}``: the number of points of other values of the row (all of them,
+  or those whose 95 % interval lies above or below 0), for a note that counts instead of stating a number.
 * ``{episodes: PATH, headroom: [HI, LO], share: 0.02}``: a margin that is a share of the headroom,
   share × |mean return(HI) − mean return(LO)| over their common seeds (issue: "2 % of the headroom, not of
   |return|").
@@ -250,6 +252,27 @@ class Sources:
         return Points(sorted(out, key=lambda p: (isinstance(p.x, str), p.x)))
 
 
+def row_values(src: Sources, row: dict) -> dict:
+    """A row's values: every spec resolved from its files, then the ``count`` specs over those points."""
+    specs = row.get("values") or {}
+    values = {name: src.value(vs) for name, vs in specs.items() if "count" not in vs}
+    for name, vs in specs.items():
+        if "count" in vs:
+            values[name] = count_points(values, vs)
+    return values
+
+
+def count_points(values: dict, spec: dict) -> Num:
+    """``{count: [NAME, ...], where: all|above|below}``: how many points of those values there are, or how many
+    have a 95 % interval above (below) 0 (so that a row's note counts its points instead of stating a number)."""
+    keep = {
+        "all": lambda p: True,
+        "above": lambda p: p.lo is not None and p.lo > 0,
+        "below": lambda p: p.hi is not None and p.hi < 0,
+    }[spec.get("where", "all")]
+    return Num(sum(keep(p) for name in spec["count"] for p in values[name]))
+
+
 def cited_files(value_specs: dict) -> list[str]:
     """The files a row's value specs read, in order of first use (the row's "numbers from" list)."""
     out: list[str] = []
@@ -408,12 +431,12 @@ def render(root: str | Path | None = None, spec_path: str = "docs/findings.yaml"
     src = Sources(root)
     lines = [BEGIN, "", _cell(spec["rule"]), ""]
     lines += [
-        "| # | chapter | seed finding | ours | reproduced? | data |",
+        "| # | chapter | thesis finding | ours | reproduced? | data |",
         "| --- | --- | --- | --- | --- | --- |",
     ]
     refs = []
     for i, row in enumerate(spec["rows"], 1):
-        values = {name: src.value(vs) for name, vs in (row.get("values") or {}).items()}
+        values = row_values(src, row)
         ours = row["ours"].format_map(values)
         lines.append(
             f"| F{i} | {_cell(row['chapter'])} | {_cell(row['thesis'])} | {_cell(ours)} | "
@@ -471,7 +494,7 @@ def render_summary(
         "| --- | --- | --- | --- | --- | --- |",
     ]
     for i, row in enumerate(spec["rows"], 1):
-        values = {name: src.value(vs) for name, vs in (row.get("values") or {}).items()}
+        values = row_values(src, row)
         chapter = re.sub(r"\s*\(\[docs\]\([^)]*\)\)", "", row["chapter"])
         lines.append(
             f"| F{i} | {_cell(chapter)} | {_cell(row['thesis'])} | {_verdict_head(row_verdict(row, values))} | "

@@ -239,3 +239,13 @@ def test_each_cited_file_says_how_it_can_be_rechecked():
     assert findings.data_cell(row, spec) == "in part transcribed, not recomputable"
     row["values"].pop("b")
     assert findings.data_cell(row, spec) == "recomputable"
+
+
+def test_a_note_counts_points_instead_of_stating_a_number():
+    values = {
+        "a": findings.Points([Point(1, 1.0, 0.5, 1.5, 10), Point(2, 0.0, -1.0, 1.0, 10)]),
+        "b": findings.Points([Point(1, -2.0, -3.0, -1.0, 10)]),
+    }
+    assert findings.count_points(values, {"count": ["a", "b"]}) == 3
+    assert findings.count_points(values, {"count": ["a", "b"], "where": "above"}) == 1
+    assert findings.count_points(values, {"count": ["a", "b"], "where": "below"}) == 1
