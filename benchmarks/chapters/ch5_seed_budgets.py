@@ -1,11 +1,11 @@
-"""The seed's Ch.5 budgets (20 s per decision on Grid5, 90 s on SeaGrid) in simulations per decision, beside ours.
+"""The thesis's (the seed text's) Ch.5 budgets (20 s per decision on Grid5, 90 s on SeaGrid) in simulations per decision, beside ours.
 
-The seed gives its budgets in seconds (T = 20 s, Table 1's T = 90 s) on an i9-11900H laptop and a Xeon 8268, and no
+The thesis gives its budgets in seconds (T = 20 s, Table 1's T = 90 s) on an i9-11900H laptop and a Xeon 8268, and no
 simulation counts; its code is not public.  This turns them into simulations per decision at the rate of our Python
 engine's HP² search on the same field (the committed throughput benchmark, ``sims/s`` of the PolynomialBelief row),
 the closest stand-in for a Python implementation, and sets them beside the simulations per decision our compiled
 HP² rows actually ran (the mean ``simulations`` column of the committed episodes, per budget).  It is an estimate of
-scale, not a measurement of the seed's code: a faster or slower implementation of the seed moves its column.
+scale, not a measurement of the thesis's code: a faster or slower implementation of it moves its column.
 
     python benchmarks/chapters/ch5_seed_budgets.py
     # -> benchmarks/results/ch5_seed_budgets.json and .md
@@ -99,8 +99,8 @@ def main(argv: list[str] | None = None) -> int:
     }
     lines = [
         (
-            "| field | our budget | HP² sims / decision (compiled) | the seed's budget | seed sims / decision at our "
-            "Python engine's rate | ours / seed |"
+            "| field | our budget | HP² sims / decision (compiled) | the thesis's budget | thesis sims / decision at our "
+            "Python engine's rate | ours / thesis |"
         ),
         "| --- | --- | --- | --- | --- | --- |",
     ]

@@ -4,7 +4,8 @@
 # seeds 1,000,000 + i). The best M is the lowest mean cost at 0.2 s per decision on seeds 0-99
 # (results/ch5/compiled_020/ch5_grid5_hard: BAMCP-G M = 500 at 13.47, BAMCP-PF M = 50 at 13.05), fixed before these runs.
 #   python eval/evaluate.py experiment=ch5_grid5_hard_long planner.budget=1.5 eval.episodes=60 eval.workers=2 hydra.run.dir=RUN
-#   python eval/evaluate.py experiment=ch5_grid5_hard_long planner.budget=5 eval.episodes=30 eval.workers=2 hydra.run.dir=RUN
+#   (a float: seconds; planner.budget=5 would be 5 simulations)
+#   python eval/evaluate.py experiment=ch5_grid5_hard_long planner.budget=5.0 eval.episodes=30 eval.workers=2 hydra.run.dir=RUN
 #   python eval/ch5_report.py field RUN
 defaults:
   - /planner@baselines.theta_blind: theta_blind

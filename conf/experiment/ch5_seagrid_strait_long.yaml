@@ -4,7 +4,8 @@
 # The best M is the lowest mean cost at 0.2 s per decision on seeds 0-99 (results/ch5/compiled_020/ch5_seagrid_strait:
 # BAMCP-G M = 200 at 35.59, BAMCP-PF M = 400 at 35.42), fixed before these runs.
 #   python eval/evaluate.py experiment=ch5_seagrid_strait_long planner.budget=1.5 eval.episodes=60 eval.workers=2 hydra.run.dir=RUN
-#   python eval/evaluate.py experiment=ch5_seagrid_strait_long planner.budget=5 eval.episodes=30 eval.workers=2 hydra.run.dir=RUN
+#   (a float: seconds; planner.budget=5 would be 5 simulations)
+#   python eval/evaluate.py experiment=ch5_seagrid_strait_long planner.budget=5.0 eval.episodes=30 eval.workers=2 hydra.run.dir=RUN
 #   python eval/ch5_report.py field RUN
 defaults:
   - /planner@baselines.theta_blind: theta_blind
