@@ -18,7 +18,7 @@ from omegaconf import DictConfig
 from hybridsa.experiments.config import register_configs
 from hybridsa.experiments.run import run, smallest_zero_regret_budget, zero_regret_margin
 from hybridsa.experiments.run_lock import RunDirInUse, check_not_locked, unwritable_reason
-from hybridsa.runs.validate import ConfigError, check_domain, validate_config
+from hybridsa.runs.validate import ConfigError, check_budgets, check_domain, validate_config
 
 CONF_DIR = str(Path(__file__).resolve().parents[2] / "conf")
 register_configs()
@@ -59,6 +59,7 @@ class RunDirCheck(Callback):
         _refuse_output_dir("hydra.run.dir", config.hydra.run.dir, locked_too=True)
         try:  # a missing or malformed domain input (a .pomdp file) is refused before the directory exists too
             check_domain(config)
+            check_budgets(config)
         except ConfigError as err:
             sys.exit(f"config error: {err}")
 

@@ -164,6 +164,33 @@ def rule(**meta) -> dict:
     return meta
 
 
+def check_budgets(cfg: DictConfig) -> None:
+    """Refuse a simulations budget where the run compares at equal wall time: ``eval.equal_total_time`` charges the
+    real belief update to the next decision's seconds, so every planner's budget must be seconds (a float).
+
+    Why: ``planner.budget=5`` is 5 simulations per decision, not 5 s; in an equal-time Ch.5 run it finishes in
+    seconds with every planner at 5 simulations, and nothing else would say so.
+
+    Raises:
+        ConfigError: naming the planner key and the value.
+    """
+    ev = cfg.get("eval") if isinstance(cfg, DictConfig) else None
+    if ev is None or not ev.get("equal_total_time", False):
+        return
+    rows = {"planner": cfg.get("planner")} | {f"baselines.{k}": v for k, v in (cfg.get("baselines") or {}).items()}
+    for key, pcfg in rows.items():
+        if pcfg is None:
+            continue
+        budget = pcfg.get("budget")
+        values = list(budget) if isinstance(budget, ListConfig | list | tuple) else [budget]
+        for b in values:
+            if isinstance(b, int) and not isinstance(b, bool):
+                raise ConfigError(
+                    f"{key}.budget: {b} is {b} simulations per decision, but eval.equal_total_time compares at equal "
+                    f"wall time: give seconds as a float ({float(b)!r})"
+                )
+
+
 def check_domain(cfg: DictConfig) -> None:
     """Check the domain's factory arguments before a run writes anything: every mandatory one is given, and the
     inputs it reads are there and well formed.

@@ -112,3 +112,30 @@ def test_entry_point_refuses_before_running(tmp_path):
 def test_choice_rules(override, message):
     with pytest.raises(ConfigError, match=message):
         validate_config(composed("eval", [override]))
+
+
+def test_an_equal_time_run_refuses_a_simulations_budget(tmp_path):
+    """``planner.budget=5`` is 5 simulations; an equal-total-time run (the Ch.5 long points) needs seconds, 5.0.
+    Refused by name before Hydra makes the run directory."""
+    from hybridsa.runs.validate import check_budgets
+
+    with pytest.raises(ConfigError, match=r"planner.budget: 5 is 5 simulations.*give seconds as a float \(5.0\)"):
+        check_budgets(composed("eval", ["experiment=ch5_grid5_hard_long", "planner.budget=5"]))
+    check_budgets(composed("eval", ["experiment=ch5_grid5_hard_long", "planner.budget=5.0"]))
+    check_budgets(composed("eval", ["experiment=tiger"]))  # simulations are fine where time is not compared
+    out = tmp_path / "run"
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "eval/evaluate.py"),
+            "experiment=ch5_grid5_hard_long",
+            "planner.budget=5",
+            f"hydra.run.dir={out}",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert done.returncode != 0 and "planner.budget: 5 is 5 simulations" in done.stderr + done.stdout
+    assert not out.exists()
