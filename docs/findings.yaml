@@ -36,12 +36,12 @@ sources:
       python benchmarks/chapters/ch7_pooled.py results/ch7/seed_budget_nav --by-theta --json results/ch7/seed_budget_nav/pooled.json,
       from the committed episodes.csv beside it
   transcribed:
-    results/ch4/ch4_findings.json: F1's 2000-run intervals, F3 at 25/50 %, F4 at 25–75 % and F5, copied from docs/ch4.md's tables; their runs' episodes were not committed
+    results/ch4/ch4_findings.json: F1's 2000-run intervals and F5, copied from docs/ch4.md's tables; their runs' episodes were not committed
     results/ch4/ch4_uav_fig2_1e4_summary.json: the summary of the 2000-run Fig. 2 run at 10⁴ simulations; its episodes were not committed
     results/ch6/fig3_transcribed.json: Fig. 3a–c's paired intervals, transcribed from the markdown table results/ch6/findings.md that the run printed; its episodes were not committed
     results/ch6/summary.json: the summary of the main Ch.6 run; its episodes were not committed
     results/ch6/budget_check.json: a later run's budget check at n_t = 3, quoted as reported; not re-measured, episodes not committed
-    results/ch7/ch7_findings.json: F11's α sweep, F12's three regimes and F13, copied from docs/ch7.md's tables; their runs' episodes were not committed
+    results/ch7/ch7_findings.json: F12's three regimes and F13, copied from docs/ch7.md's tables; their runs' episodes were not committed
     results/learned/guided_vs_pure.json: F14's and F16's paired differences as reported; episodes not kept, n not recorded for Tiger, seq_2x3 and the UAV
     results/learned/hundredth/points.json: collected from results/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
 
@@ -115,21 +115,19 @@ rows:
     chapter: "4"
     thesis: "Skill game Fig. 4 (p_m = p_d): SO-SAS beats the MDP at p_d = 25, 50, 75 % and matches it at 0 and 100 %"
     command: >-
-      python eval/evaluate.py experiment=ch4_skill_fig4 hydra.run.dir=RUN (25, 50 %); p_d = 75 and 0/100: the
-      commands in results/ch4/skill_fig4_75/README.md and results/ch4/skill_fig5_extremes/README.md
+      python eval/evaluate.py experiment=ch4_skill_fig5
+      'experiment.sweep={domain.factory.p_d:[0,25,50,75,100],domain.factory.p_m:[50,same]}' eval.workers=2
+      hydra.run.dir=RUN (results/ch4/skill_figs45/README.md)
     values:
-      b:
-        concat:
-          - {json: results/ch4/ch4_findings.json, key: skill_fig4.better_at_25_50}
-          - {episodes: results/ch4/skill_fig4_75/episodes.csv, paired: [sosas_pomcp, mdp], by: p_d}
-      e: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=same, mdp@p_m=same], by: p_d}
+      b: {episodes: results/ch4/skill_figs45/episodes.csv.gz, paired: [sosas_pomcp@p_m=same, mdp@p_m=same], by: p_d, x_in: [25, 50, 75]}
+      e: {episodes: results/ch4/skill_figs45/episodes.csv.gz, paired: [sosas_pomcp@p_m=same, mdp@p_m=same], by: p_d, x_in: [0, 100]}
       # the headroom at each extreme: the MDP with the right population model minus the MDP with the 50 % one
       # (clairvoyant minus θ-blind: what knowing the population is worth); the control is that θ-blind MDP
-      h0: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, headroom: ["mdp@p_m=same,p_d=0", "mdp@p_m=50,p_d=0"], share: 0.02}
-      h100: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, headroom: ["mdp@p_m=same,p_d=100", "mdp@p_m=50,p_d=100"], share: 0.02}
-      c: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [mdp@p_m=50, mdp@p_m=same], by: p_d}
+      h0: {episodes: results/ch4/skill_figs45/episodes.csv.gz, headroom: ["mdp@p_m=same,p_d=0", "mdp@p_m=50,p_d=0"], share: 0.02}
+      h100: {episodes: results/ch4/skill_figs45/episodes.csv.gz, headroom: ["mdp@p_m=same,p_d=100", "mdp@p_m=50,p_d=100"], share: 0.02}
+      c: {episodes: results/ch4/skill_figs45/episodes.csv.gz, paired: [mdp@p_m=50, mdp@p_m=same], by: p_d, x_in: [0, 100]}
     ours: >-
-      **Simulated stand-in**, 300 games, 10³ simulations; paired SO-SAS − MDP pigs hit: 25 % {b[25]},
+      **Simulated stand-in**, 300 games per point, 10³ simulations per shot; paired SO-SAS − MDP pigs hit: 25 % {b[25]},
       50 % {b[50]}, 75 % {b[75]}; 0 % {e[0]:.3f}, 100 % {e[100]}. Equality margin 2 % of the headroom (the
       MDP with the right population model minus the MDP with the 50 % one): {h0:.3g} pigs at 0 %, {h100:.3g} at
       100 %; the control, that 50 % MDP against the right one, must fail: 0 % {c[0]:.3f}, 100 % {c[100]}
@@ -141,25 +139,20 @@ rows:
           control: c
           margins: {"0": h0, "100": h100}
           label: "equal at 0/100 % (margin 2 % of the headroom; control the 50 % MDP)"
-      note: "Separated at 1 of the 3 claimed points (50 %)"
 
   - id: ch4_skill_fig5
     chapter: "4"
     thesis: "Skill game Fig. 5 (p_m = 50 %): SO-SAS beats the MDP for every p_d and matches SO-SAS with p_m = p_d"
     command: >-
-      python eval/evaluate.py experiment=ch4_skill_fig5 hydra.run.dir=RUN (25–75 %); 0/100 %: the commands in
-      results/ch4/skill_fig5_extremes/README.md
+      the run of F3 (results/ch4/skill_figs45/README.md)
     values:
-      b:
-        concat:
-          - {json: results/ch4/ch4_findings.json, key: skill_fig5.sosas50_minus_mdp50}
-          - {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, mdp@p_m=50], by: p_d}
-      e: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [sosas_pomcp@p_m=50, sosas_pomcp@p_m=same], by: p_d}
-      h0: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, headroom: ["mdp@p_m=same,p_d=0", "mdp@p_m=50,p_d=0"], share: 0.02}
-      h100: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, headroom: ["mdp@p_m=same,p_d=100", "mdp@p_m=50,p_d=100"], share: 0.02}
-      c: {episodes: results/ch4/skill_fig5_extremes/episodes.csv, paired: [mdp@p_m=50, mdp@p_m=same], by: p_d}
+      b: {episodes: results/ch4/skill_figs45/episodes.csv.gz, paired: [sosas_pomcp@p_m=50, mdp@p_m=50], by: p_d}
+      e: {episodes: results/ch4/skill_figs45/episodes.csv.gz, paired: [sosas_pomcp@p_m=50, sosas_pomcp@p_m=same], by: p_d, x_in: [0, 100]}
+      h0: {episodes: results/ch4/skill_figs45/episodes.csv.gz, headroom: ["mdp@p_m=same,p_d=0", "mdp@p_m=50,p_d=0"], share: 0.02}
+      h100: {episodes: results/ch4/skill_figs45/episodes.csv.gz, headroom: ["mdp@p_m=same,p_d=100", "mdp@p_m=50,p_d=100"], share: 0.02}
+      c: {episodes: results/ch4/skill_figs45/episodes.csv.gz, paired: [mdp@p_m=50, mdp@p_m=same], by: p_d, x_in: [0, 100]}
     ours: >-
-      **Simulated stand-in**, 300 games; paired SO-SAS(50) − MDP(50): {b}. SO-SAS(50) − SO-SAS(p_d):
+      **Simulated stand-in**, 300 games per point; paired SO-SAS(50) − MDP(50): {b}. SO-SAS(50) − SO-SAS(p_d):
       0 % {e[0]}, 100 % {e[100]}: the wrong prior costs a shot at the extremes. Margin 2 % of the headroom, as in
       F3: {h0:.3g} and {h100:.3g} pigs
     verdict:
@@ -170,7 +163,6 @@ rows:
           control: c
           margins: {"0": h0, "100": h100}
           label: "matches SO-SAS(p_d) at 0/100 % (margin 2 % of the headroom; control the 50 % MDP)"
-      note: "The 'no difference' to SO-SAS(p_d) fails at both extremes (intervals exclude 0)"
 
   - id: ch4_regret
     chapter: "4"
@@ -370,29 +362,37 @@ rows:
   - id: ch7_seq
     chapter: "7 ([docs](docs/ch7.md))"
     thesis: "bidding matches the joint HPP-MDP at α ∈ [0.4, 0.6]"
-    command: python eval/evaluate.py experiment=ch7_seq_alpha hydra.run.dir=RUN
+    command: >-
+      python eval/evaluate.py experiment=ch7_seq_alpha eval.workers=2 eval.interleave=true hydra.run.dir=RUN and
+      experiment=ch7_seq_headroom (results/ch7/seq_alpha/README.md, results/ch7/seq_headroom/README.md); the thesis's
+      budgets: results/ch7/seed_budget
     values:
-      b4: {json: results/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.4"]}
-      b5: {json: results/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.5"]}
-      b6: {json: results/ch7/ch7_findings.json, key: [seq_alpha, bidding, "0.6"]}
-      hw: {json: results/ch7/ch7_findings.json, key: seq_alpha.bidding_ci_half_width}
-      jl: {json: results/ch7/ch7_findings.json, key: seq_alpha.joint_low}
-      jh: {json: results/ch7/ch7_findings.json, key: seq_alpha.joint_high}
-      d: {json: results/ch7/ch7_findings.json, key: seq_alpha.bidding_minus_joint}
+      d: {episodes: results/ch7/seq_alpha/episodes.csv.gz, paired: [bidding, joint_bamcp], by: alpha, x_in: [0.4, 0.5, 0.6]}
+      hi: {episodes: results/ch7/seq_alpha/episodes.csv.gz, paired: ["bidding@alpha=1.0", "bidding@alpha=0.5"]}
+      h: {episodes: results/ch7/seq_headroom/episodes.csv.gz, headroom: [joint_bamcp_10000, joint_bamcp_100], share: 0.02}
+      hd: {episodes: results/ch7/seq_headroom/episodes.csv.gz, paired: [joint_bamcp_10000, joint_bamcp_100]}
+      c: {episodes: results/ch7/seq_headroom/episodes.csv.gz, paired: [joint_bamcp_100, joint_bamcp_10000]}
+      bj: {episodes: results/ch7/seq_headroom/episodes.csv.gz, paired: [bidding, joint_bamcp_10000]}
+      jsim: {episodes: results/ch7/seq_alpha/episodes.csv.gz, mean: "joint_bamcp@alpha=0.5", column: simulations}
+      bsim: {episodes: results/ch7/seq_alpha/episodes.csv.gz, mean: "bidding@alpha=0.5", column: simulations}
+      jsec: {episodes: results/ch7/seq_alpha/episodes.csv.gz, mean: "joint_bamcp@alpha=0.5", column: mean_decision_seconds}
+      bsec: {episodes: results/ch7/seq_alpha/episodes.csv.gz, mean: "bidding@alpha=0.5", column: mean_decision_seconds}
       ds: {episodes: results/ch7/seed_budget/episodes.csv.gz, paired: [bidding, joint_bamcp]}
       bs: {episodes: results/ch7/seed_budget/episodes.csv.gz, mean: bidding}
       js: {episodes: results/ch7/seed_budget/episodes.csv.gz, mean: joint_bamcp}
     ours: >-
-      60 episodes per point, 0.02 s per decision: bidding {b4:.3f} / {b5:.3f} / {b6:.3f} at α = 0.4 / 0.5 / 0.6 (± {hw:.2f}), the joint model
-      {jl:.2f}–{jh:.2f}. The joint model, which should be at least as good as bidding when searched enough, is
-      under-searched at this budget, and overlapping intervals are not evidence of equality. At the thesis's budgets on
-      the compiled engine (joint BAMCP 1.5×10⁵ simulations per decision, each of the two bids 10⁵; α = 0.5, 60 paired
-      episodes): bidding {bs:.3f}, joint {js:.3f}, paired bidding − joint {ds[all]}: bidding is still ahead
+      60 paired episodes per α, 0.02 s per decision: bidding − joint {d} (at α = 0.5 bidding's two searches run
+      {bsim:,.0f} simulations per decision in {bsec:.4f} s, the joint model {jsim:,.0f} in {jsec:.4f} s). The margin is 2 % of the headroom of
+      searching the joint model (joint at 10⁴ − joint at 10² simulations, the same seeds: {hd[all]}), {h:.3g}; the
+      control, joint at 10² against 10⁴, must fail against it: {c[all]}. Bidding also beats the joint model searched at
+      10⁴ simulations ({bj[all]}). The high-α collapse: bidding at α = 1 − at α = 0.5, {hi[all]}. At the thesis's
+      budgets on the compiled engine (joint BAMCP 1.5×10⁵ simulations per decision, each of the two bids 10⁵; α =
+      0.5, 60 paired episodes): bidding {bs:.3f}, joint {js:.3f}, paired bidding − joint {ds[all]}
     verdict:
       findings:
-        - {claim: equal, points: d, margin: b5, margin_rel: 0.02, label: "α = 0.4/0.5/0.6"}
-        - {claim: equal, points: ds, margin: bs, margin_rel: 0.02, label: "α = 0.5 at the thesis's budgets"}
-      note: "Margin: 2 % of bidding's return at α = 0.5. At the thesis's own budgets the joint model still scores below bidding, so the equality is contradicted at that point; whether 1.5×10⁵ simulations is convergence for the joint search is not established"
+        - {claim: equal, points: d, margin: h, control: c, label: "α = 0.4/0.5/0.6 (margin 2 % of the headroom)"}
+        - {claim: equal, points: ds, margin: h, control: c, label: "α = 0.5 at the thesis's budgets"}
+      note: "Bidding is better than the joint model wherever the thesis says they match, at 0.02 s and at the thesis's budgets, so the equality is contradicted; whether 1.5×10⁵ simulations is convergence for the joint search is not established"
 
   - id: ch7_fixed
     chapter: "7"
