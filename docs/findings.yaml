@@ -194,6 +194,10 @@ rows:
       g3g: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_thesis_M*"]}
       g3p: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
       g3h: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, mean: hp2, column: simulations}
+      g4g: {episodes: results/ch5/compiled_500/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_g_thesis_M*"]}
+      g4p: {episodes: results/ch5/compiled_500/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
+      g4h: {episodes: results/ch5/compiled_500/ch5_grid5_hard/episodes.csv.gz, mean: hp2, column: simulations}
+      seedg4: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 5.0}, field: ours_over_seed}
       s3g: {episodes: results/ch5/compiled_150/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_thesis_M*"]}
       s3p: {episodes: results/ch5/compiled_150/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
       s3h: {episodes: results/ch5/compiled_150/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
@@ -215,9 +219,9 @@ rows:
       seedb: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: seagrid_strait, budget_s: 0.2}, field: seed_sims_per_decision_at_python_rate}
       seedg: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 0.05}, field: seed_sims_per_decision_at_python_rate}
       # the compiled points, counted (the note's numbers)
-      nall: {count: [s1g, s1p, s2g, s2p, s3g, s3p, g1g, g1p, g2g, g2p, g3g, g3p]}
-      nup: {count: [s1g, s1p, s2g, s2p, s3g, s3p, g1g, g1p, g2g, g2p, g3g, g3p], where: above}
-      ndown: {count: [s1g, s1p, s2g, s2p, s3g, s3p, g1g, g1p, g2g, g2p, g3g, g3p], where: below}
+      nall: {count: [s1g, s1p, s2g, s2p, s3g, s3p, g1g, g1p, g2g, g2p, g3g, g3p, g4g, g4p]}
+      nup: {count: [s1g, s1p, s2g, s2p, s3g, s3p, g1g, g1p, g2g, g2p, g3g, g3p, g4g, g4p], where: above}
+      ndown: {count: [s1g, s1p, s2g, s2p, s3g, s3p, g1g, g1p, g2g, g2p, g3g, g3p, g4g, g4p], where: below}
     ours: >-
       On fields where learning θ is worth 26 % (SeaGrid strait) and 45 % (Grid5-hard) of the clairvoyant cost; equal
       total time per decision (belief update + root sampling + search), the thesis's BAMCP-G / -PF at every M, the same
@@ -230,7 +234,9 @@ rows:
       seeds against the best M of each method at 0.2 s: BAMCP-G M = 500 {g3g[500]}, BAMCP-PF M = 50 {g3p[50]} (HP²
       {g3h:,.0f} simulations per decision, {seedg3:.1f}× the thesis's 20 s at our Python engine's rate); the strait at
       1.5 s, likewise: BAMCP-G M = 200 {s3g[200]}, BAMCP-PF M = 400 {s3p[400]} (HP² {s3h:,.0f} simulations per decision,
-      PF {s3q:,.0f}, {seeds3:.2f}× the thesis's 90 s at our Python engine's rate). HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
+      PF {s3q:,.0f}, {seeds3:.2f}× the thesis's 90 s at our Python engine's rate); Grid5-hard at 5 s, 30 fresh seeds:
+      BAMCP-G M = 500 {g4g[500]}, BAMCP-PF M = 50 {g4p[50]} (HP² {g4h:,.0f} simulations per decision, {seedg4:.1f}× the
+      thesis's 20 s). HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
       on the strait, against {s1q:,.0f} and {s2q:,.0f} for PF M = 500; at 0.2 s it fails {s2f:.0%} of runs (cost
       {s2c.abs:.1f}; θ-blind {s2b.abs:.1f}, clairvoyant {s2k.abs:.1f}). The thesis's 90 s (SeaGrid) and 20 s (Grid5) are
       about {seedb:,.0f} and {seedg:,.0f} simulations per decision at our Python engine's rate (the thesis gives no
@@ -248,6 +254,8 @@ rows:
         - {claim: better, points: g2p, label: "Grid5-hard PF, 0.2 s"}
         - {claim: better, points: g3g, label: "Grid5-hard G, 1.5 s"}
         - {claim: better, points: g3p, label: "Grid5-hard PF, 1.5 s"}
+        - {claim: better, points: g4g, label: "Grid5-hard G, 5 s"}
+        - {claim: better, points: g4p, label: "Grid5-hard PF, 5 s"}
         - {claim: better, points: s3g, label: "strait G, 1.5 s"}
         - {claim: better, points: s3p, label: "strait PF, 1.5 s"}
         - {claim: better, points: tg, label: "strait G at 1.5 s (Python-side sampling)"}
@@ -273,13 +281,14 @@ rows:
       slearn2: {episodes: results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
       slearn3: {episodes: results/ch5/compiled_150/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
       glearn3: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, theta_blind_best]}
+      glearn4: {episodes: results/ch5/compiled_500/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, theta_blind_best]}
       wlearn: {episodes: results/ch5/ch5_weather_episodes.csv.gz, paired: [hp2, theta_blind_best]}
       alearn: {episodes: results/ch5/ch5_sa_simplex_episodes.csv.gz, paired: [hp2, theta_blind_best]}
     ours: >-
       Value of learning θ (best θ-blind − clairvoyant cost, over the clairvoyant cost; exact, 200 prior draws):
       SeaGrid strait {vs:.1%}, Grid5-hard {vg:.1%}. θ-blind cost − HP² cost, 100 paired runs: Grid5-hard
       {glearn[0]} at 0.05 s (HP² {gh.abs:.1f}, best θ-blind {gb.abs:.1f}, clairvoyant {gc.abs:.1f}), {glearn2[0]} at 0.2 s
-      and {glearn3[0]} at 1.5 s (60 fresh seeds); strait (prior-mean θ-blind) {slearn[0]} at 0.05 s, {slearn2[0]} at
+      {glearn3[0]} at 1.5 s (60 fresh seeds) and {glearn4[0]} at 5 s (30 fresh seeds); strait (prior-mean θ-blind) {slearn[0]} at 0.05 s, {slearn2[0]} at
       0.2 s and {slearn3[0]} at 1.5 s (60 fresh seeds); weather {wlearn[0]} (every planner
       takes the θ-blind route); §5.2 simplex {alearn[0]}
     verdict: {label: new, text: "beyond the thesis; see the intervals: BAMCP beats the θ-blind policy only where its interval is above 0"}
