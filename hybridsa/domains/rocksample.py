@@ -309,7 +309,7 @@ class RockSample(OutcomeModel):
     def lower(self):
         """This model as arrays for the compiled search: *bit rows* (:meth:`lower_bit_rows`), one or two per
         ``(s, a)``.  The same outcomes as the rows per ``(s, x, a)`` of :meth:`lower_dense`, the same search visit
-        for visit (tests/planners/test_bit_rows.py), and faster: the loop ran 2.1x (7, 8) and 3.3x (11, 11) the
+        for visit (tests/planners/test_bit_rows.py), and faster: the loop ran 1.4x (7, 8) and 3.3x (11, 11) the
         simulations per second of the dense rows, whose table outgrows the cache (4.0 M rows on (11, 11)), in one
         process (benchmarks/results/bit_rows_throughput.txt); (15, 15)'s 148 M dense rows become 7,910."""
         return self.lower_bit_rows()
