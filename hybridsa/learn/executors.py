@@ -29,9 +29,9 @@ _SUBMITIT_PARAMETERS = ("timeout_min", "slurm_partition", "cpus_per_task", "mem_
 class JobRunner:
     """Runs batches of jobs by ``executor``, keeping a local pool alive between batches.
 
-    Why alive: a spawn worker imports torch and loads the compiled kernel first, about 14 s on the shared 2-core
-    machine under load (benchmarks/results/selfplay_speedup.txt), which a pool made per self-play batch would pay
-    at every iteration.  Close it (or use it as a context manager) when done.
+    Why alive: a spawn worker imports torch and loads the compiled kernel first, 4.6 s for a pool of two on the
+    shared 2-core machine when quiet and 10-14 s under load (benchmarks/results/selfplay_speedup.txt), which a pool
+    made per self-play batch would pay at every iteration.  Close it (or use it as a context manager) when done.
 
     Args:
         workers: processes of the ``processes`` pool (0: in this process); ignored by submitit, whose parallelism
