@@ -57,9 +57,9 @@ class RunDirCheck(Callback):
 
     def on_run_start(self, config: DictConfig, **kwargs) -> None:
         _refuse_output_dir("hydra.run.dir", config.hydra.run.dir, locked_too=True)
+        check_budgets(config)  # warns before Hydra prints anything else
         try:  # a missing or malformed domain input (a .pomdp file) is refused before the directory exists too
             check_domain(config)
-            check_budgets(config)
         except ConfigError as err:
             sys.exit(f"config error: {err}")
 

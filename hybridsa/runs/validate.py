@@ -165,14 +165,12 @@ def rule(**meta) -> dict:
 
 
 def check_budgets(cfg: DictConfig) -> None:
-    """Refuse a simulations budget where the run compares at equal wall time: ``eval.equal_total_time`` charges the
-    real belief update to the next decision's seconds, so every planner's budget must be seconds (a float).
+    """Warn where a run compares at equal wall time with a simulations budget: ``eval.equal_total_time`` charges the
+    real belief update to the next decision's seconds, which a simulations budget ignores.
 
-    Why: ``planner.budget=5`` is 5 simulations per decision, not 5 s; in an equal-time Ch.5 run it finishes in
-    seconds with every planner at 5 simulations, and nothing else would say so.
-
-    Raises:
-        ConfigError: naming the planner key and the value.
+    Why a warning: ``planner.budget=5`` is 5 simulations per decision, not 5 s, and an equal-time Ch.5 run with it
+    finishes in seconds with every planner at 5 simulations; but a fixed simulation count is also how the
+    behaviour snapshot replays those experiments deterministically, so it is not an error.
     """
     ev = cfg.get("eval") if isinstance(cfg, DictConfig) else None
     if ev is None or not ev.get("equal_total_time", False):
@@ -185,10 +183,13 @@ def check_budgets(cfg: DictConfig) -> None:
         values = list(budget) if isinstance(budget, ListConfig | list | tuple) else [budget]
         for b in values:
             if isinstance(b, int) and not isinstance(b, bool):
-                raise ConfigError(
-                    f"{key}.budget: {b} is {b} simulations per decision, but eval.equal_total_time compares at equal "
-                    f"wall time: give seconds as a float ({float(b)!r})"
+                warnings.warn(
+                    f"{key}.budget: {b} is {b} simulations per decision, but eval.equal_total_time compares at "
+                    f"equal wall time: for seconds give a float ({float(b)!r})",
+                    UserWarning,
+                    stacklevel=2,
                 )
+                return
 
 
 def check_domain(cfg: DictConfig) -> None:

@@ -152,24 +152,8 @@ def test_kernel_belief_update_equals_categorical_belief(name):
 def _update(L, out_p, b, s, a, s2, o, post) -> bool:
     """The kernel's node-belief update on lowered model ``L`` (either row layout: its ``arrays()`` fields)."""
     m = L.arrays()
-    return categorical_update(
-        m.X,
-        m.A,
-        m.row_start,
-        m.row_base,
-        m.row_bit,
-        m.out_s2,
-        m.out_x2,
-        m.out_x_and,
-        m.out_o,
-        out_p,
-        b,
-        s,
-        a,
-        s2,
-        o,
-        post,
-    )
+    rows = (m.row_start, m.row_base, m.row_bit, m.out_s2, m.out_x2, m.out_x_and, m.out_o)
+    return categorical_update(m.X, m.A, rows, out_p, b, s, a, s2, o, post)
 
 
 def _raises(b, s, a, s2, o) -> bool:

@@ -114,28 +114,16 @@ def test_choice_rules(override, message):
         validate_config(composed("eval", [override]))
 
 
-def test_an_equal_time_run_refuses_a_simulations_budget(tmp_path):
-    """``planner.budget=5`` is 5 simulations; an equal-total-time run (the Ch.5 long points) needs seconds, 5.0.
-    Refused by name before Hydra makes the run directory."""
+def test_an_equal_time_run_warns_of_a_simulations_budget(tmp_path):
+    """``planner.budget=5`` is 5 simulations; an equal-total-time run (the Ch.5 long points) wants seconds, 5.0. The
+    CLI says so first (a warning: the behaviour snapshot replays those experiments at fixed simulation counts)."""
+    import warnings
+
     from hybridsa.runs.validate import check_budgets
 
-    with pytest.raises(ConfigError, match=r"planner.budget: 5 is 5 simulations.*give seconds as a float \(5.0\)"):
+    with pytest.warns(UserWarning, match=r"planner.budget: 5 is 5 simulations.*for seconds give a float \(5.0\)"):
         check_budgets(composed("eval", ["experiment=ch5_grid5_hard_long", "planner.budget=5"]))
-    check_budgets(composed("eval", ["experiment=ch5_grid5_hard_long", "planner.budget=5.0"]))
-    check_budgets(composed("eval", ["experiment=tiger"]))  # simulations are fine where time is not compared
-    out = tmp_path / "run"
-    done = subprocess.run(
-        [
-            sys.executable,
-            str(ROOT / "eval/evaluate.py"),
-            "experiment=ch5_grid5_hard_long",
-            "planner.budget=5",
-            f"hydra.run.dir={out}",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-    )
-    assert done.returncode != 0 and "planner.budget: 5 is 5 simulations" in done.stderr + done.stdout
-    assert not out.exists()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_budgets(composed("eval", ["experiment=ch5_grid5_hard_long", "planner.budget=5.0"]))
+        check_budgets(composed("eval", ["experiment=tiger"]))  # simulations are fine where time is not compared

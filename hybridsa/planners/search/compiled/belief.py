@@ -34,12 +34,17 @@ def outcome_probs(lowered) -> np.ndarray:
     return p
 
 
+@njit(cache=True, inline="always")
+def row_arrays(row_start, row_base, row_bit, out_s2, out_x2, out_x_and, out_o):
+    """The arrays :func:`categorical_update` reads, as one tuple (a call per expanded node, not per step)."""
+    return row_start, row_base, row_bit, out_s2, out_x2, out_x_and, out_o
+
+
 @njit(cache=True)
-def categorical_update(
-    X, A, row_start, row_base, row_bit, out_s2, out_x2, out_x_and, out_o, out_p, b, s, a, s2, o, post
-):
-    """Write the posterior of ``b (X,)`` after ``(s, a) -> (s2, o)`` into ``post (X,)`` (rows per (s, x, a) or bit
-    rows: rows.py).
+def categorical_update(X, A, rows, out_p, b, s, a, s2, o, post):
+    """Write the posterior of ``b (X,)`` after ``(s, a) -> (s2, o)`` into ``post (X,)``.
+
+    ``rows`` is :func:`row_arrays` of the lowered model: rows per (s, x, a) or bit rows (rows.py).
 
     Returns:
         False when the observation has probability 0 under ``b`` (then ``post`` is a copy of ``b``,
@@ -47,6 +52,7 @@ def categorical_update(
     """
     for x in range(X):
         post[x] = 0.0
+    row_start, row_base, row_bit, out_s2, out_x2, out_x_and, out_o = rows
     for x in range(X):
         bx = b[x]
         if bx == 0.0:

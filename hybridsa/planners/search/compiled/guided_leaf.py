@@ -46,7 +46,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from hybridsa.planners.search.compiled.belief import categorical_update
+from hybridsa.planners.search.compiled.belief import categorical_update, row_arrays
 from hybridsa.planners.search.compiled.net import build_features, net_forward
 from hybridsa.planners.search.compiled.net_memo import memo_find, memo_store
 from hybridsa.planners.search.compiled.rng import uniform
@@ -150,24 +150,8 @@ def net_rollout(guide, scratch, m, bel, s2, x2, togo, depth, max_depth, gamma, r
         if out_done[o_k]:
             ended = True
             break
-        if categorical_update(
-            X,
-            A,
-            row_start,
-            row_base,
-            row_bit,
-            out_s2,
-            out_x2,
-            out_x_and,
-            out_o,
-            guide.out_p,
-            rb,
-            rs,
-            ra,
-            out_s2[o_k],
-            out_o[o_k],
-            rb2,
-        ):
+        rows = row_arrays(row_start, row_base, row_bit, out_s2, out_x2, out_x_and, out_o)
+        if categorical_update(X, A, rows, guide.out_p, rb, rs, ra, out_s2[o_k], out_o[o_k], rb2):
             for j in range(X):
                 rb[j] = rb2[j]
         rs, rx = out_s2[o_k], hidden_after(out_x_and, out_x2, rx, o_k)

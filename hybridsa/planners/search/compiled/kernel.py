@@ -69,7 +69,7 @@ from numba import njit
 
 from hybridsa.models.knowledge import action_levels
 from hybridsa.models.outcome_poly import poly_at
-from hybridsa.planners.search.compiled.belief import categorical_update
+from hybridsa.planners.search.compiled.belief import categorical_update, row_arrays
 from hybridsa.planners.search.compiled.evaluators import (
     GOAL,
     NET_TOGO,
@@ -180,6 +180,7 @@ def simulate(
         g_net, g_feats, g_memo, g_counts, g_out_p, g_mix, g_rollout = guide
         g_loc, g_scale, g_fixed = g_net[6], g_net[7], g_feats[2]
         scratch = guide_scratch(guide, X)
+        node_rows = row_arrays(row_start, row_base, row_bit, out_s2, out_x2, out_x_and, out_o)
         g_feat, g_h, g_h2, g_out = scratch[0], scratch[1], scratch[2], scratch[3]
     # --- hidden dynamics (seed Ch.6): a drifting θ lives in a per-simulation copy of the root sample
     drifts, leveled = drift_act.shape[0] > 0, level_group.shape[0] > 0
@@ -401,24 +402,7 @@ def simulate(
             if guide is not None:  # guided search (guided_leaf.py): the new node's belief, the net's prior and value
                 togo = max_depth if g_fixed else max_depth - depth  # fixed: a goal problem's net (Guide.togo)
                 if expanded:
-                    categorical_update(
-                        X,
-                        A,
-                        row_start,
-                        row_base,
-                        row_bit,
-                        out_s2,
-                        out_x2,
-                        out_x_and,
-                        out_o,
-                        g_out_p,
-                        node_belief[node],
-                        s,
-                        a,
-                        s2,
-                        o,
-                        node_belief[n_new],
-                    )
+                    categorical_update(X, A, node_rows, g_out_p, node_belief[node], s, a, s2, o, node_belief[n_new])
                     bel = node_belief[n_new]
                 else:  # the node cap: the value head at the frontier node's belief
                     bel = node_belief[node]
