@@ -17,6 +17,7 @@ section differs from what the committed files give.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 from pathlib import Path
@@ -123,8 +124,6 @@ SCOREBOARD = {
 
 def _summaries(root: Path, domain: str) -> list[dict]:
     """Every row of the committed scoreboard summaries of ``domain`` (results/standard_problems/scoreboard_*.json)."""
-    import json
-
     out = []
     for f in sorted((root / "results" / "standard_problems").glob(f"scoreboard_{domain}_*.json")):
         data = json.loads(f.read_text())

@@ -116,6 +116,7 @@ def net_rollout(guide, scratch, m, bel, s2, x2, togo, depth, max_depth, gamma, r
     )
     out_cum, out_reward, out_done = m.out_cum, m.out_reward, m.out_done
     row_base, row_bit, out_x_and = m.row_base, m.row_bit, m.out_x_and
+    rows = row_arrays(row_start, row_base, row_bit, out_s2, out_x2, out_x_and, out_o)  # the belief update's arrays
     net, feats, memo, counts = guide.net, guide.feats, guide.memo, guide.counts
     loc, scale = net[6], net[7]
     fixed = feats[2]
@@ -150,7 +151,6 @@ def net_rollout(guide, scratch, m, bel, s2, x2, togo, depth, max_depth, gamma, r
         if out_done[o_k]:
             ended = True
             break
-        rows = row_arrays(row_start, row_base, row_bit, out_s2, out_x2, out_x_and, out_o)
         if categorical_update(X, A, rows, guide.out_p, rb, rs, ra, out_s2[o_k], out_o[o_k], rb2):
             for j in range(X):
                 rb[j] = rb2[j]
