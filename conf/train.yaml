@@ -12,6 +12,7 @@ features:
   max_togo: null      # steps-to-go one-hot cap; null: the problem's horizon (search depth if continuing)
   poly_degree: null   # Bernstein degree of polynomial-belief features (null: the belief's default)
   quantiles: [0.1, 0.5, 0.9]
+  categorical: probs  # a categorical belief: probs (X numbers) | summary (the model's hidden_summary(): RockSample's rock marginals)
 
 hydra:
   run:

@@ -306,6 +306,13 @@ class RockSample(OutcomeModel):
         belief after each update: the rocks never change, so resampling alone only ever loses distinct masks."""
         return self._flip(history, np.asarray(particles, dtype=np.int64), rng, True)
 
+    def hidden_summary(self) -> np.ndarray:
+        """A linear summary of a belief over the rock mask for a net's features (``features.categorical=summary``):
+        column i is bit i, so ``probs @ M`` is each rock's probability of being good and not yet sampled. Shape
+        (2**k, k) float64."""
+        x = np.arange(self.num_hidden)
+        return ((x[:, None] >> np.arange(self.k)[None, :]) & 1).astype(np.float64)
+
     def lower(self):
         """This model as arrays for the compiled search: *bit rows* (:meth:`lower_bit_rows`), one or two per
         ``(s, a)``.  The same outcomes as the rows per ``(s, x, a)`` of :meth:`lower_dense`, the same search visit

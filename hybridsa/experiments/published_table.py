@@ -55,15 +55,7 @@ def row_of(root: Path, folder: str) -> dict | None:
     path = f"results/standard_problems/published_1s/{folder}/episodes.csv.gz"
     if not (root / path).is_file():
         return None
-    rows = Sources(root).episode_rows(path)
-    ret = np.array(list(arm_returns(rows, ARM).values()))
-    sims = np.array(list(arm_returns(rows, ARM, "simulations").values()))
-    n = len(ret)
-    half = float(stats.t.ppf(0.975, n - 1) * ret.std(ddof=1) / math.sqrt(n))
-    return {"n": n, "mean": float(ret.mean()), "lo": float(ret.mean() - half), "hi": float(ret.mean() + half)} | {
-        "sims": float(sims.mean()),
-        "source": path,
-    }
+    return arm_stats(Sources(root).episode_rows(path), ARM) | {"source": path}
 
 
 def render(root: Path = REPO_ROOT) -> str:
@@ -122,41 +114,88 @@ SCOREBOARD = {
 }
 
 
-def _summaries(root: Path, domain: str) -> list[dict]:
-    """Every row of the committed scoreboard summaries of ``domain`` (results/standard_problems/scoreboard_*.json)."""
-    out = []
+SCOREBOARD_RUNS = "results/standard_problems/scoreboard"
+#: the scoreboard runner's row labels (summaries written before the harness run) -> the harness's planner names
+_SUMMARY_NAMES = {
+    "POMCP (compiled)": "pomcp",
+    "guided (trained net)": "pomcp_guided",
+    "PPO (torchrl)": "ppo",
+    "exact (finite horizon)": "exact",
+    "random": "random",
+}
+_TIMED_NAMES = {"POMCP (compiled)": "pomcp_time", "POMCP (python)": "pomcp_python_time"}
+
+
+def _from_summaries(root: Path, domain: str) -> dict:
+    """``{(planner, budget): {mean, lo, hi, sims}}`` from the scoreboard runner's committed summaries of ``domain``
+    (results/standard_problems/scoreboard_*.json: mean and interval only, the episodes were not kept)."""
+    out = {}
     for f in sorted((root / "results" / "standard_problems").glob(f"scoreboard_{domain}_*.json")):
         data = json.loads(f.read_text())
-        if data["domain"] == domain:
-            out += data["rows"]
+        if data["domain"] != domain:
+            continue
+        for r in data["rows"]:
+            names = _TIMED_NAMES if isinstance(r["budget"], float) else _SUMMARY_NAMES
+            if r["planner"] in names:
+                lo, hi = r["ci95"]
+                stats_ = {"mean": r["mean"], "lo": lo, "hi": hi, "sims": r.get("sims_per_decision")}
+                out.setdefault((names[r["planner"]], r["budget"]), stats_)
     return out
 
 
-def _means(rows: list[dict], planner: str, budgets) -> str:
-    got = {r["budget"]: r["mean"] for r in rows if r["planner"] == planner}
-    cells = [f"{got[b]:.1f}" if b in got else "-" for b in budgets]
+def _from_episodes(root: Path, domain: str) -> dict | None:
+    """``{(planner, budget): {n, mean, lo, hi, sims}}`` from ``experiment=scoreboard_<domain>``'s committed episodes
+    (results/standard_problems/scoreboard/<domain>/episodes.csv.gz), or None when that run is not committed. A
+    ``ppo_<domain>`` row reads as ``ppo``."""
+    from hybridsa.experiments.findings import Sources
+
+    path = f"{SCOREBOARD_RUNS}/{domain}/episodes.csv.gz"
+    if not (root / path).is_file():
+        return None
+    rows = Sources(root).episode_rows(path)
+    arms = {(r["planner"], json.loads(r["setting"]).get("budget")) for r in rows}
+    out = {}
+    for planner, budget in sorted(arms, key=str):
+        arm = planner if budget is None else f"{planner}@budget={budget}"
+        name = "ppo" if planner.startswith("ppo_") else planner
+        out[(name, budget)] = arm_stats(rows, arm)
+    return out
+
+
+def arm_stats(rows: list[dict], arm: str) -> dict:
+    """``{n, mean, lo, hi, sims}`` of one arm's episodes: the mean discounted return with its 95 % t-interval, and the
+    mean simulations per decision (``arm``: ``planner`` or ``planner@key=value``, as :func:`arm_returns`)."""
+    ret = np.array(list(arm_returns(rows, arm).values()))
+    sims = np.array(list(arm_returns(rows, arm, "simulations").values()))
+    n = len(ret)
+    half = float(stats.t.ppf(0.975, n - 1) * ret.std(ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
+    return {"n": n, "mean": float(ret.mean()), "lo": float(ret.mean() - half), "hi": float(ret.mean() + half)} | {
+        "sims": float(sims.mean()),
+    }
+
+
+def _means(got: dict, planner: str, budgets) -> str:
+    cells = [f"{got[(planner, b)]['mean']:.1f}" if (planner, b) in got else "-" for b in budgets]
     return "-" if all(c == "-" for c in cells) else " / ".join(cells)
 
 
-def _interval(rows: list[dict], planner: str) -> str:
-    r = next((r for r in rows if r["planner"] == planner), None)
-    return "-" if r is None else f"{r['mean']:.1f} [{r['ci95'][0]:.1f}, {r['ci95'][1]:.1f}]"
+def _interval(got: dict, planner: str) -> str:
+    r = got.get((planner, None))
+    return "-" if r is None else f"{r['mean']:.1f} [{r['lo']:.1f}, {r['hi']:.1f}]"
 
 
-def _equal_time(rows: list[dict]) -> str:
-    timed = {r["planner"]: r for r in rows if isinstance(r["budget"], float)}
-    c, p = timed.get("POMCP (compiled)"), timed.get("POMCP (python)")
-    if c is None or p is None:
+def _equal_time(got: dict) -> str:
+    timed = {p: (b, r) for (p, b), r in got.items() if isinstance(b, float)}
+    if "pomcp_time" not in timed or "pomcp_python_time" not in timed:
         return "-"
-    return (
-        f"{c['budget']:g} s: {c['mean']:.1f} ({c['sims_per_decision']:,.0f} sims) vs {p['mean']:.1f} "
-        f"({p['sims_per_decision']:,.0f} sims)"
-    )
+    (b, c), (_, p) = timed["pomcp_time"], timed["pomcp_python_time"]
+    return f"{b:g} s: {c['mean']:.1f} ({c['sims']:,.0f} sims) vs {p['mean']:.1f} ({p['sims']:,.0f} sims)"
 
 
 def render_scoreboard(root: Path = REPO_ROOT) -> str:
-    """The scoreboard beside the published values, markers included: the scoreboard's committed summaries (one per
-    run: mean, sd and n of each row) and the 1 s per step episodes above."""
+    """The scoreboard beside the published values, markers included: per problem, the episodes of its
+    ``experiment=scoreboard_<domain>`` run where committed, else the scoreboard runner's older summaries (mean and
+    interval only), and the 1 s per step episodes above."""
     lines = [
         SCORE_BEGIN,
         "",
@@ -166,26 +205,38 @@ def render_scoreboard(root: Path = REPO_ROOT) -> str:
         ),
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
+    from_summaries = []
     for problem, (domain, folder, published) in SCOREBOARD.items():
-        rows = _summaries(root, domain)
+        got = _from_episodes(root, domain)
+        if got is None:
+            got = _from_summaries(root, domain)
+            from_summaries += [problem] if got else []
         one_s = row_of(root, folder) if folder else None
         cells = [
-            _means(rows, "POMCP (compiled)", (100, 1000, 10000)),
-            _equal_time(rows),
+            _means(got, "pomcp", (100, 1000, 10000)),
+            _equal_time(got),
             "-" if one_s is None else f"{one_s['mean']:.2f} [{one_s['lo']:.2f}, {one_s['hi']:.2f}] ({one_s['n']})",
-            _means(rows, "guided (trained net)", (100, 1000)),
-            _interval(rows, "PPO (torchrl)"),
-            _interval(rows, "exact (finite horizon)"),
-            _interval(rows, "random"),
+            _means(got, "pomcp_guided", (100, 1000)),
+            _interval(got, "ppo"),
+            _interval(got, "exact"),
+            _interval(got, "random"),
             published,
         ]
         lines.append(f"| {problem} | " + " | ".join(cells) + " |")
+    older = (
+        ""
+        if not from_summaries
+        else (
+            f" Rows of {', '.join(from_summaries)}: the scoreboard runner's older summaries "
+            "`results/standard_problems/scoreboard_<domain>_<group>.json` (each row's mean and interval; their "
+            "episodes were not kept; every row: `python -m hybridsa.experiments.scoreboard --table`)."
+        )
+    )
     lines += [
         "",
-        "Ours: the scoreboard's summaries `results/standard_problems/scoreboard_<domain>_<group>.json` (each row's mean, "
-        "standard deviation and episodes; the per-episode returns of these runs were not kept) and, for 1 s per step, "
-        "the episodes of `results/standard_problems/published_1s/` (episodes in parentheses). Every row of every "
-        "summary: `python -m hybridsa.experiments.scoreboard --table`. " + SOURCES,
+        "Ours: the committed episodes of `python eval/evaluate.py experiment=scoreboard_<domain>` under "
+        f"`{SCOREBOARD_RUNS}/<domain>/` (seeds 0 .. n − 1 for every row, 95 % t-intervals) and, for 1 s per step, "
+        "the episodes of `results/standard_problems/published_1s/` (episodes in parentheses)." + older + " " + SOURCES,
         "",
         SCORE_END,
     ]

@@ -4,7 +4,9 @@ The same encoder serves the real belief of an episode and the lazily computed be
 nodes, so a network trained on one sees the other in the same coordinates.  It dispatches on the
 belief type (each belief already knows its own fixed-length summary, ``belief.features(spec)``):
 
-* :class:`~hybridsa.beliefs.CategoricalBelief`: the probabilities;
+* :class:`~hybridsa.beliefs.CategoricalBelief`: the probabilities, or (``FeatureSpec.categorical = "summary"``) the
+  model's linear summary of them, ``probs @ M`` with ``M = model.hidden_summary()`` of shape (X, F): RockSample's
+  is each rock's probability of being good and unsampled, 15 numbers where the probabilities are 32,768;
 * :class:`~hybridsa.beliefs.PolynomialBelief`: normalised Bernstein weights at a fixed degree
   (reduced or elevated) plus mean and variance;
 * particle beliefs: weighted mean, std and quantiles per dimension, plus the effective sample size
@@ -40,11 +42,14 @@ class FeatureSpec:
             for continuing problems, and stores the resolved value in the checkpoint.
         poly_degree: Bernstein degree of polynomial features (None: the belief's default).
         quantiles: quantile levels of particle features.
+        categorical: a categorical belief's features: "probs" (its X probabilities) or "summary" (the model's
+            linear summary ``probs @ model.hidden_summary()``, F numbers; for hidden spaces too large to feed a net).
     """
 
     max_togo: int | None = 16
     poly_degree: int | None = None
     quantiles: list = field(default_factory=lambda: [0.1, 0.5, 0.9])
+    categorical: str = "probs"
 
     def __post_init__(self):
         if self.max_togo is not None and self.max_togo < 1:
@@ -52,6 +57,36 @@ class FeatureSpec:
         self.quantiles = [float(q) for q in self.quantiles]
         if any(not 0.0 <= q <= 1.0 for q in self.quantiles):
             raise ValueError(f"FeatureSpec.quantiles must lie in [0, 1], got {self.quantiles}")
+        if self.categorical not in CATEGORICAL_FEATURES:
+            raise ValueError(f"FeatureSpec.categorical must be one of {CATEGORICAL_FEATURES}, got {self.categorical!r}")
+
+
+CATEGORICAL_FEATURES = ("probs", "summary")
+
+
+def hidden_summary(model, prior) -> np.ndarray:
+    """The (X, F) float64 matrix of ``FeatureSpec.categorical = "summary"``: ``model.hidden_summary()``.
+
+    Raises:
+        TypeError: the prior is not a CategoricalBelief, or the model has no ``hidden_summary``, naming which.
+        ValueError: the matrix's shape is not (X, F) for the prior's X hidden values.
+    """
+    if not isinstance(prior, CategoricalBelief):
+        raise TypeError(
+            f'features.categorical="summary" needs a CategoricalBelief, the prior is a {type(prior).__name__}'
+        )
+    fn = getattr(model, "hidden_summary", None)
+    if fn is None:
+        raise TypeError(
+            f'features.categorical="summary": {type(model).__name__} has no hidden_summary() (an (X, F) matrix); '
+            "use features.categorical=probs"
+        )
+    M = np.asarray(fn(), dtype=np.float64)
+    if M.ndim != 2 or M.shape[0] != len(prior.probs):
+        raise ValueError(
+            f"{type(model).__name__}.hidden_summary() has shape {M.shape}, expected ({len(prior.probs)}, F)"
+        )
+    return M
 
 
 def belief_features(belief, spec: FeatureSpec) -> np.ndarray:
@@ -94,8 +129,10 @@ class FeatureEncoder:
         self._state_fn = getattr(model, "state_features", None)
         self._num_states = getattr(model, "num_states", None)
         self._onehot = self._state_fn is None and isinstance(self._num_states, int)
+        # (X, F) or None: a categorical belief's features are probs @ summary (FeatureSpec.categorical)
+        self.summary = hidden_summary(model, prior) if self.spec.categorical == "summary" else None
         self.state_size = len(self.state_part(initial_state))
-        self.belief_size = len(belief_features(prior, self.spec))
+        self.belief_size = len(belief_features(prior, self.spec)) if self.summary is None else self.summary.shape[1]
         self.belief_type = type(prior).__name__
         self.size = self.state_size + self.belief_size + 2 + self.spec.max_togo
         self._togo = np.eye(self.spec.max_togo + 1)
@@ -120,6 +157,8 @@ class FeatureEncoder:
                 belief type or the model changed), naming both widths.
         """
         b = belief_features(belief, self.spec)
+        if self.summary is not None and isinstance(belief, CategoricalBelief) and len(b) == len(self.summary):
+            b = b @ self.summary
         if len(b) != self.belief_size:
             raise ValueError(
                 f"{type(belief).__name__} features have width {len(b)}, the encoder was built "

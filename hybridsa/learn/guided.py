@@ -125,14 +125,21 @@ def lower_guide(guide: Guide, lowered) -> tuple:
 
     guide.ensure()
     net, enc = guide.net, guide.encoder
-    if enc.belief_type != "CategoricalBelief" or enc.belief_size != lowered.num_hidden:
+    width = lowered.num_hidden if enc.summary is None else len(enc.summary)
+    if enc.belief_type != "CategoricalBelief" or width != lowered.num_hidden:
         raise TypeError(
             f"the compiled guide needs a net trained on CategoricalBelief features of width "
             f"{lowered.num_hidden}, this one was trained on {enc.belief_type} of width {enc.belief_size}"
         )
     table = np.stack([enc.state_part(s) for s in range(lowered.num_states)])
     fixed_togo = not guide.meta.get("finite_horizon", True)
-    return LoweredNet.of(net), LoweredFeatures(table, int(enc.spec.max_togo), fixed_togo)
+    low = LoweredNet.of(net)
+    if enc.summary is not None:
+        # The kernel's features hold the X probabilities; a summary is linear in them (probs @ M), so folding M
+        # into the first layer's belief rows gives the same pre-activations with no kernel change.
+        sf, F = enc.state_size, enc.belief_size
+        low = low._replace(W1=np.concatenate([low.W1[:sf], enc.summary @ low.W1[sf : sf + F], low.W1[sf + F :]]))
+    return low, LoweredFeatures(table, int(enc.spec.max_togo), fixed_togo)
 
 
 def compiled_refusal(problem, rollout_steps: int = 0) -> str | None:

@@ -50,3 +50,37 @@ def test_the_scoreboard_reads_the_summaries_and_the_1s_episodes(tmp_path):
     row = next(line for line in out.splitlines() if line.startswith("| RockSample(7,8)"))
     assert row.startswith("| RockSample(7,8) | 8.0 / 10.0 / - | - | - |")
     assert "| Tag | - |" in out  # nothing committed for Tag in this tree
+
+
+def _episodes_gz(path: Path, rows: list[tuple[str, dict, int, float, float]]) -> None:
+    """Write ``(planner, setting, seed, return, simulations)`` rows as a gzipped episodes.csv."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["planner", "setting", "seed", "return", "simulations"])
+    for planner, setting, seed, ret, sims in rows:
+        w.writerow([planner, json.dumps(setting), seed, ret, sims])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(gzip.compress(buf.getvalue().encode()))
+
+
+def test_a_committed_scoreboard_run_replaces_the_summaries(tmp_path):
+    folder = tmp_path / "results/standard_problems"
+    folder.mkdir(parents=True)
+    stale = [{"planner": "POMCP (compiled)", "budget": 100, "mean": -99.0, "ci95": [-100, -98]}]
+    (folder / "scoreboard_tag_pomcp.json").write_text(json.dumps({"domain": "tag", "rows": stale}))
+    rows = []
+    for seed in range(4):
+        rows += [("pomcp", {"budget": b}, seed, -b / 100 - seed, b) for b in (100, 1000)]
+        rows += [("pomcp_time", {"budget": 0.05}, seed, -5.0 - seed, 3000.0)]
+        rows += [("pomcp_python_time", {"budget": 0.05}, seed, -7.0 - seed, 150.0)]
+        rows += [("ppo_tag", {}, seed, -20.0 + seed, 0.0), ("random", {}, seed, -50.0, 0.0)]
+    _episodes_gz(folder / "scoreboard/tag/episodes.csv.gz", rows)
+    out = pt.render_scoreboard(tmp_path)
+    row = next(line for line in out.splitlines() if line.startswith("| Tag |"))
+    # seeds 0-3: pomcp@100 mean -2.5, @1000 -11.5; ppo -18.5 with its t-interval (sd 1.29, t(3) 3.18: ±2.05)
+    assert row.startswith("| Tag | -2.5 / -11.5 / - | 0.05 s: -6.5 (3,000 sims) vs -8.5 (150 sims) | - | - |")
+    assert "| -18.5 [-20.6, -16.4] | - | -50.0 [-50.0, -50.0] |" in row  # a constant sample: zero width
+    assert "older summaries" not in out  # the stale summary of Tag is not read once episodes are committed
