@@ -70,7 +70,7 @@ def by_seed(episode_rows: list[dict], planner: str = "hp2", where=None) -> dict:
     """
     import json
 
-    from scipy import stats
+    from hybridsa.experiments.equivalence import t_interval
 
     per: dict[int, list] = defaultdict(list)
     fails, secs, sims = [], [], []
@@ -83,13 +83,13 @@ def by_seed(episode_rows: list[dict], planner: str = "hp2", where=None) -> dict:
     x = np.array([np.mean(v) for v in per.values()])
     n = len(x)
     sem = float(x.std(ddof=1) / np.sqrt(n)) if n > 1 else float("nan")
-    half = float(stats.t.ppf(0.975, n - 1) * sem) if n > 1 else float("nan")
+    mean, low, high = t_interval(x)
     return {
         "n": n,
-        "mean": float(x.mean()),
+        "mean": mean,
         "sem": sem,
-        "ci95_low": float(x.mean()) - half,
-        "ci95_high": float(x.mean()) + half,
+        "ci95_low": low,
+        "ci95_high": high,
         "failure_rate": float(np.mean(fails)),
         "mean_decision_seconds": float(np.mean(secs)),
         "simulations_per_decision": float(np.mean(sims)),
@@ -164,7 +164,7 @@ def paired_table(episode_rows: list[dict], key: str = "num_particles") -> str:
     """
     import json
 
-    from scipy import stats
+    from hybridsa.experiments.equivalence import t_interval
 
     hp2 = {(r["setting"], r["seed"]): r["return"] for r in episode_rows if r["planner"] == "hp2"}
     groups: dict[tuple[str, int], list[float]] = defaultdict(list)
@@ -176,11 +176,8 @@ def paired_table(episode_rows: list[dict], key: str = "num_particles") -> str:
     for (name, m), d in sorted(groups.items()):
         d = np.asarray(d)
         sem = d.std(ddof=1) / np.sqrt(len(d)) if len(d) > 1 else float("nan")
-        half = stats.t.ppf(0.975, len(d) - 1) * sem if len(d) > 1 else float("nan")
-        lines.append(
-            f"| {LABEL[name]} | {m} | {len(d)} | {d.mean():+.2f} ± {sem:.2f} | "
-            f"[{d.mean() - half:+.2f}, {d.mean() + half:+.2f}] |"
-        )
+        mean, low, high = t_interval(d)
+        lines.append(f"| {LABEL[name]} | {m} | {len(d)} | {mean:+.2f} ± {sem:.2f} | [{low:+.2f}, {high:+.2f}] |")
     return "\n".join(lines) + "\n"
 
 
@@ -388,12 +385,12 @@ def split_name(planner: str) -> tuple[str, int | None]:
 
 def _t_interval(x: np.ndarray) -> tuple[float, float, float, float]:
     """(mean, s.e., 95 % low, 95 % high) from the t distribution; s.e. and interval nan for n < 2."""
-    from scipy import stats
+    from hybridsa.experiments.equivalence import t_interval
 
     n = len(x)
     sem = float(x.std(ddof=1) / np.sqrt(n)) if n > 1 else float("nan")
-    half = float(stats.t.ppf(0.975, n - 1) * sem) if n > 1 else float("nan")
-    return float(x.mean()), sem, float(x.mean()) - half, float(x.mean()) + half
+    mean, low, high = t_interval(x)
+    return mean, sem, low, high
 
 
 def field_rows(episode_rows: list[dict]) -> list[dict]:

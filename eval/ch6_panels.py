@@ -9,7 +9,6 @@ returns has a much smaller spread than either return.
 
 from __future__ import annotations
 
-import math
 from collections import defaultdict
 from pathlib import Path
 
@@ -82,7 +81,7 @@ def paired_differences(rows: list[dict], a: str, b: str) -> dict[float, tuple[fl
     """
     import json
 
-    from scipy import stats
+    from hybridsa.experiments.equivalence import t_interval
 
     ret: dict = defaultdict(dict)
     for r in rows:
@@ -96,8 +95,7 @@ def paired_differences(rows: list[dict], a: str, b: str) -> dict[float, tuple[fl
         if len(seeds) < 2:
             continue
         d = np.array([ra[s] - rb[s] for s in seeds])
-        half = stats.t.ppf(0.975, len(d) - 1) * d.std(ddof=1) / math.sqrt(len(d))
-        out[nt] = (float(d.mean()), float(d.mean() - half), float(d.mean() + half), len(d))
+        out[nt] = (*t_interval(d), len(d))
     return out
 
 

@@ -33,9 +33,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
 from hybridsa.domains.uav import make_uav_problem
+from hybridsa.experiments.equivalence import t_interval
 from hybridsa.experiments.mdp_baseline_values import deterministic_value  # Feng's policy, exact H-step value
 from hybridsa.experiments.repo import BENCHMARK_RESULTS
 from hybridsa.experiments.results import atomic_write_text
@@ -52,9 +52,7 @@ OUT = BENCHMARK_RESULTS / "ch4_fig2_gap.json"
 
 def interval(x: np.ndarray) -> tuple[float, float, float]:
     """Mean and 95 % t-interval of ``x`` (n,)."""
-    m = float(np.mean(x))
-    h = float(stats.t.ppf(0.975, len(x) - 1) * np.std(x, ddof=1) / np.sqrt(len(x))) if len(x) > 1 else float("nan")
-    return m, m - h, m + h
+    return t_interval(x)
 
 
 def gap_episodes(problem, solver: ExactSolver, planner, budget, seeds) -> tuple[np.ndarray, np.ndarray, int]:

@@ -17,14 +17,13 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
+
+from hybridsa.experiments.equivalence import t_interval
 
 
 def _interval(xs) -> tuple[float, float, float, int]:
     """``(mean, ci95_low, ci95_high, n)`` with the t-interval (NaN bounds for a single value)."""
-    xs = np.asarray(xs)
-    half = stats.t.ppf(0.975, len(xs) - 1) * xs.std(ddof=1) / np.sqrt(len(xs)) if len(xs) > 1 else np.nan
-    return float(xs.mean()), float(xs.mean() - half), float(xs.mean() + half), len(xs)
+    return (*t_interval(xs), len(xs))
 
 
 def pooled(run_dir: str | Path, default_robots: int = 4) -> dict:

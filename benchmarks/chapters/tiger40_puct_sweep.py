@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from hybridsa.experiments.equivalence import tost
+from hybridsa.experiments.equivalence import t_interval, tost
 from hybridsa.experiments.grid import grid_points, planner_rows
 from hybridsa.experiments.repo import REPO_ROOT
 from hybridsa.experiments.run import episode_row
@@ -59,11 +59,7 @@ def run(seeds: list[int], c: float | None, mix: float | None, baselines: bool) -
 
 
 def interval(d) -> tuple[float, float, float]:
-    from scipy import stats
-
-    d = np.asarray(d, dtype=float)
-    half = float(stats.t.ppf(0.975, len(d) - 1)) * d.std(ddof=1) / np.sqrt(len(d))
-    return float(d.mean()), float(d.mean() - half), float(d.mean() + half)
+    return t_interval(d)
 
 
 def fmt(d) -> str:

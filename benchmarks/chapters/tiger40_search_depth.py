@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hybridsa.experiments.equivalence import tost
+from hybridsa.experiments.equivalence import t_interval, tost
 from hybridsa.experiments.grid import grid_points, planner_rows
 from hybridsa.experiments.repo import REPO_ROOT
 from hybridsa.experiments.run import episode_row
@@ -68,11 +68,7 @@ def returns(depth: int, seeds: list[int], baselines: bool) -> dict[str, tuple[in
 
 def interval(d) -> tuple[float, float, float]:
     """``(mean, low, high)``: the mean of ``d`` and its 95 % t-interval."""
-    from scipy import stats
-
-    d = np.asarray(d, dtype=float)
-    half = float(stats.t.ppf(0.975, len(d) - 1)) * d.std(ddof=1) / np.sqrt(len(d))
-    return float(d.mean()), float(d.mean() - half), float(d.mean() + half)
+    return t_interval(d)
 
 
 def paired(a, b) -> str:

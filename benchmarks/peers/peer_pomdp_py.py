@@ -33,12 +33,11 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pomdp_py
 from pomdp_py.problems.tiger.tiger_problem import TigerAction, TigerObservation, TigerProblem, TigerState
-from scipy import stats
 
 from hybridsa.domains.tiger import make_tiger, tiger_prior
+from hybridsa.experiments.equivalence import t_interval
 from hybridsa.experiments.repo import code_version
 from hybridsa.experiments.results import atomic_write_text
 from hybridsa.planners.search.compiled import CompiledMCTS
@@ -134,9 +133,8 @@ def episode_ours(args, ep: int, engine=MCTS) -> float:
 
 def ci95(xs) -> tuple[float, float]:
     """Mean and the half-width of its 95 % t-interval."""
-    m = float(np.mean(xs))
-    h = float(stats.t.ppf(0.975, len(xs) - 1)) * float(np.std(xs, ddof=1)) / np.sqrt(len(xs))
-    return m, h
+    m, low, high = t_interval(xs)
+    return m, (high - low) / 2
 
 
 def main(argv=None) -> float:

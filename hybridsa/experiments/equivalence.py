@@ -8,6 +8,9 @@ tests ``H0: |μ| ≥ Δ`` against ``H1: |μ| < Δ`` by two one-sided t-tests on 
 
 and declares equivalence at level α when both p-values are below α, i.e. when the
 (1 − 2α) t-interval of the mean difference lies inside ``(−Δ, Δ)``.  Torch-free (numpy, scipy).
+
+:func:`t_interval` (the two-sided t-interval of a mean, defined in :mod:`hybridsa.runs.intervals` so that
+``learn`` may use it too) is re-exported here.
 """
 
 from __future__ import annotations
@@ -17,6 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import stats
+
+from hybridsa.runs.intervals import t_interval
+
+__all__ = ["TostResult", "sem_from_ci", "t_interval", "tost"]
 
 
 @dataclass(frozen=True)

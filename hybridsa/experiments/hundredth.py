@@ -27,9 +27,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
-from hybridsa.experiments.equivalence import tost
+from hybridsa.experiments.equivalence import t_interval, tost
 
 
 def load_arm(spec: str) -> dict:
@@ -52,7 +51,7 @@ def describe(rows: dict) -> dict:
     """Mean return with 95 % t-interval, mean steps, step-weighted decision seconds (first episode dropped)."""
     ret = np.array([float(r["return"]) for r in rows.values()])
     n = len(ret)
-    half = float(stats.t.ppf(0.975, n - 1) * ret.std(ddof=1) / math.sqrt(n))
+    mean, low, high = t_interval(ret)
     later = list(rows.values())[1:]
     steps = np.array([int(r["steps"]) for r in later])
     sec = np.array([float(r["mean_decision_seconds"]) for r in later])
@@ -61,8 +60,8 @@ def describe(rows: dict) -> dict:
     sims_per_dec = float((sims * steps).sum() / steps.sum())
     return {
         "n": n,
-        "mean": float(ret.mean()),
-        "ci95": [float(ret.mean() - half), float(ret.mean() + half)],
+        "mean": mean,
+        "ci95": [low, high],
         "mean_steps": float(np.mean([int(r["steps"]) for r in rows.values()])),
         "decision_seconds": dec_s,
         "simulations_per_decision": sims_per_dec,
@@ -81,13 +80,13 @@ def compare(a: dict, b: dict, margin_frac: float) -> dict:
     mean_b = float(np.mean([float(b[s]["return"]) for s in seeds]))
     n = len(d)
     sem = float(d.std(ddof=1) / math.sqrt(n))
-    half = float(stats.t.ppf(0.975, n - 1)) * sem
+    mean, low, high = t_interval(d)
     margin = margin_frac * abs(mean_b)
     t = tost(d, margin=margin, alpha=0.05)
     return {
         "n": n,
-        "mean": float(d.mean()),
-        "ci95": [float(d.mean() - half), float(d.mean() + half)],
+        "mean": mean,
+        "ci95": [low, high],
         "sem": sem,
         "mean_b": mean_b,
         "identical_pairs": int((d == 0).sum()),
@@ -103,8 +102,8 @@ def compare(a: dict, b: dict, margin_frac: float) -> dict:
         },
         # H0: mu <= -margin (A worse than B by the margin or more): the one-sided half of the TOST
         "non_inferior": bool(t.p_lower < 0.05),
-        "a_better": bool(d.mean() - half > 0),
-        "b_better": bool(d.mean() + half < 0),
+        "a_better": bool(low > 0),
+        "b_better": bool(high < 0),
     }
 
 

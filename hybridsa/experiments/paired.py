@@ -18,7 +18,8 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
+
+from hybridsa.experiments.equivalence import t_interval
 
 
 def _arm(text: str) -> tuple[str, dict[str, str]]:
@@ -64,10 +65,8 @@ def paired(rows: list[dict], a: str, b: str, x: str | None = None) -> list[dict]
         if len(seeds) < 2:
             continue
         d = np.array([ra[s] - rb[s] for s in seeds])
-        half = float(stats.t.ppf(0.975, len(d) - 1) * d.std(ddof=1) / np.sqrt(len(d)))
-        out.append(
-            {"x": xv, "mean": float(d.mean()), "lo": float(d.mean() - half), "hi": float(d.mean() + half), "n": len(d)}
-        )
+        mean, lo, hi = t_interval(d)
+        out.append({"x": xv, "mean": mean, "lo": lo, "hi": hi, "n": len(d)})
     return out
 
 

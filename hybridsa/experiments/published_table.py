@@ -18,13 +18,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
+from hybridsa.experiments.equivalence import t_interval
 from hybridsa.experiments.paired import arm_returns
 from hybridsa.experiments.repo import REPO_ROOT
 
@@ -167,11 +166,8 @@ def arm_stats(rows: list[dict], arm: str) -> dict:
     mean simulations per decision (``arm``: ``planner`` or ``planner@key=value``, as :func:`arm_returns`)."""
     ret = np.array(list(arm_returns(rows, arm).values()))
     sims = np.array(list(arm_returns(rows, arm, "simulations").values()))
-    n = len(ret)
-    half = float(stats.t.ppf(0.975, n - 1) * ret.std(ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
-    return {"n": n, "mean": float(ret.mean()), "lo": float(ret.mean() - half), "hi": float(ret.mean() + half)} | {
-        "sims": float(sims.mean()),
-    }
+    mean, lo, hi = t_interval(ret)
+    return {"n": len(ret), "mean": mean, "lo": lo, "hi": hi, "sims": float(sims.mean())}
 
 
 def _means(got: dict, planner: str, budgets) -> str:

@@ -24,8 +24,8 @@ from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
+from hybridsa.experiments.equivalence import t_interval
 from hybridsa.experiments.labels import canonical_label
 
 _COLUMNS_V1 = [
@@ -267,9 +267,8 @@ def summarise(rows: Iterable[dict], experiment: str) -> dict:
         rs.sort(key=lambda r: r["seed"])  # the same numbers whatever order episodes finished in
         ret = np.array([r["return"] for r in rs], dtype=float)
         n = len(ret)
-        mean = float(ret.mean())
+        mean, ci_low, ci_high = t_interval(ret)
         sem = float(ret.std(ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
-        half = float(stats.t.ppf(0.975, n - 1) * sem) if n > 1 else float("nan")
         out.append(
             {
                 "domain": domain,
@@ -278,8 +277,8 @@ def summarise(rows: Iterable[dict], experiment: str) -> dict:
                 "n": n,
                 "mean": mean,
                 "sem": sem,
-                "ci95_low": mean - half,
-                "ci95_high": mean + half,
+                "ci95_low": ci_low,
+                "ci95_high": ci_high,
                 "failure_rate": float(np.mean([r["failed"] for r in rs])),
                 "mean_decision_seconds": float(np.mean([r["mean_decision_seconds"] for r in rs])),
                 "simulations_per_decision": float(np.mean([r["simulations"] for r in rs])),
@@ -293,14 +292,6 @@ def summarise(rows: Iterable[dict], experiment: str) -> dict:
             }
         )
     return {"experiment": experiment, "rows": out}
-
-
-def _t_interval(x: np.ndarray) -> tuple[float, float, float]:
-    m = float(x.mean())
-    if len(x) < 2:
-        return m, float("nan"), float("nan")
-    half = float(stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
-    return m, m - half, m + half
 
 
 def add_regret(
@@ -355,7 +346,7 @@ def add_regret(
             and (k := (r["domain"], setting_json(base), r["seed"])) in exact
         ]
         if diffs and row["planner"] != exact_planner:
-            m, lo, hi = _t_interval(np.array(diffs))
+            m, lo, hi = t_interval(np.array(diffs))
             row.update(paired_regret=m, paired_regret_ci95_low=lo, paired_regret_ci95_high=hi, paired_n=len(diffs))
 
 

@@ -29,18 +29,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import platform
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
 from hybridsa.domains.rocksample import make_rocksample_problem
 from hybridsa.domains.tag import make_tag_problem
 from hybridsa.domains.tiger import make_tiger_problem
+from hybridsa.experiments.equivalence import t_interval
 from hybridsa.experiments.repo import STANDARD_PROBLEMS
 from hybridsa.planners.baselines.policies import PolicyPlanner, RandomPolicy
 from hybridsa.planners.make import exact, mcts
@@ -85,13 +84,13 @@ def summarise(results, label: str, budget, wall: float) -> dict:
     steps = np.array([e.steps for e in results])
     dec = np.array([e.mean_decision_seconds * e.steps for e in results])
     sims = np.array([e.simulations * e.steps for e in results])
-    half = float(stats.t.ppf(0.975, len(r) - 1)) * r.std(ddof=1) / math.sqrt(len(r)) if len(r) > 1 else float("nan")
+    mean, lo, hi = t_interval(r)
     return {
         "planner": label,
         "budget": budget,
         "episodes": len(r),
-        "mean": float(r.mean()),
-        "ci95": [float(r.mean() - half), float(r.mean() + half)],
+        "mean": mean,
+        "ci95": [lo, hi],
         "sd": float(r.std(ddof=1)),
         "mean_steps": float(steps.mean()),
         "seconds_per_decision": float(dec.sum() / steps.sum()),

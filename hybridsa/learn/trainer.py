@@ -40,7 +40,6 @@ import numpy as np
 import torch
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
-from scipy import stats
 from torch.utils.tensorboard import SummaryWriter
 from tqdm import tqdm
 
@@ -61,6 +60,7 @@ from hybridsa.learn.nets import BeliefNet, NetConfig
 from hybridsa.learn.selfplay import run_jobs, split_seeds
 from hybridsa.planners.solvers.exact import ExactPlanner, ExactTooLarge, NotExplicit
 from hybridsa.runs.episodes import run_episode
+from hybridsa.runs.intervals import t_interval
 from hybridsa.runs.seeds import training_episode_seed as episode_seed
 
 log = logging.getLogger(__name__)
@@ -398,8 +398,8 @@ class Trainer:
             planner.solver = self.solver  # the same model, start and horizon: no second solve
             self._exact_returns = np.array([run_episode(self.problem, planner, None, w).ret for w, _ in seeds])
         d = self._exact_returns - rets
-        n = len(d)
-        half = float(stats.t.ppf(0.975, n - 1) * d.std(ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
+        _, low, high = t_interval(d)
+        half = (high - low) / 2  # the 95 % half-width (nan for one pair)
         v = self.solver.value
         return {
             "eval/exact_value": v,

@@ -1,10 +1,12 @@
-"""TOST: worked values, both directions of the verdict, and the summary form."""
+"""TOST: worked values, both directions of the verdict, and the summary form; the t-interval of a mean."""
+
+import itertools
 
 import numpy as np
 import pytest
 from scipy import stats
 
-from hybridsa.experiments.equivalence import sem_from_ci, tost
+from hybridsa.experiments.equivalence import sem_from_ci, t_interval, tost
 
 
 def test_tost_worked_by_hand():
@@ -45,3 +47,25 @@ def test_sem_from_ci_round_trip_and_bad_input():
         tost(mean=0.0, sem=1.0, n=10, margin=0.0)
     with pytest.raises(ValueError):
         tost(mean=0.0, n=10, margin=1.0)
+
+
+def test_t_interval_matches_scipy_and_is_nan_for_one_value():
+    x = np.array([2.0, 3.5, 1.25, 4.0, 2.75, 3.0, 0.5])
+    for level in (0.95, 0.9, 0.99):
+        mean, low, high = t_interval(x, level)
+        want = stats.t.interval(level, len(x) - 1, loc=x.mean(), scale=stats.sem(x))
+        assert mean == pytest.approx(2.428571428571428, abs=1e-12)
+        assert low == pytest.approx(want[0], abs=1e-12) and high == pytest.approx(want[1], abs=1e-12)
+        assert low < mean < high
+    assert t_interval(x.tolist()) == t_interval(x)  # a list is a sample too
+    mean, low, high = t_interval([7.0])
+    assert mean == 7.0 and np.isnan(low) and np.isnan(high)
+
+
+def test_t_interval_is_wider_at_a_higher_level_and_narrower_with_more_data():
+    rng = np.random.default_rng(1)
+    x = rng.normal(0.0, 1.0, size=50)
+    widths = [hi - lo for _, lo, hi in (t_interval(x, level) for level in (0.5, 0.9, 0.95, 0.99))]
+    assert all(a < b for a, b in itertools.pairwise(widths)), widths
+    _, lo4, hi4 = t_interval(np.tile(x, 4))  # the same spread, four times the values: under half as wide
+    assert hi4 - lo4 < widths[2] / 2
