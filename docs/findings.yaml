@@ -32,11 +32,14 @@ rule: >-
 # episodes are not in the repository; why). The table's "data" column says which rows rest on transcribed files.
 sources:
   derived:
+    results/ch4/regret_uav_h12/summary.json: >-
+      the run's own summary.json beside its committed episodes (V*: the exact solver's value at the start, which the
+      run computes; the command is in results/ch4/regret_uav_h12/README.md)
     results/ch7/seed_budget_nav/pooled.json: >-
       python benchmarks/chapters/ch7_pooled.py results/ch7/seed_budget_nav --by-theta --json results/ch7/seed_budget_nav/pooled.json,
       from the committed episodes.csv beside it
   transcribed:
-    results/ch4/ch4_findings.json: F1's 2000-run intervals and F5, copied from docs/ch4.md's tables; their runs' episodes were not committed
+    results/ch4/ch4_findings.json: F1's 2000-run intervals, copied from docs/ch4.md's tables; their runs' episodes were not committed
     results/ch4/ch4_uav_fig2_1e4_summary.json: the summary of the 2000-run Fig. 2 run at 10⁴ simulations; its episodes were not committed
     results/ch6/fig3_transcribed.json: Fig. 3a–c's paired intervals, transcribed from the markdown table results/ch6/findings.md that the run printed; its episodes were not committed
     results/ch6/summary.json: the summary of the main Ch.6 run; its episodes were not committed
@@ -167,12 +170,29 @@ rows:
   - id: ch4_regret
     chapter: "4"
     thesis: "POMCP optimality gap (truncated UAV, exact solver)"
-    command: python eval/evaluate.py experiment=regret_uav_h12 hydra.run.dir=RUN
+    command: >-
+      python eval/evaluate.py experiment=guided_vs_pure domain=uav_h12 checkpoint=results/learned/uav_h12_pi_net.pt
+      ... (the command of results/ch4/regret_uav_h12/README.md: pure POMCP at 10 ... 10⁴ simulations with
+      experiment=regret_uav_h12's settings, the exact policy, 500 worlds)
     values:
-      v: {json: results/ch4/ch4_findings.json, key: regret_uav_h12.V_star}
-      r: {json: results/ch4/ch4_findings.json, key: regret_uav_h12.regret}
-    ours: "V* = {v:.2f}; regret of POMCP {r[10]:.1f} at 10 simulations, {r[10000]:.1f} at 10⁴ (50 episodes)"
-    verdict: {label: new, text: "beyond the thesis; every regret interval contains 0"}
+      v: {json: results/ch4/regret_uav_h12/summary.json, list: reference, where: {domain: uav_h12}, field: value}
+      r:
+        concat:
+          - {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: [exact, "pomcp@budget=10"], x: 10}
+          - {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: [exact, "pomcp@budget=30"], x: 30}
+          - {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: [exact, "pomcp@budget=100"], x: 100}
+          - {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: [exact, "pomcp@budget=1000"], x: 1000}
+          - {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: [exact, "pomcp@budget=10000"], x: 10000}
+      above: {count: [r], where: above}
+      below: {count: [r], where: below}
+    ours: >-
+      V* = {v:.2f}; POMCP's regret, the exact policy's return minus POMCP's on the same 500 worlds (paired):
+      {r[10]:+.2f} at 10 simulations, {r[30]:+.2f} at 30, {r[100]:+.2f} at 100, {r[1000]:+.2f} at 10³,
+      {r[10000]:+.2f} at 10⁴
+    verdict:
+      label: new
+      text: "beyond the thesis; the regret's 95 % interval lies above 0 at {above:.0f} of the 5 budgets (POMCP measurably
+        worse than the exact policy) and below 0 at {below:.0f}"
 
   - id: ch5_hp2
     chapter: "5 ([docs](docs/ch5.md))"
@@ -460,27 +480,39 @@ rows:
     command: >-
       python train/train.py domain=DOMAIN hydra.run.dir=TRAIN && python eval/evaluate.py experiment=guided_vs_pure
       domain=DOMAIN checkpoint=TRAIN/checkpoint.pt eval.episodes=500 hydra.run.dir=RUN && python -m
-      hybridsa.experiments.paired RUN GUIDED@budget=100 POMCP@budget=1000 (raw paired episodes not committed)
+      hybridsa.experiments.paired RUN GUIDED@budget=100 POMCP@budget=1000 (Tiger, seq_2x3, the UAV: raw paired
+      episodes not committed); UAV-h12: the command of results/ch4/regret_uav_h12/README.md
     values:
       d: {json: results/learned/guided_vs_pure.json, key: tenth_of_the_simulations}
+      h: {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp@budget=1000"], x: UAV-h12}
+      hc: {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: ["pomcp@budget=100", "pomcp@budget=1000"], x: UAV-h12}
+      hm: {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, headroom: ["pomcp@budget=1000", "pomcp@budget=100"], share: 0.02}
       vt: {json: results/learned/guided_vs_pure.json, key: v_star.tiger}
       vs: {json: results/learned/guided_vs_pure.json, key: v_star.seq_2x3}
       vu: {json: results/learned/guided_vs_pure.json, key: v_star.uav_h12}
     ours: >-
-      paired guided − pure (UAV-h12: 100 vs 1000 simulations, 500 runs): {d:+.3g}. Margins: 2 % of |V*|
-      (|V*|: Tiger {vt.abs:.2f}, seq_2x3 {vs.abs:.3f}, truncated UAV {vu.abs:.2f}, used for both UAVs). On Tiger guided search is
-      better, not equal
+      paired guided − pure, 100 vs 1000 simulations: {d:+.3g} (transcribed; margins 2 % of |V*|: Tiger {vt.abs:.2f},
+      seq_2x3 {vs.abs:.3f}, UAV {vu.abs:.2f}); UAV-h12, re-run on 500 worlds with every episode kept: {h:+.3g},
+      margin 2 % of the headroom (pure at 1000 − pure at 100) = {hm:.3g}, control pure at 100 − pure at 1000
+      {hc:+.3g}. On Tiger guided search is better, not equal
     verdict:
       findings:
         - claim: equal
           points: d
           margin_rel: 0.02
-          margins: {Tiger: vt, seq_2x3: vs, UAV: vu, UAV-h12: vu}
-          label: "TOST"
+          margins: {Tiger: vt, seq_2x3: vs, UAV: vu}
+          label: "TOST, transcribed points"
+        - claim: equal
+          points: h
+          margins: {UAV-h12: hm}
+          control: hc
+          label: "UAV-h12 TOST (margin 2 % of the headroom; control pure at 100)"
       note: >-
         For Tiger, seq_2x3 and the UAV the number of pairs was not recorded, so no TOST can be computed; for the UAV
         and seq_2x3 the 95 % intervals (±{d[UAV].hw:.1f}, ±{d[seq_2x3].hw:.3f}) are wider than the margins (2 % of |V*|), and for any n ≥ 10
-        the 90 % interval a TOST uses is at least 0.8 of that width, so it would fail
+        the 90 % interval a TOST uses is at least 0.8 of that width, so it would fail. On UAV-h12 pure search gains
+        little from 100 to 1000 simulations (the control), so the margin is tight; guided search equals the exact
+        policy on every world there, and its interval is pure search's spread
 
   - id: learned_hundredth
     chapter: "learned ([docs](docs/learned/hundredth_beliefs.md))"
