@@ -40,7 +40,6 @@ sources:
       from the committed episodes.csv beside it
   transcribed:
     results/ch4/ch4_findings.json: F1's 2000-run intervals, copied from docs/ch4.md's tables; their runs' episodes were not committed
-    results/ch4/ch4_uav_fig2_1e4_summary.json: the summary of the 2000-run Fig. 2 run at 10⁴ simulations; its episodes were not committed
     results/ch6/fig3_transcribed.json: Fig. 3a–c's paired intervals, transcribed from the markdown table results/ch6/findings.md that the run printed; its episodes were not committed
     results/ch6/summary.json: the summary of the main Ch.6 run; its episodes were not committed
     results/ch6/budget_check.json: a later run's budget check at n_t = 3, quoted as reported; not re-measured, episodes not committed
@@ -54,17 +53,18 @@ rows:
     thesis: "UAV Fig. 2: SO-SAS uses less petrol than both Feng et al. MDPs"
     command: >-
       python eval/evaluate.py experiment=ch4_uav_fig2 eval.episodes=2000 planner.budget=10000
-      planner.settings.max_depth=12 eval.workers=2 hydra.run.dir=RUN; python benchmarks/chapters/ch4_optimality_bound.py --horizon 20;
+      planner.settings.max_depth=12 eval.interleave=true hydra.run.dir=RUN (results/ch4/uav_fig2_1e4/README.md);
+      python benchmarks/chapters/ch4_optimality_bound.py --horizon 20;
       python benchmarks/chapters/ch4_fig2_gap.py --budgets 1000 10000 100000 300000 1000000 3000000 --episodes 300 300 200 100 50 20;
       python benchmarks/chapters/ch4_fig2_gap.py --n-f N --budgets 100000 --episodes 50 --out benchmarks/results/ch4_fig2_gap_nfN.json
       (N = 1, 3, 5, 7, 10, 13) && python benchmarks/chapters/ch4_fig2_gap_by_nf.py --budget 100000 ...
     values:
       gap: {json: benchmarks/results/ch4_fig2_gap.json, key: saving_points}
       gnf: {json: benchmarks/results/ch4_fig2_gap_by_nf.json, key: points}
-      det: {json: results/ch4/ch4_findings.json, key: fig2_1e4.vs_det}
-      stoch: {json: results/ch4/ch4_findings.json, key: fig2_1e4.vs_stoch}
-      so3: {json: results/ch4/ch4_uav_fig2_1e4_summary.json, list: rows, where: {planner: sosas_pomcp, setting: {n_f_d: 3}}, field: mean}
-      det3: {json: results/ch4/ch4_uav_fig2_1e4_summary.json, list: rows, where: {planner: det_human_mdp, setting: {n_f_d: 3}}, field: mean}
+      det: {episodes: results/ch4/uav_fig2_1e4/episodes.csv.gz, paired: [sosas_pomcp, det_human_mdp], by: n_f_d}
+      stoch: {episodes: results/ch4/uav_fig2_1e4/episodes.csv.gz, paired: [sosas_pomcp, stoch_human_mdp], by: n_f_d}
+      so3: {episodes: results/ch4/uav_fig2_1e4/episodes.csv.gz, mean: sosas_pomcp@n_f_d=3}
+      det3: {episodes: results/ch4/uav_fig2_1e4/episodes.csv.gz, mean: det_human_mdp@n_f_d=3}
       b1: {json: benchmarks/results/ch4_optimality_bound.json, where: {n_f: 1}, field: max_saving_vs_det}
       b2: {json: benchmarks/results/ch4_optimality_bound.json, where: {n_f: 2}, field: max_saving_vs_det}
     ours: >-

@@ -52,13 +52,13 @@ def _copy_sources(tmp_path: Path) -> Path:
 def test_a_changed_number_in_a_summary_file_changes_the_table(tmp_path):
     root = _copy_sources(tmp_path)
     before = render(root)
-    path = root / "results/ch4/ch4_uav_fig2_1e4_summary.json"
+    path = root / "results/ch6/summary.json"
     data = json.loads(path.read_text())
-    row = next(r for r in data["rows"] if r["planner"] == "sosas_pomcp" and r["setting"]["n_f_d"] == 3)
+    row = next(r for r in data["rows"] if r["planner"] == "cont_momdp_nt" and r["setting"]["n_t"] == 3)
     row["mean"] = -199.99
     path.write_text(json.dumps(data))
     after = render(root)
-    assert after != before and "−200.0 vs −235.7" in after
+    assert after != before and "the correct model scores −200.0" in after
 
 
 def test_a_changed_interval_flips_the_verdict(tmp_path):
