@@ -39,7 +39,6 @@ sources:
       python benchmarks/chapters/ch7_pooled.py results/ch7/seed_budget_nav --by-theta --json results/ch7/seed_budget_nav/pooled.json,
       from the committed episodes.csv beside it
   transcribed:
-    results/ch4/ch4_findings.json: F1's 2000-run intervals, copied from docs/ch4.md's tables; their runs' episodes were not committed
     results/ch6/fig3_transcribed.json: Fig. 3a–c's paired intervals, transcribed from the markdown table results/ch6/findings.md that the run printed; its episodes were not committed
     results/ch6/summary.json: the summary of the main Ch.6 run; its episodes were not committed
     results/ch6/budget_check.json: a later run's budget check at n_t = 3, quoted as reported; not re-measured, episodes not committed
@@ -91,22 +90,21 @@ rows:
     chapter: "4"
     thesis: "UAV Fig. 3: with n_f^m = 7 the deterministic MDP is much worse than SO-SAS when n_f^d < 7"
     command: >-
-      python eval/evaluate.py experiment=ch4_uav_fig3 'experiment.sweep={domain.factory.n_f_d:[1,2,3],domain.factory.n_f_m:[7]}'
-      hydra.run.dir=RUN && python -m hybridsa.experiments.paired RUN sosas_pomcp@n_f_m=7 det_human_mdp@n_f_m=7 --x n_f_d
-      (and n_f_d 4, 5, 6); at 30×: the command in results/ch4/uav_fig3_3e4/README.md
+      python eval/evaluate.py experiment=ch4_uav_fig3 eval.interleave=true hydra.run.dir=RUN && python -m
+      hybridsa.experiments.paired RUN sosas_pomcp@n_f_m=7 det_human_mdp@n_f_m=7 --x n_f_d (results/ch4/uav_fig3/README.md);
+      at 30×: the command in results/ch4/uav_fig3_3e4/README.md
     values:
-      f3:
-        concat:
-          - {episodes: results/ch4/uav_fig3_nfd123/episodes.csv, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
-          - {episodes: results/ch4/uav_fig3_nfd456/episodes.csv, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
-      d7: {episodes: results/ch4/uav_fig3_nfd123/episodes.csv, mean: det_human_mdp@n_f_d=1}
-      s7: {episodes: results/ch4/uav_fig3_nfd123/episodes.csv, mean: sosas_pomcp@n_f_d=1}
-      sc: {json: results/ch4/ch4_findings.json, key: fig3.n_f_d_1.sosas_correct_petrol}
+      f3: {episodes: results/ch4/uav_fig3/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d, x_in: [1, 2, 3, 4, 5, 6]}
+      f3all: {episodes: results/ch4/uav_fig3/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
+      d7: {episodes: results/ch4/uav_fig3/episodes.csv.gz, mean: "det_human_mdp@n_f_d=1,n_f_m=7"}
+      s7: {episodes: results/ch4/uav_fig3/episodes.csv.gz, mean: "sosas_pomcp@n_f_d=1,n_f_m=7"}
+      sc: {episodes: results/ch4/uav_fig3/episodes.csv.gz, mean: "sosas_pomcp@n_f_d=1,n_f_m=same"}
       f30: {episodes: results/ch4/uav_fig3_3e4/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d, x_in: [1, 2, 3, 4, 5, 6]}
       f30all: {episodes: results/ch4/uav_fig3_3e4/episodes.csv.gz, paired: [sosas_pomcp@n_f_m=7, det_human_mdp@n_f_m=7], by: n_f_d}
     ours: >-
       200 paired runs per point, 10³ simulations; petrol saved by SO-SAS(7) over det(7), by n_f^d: {f3:+.1f}.
-      At n_f^d = 1: det(7) {d7:.1f}, SO-SAS(7) {s7:.1f}, SO-SAS with the correct model −{sc:.1f}.
+      At n_f^d = 1 (returns = −petrol): det(7) {d7:.1f}, SO-SAS(7) {s7:.1f}, SO-SAS with the correct model {sc:.1f}.
+      Above 7: n_f^d = 8 {f3all[8]}, 10 {f3all[10]}, 12 {f3all[12]}, 13 {f3all[13]}.
       Re-run at 3×10⁴ simulations (30×, compiled, 200 paired runs): {f30:+.1f}; above 7: n_f^d = 8 {f30all[8]},
       13 {f30all[13]}
     verdict:
