@@ -39,9 +39,6 @@ sources:
       python benchmarks/chapters/ch7_pooled.py results/ch7/seed_budget_nav --by-theta --json results/ch7/seed_budget_nav/pooled.json,
       from the committed episodes.csv beside it
   transcribed:
-    results/ch6/fig3_transcribed.json: Fig. 3a–c's paired intervals, transcribed from the markdown table results/ch6/findings.md that the run printed; its episodes were not committed
-    results/ch6/summary.json: the summary of the main Ch.6 run; its episodes were not committed
-    results/ch6/budget_check.json: a later run's budget check at n_t = 3, quoted as reported; not re-measured, episodes not committed
     results/ch7/ch7_findings.json: F12's three regimes and F13, copied from docs/ch7.md's tables; their runs' episodes were not committed
     results/learned/guided_vs_pure.json: F14's and F16's paired differences as reported; episodes not kept, n not recorded for Tiger, seq_2x3 and the UAV
     results/learned/hundredth/points.json: collected from results/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
@@ -347,30 +344,30 @@ rows:
     chapter: "6 ([docs](docs/ch6.md))"
     thesis: "Fig. 3a–c: six comparisons of cont-MOMDP (n_m = n_t, 2, 9) and BA-MOMDP"
     command: >-
-      python eval/evaluate.py experiment=ch6_uav eval.episodes=250 planner.budget=500 eval.workers=2 hydra.run.dir=RUN
-      && python eval/ch6_figures.py RUN
+      python eval/evaluate.py experiment=ch6_uav eval.episodes=250 planner.budget=500 eval.interleave=true
+      hydra.run.dir=RUN && python eval/ch6_figures.py RUN (results/ch6/main/README.md)
     values:
-      a1: {json: results/ch6/fig3_transcribed.json, key: claims.a_low}
-      a2: {json: results/ch6/fig3_transcribed.json, key: claims.a_higher}
-      b1: {json: results/ch6/fig3_transcribed.json, key: claims.b_low}
-      b2: {json: results/ch6/fig3_transcribed.json, key: claims.b_higher}
-      c1: {json: results/ch6/fig3_transcribed.json, key: claims.c_low}
-      c2: {json: results/ch6/fig3_transcribed.json, key: claims.c_higher}
-      scale: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_n2, setting: {n_t: 5}}, field: mean}
-      nt3: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: mean}
-      nt3lo: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: ci95_low}
-      nt3hi: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_nt, setting: {n_t: 3}}, field: ci95_high}
-      n23: {json: results/ch6/summary.json, list: rows, where: {planner: cont_momdp_n2, setting: {n_t: 3}}, field: mean}
+      a1: {episodes: results/ch6/main/episodes.csv.gz, paired: [cont_momdp_nt, ba_momdp], by: n_t, x_in: [2, 3]}
+      a2: {episodes: results/ch6/main/episodes.csv.gz, paired: [cont_momdp_nt, ba_momdp], by: n_t, x_in: [6, 7, 8, 9]}
+      b1: {episodes: results/ch6/main/episodes.csv.gz, paired: [cont_momdp_n2, ba_momdp], by: n_t, x_in: [2, 3]}
+      b2: {episodes: results/ch6/main/episodes.csv.gz, paired: [ba_momdp, cont_momdp_n2], by: n_t, x_in: [4, 5, 6, 7, 8, 9]}
+      c1: {episodes: results/ch6/main/episodes.csv.gz, paired: [ba_momdp, cont_momdp_n9], by: n_t, x_in: [2, 3, 4]}
+      c2: {episodes: results/ch6/main/episodes.csv.gz, paired: [ba_momdp, cont_momdp_n9], by: n_t, x_in: [6, 7, 8, 9]}
+      ctl: {episodes: results/ch6/main/episodes.csv.gz, paired: [cont_momdp_n2, cont_momdp_nt], by: n_t, x_in: [6, 7, 8, 9]}
+      m6: {episodes: results/ch6/main/episodes.csv.gz, headroom: ["cont_momdp_nt@n_t=6", "cont_momdp_n2@n_t=6"], share: 0.02}
+      m7: {episodes: results/ch6/main/episodes.csv.gz, headroom: ["cont_momdp_nt@n_t=7", "cont_momdp_n2@n_t=7"], share: 0.02}
+      m8: {episodes: results/ch6/main/episodes.csv.gz, headroom: ["cont_momdp_nt@n_t=8", "cont_momdp_n2@n_t=8"], share: 0.02}
+      m9: {episodes: results/ch6/main/episodes.csv.gz, headroom: ["cont_momdp_nt@n_t=9", "cont_momdp_n2@n_t=9"], share: 0.02}
+      d3: {episodes: results/ch6/main/episodes.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: n_t, x_in: [3]}
       bc: {episodes: results/ch6/budget_curve/episodes_a.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
       bc2: {episodes: results/ch6/budget_curve/episodes_b.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
       bc3: {episodes: results/ch6/budget_curve/episodes_c.csv.gz, paired: [cont_momdp_nt, cont_momdp_n2], by: budget}
-      k500: {json: results/ch6/budget_check.json, key: trials_500.mean}
-      k5000: {json: results/ch6/budget_check.json, key: trials_5000.mean}
+      k: {episodes: results/ch6/budget_check/episodes.csv.gz, paired: ["cont_momdp_nt@budget=5000", "cont_momdp_nt@budget=500"], x: "n_t = 3"}
     ours: >-
       250 paired runs per point, 500 trials (thesis 200,000); paired A − B by n_t: (a) low n_t {a1:.1f}; higher n_t
-      {a2:.1f}. (b) n_t = 2, 3 {b1:.1f}; n_t > 3 {b2:.1f}. (c) n_t < 5 {c1:.1f}; n_t > 5 {c2:.1f}. At n_t = 3 the correct model scores {nt3:.1f}
-      [{nt3lo:.1f}, {nt3hi:.1f}], below n_m = 2 ({n23:.1f}), not separated; a later run at 10× the trials changed
-      nothing ({k500:.1f} at 500, {k5000:.1f} at 5000, 150 runs). Budget curve at n_t = 3 on the compiled engine, paired
+      {a2:.1f}. (b) n_t = 2, 3 {b1:.1f}; n_t > 3 {b2:.1f}. (c) n_t < 5 {c1:.1f}; n_t > 5 {c2:.1f}. At n_t = 3 the
+      correct model against n_m = 2: {d3:.1f}, not separated; ten times the trials at n_t = 3 (150 paired runs, 5000 −
+      500) {k:.1f}. Budget curve at n_t = 3 on the compiled engine, paired
       (n_m = n_t) − (n_m = 2): {bc[500]} at 500, {bc[2000]} at 2,000, {bc[5000]} at 5,000, {bc[20000]} at 2×10⁴,
       {bc[50000]} at 5×10⁴ trials (200 runs each), and {bc2[200000]} at the thesis's 2×10⁵ (100 runs): the point
       estimate favours the correct model at every budget but 5×10⁴, separated at 2,000, 5,000 and 2×10⁵ only, with
@@ -379,12 +376,23 @@ rows:
     verdict:
       findings:
         - {claim: better, points: a1, label: "(a) low"}
-        - {claim: equal, points: a2, margin: scale, margin_rel: 0.02, label: "(a) similar"}
+        - claim: equal
+          points: a2
+          margins: {"6": m6, "7": m7, "8": m8, "9": m9}
+          control: ctl
+          label: "(a) similar (margin 2 % of the headroom; control n_m = 2 against n_m = n_t)"
         - {claim: better, points: b1, label: "(b) low"}
         - {claim: better, points: b2, label: "(b) n_t > 3"}
         - {claim: better, points: c1, label: "(c) n_t < 5"}
-        - {claim: equal, points: c2, margin: scale, margin_rel: 0.02, label: "(c) similar"}
-      note: "Equality margin: 2 % of the {scale.abs:.0f} petrol of the n_m = 2 mission"
+        - claim: equal
+          points: c2
+          margins: {"6": m6, "7": m7, "8": m8, "9": m9}
+          control: ctl
+          label: "(c) similar (margin 2 % of the headroom; control n_m = 2 against n_m = n_t)"
+      note: >-
+        Equality margin at each n_t: 2 % of the headroom there, the value of knowing the drift (cont-MOMDP with
+        n_m = n_t minus n_m = 2, whose policy retires the human after one task): {m6:.2f}, {m7:.2f}, {m8:.2f} and
+        {m9:.2f} petrol at n_t = 6 … 9; the control, n_m = 2 against n_m = n_t, must fail it: {ctl:.1f}
 
   - id: ch7_seq
     chapter: "7 ([docs](docs/ch7.md))"

@@ -1,8 +1,7 @@
-"""Seed Ch.6 Fig. 3a-c and the findings table from a ``ch6_uav`` run: ``python eval/ch6_figures.py RUN_DIR``.
+"""Thesis Ch.6 Fig. 3a-c and the paired table from a ``ch6_uav`` run: ``python eval/ch6_figures.py RUN_DIR``.
 
-Writes RUN_DIR/ch6_uav_fig3{a,b,c}.png (from summary.json) and RUN_DIR/findings.md (paired on
-seeds, from episodes.csv).  ``python eval/ch6_figures.py --rejudge FINDINGS_MD`` re-applies the
-verdict rule to a committed findings.md from its own intervals (the episodes were not kept).
+Writes RUN_DIR/ch6_uav_fig3{a,b,c}.png (from summary.json) and RUN_DIR/findings.md (paired on seeds, from
+episodes.csv). The verdicts are the README's F10 row, computed from the committed episodes.
 """
 
 from __future__ import annotations
@@ -11,18 +10,13 @@ import json
 import sys
 from pathlib import Path
 
-from ch6_panels import draw_panels, findings, findings_markdown, rejudge_markdown  # eval/ch6_panels.py
+from ch6_panels import draw_panels, findings, findings_markdown  # eval/ch6_panels.py
 
 from hybridsa.experiments.results import EpisodesFile
 
 
 def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
-    if len(argv) == 2 and argv[0] == "--rejudge":
-        path = Path(argv[1])
-        path.write_text(findings_markdown(rejudge_markdown(path.read_text())))
-        print(path.read_text())
-        return
     if len(argv) != 1:
         raise SystemExit(__doc__)
     run_dir = Path(argv[0])

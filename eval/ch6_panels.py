@@ -1,4 +1,4 @@
-"""Seed Ch.6 Fig. 3a-c and the check of its findings, from an eval run of ``experiment=ch6_uav``.
+"""Thesis Ch.6 Fig. 3a-c and the paired table of its findings, from an eval run of ``experiment=ch6_uav``.
 
 Each panel compares one cont-MOMDP policy with the BA-MOMDP against the world's ``n_t``:
 (a) ``n_m = n_t``, (b) ``n_m = 2``, (c) ``n_m = 9``; points are mean returns with 95% intervals
@@ -99,37 +99,9 @@ def paired_differences(rows: list[dict], a: str, b: str) -> dict[float, tuple[fl
     return out
 
 
-# The equivalence margin of the "perform similarly" claims: 2 % of the 363.1 petrol the n_m = 2 policy scores
-# (results/ch6/summary.json, n_t = 5), a difference nobody would call a different mission.  Fixed in petrol so it
-# does not move with the data it judges.
-EQUIVALENCE_MARGIN = 7.26
-
-
-def judge(
-    relation: str, lo: float, hi: float, mean: float, n: int | None = None, margin: float = EQUIVALENCE_MARGIN
-) -> str:
-    """Verdict of one point (README rule).
-
-    ``'>'``: reproduced if the 95 % interval is above 0.  ``'~'``: reproduced only if a TOST equivalence
-    test with ``±margin`` passes (needs ``n`` pairs; an interval that contains 0 is not enough); not
-    reproduced if the interval excludes 0; otherwise "not shown".
-    """
-    if relation == ">":
-        if lo > 0:
-            return "reproduced"
-        return "same sign, not significant" if mean > 0 else "not reproduced"
-    if lo > 0 or hi < 0:
-        return "not reproduced"
-    if n is None or n < 2:
-        return "not shown"
-    from hybridsa.experiments.equivalence import sem_from_ci, tost
-
-    ok = tost(mean=mean, sem=sem_from_ci(lo, hi, n), n=n, margin=margin).equivalent
-    return "reproduced" if ok else f"not shown (TOST ±{margin:g} fails)"
-
-
 def findings(rows: list[dict]) -> list[dict]:
-    """Each seed claim at each of its n_t: the paired difference A - B and the verdict."""
+    """Each thesis claim at each of its n_t: the paired difference A - B (no verdict: the README's F10 row judges
+    these from the committed episodes, with the margins and controls of docs/findings.yaml)."""
     out = []
     for panel, a, b, rel, nts, words in CLAIMS:
         diffs = paired_differences(rows, a, b)
@@ -137,75 +109,16 @@ def findings(rows: list[dict]) -> list[dict]:
         for nt in nts:
             if float(nt) in diffs:
                 m, lo, hi, n = diffs[float(nt)]
-                points.append({"n_t": nt, "diff": m, "ci95": (lo, hi), "pairs": n, "verdict": judge(rel, lo, hi, m, n)})
-        ok = sum(p["verdict"] == "reproduced" for p in points)
-        out.append(
-            {
-                "panel": panel,
-                "a": a,
-                "b": b,
-                "relation": rel,
-                "claim": words,
-                "points": points,
-                "reproduced_points": ok,
-                "verdict": _claim_verdict(points),
-            }
-        )
-    return out
-
-
-def _claim_verdict(points: list[dict]) -> str:
-    """All points reproduced; some; none and one contradicted; else not shown (the README rule)."""
-    ok = sum(p["verdict"] == "reproduced" for p in points)
-    if points and ok == len(points):
-        return "reproduced"
-    if ok:
-        return "partly reproduced"
-    return "not reproduced" if any(p["verdict"] == "not reproduced" for p in points) else "not shown"
-
-
-def rejudge_markdown(text: str) -> list[dict]:
-    """Re-judge a committed ``findings.md`` from its own intervals (for when the episodes are not kept).
-
-    Args:
-        text: a table written by :func:`findings_markdown`.
-
-    Returns:
-        The :func:`findings` structure, every point judged again by :func:`judge`.
-    """
-    import re
-
-    num = r"[+\-]?\d+(?:\.\d+)?"
-    cell = re.compile(rf"^({num}) \[({num}), ({num})\]$")
-    by_claim: dict = {}
-    for line in text.splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) != 6 or not (m := cell.match(cells[3])):
-            continue
-        panel, claim, nt, pairs = cells[0], cells[1], int(cells[2]), int(cells[4])
-        words, a, b, rel = re.match(r"^(.*) \(A = (\S+), B = (\S+), A (>|≈) B\)$", claim).groups()
-        rel = ">" if rel == ">" else "~"
-        mean, lo, hi = (float(x) for x in m.groups())
-        f = by_claim.setdefault(
-            (panel, words), {"panel": panel, "a": a, "b": b, "relation": rel, "claim": words, "points": []}
-        )
-        f["points"].append(
-            {"n_t": nt, "diff": mean, "ci95": (lo, hi), "pairs": pairs, "verdict": judge(rel, lo, hi, mean, pairs)}
-        )
-    out = []
-    for f in by_claim.values():
-        ok = sum(p["verdict"] == "reproduced" for p in f["points"])
-        f["reproduced_points"] = ok
-        f["verdict"] = _claim_verdict(f["points"])
-        out.append(f)
+                points.append({"n_t": nt, "diff": m, "ci95": (lo, hi), "pairs": n})
+        out.append({"panel": panel, "a": a, "b": b, "relation": rel, "claim": words, "points": points})
     return out
 
 
 def findings_markdown(found: list[dict]) -> str:
-    """A Markdown table of :func:`findings` (one line per claim and n_t)."""
+    """A Markdown table of :func:`findings` (one line per claim and n_t): an output to read, never a source."""
     lines = [
-        "| panel | seed claim | n_t | A − B (paired mean, 95% CI) | pairs | verdict |",
-        "| --- | --- | --- | --- | --- | --- |",
+        "| panel | thesis claim | n_t | A − B (paired mean, 95% CI) | pairs |",
+        "| --- | --- | --- | --- | --- |",
     ]
     for f in found:
         rel = "A > B" if f["relation"] == ">" else "A ≈ B"
@@ -213,11 +126,7 @@ def findings_markdown(found: list[dict]) -> str:
             lo, hi = p["ci95"]
             lines.append(
                 f"| {f['panel']} | {f['claim']} (A = {f['a']}, B = {f['b']}, {rel}) | {p['n_t']} | "
-                f"{p['diff']:+.1f} [{lo:+.1f}, {hi:+.1f}] | {p['pairs']} | {p['verdict']} |"
+                f"{p['diff']:+.1f} [{lo:+.1f}, {hi:+.1f}] | {p['pairs']} |"
             )
-    lines.append("")
-    for f in found:
-        lines.append(
-            f"- ({f['panel']}) {f['claim']}: **{f['verdict']}** ({f['reproduced_points']}/{len(f['points'])} points)"
-        )
+    lines += ["", "Verdicts: the README's findings row F10 (docs/findings.yaml), from the same episodes."]
     return "\n".join(lines) + "\n"

@@ -52,13 +52,13 @@ def _copy_sources(tmp_path: Path) -> Path:
 def test_a_changed_number_in_a_summary_file_changes_the_table(tmp_path):
     root = _copy_sources(tmp_path)
     before = render(root)
-    path = root / "results/ch6/summary.json"
+    path = root / "results/ch7/seed_budget_nav/pooled.json"
     data = json.loads(path.read_text())
-    row = next(r for r in data["rows"] if r["planner"] == "cont_momdp_nt" and r["setting"]["n_t"] == 3)
-    row["mean"] = -199.99
+    row = next(r for r in data["pooled"] if r["planner"] == "bidding")
+    row["mean"] = -99.99
     path.write_text(json.dumps(data))
     after = render(root)
-    assert after != before and "the correct model scores −200.0" in after
+    assert after != before and "bidding −100.0 vs Dahiya" in after
 
 
 def test_a_changed_interval_flips_the_verdict(tmp_path):
@@ -74,13 +74,14 @@ def test_a_changed_interval_flips_the_verdict(tmp_path):
 
 def test_a_changed_record_changes_the_table_and_a_markdown_table_is_no_source(tmp_path):
     root = _copy_sources(tmp_path)
-    path = root / "results/ch6/fig3_transcribed.json"
+    path = root / "results/learned/guided_vs_pure.json"
     data = json.loads(path.read_text())
-    data["claims"]["a_low"][0].update(mean=1.0, lo=-5.0, hi=7.0)
+    seq = next(p for p in data["equal_wall_time"] if p["x"].startswith("seq_2x3"))
+    seq.update(mean=0.001, lo=-0.02, hi=0.022)
     path.write_text(json.dumps(data))
-    assert "(a) low: 1/2 yes" in render(root)  # n_t = 2 no longer separated
+    assert "domains: 2/4 yes" in render(ROOT) and "domains: 1/4 yes" in render(root)  # seq_2x3 no longer separated
     with pytest.raises(ValueError, match="not a source"):
-        findings.Sources(root).value({"md": "results/ch6/findings.md", "where": {0: "a"}, "interval": 3})
+        findings.Sources(root).value({"md": "results/ch6/main/findings.md", "where": {0: "a"}, "interval": 3})
 
 
 def test_point_and_combination_rule():
@@ -125,7 +126,7 @@ def test_check_cli_fails_on_a_stale_readme(tmp_path, capsys):
 def test_bad_specs_are_refused(tmp_path):
     src = findings.Sources(ROOT)
     with pytest.raises(KeyError):
-        src.value({"json": "results/ch6/summary.json", "list": "rows", "where": {"planner": "nope"}, "field": "mean"})
+        src.value({"json": "results/ch6/main/summary.json", "list": "rows", "where": {"planner": "nope"}, "field": "mean"})
     with pytest.raises(ValueError):
         src.value({"csv": "x"})
     with pytest.raises(ValueError):
