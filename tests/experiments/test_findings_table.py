@@ -126,7 +126,9 @@ def test_check_cli_fails_on_a_stale_readme(tmp_path, capsys):
 def test_bad_specs_are_refused(tmp_path):
     src = findings.Sources(ROOT)
     with pytest.raises(KeyError):
-        src.value({"json": "results/ch6/main/summary.json", "list": "rows", "where": {"planner": "nope"}, "field": "mean"})
+        src.value(
+            {"json": "results/ch6/main/summary.json", "list": "rows", "where": {"planner": "nope"}, "field": "mean"}
+        )
     with pytest.raises(ValueError):
         src.value({"csv": "x"})
     with pytest.raises(ValueError):
