@@ -5,6 +5,8 @@
 #   python eval/evaluate.py experiment=scoreboard_tag eval.workers=2 hydra.run.dir=RUN
 #   (scoreboard_tiger60, scoreboard_rocksample_7_8, scoreboard_rocksample_11_11 likewise)
 #   python -m hybridsa.experiments.published_table --write      # the table, from RUN's episodes once committed
+# The equal-time rows depend on the machine's load: run them on a quiet machine, as a run of their own if need be
+# (results/standard_problems/scoreboard/<domain>/episodes_time.csv.gz; the table reads every episodes*.csv.gz there).
 # POMCP here is the engine's plain form (exact categorical belief, root sampling, UCB1, tree reuse, sequential
 # random rollouts), not the published one with knowledge levels: that is experiment=standard_published.
 defaults:

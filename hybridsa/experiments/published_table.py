@@ -144,20 +144,23 @@ def _from_summaries(root: Path, domain: str) -> dict:
 
 def _from_episodes(root: Path, domain: str) -> dict | None:
     """``{(planner, budget): {n, mean, lo, hi, sims}}`` from ``experiment=scoreboard_<domain>``'s committed episodes
-    (results/standard_problems/scoreboard/<domain>/episodes.csv.gz), or None when that run is not committed. A
+    (every ``episodes*.csv.gz`` of results/standard_problems/scoreboard/<domain>/: the simulation-budget rows and
+    the equal-time rows may be separate runs, the latter on a quiet machine), or None when none is committed. A
     ``ppo_<domain>`` row reads as ``ppo``."""
     from hybridsa.experiments.findings import Sources
 
-    path = f"{SCOREBOARD_RUNS}/{domain}/episodes.csv.gz"
-    if not (root / path).is_file():
+    folder = root / SCOREBOARD_RUNS / domain
+    paths = sorted(folder.glob("episodes*.csv.gz")) if folder.is_dir() else []
+    if not paths:
         return None
-    rows = Sources(root).episode_rows(path)
-    arms = {(r["planner"], json.loads(r["setting"]).get("budget")) for r in rows}
     out = {}
-    for planner, budget in sorted(arms, key=str):
-        arm = planner if budget is None else f"{planner}@budget={budget}"
-        name = "ppo" if planner.startswith("ppo_") else planner
-        out[(name, budget)] = arm_stats(rows, arm)
+    for path in paths:
+        rows = Sources(root).episode_rows(str(path.relative_to(root)))
+        arms = {(r["planner"], json.loads(r["setting"]).get("budget")) for r in rows}
+        for planner, budget in sorted(arms, key=str):
+            arm = planner if budget is None else f"{planner}@budget={budget}"
+            name = "ppo" if planner.startswith("ppo_") else planner
+            out[(name, budget)] = arm_stats(rows, arm)
     return out
 
 

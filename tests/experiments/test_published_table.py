@@ -71,13 +71,14 @@ def test_a_committed_scoreboard_run_replaces_the_summaries(tmp_path):
     folder.mkdir(parents=True)
     stale = [{"planner": "POMCP (compiled)", "budget": 100, "mean": -99.0, "ci95": [-100, -98]}]
     (folder / "scoreboard_tag_pomcp.json").write_text(json.dumps({"domain": "tag", "rows": stale}))
-    rows = []
+    rows, timed = [], []  # the equal-time rows in a second run's file (run on a quiet machine)
     for seed in range(4):
         rows += [("pomcp", {"budget": b}, seed, -b / 100 - seed, b) for b in (100, 1000)]
-        rows += [("pomcp_time", {"budget": 0.05}, seed, -5.0 - seed, 3000.0)]
-        rows += [("pomcp_python_time", {"budget": 0.05}, seed, -7.0 - seed, 150.0)]
+        timed += [("pomcp_time", {"budget": 0.05}, seed, -5.0 - seed, 3000.0)]
+        timed += [("pomcp_python_time", {"budget": 0.05}, seed, -7.0 - seed, 150.0)]
         rows += [("ppo_tag", {}, seed, -20.0 + seed, 0.0), ("random", {}, seed, -50.0, 0.0)]
     _episodes_gz(folder / "scoreboard/tag/episodes.csv.gz", rows)
+    _episodes_gz(folder / "scoreboard/tag/episodes_time.csv.gz", timed)
     out = pt.render_scoreboard(tmp_path)
     row = next(line for line in out.splitlines() if line.startswith("| Tag |"))
     # seeds 0-3: pomcp@100 mean -2.5, @1000 -11.5; ppo -18.5 with its t-interval (sd 1.29, t(3) 3.18: ±2.05)
