@@ -123,6 +123,8 @@ _SUMMARY_NAMES = {
     "random": "random",
 }
 _TIMED_NAMES = {"POMCP (compiled)": "pomcp_time", "POMCP (python)": "pomcp_python_time"}
+#: the planners the scoreboard's cells show
+_SHOWN_IN_CELLS = ("pomcp", "pomcp_time", "pomcp_python_time", "pomcp_guided", "ppo", "exact", "random")
 
 
 def _from_summaries(root: Path, domain: str) -> dict:
@@ -204,12 +206,13 @@ def render_scoreboard(root: Path = REPO_ROOT) -> str:
         ),
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
-    from_summaries = []
+    from_summaries = []  # problems with a cell from the older summaries: a row the harness has not re-run yet
     for problem, (domain, folder, published) in SCOREBOARD.items():
-        got = _from_episodes(root, domain)
-        if got is None:
-            got = _from_summaries(root, domain)
-            from_summaries += [problem] if got else []
+        older, got = _from_summaries(root, domain), _from_episodes(root, domain) or {}
+        shown = _SHOWN_IN_CELLS
+        if any(k in older and k not in got for k in older if k[0] in shown):
+            from_summaries.append(problem)
+        got = {**{k: v for k, v in older.items() if k[0] in shown}, **got}
         one_s = row_of(root, folder) if folder else None
         cells = [
             _means(got, "pomcp", (100, 1000, 10000)),
@@ -226,7 +229,8 @@ def render_scoreboard(root: Path = REPO_ROOT) -> str:
         ""
         if not from_summaries
         else (
-            f" Rows of {', '.join(from_summaries)}: the scoreboard runner's older summaries "
+            f" Cells of {', '.join(from_summaries)} that the harness has not re-run yet (the equal-time column, which "
+            "waits for a quiet machine, and any row without episodes): the scoreboard runner's older summaries "
             "`results/standard_problems/scoreboard_<domain>_<group>.json` (each row's mean and interval; their "
             "episodes were not kept; every row: `python -m hybridsa.experiments.scoreboard --table`)."
         )

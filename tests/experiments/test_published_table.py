@@ -85,3 +85,20 @@ def test_a_committed_scoreboard_run_replaces_the_summaries(tmp_path):
     assert row.startswith("| Tag | -2.5 / -11.5 / - | 0.05 s: -6.5 (3,000 sims) vs -8.5 (150 sims) | - | - |")
     assert "| -18.5 [-20.6, -16.4] | - | -50.0 [-50.0, -50.0] |" in row  # a constant sample: zero width
     assert "older summaries" not in out  # the stale summary of Tag is not read once episodes are committed
+
+
+def test_a_cell_the_harness_has_not_rerun_comes_from_the_summaries_and_says_so(tmp_path):
+    folder = tmp_path / "results/standard_problems"
+    folder.mkdir(parents=True)
+    timed = [
+        {"planner": p, "budget": 0.05, "mean": m, "ci95": [m - 1, m + 1], "sims_per_decision": n}
+        for p, m, n in (("POMCP (compiled)", -16.0, 7000), ("POMCP (python)", -14.0, 400))
+    ]
+    (folder / "scoreboard_tag_time.json").write_text(json.dumps({"domain": "tag", "rows": timed}))
+    _episodes_gz(
+        folder / "scoreboard/tag/episodes.csv.gz", [("pomcp", {"budget": 100}, s, -15.0 - s, 100) for s in range(3)]
+    )
+    out = pt.render_scoreboard(tmp_path)
+    row = next(line for line in out.splitlines() if line.startswith("| Tag |"))
+    assert row.startswith("| Tag | -16.0 / - / - | 0.05 s: -16.0 (7,000 sims) vs -14.0 (400 sims) |")
+    assert "Cells of Tag that the harness has not re-run yet" in out
