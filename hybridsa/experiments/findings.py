@@ -33,6 +33,7 @@ Value specs (``values:`` of a row), all paths relative to the repository root:
   B's planner name
   (``bamcp_g_thesis_M*``) gives one point per matching planner, x = what the ``*`` stands for (a number where it
   is one);
+  ``scale: C`` multiplies the difference and its interval by C (``0.25``: per robot of a 4-robot episode's total);
 * ``{episodes: PATH, mean: A, column: COL}``: arm A's mean of column COL (default ``return``; ``failed`` counts as
   0/1, so its mean is the failure rate);
 * ``{count: [NAME, ...], where: all|above|below}``: the number of points of other values of the row (all of them,
@@ -224,6 +225,11 @@ class Sources:
                 pts.sort(key=lambda p: p["x"])
             if "by" not in spec:
                 pts[0]["x"] = spec.get("x", "all")
+            if "scale" in spec:  # a per-unit difference (per robot: the episode's total over its robots)
+                c = float(spec["scale"])
+                if c <= 0:
+                    raise ValueError(f"{spec['episodes']}: scale must be > 0 (it keeps lo below hi), got {c}")
+                pts = [p | {"mean": c * p["mean"], "lo": c * p["lo"], "hi": c * p["hi"]} for p in pts]
             return _as_points(pts)
         if "mean" in spec:
             return Num(float(np.mean(list(arm_returns(rows, spec["mean"], spec.get("column", "return")).values()))))

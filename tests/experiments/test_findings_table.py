@@ -252,3 +252,13 @@ def test_a_note_counts_points_instead_of_stating_a_number():
     assert findings.count_points(values, {"count": ["a", "b"]}) == 3
     assert findings.count_points(values, {"count": ["a", "b"], "where": "above"}) == 1
     assert findings.count_points(values, {"count": ["a", "b"], "where": "below"}) == 1
+
+
+def test_a_scaled_paired_spec_is_the_difference_per_unit():
+    src = findings.Sources(ROOT)
+    spec = {"episodes": "results/ch4/regret_uav_h12/episodes.csv.gz", "paired": ["exact", "pomcp@budget=10"]}
+    (whole,) = src.value(spec)
+    (quarter,) = src.value(spec | {"scale": 0.25})
+    assert (quarter.mean, quarter.lo, quarter.hi) == pytest.approx((whole.mean / 4, whole.lo / 4, whole.hi / 4))
+    with pytest.raises(ValueError, match="scale"):
+        src.value(spec | {"scale": -1})
