@@ -125,7 +125,7 @@ def lower_guide(guide: Guide, lowered) -> tuple:
 
     guide.ensure()
     net, enc = guide.net, guide.encoder
-    width = lowered.num_hidden if enc.summary is None else len(enc.summary)
+    width = enc.belief_size if enc.summary is None else len(enc.summary)  # the X probabilities the kernel builds
     if enc.belief_type != "CategoricalBelief" or width != lowered.num_hidden:
         raise TypeError(
             f"the compiled guide needs a net trained on CategoricalBelief features of width "

@@ -62,3 +62,17 @@ def test_the_kernel_folds_the_summary_into_the_first_layer(perturb):
     v_np, l_np = guide.net(enc(s, b, 7))
     same = abs(v - v_np) < 1e-9 and np.allclose(logits, l_np, rtol=0, atol=1e-9)
     assert same != perturb
+
+
+def test_a_net_of_another_width_is_refused_with_or_without_a_summary():
+    tiger = make_tiger_problem()
+    enc = FeatureEncoder(tiger.model, tiger.prior, FeatureSpec(max_togo=6), tiger.initial_state)
+    guide = Guide(NumpyNet(BeliefNet(enc.size, 3, NetConfig(8, 1, "relu"))), enc)
+    with pytest.raises(TypeError, match="width 8"):  # Tiger's 2 probabilities against RockSample(5,3)'s 8
+        lower_guide(guide, lowered_of(RS.model))
+    m = RS.model
+    enc = FeatureEncoder(m, RS.prior, FeatureSpec(max_togo=20, categorical="summary"), RS.initial_state)
+    guide = Guide(NumpyNet(BeliefNet(enc.size, m.num_actions, NetConfig(8, 1, "relu"))), enc)
+    big = make_rocksample_problem(5, 4, max_steps=20)  # 16 masks: the summary was built for 8
+    with pytest.raises(TypeError, match="width 16"):
+        lower_guide(guide, lowered_of(big.model))
