@@ -195,8 +195,8 @@ def _equal_time(got: dict) -> str:
 
 def render_scoreboard(root: Path = REPO_ROOT) -> str:
     """The scoreboard beside the published values, markers included: per problem, the episodes of its
-    ``experiment=scoreboard_<domain>`` run where committed, else the scoreboard runner's older summaries (mean and
-    interval only), and the 1 s per step episodes above."""
+    ``experiment=scoreboard_<domain>`` runs, with the cells they lack filled from the scoreboard runner's older
+    summaries (mean and interval only; the note names those problems), and the 1 s per step episodes above."""
     lines = [
         SCORE_BEGIN,
         "",
@@ -209,10 +209,10 @@ def render_scoreboard(root: Path = REPO_ROOT) -> str:
     from_summaries = []  # problems with a cell from the older summaries: a row the harness has not re-run yet
     for problem, (domain, folder, published) in SCOREBOARD.items():
         older, got = _from_summaries(root, domain), _from_episodes(root, domain) or {}
-        shown = _SHOWN_IN_CELLS
-        if any(k in older and k not in got for k in older if k[0] in shown):
+        older = {k: v for k, v in older.items() if k[0] in _SHOWN_IN_CELLS}
+        if any(k not in got for k in older):
             from_summaries.append(problem)
-        got = {**{k: v for k, v in older.items() if k[0] in shown}, **got}
+        got = {**older, **got}
         one_s = row_of(root, folder) if folder else None
         cells = [
             _means(got, "pomcp", (100, 1000, 10000)),
