@@ -35,7 +35,7 @@ Value specs (``values:`` of a row), all paths relative to the repository root:
   is one);
   ``scale: C`` multiplies the difference and its interval by C (``0.25``: per robot of a 4-robot episode's total);
 * ``{episodes: PATH, mean: A, column: COL}``: arm A's mean of column COL (default ``return``; ``failed`` counts as
-  0/1, so its mean is the failure rate);
+  0/1, so its mean is the failure rate), times ``scale`` if given;
 * ``{count: [NAME, ...], where: all|above|below}``: the number of points of other values of the row (all of them,
   or those whose 95 % interval lies above or below 0), for a note that counts instead of stating a number.
 * ``{episodes: PATH, headroom: [HI, LO], share: 0.02}``: a margin that is a share of the headroom,
@@ -232,7 +232,8 @@ class Sources:
                 pts = [p | {"mean": c * p["mean"], "lo": c * p["lo"], "hi": c * p["hi"]} for p in pts]
             return _as_points(pts)
         if "mean" in spec:
-            return Num(float(np.mean(list(arm_returns(rows, spec["mean"], spec.get("column", "return")).values()))))
+            mean = float(np.mean(list(arm_returns(rows, spec["mean"], spec.get("column", "return")).values())))
+            return Num(float(spec.get("scale", 1.0)) * mean)
         if "headroom" in spec:
             hi, lo = (arm_returns(rows, arm) for arm in spec["headroom"])
             seeds = sorted(set(hi) & set(lo))
