@@ -65,11 +65,11 @@ def test_a_changed_interval_flips_the_verdict(tmp_path):
     root = _copy_sources(tmp_path)
     path = root / "results/ch7/ch7_findings.json"
     data = json.loads(path.read_text())
-    for p in data["nav_fixed"]["regimes"]:  # make every regime separated
-        p["lo"], p["hi"] = 1.0, 50.0
+    for p in data["nav_grid"]["wide_45_maps"]:  # move every wide-range point below 0
+        p["mean"], p["lo"], p["hi"] = -10.0, -20.0, -1.0
     path.write_text(json.dumps(data))
-    line = next(x for x in render(root).splitlines() if "fixed-path navigation" in x)
-    assert "**yes** — regimes: 3/3 yes" in line
+    line = next(x for x in render(root).splitlines() if "general grid" in x)
+    assert "wide: 0/7 yes, 7 against" in line and "**partly**" not in line
 
 
 def test_a_changed_record_changes_the_table_and_a_markdown_table_is_no_source(tmp_path):
