@@ -433,13 +433,17 @@ rows:
     chapter: "7"
     thesis: "bidding beats Dahiya et al. on fixed-path navigation (−132 vs −200 per robot)"
     command: >-
-      python eval/evaluate.py experiment=ch7_nav_fixed_wide eval.episodes=2
-      'experiment.sweep={domain.factory.map_seed:[0,1,...,99]}' hydra.run.dir=RUN && python benchmarks/chapters/ch7_pooled.py RUN
-      (and ch7_nav_fixed_hard, ch7_nav_fixed)
+      python eval/evaluate.py experiment=ch7_nav_fixed_wide eval.episodes=2 planner.budget=8000
+      'experiment.sweep={domain.factory.map_seed:[0,1,...,99]}' eval.interleave=true hydra.run.dir=RUN && python
+      benchmarks/chapters/ch7_pooled.py RUN (and ch7_nav_fixed_hard, ch7_nav_fixed; results/ch7/nav_fixed_wide_8000/README.md)
     values:
-      r: {json: results/ch7/ch7_findings.json, key: nav_fixed.regimes}
-      wb: {json: results/ch7/ch7_findings.json, key: nav_fixed.wide_bidding}
-      wd: {json: results/ch7/ch7_findings.json, key: nav_fixed.wide_dahiya}
+      r:
+        concat:
+          - {episodes: results/ch7/nav_fixed_8000/episodes.csv.gz, paired: [bidding, dahiya_whittle], x: nav_fixed, scale: 0.25}
+          - {episodes: results/ch7/nav_fixed_hard_8000/episodes.csv.gz, paired: [bidding, dahiya_whittle], x: nav_fixed_hard, scale: 0.25}
+          - {episodes: results/ch7/nav_fixed_wide_8000/episodes.csv.gz, paired: [bidding, dahiya_whittle], x: nav_fixed_wide, scale: 0.25}
+      wb: {episodes: results/ch7/nav_fixed_wide_8000/episodes.csv.gz, mean: bidding, scale: 0.25}
+      wd: {episodes: results/ch7/nav_fixed_wide_8000/episodes.csv.gz, mean: dahiya_whittle, scale: 0.25}
       sb: {json: results/ch7/ch7_findings.json, key: nav_fixed.seed_bidding}
       sd: {json: results/ch7/ch7_findings.json, key: nav_fixed.seed_dahiya}
       sg: {json: results/ch7/ch7_findings.json, key: nav_fixed.seed_gap}

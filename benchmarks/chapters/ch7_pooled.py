@@ -11,6 +11,7 @@ of the reward per robot, so this divides each episode's return by its number of 
 from __future__ import annotations
 
 import csv
+import gzip
 import json
 import sys
 from collections import defaultdict
@@ -26,10 +27,16 @@ def _interval(xs) -> tuple[float, float, float, int]:
     return (*t_interval(xs), len(xs))
 
 
+def _open_episodes(run_dir: str | Path):
+    """The run's episodes.csv, or the episodes.csv.gz a committed run folder holds, as text."""
+    path = Path(run_dir) / "episodes.csv"
+    return open(path) if path.exists() else gzip.open(path.with_suffix(".csv.gz"), "rt")
+
+
 def pooled(run_dir: str | Path, default_robots: int = 4) -> dict:
     """``{(planner, k): (mean, ci_low, ci_high, n)}`` of the per-robot return over maps and episodes."""
     groups = defaultdict(list)
-    with open(Path(run_dir) / "episodes.csv") as f:
+    with _open_episodes(run_dir) as f:
         for row in csv.DictReader(f):
             setting = json.loads(row["setting"])
             k = int(setting.get("num_robots", default_robots))
@@ -47,7 +54,7 @@ def paired(run_dir: str | Path, a: str = "bidding", b: str = "dahiya_whittle", d
     paired difference removes the map-to-map and θ-to-θ spread that dominates the unpaired intervals.
     """
     rows = defaultdict(dict)
-    with open(Path(run_dir) / "episodes.csv") as f:
+    with _open_episodes(run_dir) as f:
         for row in csv.DictReader(f):
             setting = json.loads(row["setting"])
             setting.pop("budget", None)
@@ -79,7 +86,7 @@ def by_theta(
     from hybridsa.types import make_rngs
 
     rets = {}
-    with open(Path(run_dir) / "episodes.csv") as f:
+    with _open_episodes(run_dir) as f:
         for row in csv.DictReader(f):
             setting = json.loads(row["setting"])
             k = int(setting.get("num_robots", 4))
