@@ -39,7 +39,7 @@ sources:
       python benchmarks/chapters/ch7_pooled.py results/ch7/seed_budget_nav --by-theta --json results/ch7/seed_budget_nav/pooled.json,
       from the committed episodes.csv beside it
   transcribed:
-    results/ch7/ch7_findings.json: F12's three regimes and F13, copied from docs/ch7.md's tables; their runs' episodes were not committed
+    results/ch7/ch7_findings.json: F13, copied from docs/ch7.md's tables (their runs' episodes were not committed), and the thesis's own fixed-path numbers (F12)
     results/learned/guided_vs_pure.json: F14's and F16's paired differences as reported; episodes not kept, n not recorded for Tiger, seq_2x3 and the UAV
     results/learned/hundredth/points.json: collected from results/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
 
