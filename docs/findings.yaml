@@ -217,6 +217,11 @@ rows:
       s3p: {episodes: results/ch5/compiled_150/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
       s3h: {episodes: results/ch5/compiled_150/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
       s3q: {episodes: results/ch5/compiled_150/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_thesis_M400, column: simulations}
+      s4g: {episodes: results/ch5/compiled_500/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_g_thesis_M*"]}
+      s4p: {episodes: results/ch5/compiled_500/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, "bamcp_pf_thesis_M*"]}
+      s4h: {episodes: results/ch5/compiled_500/ch5_seagrid_strait/episodes.csv.gz, mean: hp2, column: simulations}
+      s4q: {episodes: results/ch5/compiled_500/ch5_seagrid_strait/episodes.csv.gz, mean: bamcp_pf_thesis_M400, column: simulations}
+      seeds4: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: seagrid_strait, budget_s: 5.0}, field: ours_over_seed}
       seedg3: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 1.5}, field: ours_over_seed}
       seeds3: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: seagrid_strait, budget_s: 1.5}, field: ours_over_seed}
       g2h: {episodes: results/ch5/compiled_020/ch5_grid5_hard/episodes.csv.gz, mean: hp2, column: simulations}
@@ -234,9 +239,9 @@ rows:
       seedb: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: seagrid_strait, budget_s: 0.2}, field: seed_sims_per_decision_at_python_rate}
       seedg: {json: benchmarks/results/ch5_seed_budgets.json, list: rows, where: {field: grid5_hard, budget_s: 0.05}, field: seed_sims_per_decision_at_python_rate}
       # the compiled points, counted (the note's numbers)
-      nall: {count: [s1g, s1p, s2g, s2p, s3g, s3p, g1g, g1p, g2g, g2p, g3g, g3p, g4g, g4p]}
-      nup: {count: [s1g, s1p, s2g, s2p, s3g, s3p, g1g, g1p, g2g, g2p, g3g, g3p, g4g, g4p], where: above}
-      ndown: {count: [s1g, s1p, s2g, s2p, s3g, s3p, g1g, g1p, g2g, g2p, g3g, g3p, g4g, g4p], where: below}
+      nall: {count: [s1g, s1p, s2g, s2p, s3g, s3p, s4g, s4p, g1g, g1p, g2g, g2p, g3g, g3p, g4g, g4p]}
+      nup: {count: [s1g, s1p, s2g, s2p, s3g, s3p, s4g, s4p, g1g, g1p, g2g, g2p, g3g, g3p, g4g, g4p], where: above}
+      ndown: {count: [s1g, s1p, s2g, s2p, s3g, s3p, s4g, s4p, g1g, g1p, g2g, g2p, g3g, g3p, g4g, g4p], where: below}
     ours: >-
       On fields where learning θ is worth 26 % (SeaGrid strait) and 45 % (Grid5-hard) of the clairvoyant cost; equal
       total time per decision (belief update + root sampling + search), the thesis's BAMCP-G / -PF at every M, the same
@@ -251,7 +256,8 @@ rows:
       1.5 s, likewise: BAMCP-G M = 200 {s3g[200]}, BAMCP-PF M = 400 {s3p[400]} (HP² {s3h:,.0f} simulations per decision,
       PF {s3q:,.0f}, {seeds3:.2f}× the thesis's 90 s at our Python engine's rate); Grid5-hard at 5 s, 30 fresh seeds:
       BAMCP-G M = 500 {g4g[500]}, BAMCP-PF M = 50 {g4p[50]} (HP² {g4h:,.0f} simulations per decision, {seedg4:.1f}× the
-      thesis's 20 s). HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
+      thesis's 20 s); the strait at 5 s, 30 fresh seeds: BAMCP-G M = 200 {s4g[200]}, BAMCP-PF M = 400 {s4p[400]} (HP²
+      {s4h:,.0f} simulations per decision, PF {s4q:,.0f}, {seeds4:.2f}× the thesis's 90 s). HP² runs {s1h:,.0f} simulations per decision at 0.05 s and {s2h:,.0f} at 0.2 s
       on the strait, against {s1q:,.0f} and {s2q:,.0f} for PF M = 500; at 0.2 s it fails {s2f:.0%} of runs (cost
       {s2c.abs:.1f}; θ-blind {s2b.abs:.1f}, clairvoyant {s2k.abs:.1f}). The thesis's 90 s (SeaGrid) and 20 s (Grid5) are
       about {seedb:,.0f} and {seedg:,.0f} simulations per decision at our Python engine's rate (the thesis gives no
@@ -273,9 +279,11 @@ rows:
         - {claim: better, points: g4p, label: "Grid5-hard PF, 5 s"}
         - {claim: better, points: s3g, label: "strait G, 1.5 s"}
         - {claim: better, points: s3p, label: "strait PF, 1.5 s"}
+        - {claim: better, points: s4g, label: "strait G, 5 s"}
+        - {claim: better, points: s4p, label: "strait PF, 5 s"}
         - {claim: better, points: tg, label: "strait G at 1.5 s (Python-side sampling)"}
         - {claim: better, points: tp, label: "strait PF at 1.5 s (Python-side sampling)"}
-      note: "With the exact belief compiled, HP² gets about 0.9x the particle rows' simulations per decision. Of the {nall:.0f} compiled points, {nup:.0f} intervals lie above 0 and {ndown:.0f} below; chance alone puts 2.5 % of points above 0 when there is no difference ({nall:.0f} × 0.025 expected). The thesis's claim is not shown: its margin in the thesis came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
+      note: "With the exact belief compiled, HP² gets 0.8–0.9× the particle rows' simulations per decision (a root draw from the polynomial costs more than one from the particles). Of the {nall:.0f} compiled points, {nup:.0f} intervals lie above 0 and {ndown:.0f} below; chance alone puts 2.5 % of points above 0 when there is no difference ({nall:.0f} × 0.025 expected). The thesis's claim is not shown: its margin in the thesis came from particle sets that rarely lie near the true MDP, which these fields do not produce at M ≥ 100 (docs/ch5.md, How peaked the likelihood is)"
 
   - id: ch5_value
     chapter: "5"
@@ -297,6 +305,7 @@ rows:
       slearn3: {episodes: results/ch5/compiled_150/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
       glearn3: {episodes: results/ch5/compiled_150/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, theta_blind_best]}
       glearn4: {episodes: results/ch5/compiled_500/ch5_grid5_hard/episodes.csv.gz, paired: [hp2, theta_blind_best]}
+      slearn4: {episodes: results/ch5/compiled_500/ch5_seagrid_strait/episodes.csv.gz, paired: [hp2, theta_blind]}
       wlearn: {episodes: results/ch5/ch5_weather_episodes.csv.gz, paired: [hp2, theta_blind_best]}
       alearn: {episodes: results/ch5/ch5_sa_simplex_episodes.csv.gz, paired: [hp2, theta_blind_best]}
     ours: >-
@@ -304,7 +313,7 @@ rows:
       SeaGrid strait {vs:.1%}, Grid5-hard {vg:.1%}. θ-blind cost − HP² cost, 100 paired runs: Grid5-hard
       {glearn[0]} at 0.05 s (HP² {gh.abs:.1f}, best θ-blind {gb.abs:.1f}, clairvoyant {gc.abs:.1f}), {glearn2[0]} at 0.2 s
       {glearn3[0]} at 1.5 s (60 fresh seeds) and {glearn4[0]} at 5 s (30 fresh seeds); strait (prior-mean θ-blind) {slearn[0]} at 0.05 s, {slearn2[0]} at
-      0.2 s and {slearn3[0]} at 1.5 s (60 fresh seeds); weather {wlearn[0]} (every planner
+      0.2 s, {slearn3[0]} at 1.5 s (60 fresh seeds) and {slearn4[0]} at 5 s (30 fresh seeds); weather {wlearn[0]} (every planner
       takes the θ-blind route); §5.2 simplex {alearn[0]}
     verdict: {label: new, text: "beyond the thesis; see the intervals: BAMCP beats the θ-blind policy only where its interval is above 0"}
 

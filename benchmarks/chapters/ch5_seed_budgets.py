@@ -35,6 +35,7 @@ RUNS = {
         0.05: "results/ch5/compiled_005/ch5_seagrid_strait/episodes.csv.gz",
         0.2: "results/ch5/compiled_020/ch5_seagrid_strait/episodes.csv.gz",
         1.5: "results/ch5/compiled_150/ch5_seagrid_strait/episodes.csv.gz",
+        5.0: "results/ch5/compiled_500/ch5_seagrid_strait/episodes.csv.gz",
     },
     "grid5_hard": {
         0.05: "results/ch5/compiled_005/ch5_grid5_hard/episodes.csv.gz",
