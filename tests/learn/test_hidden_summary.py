@@ -76,3 +76,20 @@ def test_a_net_of_another_width_is_refused_with_or_without_a_summary():
     big = make_rocksample_problem(5, 4, max_steps=20)  # 16 masks: the summary was built for 8
     with pytest.raises(TypeError, match="width 16"):
         lower_guide(guide, lowered_of(big.model))
+
+
+def test_a_summary_of_the_wrong_shape_or_for_a_non_categorical_prior_is_refused():
+    from hybridsa.domains.rocksample import RockSample
+
+    class Short(RockSample):  # a summary with one row too few
+        def hidden_summary(self):
+            return super().hidden_summary()[:-1]
+
+    short = Short(5, RS.model.rocks)
+    with pytest.raises(ValueError, match=r"Short.hidden_summary\(\) has shape \(7, 3\), expected \(8, F\)"):
+        FeatureEncoder(short, RS.prior, FeatureSpec(categorical="summary"), RS.initial_state)
+    from hybridsa.domains.seagrid import make_seagrid_problem
+
+    sea = make_seagrid_problem()
+    with pytest.raises(TypeError, match="needs a CategoricalBelief, the prior is a PolynomialBelief"):
+        FeatureEncoder(sea.model, sea.prior, FeatureSpec(categorical="summary"), sea.initial_state)
