@@ -71,32 +71,18 @@ def draw_panels(summary: dict, out_dir: str | Path, prefix: str = "ch6_uav") -> 
 
 
 def paired_differences(rows: list[dict], a: str, b: str) -> dict[float, tuple[float, float, float, int]]:
-    """Per n_t: mean of ``return_a - return_b`` over the seeds both ran, with a 95% t-interval.
+    """Per n_t: mean of ``return_a - return_b`` over the seeds both ran, with a 95% t-interval
+    (:func:`hybridsa.experiments.paired.paired` indexed by ``n_t``).
 
     Args:
-        rows: episodes.csv rows (:class:`hybridsa.experiments.results.EpisodesFile`).
+        rows: episodes.csv rows (``planner``, ``setting`` JSON, ``seed``, ``return``).
 
     Returns:
         ``{n_t: (mean, ci_low, ci_high, pairs)}``.
     """
-    import json
+    from hybridsa.experiments.paired import paired
 
-    from hybridsa.experiments.equivalence import t_interval
-
-    ret: dict = defaultdict(dict)
-    for r in rows:
-        setting = json.loads(r["setting"]) if isinstance(r["setting"], str) else r["setting"]
-        if "n_t" in setting and r["planner"] in (a, b):
-            ret[(float(setting["n_t"]), r["planner"])][r["seed"]] = r["return"]
-    out = {}
-    for nt in sorted({k[0] for k in ret}):
-        ra, rb = ret.get((nt, a), {}), ret.get((nt, b), {})
-        seeds = sorted(set(ra) & set(rb))
-        if len(seeds) < 2:
-            continue
-        d = np.array([ra[s] - rb[s] for s in seeds])
-        out[nt] = (*t_interval(d), len(d))
-    return out
+    return {float(p["x"]): (p["mean"], p["lo"], p["hi"], p["n"]) for p in paired(rows, a, b, "n_t")}
 
 
 def findings(rows: list[dict]) -> list[dict]:

@@ -31,13 +31,23 @@ BEGIN, END = "<!-- published-1s:begin -->", "<!-- published-1s:end -->"
 DOC = "docs/standard_problems.md"
 ARM = "pomcp_published"
 MIN_EPISODES = 100
-#: problem -> (folder under results/standard_problems/published_1s, target or None, published POMCP's mean or None,
-#: the published values in words)
+#: problem -> (folder under results/standard_problems/published_1s, target or None, the published values the
+#: interval is read against, the published values in words)
 ROWS = {
-    "RockSample(7,8)": ("rocksample_7_8", 20.0, 20.71, "POMCP 20.71 ± 0.21; SARSOP 21.39 ± 0.01"),
-    "RockSample(11,11)": ("rocksample_11_11", 19.5, 20.01, "POMCP 20.01 ± 0.23; SARSOP 21.56 ± 0.11"),
-    "RockSample(15,15)": ("rocksample_15_15", 15.0, 15.32, "POMCP 15.32 ± 0.28; AdaOPS 17.16 ± 0.21"),
-    "Tag": ("tag", None, None, "QMDP −16.77; PBVI −9.18; Perseus −6.17"),
+    "RockSample(7,8)": ("rocksample_7_8", 20.0, {"published POMCP": 20.71}, "POMCP 20.71 ± 0.21; SARSOP 21.39 ± 0.01"),
+    "RockSample(11,11)": (
+        "rocksample_11_11",
+        19.5,
+        {"published POMCP": 20.01},
+        "POMCP 20.01 ± 0.23; SARSOP 21.56 ± 0.11",
+    ),
+    "RockSample(15,15)": (
+        "rocksample_15_15",
+        15.0,
+        {"published POMCP": 15.32, "AdaOPS": 17.16},
+        "POMCP 15.32 ± 0.28; AdaOPS 17.16 ± 0.21",
+    ),
+    "Tag": ("tag", None, {"QMDP": -16.77, "PBVI": -9.18, "Perseus": -6.17}, "QMDP −16.77; PBVI −9.18; Perseus −6.17"),
 }
 SOURCES = (
     "Published values: POMCP and SARSOP from Silver & Veness 2010, Table 1 (1 s per step for the online planners); "
@@ -57,6 +67,20 @@ def row_of(root: Path, folder: str) -> dict | None:
     return arm_stats(Sources(root).episode_rows(path), ARM) | {"source": path}
 
 
+def reading(problem: str, r: dict, values: dict[str, float]) -> str:
+    """One sentence placing the 95 % interval ``r`` against named values: which it contains (the episodes cannot
+    separate those), and which lie below or above it."""
+    inside = [f"{k} {v:g}" for k, v in values.items() if r["lo"] <= v <= r["hi"]]
+    below = [f"{k} {v:g}" for k, v in values.items() if v < r["lo"]]
+    above = [f"{k} {v:g}" for k, v in values.items() if v > r["hi"]]
+    parts = ([f"lies above {' and '.join(below)}"] if below else []) + (
+        [f"lies below {' and '.join(above)}"] if above else []
+    )
+    if inside:
+        parts.append(f"contains {' and '.join(inside)}, so {r['n']} episodes cannot separate them")
+    return f"{problem}: the 95 % interval {'; it '.join(parts)}."
+
+
 def render(root: Path = REPO_ROOT) -> str:
     """The section, markers included."""
     lines = [
@@ -66,17 +90,10 @@ def render(root: Path = REPO_ROOT) -> str:
         "| --- | --- | ---: | ---: | --- | --- |",
     ]
     readings = []
-    for problem, (folder, target, pomcp, published) in ROWS.items():
+    for problem, (folder, target, refs, published) in ROWS.items():
         r = row_of(root, folder)
-        if r is not None and target is not None:
-            inside = [
-                f"{k} {v:g}" for k, v in (("the target", target), ("published POMCP", pomcp)) if r["lo"] <= v <= r["hi"]
-            ]
-            readings.append(
-                f"{problem}: the 95 % interval contains {' and '.join(inside)}, so {r['n']} episodes cannot separate them."
-                if inside
-                else f"{problem}: the 95 % interval lies {'above' if r['lo'] > target else 'below'} the target."
-            )
+        if r is not None:
+            readings.append(reading(problem, r, ({"the target": target} if target is not None else {}) | refs))
         if r is None:
             ours, n, sims = "not run yet", "", ""
             verdict = "" if target is None else f"≥ {target:g}: not run"
@@ -91,6 +108,89 @@ def render(root: Path = REPO_ROOT) -> str:
                 verdict = f"≥ {target:g}: {'met' if r['mean'] >= target else 'missed'}"
         lines.append(f"| {problem} | {ours} | {n} | {sims} | {verdict} | {published} |")
     lines += [""] + ([" ".join(readings), ""] if readings else []) + [SOURCES, "", END]
+    return "\n".join(lines) + "\n"
+
+
+GUIDED_BEGIN, GUIDED_END = "<!-- published-guided:begin -->", "<!-- published-guided:end -->"
+#: problem -> (folder under published_1s and under the scoreboard's runs) for learned guidance at the protocol
+GUIDED = {"RockSample(15,15)": "rocksample_15_15", "Tag": "tag"}
+#: the arms, each with the file it is read from ({folder} filled in): guided search at 1 s per decision runs as its
+#: own ``experiment=standard_published planner=pomcp_guided`` run beside POMCP as published's, and guided search at
+#: 100 simulations is the scoreboard's row; they pair on seeds because the harness's seed i is the same world in
+#: every run (eval.seed 0)
+GUIDED_ARMS = {
+    "published_1s": ("results/standard_problems/published_1s/{folder}/episodes.csv.gz", "pomcp_published@budget=1.0"),
+    "guided_100": ("results/standard_problems/scoreboard/{folder}/episodes.csv.gz", "pomcp_guided@budget=100"),
+    "guided_1s": ("results/standard_problems/published_1s/{folder}/episodes_guided.csv.gz", "pomcp_guided@budget=1.0"),
+}
+
+
+def guided_points(root: Path, folder: str) -> dict:
+    """Each arm's ``{n, mean, lo, hi, sims}`` (absent when its file is not committed) and the paired differences
+    ``{mean, lo, hi, n}`` of guided at 100 simulations and guided at 1 s, each minus POMCP as published at 1 s, over
+    their common seeds (keys ``arms`` and ``paired``)."""
+    from hybridsa.experiments.findings import Sources
+    from hybridsa.experiments.paired import paired
+
+    rows, arms = [], {}
+    for name, (template, arm) in GUIDED_ARMS.items():
+        path = template.format(folder=folder)
+        if (root / path).is_file():
+            got = [r for r in Sources(root).episode_rows(path) if _is_arm(r, arm)]
+            if got:
+                rows += got
+                arms[name] = arm_stats(got, arm)
+    diffs = {}
+    for name in ("guided_100", "guided_1s"):
+        if name in arms and "published_1s" in arms:
+            points = paired(rows, GUIDED_ARMS[name][1], GUIDED_ARMS["published_1s"][1])
+            if points:
+                diffs[name] = points[0]
+    return {"arms": arms, "paired": diffs}
+
+
+def _is_arm(row: dict, arm: str) -> bool:
+    planner, _, where = arm.partition("@")
+    key, _, value = where.partition("=")
+    return row["planner"] == planner and str(json.loads(row["setting"]).get(key)) == value
+
+
+def render_guided(root: Path = REPO_ROOT) -> str:
+    """Learned guidance at the published protocol, markers included: per problem of :data:`GUIDED`, POMCP as
+    published at 1 s per step, guided search at 100 simulations and at 1 s per step, and the two paired differences
+    against the first."""
+
+    def cell(r: dict | None, digits: str = ".2f") -> str:
+        return (
+            "not run yet" if r is None else f"{r['mean']:{digits}} [{r['lo']:{digits}}, {r['hi']:{digits}}] ({r['n']})"
+        )
+
+    lines = [
+        GUIDED_BEGIN,
+        "",
+        (
+            "| problem | POMCP as published, 1 s per step | guided, 100 sims | guided, 1 s per step | "
+            "guided at 100 sims − published at 1 s, paired | guided at 1 s − published at 1 s, paired |"
+        ),
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for problem, folder in GUIDED.items():
+        got = guided_points(root, folder)
+        arms, diffs = got["arms"], got["paired"]
+        cells = [cell(arms.get(k)) for k in ("published_1s", "guided_100", "guided_1s")]
+        cells += [cell(diffs.get(k), "+.2f") if k in diffs else "-" for k in ("guided_100", "guided_1s")]
+        lines.append(f"| {problem} | " + " | ".join(cells) + " |")
+    lines += [
+        "",
+        (
+            "Mean discounted return [95 % t-interval] (episodes); the paired columns are over the seeds both rows "
+            "ran. Guided at 1 s per step: `results/standard_problems/published_1s/<domain>/episodes_guided.csv.gz`; "
+            "guided at 100 simulations: the scoreboard's run, "
+            "`results/standard_problems/scoreboard/<domain>/episodes.csv.gz`."
+        ),
+        "",
+        GUIDED_END,
+    ]
     return "\n".join(lines) + "\n"
 
 
@@ -259,7 +359,12 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     doc = REPO_ROOT / DOC
     text = doc.read_text()
-    for render_section, begin, end in ((render, BEGIN, END), (render_scoreboard, SCORE_BEGIN, SCORE_END)):
+    sections = (
+        (render, BEGIN, END),
+        (render_guided, GUIDED_BEGIN, GUIDED_END),
+        (render_scoreboard, SCORE_BEGIN, SCORE_END),
+    )
+    for render_section, begin, end in sections:
         new = render_section()
         text = text.replace(section(text, begin, end).rstrip("\n"), new.rstrip("\n"))
         print(new, end="")

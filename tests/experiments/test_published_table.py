@@ -27,7 +27,10 @@ def test_a_run_enters_the_table_with_its_interval_and_target(tmp_path):
     row = next(line for line in out.splitlines() if line.startswith("| RockSample(7,8)"))
     assert "19.90 [" in row and "| 10 |" in row and "5,000" in row and "≥ 20: not judged (10 < 100 episodes)" in row
     # 19.9 [19.27, 20.53]: contains the target, not the published 20.71
-    assert "RockSample(7,8): the 95 % interval contains the target 20, so 10 episodes cannot separate them" in out
+    assert (
+        "RockSample(7,8): the 95 % interval lies below published POMCP 20.71; it contains the target 20, so 10 "
+        "episodes cannot separate them." in out
+    )
     assert "| RockSample(11,11) | not run yet |" in out
     shutil.rmtree(folder)
     assert "| RockSample(7,8) | not run yet |" in pt.render(tmp_path)
@@ -102,3 +105,42 @@ def test_a_cell_the_harness_has_not_rerun_comes_from_the_summaries_and_says_so(t
     row = next(line for line in out.splitlines() if line.startswith("| Tag |"))
     assert row.startswith("| Tag | -16.0 / - / - | 0.05 s: -16.0 (7,000 sims) vs -14.0 (400 sims) |")
     assert "Cells of Tag that the harness has not re-run yet" in out
+
+
+def test_the_docs_guided_section_equals_the_rendered_one():
+    text = (ROOT / pt.DOC).read_text()
+    assert pt.section(text, pt.GUIDED_BEGIN, pt.GUIDED_END) == pt.render_guided(ROOT)
+
+
+def test_guided_rows_pair_across_runs_on_their_common_seeds(tmp_path):
+    base = tmp_path / "results/standard_problems"
+    # POMCP as published on seeds 0-5, guided at 1 s on seeds 0-3 only, guided at 100 sims from the scoreboard's run
+    # (whose POMCP as published rows at other budgets must not be taken for the 1 s row)
+    _episodes_gz(
+        base / "published_1s/tag/episodes.csv.gz",
+        [("pomcp_published", {"budget": 1.0}, s, -5.0 - s, 9e5) for s in range(6)],
+    )
+    _episodes_gz(
+        base / "published_1s/tag/episodes_guided.csv.gz",
+        [("pomcp_guided", {"budget": 1.0}, s, -3.0 - s + (s % 2), 5e5) for s in range(4)],
+    )
+    board = [("pomcp_guided", {"budget": b}, s, -9.0 - s, b) for s in range(6) for b in (100, 1000)]
+    board += [("pomcp_published", {"budget": 100}, s, -99.0, 100) for s in range(6)]
+    _episodes_gz(base / "scoreboard/tag/episodes.csv.gz", board)
+    got = pt.guided_points(tmp_path, "tag")
+    assert got["arms"]["published_1s"]["n"] == 6 and got["arms"]["published_1s"]["mean"] == -7.5
+    assert got["paired"]["guided_100"]["n"] == 6 and got["paired"]["guided_100"]["mean"] == -4.0  # constant: -9 vs -5
+    assert got["paired"]["guided_1s"]["n"] == 4 and got["paired"]["guided_1s"]["mean"] == 2.5  # 2 + (0, 1, 0, 1)
+    row = next(line for line in pt.render_guided(tmp_path).splitlines() if line.startswith("| Tag |"))
+    assert "| -4.00 [-4.00, -4.00] (6) |" in row and "+2.50 [" in row
+    assert "| RockSample(15,15) | not run yet | not run yet | not run yet | - | - |" in pt.render_guided(tmp_path)
+
+
+def test_a_reading_places_the_interval_against_each_value():
+    r = {"mean": -6.2, "lo": -7.3, "hi": -5.1, "n": 100}
+    got = pt.reading("Tag", r, {"QMDP": -16.77, "Perseus": -6.17, "an oracle": -2.0})
+    assert got == (
+        "Tag: the 95 % interval lies above QMDP -16.77; it lies below an oracle -2; it contains Perseus -6.17, so "
+        "100 episodes cannot separate them."
+    )
+    assert pt.reading("Tag", r, {"QMDP": -16.77}) == "Tag: the 95 % interval lies above QMDP -16.77."
