@@ -18,7 +18,7 @@ from omegaconf import DictConfig
 from hybridsa.experiments.config import register_configs
 from hybridsa.experiments.run import run, smallest_zero_regret_budget, zero_regret_margin
 from hybridsa.experiments.run_lock import RunDirInUse, check_not_locked, unwritable_reason
-from hybridsa.runs.validate import ConfigError, check_budgets, check_domain, validate_config
+from hybridsa.runs.validate import ConfigError, check_budgets, check_domain, check_planners, validate_config
 
 CONF_DIR = str(Path(__file__).resolve().parents[2] / "conf")
 register_configs()
@@ -58,8 +58,9 @@ class RunDirCheck(Callback):
     def on_run_start(self, config: DictConfig, **kwargs) -> None:
         _refuse_output_dir("hydra.run.dir", config.hydra.run.dir, locked_too=True)
         check_budgets(config)  # warns before Hydra prints anything else
-        try:  # a missing or malformed domain input (a .pomdp file) is refused before the directory exists too
-            check_domain(config)
+        try:  # a missing or malformed domain input (a .pomdp file), or a factory key no factory takes, is refused
+            check_domain(config)  # before the directory exists too
+            check_planners(config)
         except ConfigError as err:
             sys.exit(f"config error: {err}")
 

@@ -161,9 +161,10 @@ def render_guided(root: Path = REPO_ROOT) -> str:
     against the first."""
 
     def cell(r: dict | None, digits: str = ".2f") -> str:
-        return (
-            "not run yet" if r is None else f"{r['mean']:{digits}} [{r['lo']:{digits}}, {r['hi']:{digits}}] ({r['n']})"
-        )
+        if r is None:
+            return "not run yet"
+        sims = f"; {r['sims']:,.0f} sims" if r.get("sims") else ""  # an arm's mean simulations per decision
+        return f"{r['mean']:{digits}} [{r['lo']:{digits}}, {r['hi']:{digits}}] ({r['n']}{sims})"
 
     lines = [
         GUIDED_BEGIN,
@@ -183,8 +184,8 @@ def render_guided(root: Path = REPO_ROOT) -> str:
     lines += [
         "",
         (
-            "Mean discounted return [95 % t-interval] (episodes); the paired columns are over the seeds both rows "
-            "ran. Guided at 1 s per step: `results/standard_problems/published_1s/<domain>/episodes_guided.csv.gz`; "
+            "Mean discounted return [95 % t-interval] (episodes; mean simulations per decision); the paired "
+            "columns are over the seeds both rows ran. Guided at 1 s per step: `results/standard_problems/published_1s/<domain>/episodes_guided.csv.gz`; "
             "guided at 100 simulations: the scoreboard's run, "
             "`results/standard_problems/scoreboard/<domain>/episodes.csv.gz`."
         ),

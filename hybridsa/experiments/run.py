@@ -31,7 +31,7 @@ from hybridsa.planners.solvers.exact import ExactSolver
 from hybridsa.runs.build_planner import build_planner, has_guard, planner_belief, unfit_reason
 from hybridsa.runs.episodes import run_episode
 from hybridsa.runs.seeds import eval_episode_seed, init_worker
-from hybridsa.runs.validate import check_domain, validate_config
+from hybridsa.runs.validate import check_domain, check_planners, validate_config
 from hybridsa.types import Budget, Problem
 
 log = logging.getLogger(__name__)
@@ -54,6 +54,7 @@ def run(cfg: DictConfig, output_dir: str | os.PathLike) -> dict:
     """
     validate_config(cfg)
     check_domain(cfg)  # a missing or malformed input file: a config error, nothing written
+    check_planners(cfg)  # a factory key the factory does not take (left from a replaced planner): likewise
     if cfg.experiment.reference not in (None, "exact"):
         raise ValueError(f"experiment.reference must be null or 'exact', got {cfg.experiment.reference!r}")
     checkpoints = checkpoint_hashes(cfg)  # before the lock: a missing net is a config error, nothing written

@@ -231,3 +231,42 @@ def check_domain(cfg: DictConfig) -> None:
     if bad is not None:
         key, problem = bad
         raise ConfigError(f"domain.factory.{key}: {problem}")
+
+
+def check_planners(cfg: DictConfig) -> None:
+    """Check that every planner row's factory takes the keyword arguments its config gives it, before a run writes
+    anything.
+
+    Why: a factory key left over from the planner a row replaced (``planner=random`` in an experiment whose main
+    planner sets ``planner.factory.backend``) would reach the factory call inside an episode worker, as a
+    ``TypeError`` after the run directory exists. A factory with ``**kwargs`` takes any key and is not checked here.
+
+    Raises:
+        ConfigError: naming the key (``planner.factory.backend``), the factory and what it takes.
+    """
+    import inspect
+
+    from hydra.utils import get_method
+
+    rows = {"planner": cfg.get("planner")} | {f"baselines.{k}": v for k, v in (cfg.get("baselines") or {}).items()}
+    for key, pcfg in rows.items():
+        factory = pcfg.get("factory") if isinstance(pcfg, DictConfig) else None
+        if not isinstance(factory, DictConfig) or "_target_" not in factory:
+            continue
+        try:
+            target = get_method(factory._target_)
+        except Exception as err:  # Hydra wraps what the import raised
+            raise ConfigError(f"{key}.factory._target_: cannot import {factory._target_!r}: {err}") from err
+        params = inspect.signature(target).parameters
+        if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
+            continue
+        takes = sorted(set(params) - {"problem", "seed", "settings"})  # what build_planner passes itself
+        extra = [name for name in factory if name != "_target_" and name not in takes]
+        if extra:
+            keys = ", ".join(f"{key}.factory.{name}" for name in extra)
+            names = ", ".join(repr(name) for name in extra)
+            removal = " ".join(f"'~{key}.factory.{name}'" for name in extra)
+            raise ConfigError(
+                f"{keys}: {factory._target_} takes no argument {names} (it takes {', '.join(takes) or 'none'}); "
+                f"keys left from the planner this row replaced are removed with {removal}"
+            )

@@ -127,3 +127,34 @@ def test_an_equal_time_run_warns_of_a_simulations_budget(tmp_path):
         warnings.simplefilter("error")
         check_budgets(composed("eval", ["experiment=ch5_grid5_hard_long", "planner.budget=5.0"]))
         check_budgets(composed("eval", ["experiment=tiger"]))  # simulations are fine where time is not compared
+
+
+def test_a_factory_key_no_factory_takes_is_refused_naming_it():
+    """Defect: ``planner=random`` in the scoreboard (whose main planner sets ``factory.backend``) failed inside an
+    episode worker with ``TypeError: fixed_policy() got an unexpected keyword argument 'backend'``."""
+    from hybridsa.runs.validate import check_planners
+
+    swapped = ["experiment=scoreboard_tiger60", "planner=random", "planner.budget=null"]
+    with pytest.raises(ConfigError) as err:
+        check_planners(composed("eval", swapped))
+    assert str(err.value).startswith(
+        "planner.factory.backend, planner.factory.evaluator: hybridsa.planners.make.fixed_policy takes no argument "
+        "'backend', 'evaluator' (it takes policy)"
+    )
+    removed = [*swapped, "~planner.factory.backend", "~planner.factory.evaluator"]
+    check_planners(composed("eval", removed))  # the keys removed: accepted
+    check_planners(composed("eval", ["experiment=scoreboard_tiger60"]))
+
+
+def test_the_swapped_planner_leaves_no_run_directory(tmp_path):
+    out = tmp_path / "run"
+    args = ["experiment=scoreboard_tiger60", "planner=random", "planner.budget=null", f"hydra.run.dir={out}"]
+    res = subprocess.run(
+        [sys.executable, str(ROOT / "eval" / "evaluate.py"), *args],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        check=False,
+    )
+    assert res.returncode != 0 and "config error: planner.factory.backend, " in res.stderr + res.stdout
+    assert not out.exists()
