@@ -498,40 +498,47 @@ rows:
     thesis: "guided search at 10 % of the simulations matches pure search"
     command: >-
       python train/train.py domain=DOMAIN hydra.run.dir=TRAIN && python eval/evaluate.py experiment=guided_vs_pure
-      domain=DOMAIN checkpoint=TRAIN/checkpoint.pt eval.episodes=500 hydra.run.dir=RUN && python -m
-      hybridsa.experiments.paired RUN GUIDED@budget=100 POMCP@budget=1000 (Tiger, seq_2x3, the UAV: raw paired
-      episodes not committed); UAV-h12: the command of results/ch4/regret_uav_h12/README.md
+      domain=DOMAIN checkpoint=TRAIN/checkpoint.pt 'planner.budget=[100]' 'baselines.pomcp.budget=[100,1000]'
+      eval.episodes=500 eval.interleave=true hydra.run.dir=RUN (Tiger, seq_2x3: results/learned/tenth/README.md);
+      UAV-h12: the command of results/ch4/regret_uav_h12/README.md
     values:
-      d: {json: results/learned/guided_vs_pure.json, key: tenth_of_the_simulations}
-      h: {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp@budget=1000"], x: UAV-h12}
-      hc: {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: ["pomcp@budget=100", "pomcp@budget=1000"], x: UAV-h12}
-      hm: {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, headroom: ["pomcp@budget=1000", "pomcp@budget=100"], share: 0.02}
-      vt: {json: results/learned/guided_vs_pure.json, key: v_star.tiger}
-      vs: {json: results/learned/guided_vs_pure.json, key: v_star.seq_2x3}
-      vu: {json: results/learned/guided_vs_pure.json, key: v_star.uav_h12}
+      d:
+        concat:
+          - {episodes: results/learned/tenth/tiger/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp@budget=1000"], x: Tiger}
+          - {episodes: results/learned/tenth/seq_2x3/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp@budget=1000"], x: seq_2x3}
+          - {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp@budget=1000"], x: UAV-h12}
+      c:
+        concat:
+          - {episodes: results/learned/tenth/tiger/episodes.csv.gz, paired: ["pomcp@budget=100", "pomcp@budget=1000"], x: Tiger}
+          - {episodes: results/learned/tenth/seq_2x3/episodes.csv.gz, paired: ["pomcp@budget=100", "pomcp@budget=1000"], x: seq_2x3}
+          - {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: ["pomcp@budget=100", "pomcp@budget=1000"], x: UAV-h12}
+      mt: {episodes: results/learned/tenth/tiger/episodes.csv.gz, headroom: ["pomcp@budget=1000", "pomcp@budget=100"], share: 0.02}
+      ms: {episodes: results/learned/tenth/seq_2x3/episodes.csv.gz, headroom: ["pomcp@budget=1000", "pomcp@budget=100"], share: 0.02}
+      mu: {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, headroom: ["pomcp@budget=1000", "pomcp@budget=100"], share: 0.02}
+      g:
+        concat:
+          - {episodes: results/learned/tenth/tiger/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "net_greedy"], x: Tiger}
+          - {episodes: results/learned/tenth/seq_2x3/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "net_greedy"], x: seq_2x3}
+          - {episodes: results/ch4/regret_uav_h12/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "net_greedy"], x: UAV-h12}
     ours: >-
-      paired guided − pure, 100 vs 1000 simulations: {d:+.3g} (transcribed; margins 2 % of |V*|: Tiger {vt.abs:.2f},
-      seq_2x3 {vs.abs:.3f}, UAV {vu.abs:.2f}); UAV-h12, re-run on 500 worlds with every episode kept: {h:+.3g},
-      margin 2 % of the headroom (pure at 1000 − pure at 100) = {hm:.3g}, control pure at 100 − pure at 1000
-      {hc:+.3g}. On Tiger guided search is better, not equal
+      paired guided − pure, 100 vs 1000 simulations, 500 worlds per domain with every episode kept: {d:+.3g}. The
+      margin is 2 % of the headroom (pure at 1000 − pure at 100 on the same worlds): Tiger {mt:.3g}, seq_2x3 {ms:.3g},
+      UAV-h12 {mu:.3g}; the control, pure at 100 − pure at 1000, must fail against it: {c:+.3g}. Guided search at 100
+      against the net's policy head alone: {g:+.3g}
     verdict:
       findings:
         - claim: equal
           points: d
-          margin_rel: 0.02
-          margins: {Tiger: vt, seq_2x3: vs, UAV: vu}
-          label: "TOST, transcribed points"
-        - claim: equal
-          points: h
-          margins: {UAV-h12: hm}
-          control: hc
-          label: "UAV-h12 TOST (margin 2 % of the headroom; control pure at 100)"
+          margins: {Tiger: mt, seq_2x3: ms, UAV-h12: mu}
+          control: c
+          label: "TOST (margin 2 % of the headroom; control pure at 100)"
       note: >-
-        For Tiger, seq_2x3 and the UAV the number of pairs was not recorded, so no TOST can be computed; for the UAV
-        and seq_2x3 the 95 % intervals (±{d[UAV].hw:.1f}, ±{d[seq_2x3].hw:.3f}) are wider than the margins (2 % of |V*|), and for any n ≥ 10
-        the 90 % interval a TOST uses is at least 0.8 of that width, so it would fail. On UAV-h12 pure search gains
-        little from 100 to 1000 simulations (the control), so the margin is tight; guided search equals the exact
-        policy on every world there, and its interval is pure search's spread
+        On Tiger guided search is better than pure at 10× its simulations, not equal (its interval lies above the
+        margin); on seq_2x3 the interval is about 30 times wider than the margin. Against the head alone, search at
+        100 simulations loses a little on seq_2x3 (the interval is below 0) and is not separated on Tiger. The nets for Tiger and seq_2x3 were trained for this run (train/train.py's defaults;
+        seq_2x3 with its search depth 3 and c = 0.5), one net each, committed beside the episodes; UAV-h12's is the
+        policy-iteration net of docs/learned/uav_h12_policy_iteration.md. All three nets' greedy policies play the
+        exact policy on every world, so these rows show the training targets (exact labels) more than search
 
   - id: learned_hundredth
     chapter: "learned ([docs](docs/learned/hundredth_beliefs.md))"
@@ -545,7 +552,7 @@ rows:
           - {episodes: results/learned/hundredth_fresh/uav_h12/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp@budget=10000"], x: "Ch.4 uav_h12"}
           - {episodes: results/learned/hundredth_fresh/tag/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp@budget=10000"], x: "Tag"}
           - {episodes: results/learned/hundredth_fresh/sa_simplex/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp_100x@budget=10000"], x: "Ch.5 sa_simplex"}
-          - {episodes: results/learned/hundredth_fresh/seq_3x10/episodes.csv.gz, paired: ["net_lookahead", "pomcp_100x@budget=10000"], x: "Ch.7 seq_3x10"}
+          - {episodes: results/learned/hundredth_fresh/seq_3x10/episodes.csv.gz, paired: ["net_lookahead", "pomcp_100x@budget=10000"], x: "Ch.7 seq_3x10 (lookahead)"}
           - {episodes: results/learned/hundredth_fresh/uav_continuous/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous"}
           - {episodes: results/learned/hundredth_fresh/uav_continuous_wide/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_wide"}
           - {episodes: results/learned/hundredth_fresh/uav_continuous_wide6/episodes.csv.gz, paired: ["pomcp_guided@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_wide6"}
@@ -555,7 +562,7 @@ rows:
           - {episodes: results/learned/hundredth_fresh/uav_h12/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp@budget=10000"], x: "Ch.4 uav_h12"}
           - {episodes: results/learned/hundredth_fresh/tag/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp@budget=10000"], x: "Tag"}
           - {episodes: results/learned/hundredth_fresh/sa_simplex/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.5 sa_simplex"}
-          - {episodes: results/learned/hundredth_fresh/seq_3x10/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.7 seq_3x10"}
+          - {episodes: results/learned/hundredth_fresh/seq_3x10/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.7 seq_3x10 (lookahead)"}
           - {episodes: results/learned/hundredth_fresh/uav_continuous/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous"}
           - {episodes: results/learned/hundredth_fresh/uav_continuous_wide/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_wide"}
           - {episodes: results/learned/hundredth_fresh/uav_continuous_wide6/episodes.csv.gz, paired: ["pomcp_same@budget=100", "pomcp_100x@budget=10000"], x: "Ch.6 uav_continuous_wide6"}
@@ -581,7 +588,7 @@ rows:
         - claim: noninferior
           points: h
           control: c
-          margins: {"Ch.4 uav_h12": m0, "Tag": m1, "Ch.5 sa_simplex": m2, "Ch.7 seq_3x10": m3, "Ch.6 uav_continuous": m4, "Ch.6 uav_continuous_wide": m5, "Ch.6 uav_continuous_wide6": m6, "Ch.6 uav_continuous_ba": m7}
+          margins: {"Ch.4 uav_h12": m0, "Tag": m1, "Ch.5 sa_simplex": m2, "Ch.7 seq_3x10 (lookahead)": m3, "Ch.6 uav_continuous": m4, "Ch.6 uav_continuous_wide": m5, "Ch.6 uav_continuous_wide6": m6, "Ch.6 uav_continuous_ba": m7}
           label: "no worse than 100× pure (margin 2 % of the headroom; control pure at 100)"
         - {claim: better, points: e, label: "equal wall time (transcribed)"}
       note: "Where the control passes too, pure search at 100 already matches pure at 10⁴ within the margin and the row cannot tell. Variants tried before these runs fixed the arms (results/learned/hundredth/*_summary.json): sa_simplex 3 (two priors, a second net), seq_3x10 at least 5 (three nets, two priors, then the exact lookahead), uav_continuous_ba 2 nets, every other domain 1; the fresh seeds judge the last choice once"
