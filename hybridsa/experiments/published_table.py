@@ -2,8 +2,8 @@
 
     python -m hybridsa.experiments.published_table [--write]
 
-Two sections of docs/standard_problems.md: the 1 s per step table below, and the scoreboard beside the published
-values (:func:`render_scoreboard`: the scoreboard's committed summaries with the 1 s per step column).
+Three sections of docs/standard_problems.md: the 1 s per step table below (also in the README), learned guidance at
+that protocol (:func:`render_guided`), and the scoreboard beside the published values (:func:`render_scoreboard`).
 
 Each row reads the committed episodes of one ``experiment=standard_published`` run at 1 s per decision
 (``results/standard_problems/published_1s/<domain>/episodes.csv.gz``; the command is in that folder's README) and
@@ -29,6 +29,7 @@ from hybridsa.experiments.repo import REPO_ROOT
 
 BEGIN, END = "<!-- published-1s:begin -->", "<!-- published-1s:end -->"
 DOC = "docs/standard_problems.md"
+README = "README.md"
 ARM = "pomcp_published"
 MIN_EPISODES = 100
 #: problem -> (folder under results/standard_problems/published_1s, target or None, the published values the
@@ -52,7 +53,7 @@ ROWS = {
 SOURCES = (
     "Published values: POMCP and SARSOP from Silver & Veness 2010, Table 1 (1 s per step for the online planners); "
     "AdaOPS from BetaZero.jl's RockSample script; Tag from the PBVI and Perseus papers. All are secondary "
-    'transcripts (section "Published values" above says where each was read); ± is a standard error.'
+    'transcripts (docs/standard_problems.md, section "Published values", says where each was read); ± is a standard error.'
 )
 
 
@@ -350,15 +351,15 @@ def render_scoreboard(root: Path = REPO_ROOT) -> str:
 def section(text: str, begin: str = BEGIN, end: str = END) -> str:
     i, j = text.find(begin), text.find(end)
     if i < 0 or j < i:
-        raise ValueError(f"{DOC} has no {begin} ... {end} section")
+        raise ValueError(f"no {begin} ... {end} section")
     return text[i : j + len(end)] + "\n"
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--write", action="store_true", help=f"replace the section of {DOC}")
+    ap.add_argument("--write", action="store_true", help=f"replace the sections of {DOC} and {README}")
     args = ap.parse_args(argv)
-    doc = REPO_ROOT / DOC
+    doc, readme = REPO_ROOT / DOC, REPO_ROOT / README
     text = doc.read_text()
     sections = (
         (render, BEGIN, END),
@@ -369,8 +370,11 @@ def main(argv: list[str] | None = None) -> int:
         new = render_section()
         text = text.replace(section(text, begin, end).rstrip("\n"), new.rstrip("\n"))
         print(new, end="")
+    readme_text = readme.read_text()  # the README carries the 1 s per step table too
+    readme_text = readme_text.replace(section(readme_text).rstrip("\n"), render().rstrip("\n"))
     if args.write:
         doc.write_text(text)
+        readme.write_text(readme_text)
     return 0
 
 

@@ -144,3 +144,7 @@ def test_a_reading_places_the_interval_against_each_value():
         "100 episodes cannot separate them."
     )
     assert pt.reading("Tag", r, {"QMDP": -16.77}) == "Tag: the 95 % interval lies above QMDP -16.77."
+
+
+def test_the_readme_table_equals_the_rendered_one():
+    assert pt.section((ROOT / pt.README).read_text()) == pt.render(ROOT)
