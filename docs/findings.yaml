@@ -28,8 +28,9 @@ rule: >-
 
 # What each cited file is (hybridsa/experiments/findings.py, source_kind): per-episode files (episodes*.csv[.gz]) are
 # recomputed at render time, benchmarks/results/ files are committed benchmark outputs with their commands; every
-# other cited file is listed here, as derived from committed episodes (with the command) or transcribed (the raw
-# episodes are not in the repository; why). The table's "data" column says which rows rest on transcribed files.
+# other cited file is listed here, as derived from committed episodes (with the command), as published reference
+# values a row compares with (where from; no run of ours), or as transcribed (the raw episodes of a run of ours are
+# not in the repository; why). The table's "data" column says which rows rest on transcribed files.
 sources:
   derived:
     results/ch4/regret_uav_h12/summary.json: >-
@@ -38,8 +39,10 @@ sources:
     results/ch7/seed_budget_nav/pooled.json: >-
       python benchmarks/chapters/ch7_pooled.py results/ch7/seed_budget_nav --by-theta --json results/ch7/seed_budget_nav/pooled.json,
       from the committed episodes.csv beside it
+  reference:
+    results/ch7/thesis_fixed_path.json: the thesis's own fixed-path numbers (seed text, Ch.7 §6.2.3), quoted for F12
   transcribed:
-    results/ch7/ch7_findings.json: F13, copied from docs/ch7.md's tables (their runs' episodes were not committed), and the thesis's own fixed-path numbers (F12)
+    results/ch7/ch7_findings.json: F13, copied from docs/ch7.md's tables (their runs' episodes were not committed)
     results/learned/guided_vs_pure.json: F14's and F16's paired differences as reported; episodes not kept, n not recorded for Tiger, seq_2x3 and the UAV
     results/learned/hundredth/points.json: collected from results/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
 
@@ -453,9 +456,9 @@ rows:
           - {episodes: results/ch7/nav_fixed_wide_8000/episodes.csv.gz, paired: [bidding, dahiya_whittle], x: nav_fixed_wide, scale: 0.25}
       wb: {episodes: results/ch7/nav_fixed_wide_8000/episodes.csv.gz, mean: bidding, scale: 0.25}
       wd: {episodes: results/ch7/nav_fixed_wide_8000/episodes.csv.gz, mean: dahiya_whittle, scale: 0.25}
-      sb: {json: results/ch7/ch7_findings.json, key: nav_fixed.seed_bidding}
-      sd: {json: results/ch7/ch7_findings.json, key: nav_fixed.seed_dahiya}
-      sg: {json: results/ch7/ch7_findings.json, key: nav_fixed.seed_gap}
+      sb: {json: results/ch7/thesis_fixed_path.json, key: seed_bidding}
+      sd: {json: results/ch7/thesis_fixed_path.json, key: seed_dahiya}
+      sg: {json: results/ch7/thesis_fixed_path.json, key: seed_gap}
       nb: {json: results/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: bidding}, field: mean}
       nd: {json: results/ch7/seed_budget_nav/pooled.json, list: pooled, where: {planner: dahiya_whittle}, field: mean}
       ns: {json: results/ch7/seed_budget_nav/pooled.json, key: points}

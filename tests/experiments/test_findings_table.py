@@ -262,3 +262,16 @@ def test_a_scaled_paired_spec_is_the_difference_per_unit():
     assert (quarter.mean, quarter.lo, quarter.hi) == pytest.approx((whole.mean / 4, whole.lo / 4, whole.hi / 4))
     with pytest.raises(ValueError, match="scale"):
         src.value(spec | {"scale": -1})
+
+
+def test_reference_values_are_quoted_not_transcribed():
+    from hybridsa.experiments.findings import data_cell, source_kind
+
+    spec = {"sources": {"reference": {"ref.json": "the thesis"}, "transcribed": {"old.json": "episodes lost"}}}
+    ours = {"episodes": "results/x/episodes.csv.gz", "paired": ["a", "b"]}
+    assert source_kind("ref.json", spec) == "reference"
+    assert data_cell({"values": {"r": ours, "s": {"json": "ref.json", "key": "k"}}}, spec) == "recomputable"
+    row = {"values": {"r": ours, "t": {"json": "old.json", "key": "k"}}}
+    assert data_cell(row, spec) == "in part transcribed, not recomputable"
+    with pytest.raises(ValueError, match="sources.reference"):
+        source_kind("unlisted.json", spec)
