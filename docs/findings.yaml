@@ -42,7 +42,6 @@ sources:
   reference:
     results/ch7/thesis_fixed_path.json: the thesis's own fixed-path numbers (seed text, Ch.7 §6.2.3), quoted for F12
   transcribed:
-    results/ch7/ch7_findings.json: F13, copied from docs/ch7.md's tables (their runs' episodes were not committed)
     results/learned/guided_vs_pure.json: F14's and F16's paired differences as reported; episodes not kept, n not recorded for Tiger, seq_2x3 and the UAV
     results/learned/hundredth/points.json: collected from results/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
 
@@ -479,22 +478,30 @@ rows:
     chapter: "7"
     thesis: "bidding beats Dahiya on the general grid for every k = 2…8"
     command: >-
-      python eval/evaluate.py experiment=ch7_nav_general_wide eval.episodes=4 eval.workers=2
-      'experiment.sweep={domain.factory.num_robots:[2,3,4,5,6,7,8],domain.factory.map_seed:[0,...,14]}' (maps 15–29,
-      30–44 likewise; episodes.csv concatenated) && python benchmarks/chapters/ch7_pooled.py RUN
+      python eval/evaluate.py experiment=ch7_nav_general_wide eval.episodes=2 planner.budget=8000
+      'experiment.sweep={domain.factory.num_robots:[2,3,4,5,6,7,8],domain.factory.map_seed:[0,...,14]}'
+      eval.interleave=true hydra.run.dir=RUN (maps 15–29 likewise, the two episodes files concatenated;
+      results/ch7/nav_grid_wide_8000/README.md) && python benchmarks/chapters/ch7_pooled.py RUN
     values:
-      w: {json: results/ch7/ch7_findings.json, key: nav_grid.wide_45_maps}
-      h: {json: results/ch7/ch7_findings.json, key: nav_grid.hard}
-      g: {json: results/ch7/ch7_findings.json, key: nav_grid.default_6_maps}
+      w:
+        concat:
+          - {episodes: results/ch7/nav_grid_wide_8000/episodes.csv.gz, paired: ["bidding@num_robots=2", "dahiya_whittle@num_robots=2"], x: "2", scale: 0.5}
+          - {episodes: results/ch7/nav_grid_wide_8000/episodes.csv.gz, paired: ["bidding@num_robots=3", "dahiya_whittle@num_robots=3"], x: "3", scale: 0.3333333333333333}
+          - {episodes: results/ch7/nav_grid_wide_8000/episodes.csv.gz, paired: ["bidding@num_robots=4", "dahiya_whittle@num_robots=4"], x: "4", scale: 0.25}
+          - {episodes: results/ch7/nav_grid_wide_8000/episodes.csv.gz, paired: ["bidding@num_robots=5", "dahiya_whittle@num_robots=5"], x: "5", scale: 0.2}
+          - {episodes: results/ch7/nav_grid_wide_8000/episodes.csv.gz, paired: ["bidding@num_robots=6", "dahiya_whittle@num_robots=6"], x: "6", scale: 0.16666666666666666}
+          - {episodes: results/ch7/nav_grid_wide_8000/episodes.csv.gz, paired: ["bidding@num_robots=7", "dahiya_whittle@num_robots=7"], x: "7", scale: 0.14285714285714285}
+          - {episodes: results/ch7/nav_grid_wide_8000/episodes.csv.gz, paired: ["bidding@num_robots=8", "dahiya_whittle@num_robots=8"], x: "8", scale: 0.125}
     ours: >-
-      wide ranges (`nav_grid_wide`), 45 maps × 4, paired per robot: {w:+.1f}. Hard ranges, 6 maps × 2:
-      {h.min:+.1f} … {h.max:+.1f}, every interval contains 0 (not listed); default `nav_grid` (before the θ fix):
-      {g.min:+.1f} … {g.max:+.1f}. Maps 30–44 were added after a borderline k = 6
+      paired bidding − Dahiya per robot on the wide ranges (`nav_grid_wide`, human in [0.1, 1], weak robots), 30
+      maps × 2 episodes per k, 8,000 simulations per decision for the whole system: {w:+.1f}
     verdict:
       findings:
-        - {claim: better, points: w, label: "wide"}
-        - {claim: better, points: h, label: "hard"}
-        - {claim: better, points: g, label: "default"}
+        - {claim: better, points: w, label: "k"}
+      note: >-
+        Re-run by simulations with every episode kept; it replaces the earlier transcribed rows (0.02 s per decision,
+        episodes not kept), whose hard-range and default-grid regimes were not re-run. The wide regime is the third
+        of three human ranges tried on the fixed path (the thesis gives none), as for F12
 
   - id: learned_tenth
     chapter: "learned"

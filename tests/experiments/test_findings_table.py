@@ -62,14 +62,23 @@ def test_a_changed_number_in_a_summary_file_changes_the_table(tmp_path):
 
 
 def test_a_changed_interval_flips_the_verdict(tmp_path):
+    import csv
+    import gzip
+    import io
+
     root = _copy_sources(tmp_path)
-    path = root / "results/ch7/ch7_findings.json"
-    data = json.loads(path.read_text())
-    for p in data["nav_grid"]["wide_45_maps"]:  # move every wide-range point below 0
-        p["mean"], p["lo"], p["hi"] = -10.0, -20.0, -1.0
-    path.write_text(json.dumps(data))
+    path = root / "results/ch7/nav_grid_wide_8000/episodes.csv.gz"
+    rows = list(csv.DictReader(io.StringIO(gzip.decompress(path.read_bytes()).decode())))
+    for r in rows:  # bidding 1000 worse in every episode: every k's paired interval below 0
+        if r["planner"] == "bidding":
+            r["return"] = repr(float(r["return"]) - 1000.0)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    path.write_bytes(gzip.compress(buf.getvalue().encode()))
     line = next(x for x in render(root).splitlines() if "general grid" in x)
-    assert "wide: 0/7 yes, 7 against" in line and "**partly**" not in line
+    assert "k: 0/7 yes, 7 against" in line and "**partly**" not in line
 
 
 def test_a_changed_record_changes_the_table_and_a_markdown_table_is_no_source(tmp_path):
