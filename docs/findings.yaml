@@ -42,7 +42,6 @@ sources:
   reference:
     results/ch7/thesis_fixed_path.json: the thesis's own fixed-path numbers (seed text, Ch.7 §6.2.3), quoted for F12
   transcribed:
-    results/learned/guided_vs_pure.json: F14's and F16's paired differences as reported; episodes not kept, n not recorded for Tiger, seq_2x3 and the UAV
     results/learned/hundredth/points.json: collected from results/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
 
 rows:
@@ -607,12 +606,22 @@ rows:
     chapter: "learned"
     thesis: "guided beats pure at equal wall time"
     command: >-
-      python eval/evaluate.py experiment=guided_vs_pure_time domain=DOMAIN checkpoint=CKPT
-      hydra.run.dir=RUN && python -m hybridsa.experiments.paired RUN GUIDED@budget=T POMCP@budget=T (raw paired episodes not committed)
+      python eval/evaluate.py experiment=guided_vs_pure_time domain=DOMAIN checkpoint=NET 'planner.budget=[T]'
+      'baselines.pomcp.budget=[T]' eval.episodes=500 eval.interleave=true hydra.run.dir=RUN (each domain's T, net and
+      settings: results/learned/equal_time/README.md)
     values:
-      d: {json: results/learned/guided_vs_pure.json, key: equal_wall_time}
-    ours: "paired guided − pure: {d:+.3g} (UAV-h12 at 5 ms: tied, both reach V*; Tiger: reported as better, no numbers kept)"
+      d:
+        concat:
+          - {episodes: results/learned/equal_time/tiger/episodes.csv.gz, paired: ["pomcp_guided@budget=0.001", "pomcp@budget=0.001"], x: "Tiger at 1 ms"}
+          - {episodes: results/learned/equal_time/seq_2x3/episodes.csv.gz, paired: ["pomcp_guided@budget=0.01", "pomcp@budget=0.01"], x: "seq_2x3 at 10 ms"}
+          - {episodes: results/learned/equal_time/uav_h12/episodes.csv.gz, paired: ["pomcp_guided@budget=0.002", "pomcp@budget=0.002"], x: "UAV-h12 at 2 ms"}
+          - {episodes: results/learned/equal_time/uav_h12/episodes.csv.gz, paired: ["pomcp_guided@budget=0.005", "pomcp@budget=0.005"], x: "UAV-h12 at 5 ms"}
+    ours: "paired guided − pure at the same seconds per decision, 500 worlds per domain with every episode kept: {d:+.3g}"
     verdict:
       findings:
         - {claim: better, points: d, label: "domains"}
-      note: "Yes where there is headroom and numbers were kept"
+      note: >-
+        Seconds budgets on the shared 2-core machine at a load of about 2 (one process per core;
+        results/learned/equal_time/README.md). The nets' greedy policies play the exact policy on every world, so the guided rows
+        largely show their training targets; the transcribed points this row read before (some without n) are
+        replaced

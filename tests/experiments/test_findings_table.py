@@ -62,33 +62,34 @@ def test_a_changed_number_in_a_summary_file_changes_the_table(tmp_path):
 
 
 def test_a_changed_interval_flips_the_verdict(tmp_path):
+    root = _copy_sources(tmp_path)
+    # bidding 1000 worse in every episode: every k's paired interval below 0
+    _shift_returns(root / "results/ch7/nav_grid_wide_8000/episodes.csv.gz", "bidding", -1000.0)
+    line = next(x for x in render(root).splitlines() if "general grid" in x)
+    assert "k: 0/7 yes, 7 against" in line and "**partly**" not in line
+
+
+def _shift_returns(path: Path, planner: str, by: float) -> None:
+    """Add ``by`` to the return of every ``planner`` episode of a committed episodes.csv.gz (a test's copy)."""
     import csv
     import gzip
     import io
 
-    root = _copy_sources(tmp_path)
-    path = root / "results/ch7/nav_grid_wide_8000/episodes.csv.gz"
     rows = list(csv.DictReader(io.StringIO(gzip.decompress(path.read_bytes()).decode())))
-    for r in rows:  # bidding 1000 worse in every episode: every k's paired interval below 0
-        if r["planner"] == "bidding":
-            r["return"] = repr(float(r["return"]) - 1000.0)
+    for r in rows:
+        if r["planner"] == planner:
+            r["return"] = repr(float(r["return"]) + by)
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
     writer.writeheader()
     writer.writerows(rows)
     path.write_bytes(gzip.compress(buf.getvalue().encode()))
-    line = next(x for x in render(root).splitlines() if "general grid" in x)
-    assert "k: 0/7 yes, 7 against" in line and "**partly**" not in line
 
 
 def test_a_changed_record_changes_the_table_and_a_markdown_table_is_no_source(tmp_path):
     root = _copy_sources(tmp_path)
-    path = root / "results/learned/guided_vs_pure.json"
-    data = json.loads(path.read_text())
-    seq = next(p for p in data["equal_wall_time"] if p["x"].startswith("seq_2x3"))
-    seq.update(mean=0.001, lo=-0.02, hi=0.022)
-    path.write_text(json.dumps(data))
-    assert "domains: 2/4 yes" in render(ROOT) and "domains: 1/4 yes" in render(root)  # seq_2x3 no longer separated
+    _shift_returns(root / "results/learned/equal_time/tiger/episodes.csv.gz", "pomcp_guided", -100.0)
+    assert "domains: 1/4 yes" in render(ROOT) and "domains: 0/4 yes, 1 against" in render(root)  # Tiger flips
     with pytest.raises(ValueError, match="not a source"):
         findings.Sources(root).value({"md": "results/ch6/main/findings.md", "where": {0: "a"}, "interval": 3})
 
