@@ -41,8 +41,7 @@ sources:
       from the committed episodes.csv beside it
   reference:
     results/ch7/thesis_fixed_path.json: the thesis's own fixed-path numbers (seed text, Ch.7 §6.2.3), quoted for F12
-  transcribed:
-    results/learned/hundredth/points.json: collected from results/learned/hundredth/*_paired.json, computed from runs under outputs/ whose episodes were not committed
+  transcribed: {}   # none left: every row recomputes from committed episodes
 
 rows:
   - id: ch4_fig2
@@ -584,14 +583,23 @@ rows:
       m5: {episodes: results/learned/hundredth_fresh/uav_continuous_wide/episodes.csv.gz, headroom: ["pomcp_100x@budget=10000", "pomcp_same@budget=100"], share: 0.02}
       m6: {episodes: results/learned/hundredth_fresh/uav_continuous_wide6/episodes.csv.gz, headroom: ["pomcp_100x@budget=10000", "pomcp_same@budget=100"], share: 0.02}
       m7: {episodes: results/learned/hundredth_fresh/uav_continuous_ba/episodes.csv.gz, headroom: ["pomcp_100x@budget=10000", "pomcp_same@budget=100"], share: 0.02}
-      e: {json: results/learned/hundredth/points.json, key: equal_time}
+      e:
+        concat:
+          - {episodes: results/learned/hundredth_fresh/uav_h12/episodes_time.csv.gz, paired: ["pomcp_guided@budget=0.01", "pomcp@budget=0.01"], x: "Ch.4 uav_h12"}
+          - {episodes: results/learned/hundredth_fresh/tag/episodes_time.csv.gz, paired: ["pomcp_guided@budget=0.01", "pomcp@budget=0.01"], x: "Tag"}
+          - {episodes: results/learned/hundredth_fresh/sa_simplex/episodes_time.csv.gz, paired: ["pomcp_guided_time@budget=0.01", "pomcp_time@budget=0.01"], x: "Ch.5 sa_simplex"}
+          - {episodes: results/learned/hundredth_fresh/seq_3x10/episodes_time.csv.gz, paired: ["net_lookahead", "pomcp_time@budget=0.01"], x: "Ch.7 seq_3x10 (lookahead)"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous/episodes_time.csv.gz, paired: ["pomcp_guided_time@budget=0.01", "pomcp_time@budget=0.01"], x: "Ch.6 uav_continuous"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous_wide/episodes_time.csv.gz, paired: ["pomcp_guided_time@budget=0.01", "pomcp_time@budget=0.01"], x: "Ch.6 uav_continuous_wide"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous_wide6/episodes_time.csv.gz, paired: ["pomcp_guided_time@budget=0.01", "pomcp_time@budget=0.01"], x: "Ch.6 uav_continuous_wide6"}
+          - {episodes: results/learned/hundredth_fresh/uav_continuous_ba/episodes_time.csv.gz, paired: ["pomcp_guided_time@budget=0.01", "pomcp_time@budget=0.01"], x: "Ch.6 uav_continuous_ba"}
     ours: >-
       Re-run on fresh seeds (none of them seen when the variants were chosen), three arms per domain on the same seeds:
       guided at 100 simulations (Ch.7: the net's exact one-step lookahead), pure POMCP at 100 and at 10⁴; 500 paired
       runs (Tag 200). Guided − pure at 10⁴: {h:+.3g}. The margin is 2 % of the headroom (pure at 10⁴ − pure at 100 on
       the same seeds), and the control, pure at 100 − pure at 10⁴, must fail against it: {c:+.3g}. Every number per
-      domain: results/learned/hundredth_fresh/table.md. At equal wall time (the earlier runs, whose episodes were not
-      kept): {e:+.3g}
+      domain: results/learned/hundredth_fresh/table.md. At equal wall time, guided (Ch.7: the lookahead) and pure at
+      the same 0.01 s per decision on the same fresh seeds, every episode kept (episodes_time.csv.gz): {e:+.3g}
     verdict:
       findings:
         - claim: noninferior
@@ -599,7 +607,7 @@ rows:
           control: c
           margins: {"Ch.4 uav_h12": m0, "Tag": m1, "Ch.5 sa_simplex": m2, "Ch.7 seq_3x10 (lookahead)": m3, "Ch.6 uav_continuous": m4, "Ch.6 uav_continuous_wide": m5, "Ch.6 uav_continuous_wide6": m6, "Ch.6 uav_continuous_ba": m7}
           label: "no worse than 100× pure (margin 2 % of the headroom; control pure at 100)"
-        - {claim: better, points: e, label: "equal wall time (transcribed)"}
+        - {claim: better, points: e, label: "equal wall time (0.01 s)"}
       note: "Where the control passes too, pure search at 100 already matches pure at 10⁴ within the margin and the row cannot tell. Variants tried before these runs fixed the arms (results/learned/hundredth/*_summary.json): sa_simplex 3 (two priors, a second net), seq_3x10 at least 5 (three nets, two priors, then the exact lookahead), uav_continuous_ba 2 nets, every other domain 1; the fresh seeds judge the last choice once"
 
   - id: learned_time

@@ -1,0 +1,98 @@
+backend: auto
+baselines:
+  guided_time:
+    belief: null
+    factory:
+      _target_: hybridsa.learn.guided.guided_mcts
+      backend: ${backend}
+      belief_at: root
+      checkpoint: ${checkpoint}
+      prior_mix: 0.1
+      rollout_steps: 0
+      root_prior: true
+    name: pomcp_guided_time
+    renamed_from: null
+    settings:
+      discount: null
+      exploration: 300.0
+      final: visits
+      max_depth: 40
+      max_nodes: null
+      reuse_tree: true
+      root_chunk: 256
+      seed: 0
+      selection: puct
+  pure_time:
+    belief: null
+    factory:
+      _target_: hybridsa.planners.make.mcts
+      backend: ${backend}
+      evaluator:
+        _target_: hybridsa.planners.search.evaluators.RandomRollout
+    name: pomcp_time
+    renamed_from: null
+    settings:
+      discount: null
+      exploration: 300.0
+      final: q
+      max_depth: 40
+      max_nodes: null
+      reuse_tree: true
+      root_chunk: 256
+      seed: 0
+      selection: ucb1
+checkpoint: ${repo:results/learned/hundredth/uav_continuous_ba_v2_net.pt}
+domain:
+  factory:
+    _target_: hybridsa.domains.uav_continuous.make_uav_ba_problem
+    levels:
+    - 0.0
+    - 0.3333333333333333
+    - 0.6666666666666666
+    - 1.0
+    max_steps: 100
+    n_t: 5
+    num_waypoints: 4
+    prior: 1.0
+    sigma: 0.1
+    top_k: 100
+  name: uav_continuous_ba
+eval:
+  equal_total_time: false
+  seed: 11
+  seed_per_setting: false
+experiment:
+  name: hundredth_uav_continuous_ba
+  reference: null
+planner:
+  belief: null
+  factory:
+    _target_: hybridsa.learn.guided.guided_mcts
+    backend: ${backend}
+    belief_at: root
+    checkpoint: ${checkpoint}
+    prior_mix: 0.1
+    rollout_steps: 0
+    root_prior: true
+  name: pomcp_guided
+  renamed_from: null
+  settings:
+    discount: null
+    exploration: 300.0
+    final: visits
+    max_depth: 40
+    max_nodes: null
+    reuse_tree: true
+    root_chunk: 256
+    seed: 0
+    selection: puct
+# sha256 of every checkpoint a row loads, per row (planner and swept setting)
+checkpoint_sha256:
+  pomcp_guided {}:
+    planner.factory.checkpoint:
+      path: /work/main/results/learned/hundredth/uav_continuous_ba_v2_net.pt
+      sha256: 9ccb5e1ad338290e1b97f26b8aae1b2a71d258bf65509da27fe5a98c9928fdc2
+  pomcp_guided_time {}:
+    baselines.guided_time.factory.checkpoint:
+      path: /work/main/results/learned/hundredth/uav_continuous_ba_v2_net.pt
+      sha256: 9ccb5e1ad338290e1b97f26b8aae1b2a71d258bf65509da27fe5a98c9928fdc2
