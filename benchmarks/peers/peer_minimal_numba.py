@@ -29,10 +29,9 @@ if str(Path(__file__).resolve().parent) not in sys.path:  # the peers beside thi
     sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from minimal_pomcp_tiger import search
-from peer_pomdp_py import ACTION_NAMES, ours
+from peer_pomdp_py import ACTION_NAMES, header_lines, ours
 
 from hybridsa.domains.tiger import tiger_prior
-from hybridsa.experiments.repo import code_version
 from hybridsa.experiments.results import atomic_write_text
 from hybridsa.planners.search.compiled import CompiledMCTS
 
@@ -78,11 +77,8 @@ def main(argv=None) -> float:
         print(line, flush=True)
         lines.append(line)
 
-    emit(f"# python benchmarks/peers/peer_minimal_numba.py {' '.join(argv if argv is not None else sys.argv[1:])}")
-    emit(
-        f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, commit {code_version()}, load average "
-        f"{' '.join(f'{v:.1f}' for v in os.getloadavg())} ({os.cpu_count()} cores)"
-    )
+    for line in header_lines("benchmarks/peers/peer_minimal_numba.py", argv):
+        emit(line)
     emit(
         f"speed: depth={args.depth} gamma={args.gamma} c={args.c} sims/search={args.sims} reps={args.reps} "
         "(uniform belief, fresh tree per search, alternating)"

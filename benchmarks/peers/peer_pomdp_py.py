@@ -64,6 +64,17 @@ def pomdp_py_agent(sims: int, depth: int, gamma: float, c: float, particles: int
     return problem, planner
 
 
+def header_lines(script: str, argv: list[str] | None) -> list[str]:
+    """A benchmark output's first two lines: the command, then the date, the commit and the machine's load."""
+    return [
+        f"# python {script} {' '.join(argv if argv is not None else sys.argv[1:])}",
+        (
+            f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, commit {code_version()}, load average "
+            f"{' '.join(f'{v:.1f}' for v in os.getloadavg())} ({os.cpu_count()} cores)"
+        ),
+    ]
+
+
 def ours(sims: int, depth: int, gamma: float, c: float, seed: int, final: str = "q", engine=MCTS):
     model = make_tiger("reset", discount=gamma)
     planner = engine(model, MCTSSettings(max_depth=depth, exploration=c, seed=seed, final=final))
@@ -165,11 +176,8 @@ def main(argv=None) -> float:
         print(line, flush=True)
         lines.append(line)
 
-    emit(f"# python benchmarks/peers/peer_pomdp_py.py {' '.join(argv if argv is not None else sys.argv[1:])}")
-    emit(
-        f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, commit {code_version()}, load average "
-        f"{' '.join(f'{v:.1f}' for v in os.getloadavg())} ({os.cpu_count()} cores)"
-    )
+    for line in header_lines("benchmarks/peers/peer_pomdp_py.py", argv):
+        emit(line)
     mine, theirs, compiled, first = speed(args)
     emit(
         f"speed: depth={args.depth} gamma={args.gamma} c={args.c} sims/search={args.sims} "
